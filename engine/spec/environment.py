@@ -1,0 +1,134 @@
+"""Environment section of a scenario: planet, gravity, atmosphere, wind."""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import Field, model_validator
+
+from .base import SpecModel, quantity, text
+
+# WGS84 (NIMA TR8350.2, 3rd ed., Table 3.1 and 3.4; EGM96 zonal coefficients J_n = -C_n0 * sqrt(2n+1)).
+WGS84_MU = 3.986004418e14
+WGS84_RE = 6378137.0
+WGS84_F = 1.0 / 298.257223563
+WGS84_OMEGA = 7.292115e-5
+WGS84_J2 = 1.08262982131e-3
+WGS84_J3 = -2.53243535e-6
+WGS84_J4 = -1.61989759e-6
+
+
+class Planet(SpecModel):
+    """Central body. Defaults are WGS84 with EGM96 zonal harmonics."""
+
+    name: str = text("Earth (WGS84)", description="Name of the central body")
+    mu_m3_s2: float = quantity(WGS84_MU, unit="m^3/s^2", description="Gravitational parameter", gt=0)
+    equatorial_radius_m: float = quantity(
+        WGS84_RE, unit="m", description="Equatorial radius (semi-major axis of the ellipsoid)", gt=0
+    )
+    flattening: float = quantity(
+        WGS84_F, unit="1", description="Ellipsoid flattening f = (a - b)/a", ge=0, lt=1
+    )
+    j2: float = quantity(WGS84_J2, unit="1", description="Second zonal harmonic J2")
+    j3: float = quantity(WGS84_J3, unit="1", description="Third zonal harmonic J3")
+    j4: float = quantity(WGS84_J4, unit="1", description="Fourth zonal harmonic J4")
+    rotation_rate_rad_s: float = quantity(
+        WGS84_OMEGA, unit="rad/s", description="Sidereal rotation rate about the polar axis"
+    )
+
+
+class Gravity(SpecModel):
+    """Gravity model."""
+
+    model: Literal["point", "j2", "j4"] = text(
+        "j2", description="point: central body only; j2: adds J2; j4: adds J2, J3 and J4"
+    )
+
+
+class AtmosphereTable(SpecModel):
+    """Tabulated atmosphere: altitude -> temperature, pressure, density."""
+
+    altitude_m: list[float] = quantity(
+        unit="m", description="Geometric altitudes, strictly increasing", min_length=2
+    )
+    temperature_K: list[float] = quantity(unit="K", description="Temperature at each altitude")
+    pressure_Pa: list[float] = quantity(unit="Pa", description="Pressure at each altitude")
+    density_kg_m3: list[float] = quantity(unit="kg/m^3", description="Density at each altitude")
+
+    @model_validator(mode="after")
+    def _check(self) -> AtmosphereTable:
+        n = len(self.altitude_m)
+        for name in ("temperature_K", "pressure_Pa", "density_kg_m3"):
+            if len(getattr(self, name)) != n:
+                raise ValueError(f"{name}: must have as many entries as altitude_m ({n})")
+            if any(v <= 0 for v in getattr(self, name)):
+                raise ValueError(f"{name}: every entry must be > 0")
+        if any(b <= a for a, b in zip(self.altitude_m, self.altitude_m[1:], strict=False)):
+            raise ValueError("altitude_m: must be strictly increasing")
+        return self
+
+
+class Atmosphere(SpecModel):
+    """Atmosphere model and its scale factors (dispersed by Monte Carlo)."""
+
+    model: Literal["us76", "exponential", "table"] = text(
+        "us76", description="US Standard Atmosphere 1976, an exponential model, or a table"
+    )
+    density_scale: float = quantity(1.0, unit="1", description="Factor on density", gt=0)
+    temperature_scale: float = quantity(
+        1.0, unit="1", description="Factor on temperature (and so on the speed of sound)", gt=0
+    )
+    surface_density_kg_m3: float = quantity(
+        1.225, unit="kg/m^3", description="Exponential model: density at sea level", gt=0
+    )
+    scale_height_m: float = quantity(
+        7200.0, unit="m", description="Exponential model: density scale height", gt=0
+    )
+    surface_temperature_K: float = quantity(
+        288.15, unit="K", description="Exponential model: constant temperature", gt=0
+    )
+    table: AtmosphereTable | None = text(None, description="Table model: the table")
+
+    @model_validator(mode="after")
+    def _check(self) -> Atmosphere:
+        if self.model == "table" and self.table is None:
+            raise ValueError("table: required when model is 'table'")
+        return self
+
+
+class Wind(SpecModel):
+    """Horizontal wind profile. Direction is where the wind blows from (meteorological)."""
+
+    altitude_m: list[float] = quantity(
+        [0.0, 1.0e5], unit="m", description="Geometric altitudes, strictly increasing", min_length=2
+    )
+    speed_m_s: list[float] = quantity(
+        [0.0, 0.0], unit="m/s", description="Wind speed at each altitude"
+    )
+    direction_deg: list[float] = quantity(
+        [0.0, 0.0], unit="deg", description="Direction the wind blows from, clockwise from north"
+    )
+    scale: float = quantity(1.0, unit="1", description="Factor on wind speed", ge=0)
+
+    @model_validator(mode="after")
+    def _check(self) -> Wind:
+        n = len(self.altitude_m)
+        if len(self.speed_m_s) != n or len(self.direction_deg) != n:
+            raise ValueError(f"speed_m_s and direction_deg: must have {n} entries like altitude_m")
+        if any(b <= a for a, b in zip(self.altitude_m, self.altitude_m[1:], strict=False)):
+            raise ValueError("altitude_m: must be strictly increasing")
+        if any(s < 0 for s in self.speed_m_s):
+            raise ValueError("speed_m_s: every entry must be >= 0")
+        return self
+
+
+class Environment(SpecModel):
+    """Planet, gravity, atmosphere and wind."""
+
+    planet: Planet = Field(default_factory=Planet, description="Central body")
+    gravity: Gravity = Field(default_factory=Gravity, description="Gravity model")
+    atmosphere: Atmosphere = Field(default_factory=Atmosphere, description="Atmosphere model")
+    wind: Wind = Field(default_factory=Wind, description="Wind profile")
+
+
+PositiveList = Annotated[list[float], Field(min_length=1)]

@@ -1,0 +1,218 @@
+"""Mission section of a scenario: launch site, phases, attitude laws, end conditions, target."""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal, Union
+
+from pydantic import Field, model_validator
+
+from .base import SpecModel, quantity, text
+
+
+class LaunchSite(SpecModel):
+    """Launch site on the ellipsoid."""
+
+    latitude_deg: float = quantity(unit="deg", description="Geodetic latitude", ge=-90, le=90)
+    longitude_deg: float = quantity(unit="deg", description="Longitude, east positive", ge=-180, le=360)
+    altitude_m: float = quantity(0.0, unit="m", description="Height above the ellipsoid", ge=-500)
+
+
+# --- attitude laws -------------------------------------------------------------------------
+# Attitude angles are those of the vehicle axis in the launch frame L: north-east-down at the
+# launch site, frozen in inertial space at lift-off. Pitch is the elevation above the L
+# horizontal plane (90 deg = vertical), yaw is the azimuth from north, clockwise.
+
+
+class VerticalRise(SpecModel):
+    """Vehicle axis along the launch-site vertical."""
+
+    law: Literal["vertical"] = "vertical"
+
+
+class PitchKick(SpecModel):
+    """Pitch-over from the vertical at a constant rate, in the launch azimuth plane."""
+
+    law: Literal["kick"] = "kick"
+    kick_deg: float = quantity(unit="deg", description="Pitch-over angle from the vertical", gt=0, lt=60)
+    rate_deg_s: float = quantity(1.0, unit="deg/s", description="Pitch-over rate", gt=0)
+
+
+class GravityTurn(SpecModel):
+    """Vehicle axis along the air-relative velocity (zero angle of attack)."""
+
+    law: Literal["gravity_turn"] = "gravity_turn"
+
+
+class AttitudeTable(SpecModel):
+    """Pitch and yaw tables, linearly interpolated, held constant past their ends."""
+
+    law: Literal["table"] = "table"
+    schedule: Literal["time", "altitude", "velocity_ng"] = text(
+        "time",
+        description="Independent variable: mission time, geodetic altitude, or non-gravitational "
+        "velocity (integral of the sensed acceleration magnitude)",
+    )
+    time_reference: Literal["mission", "phase"] = text(
+        "mission", description="For schedule 'time': time since lift-off or since phase start"
+    )
+    x: list[float] = quantity(
+        unit="s | m | m/s",
+        description="Breakpoints in s, m or m/s after schedule, strictly increasing",
+        min_length=2,
+    )
+    pitch_deg: list[float] = quantity(unit="deg", description="Pitch at each breakpoint")
+    yaw_deg: list[float] | None = quantity(
+        None, unit="deg", description="Yaw at each breakpoint; default: the launch azimuth"
+    )
+
+    @model_validator(mode="after")
+    def _check(self) -> AttitudeTable:
+        n = len(self.x)
+        if any(b <= a for a, b in zip(self.x, self.x[1:], strict=False)):
+            raise ValueError("x: must be strictly increasing")
+        if len(self.pitch_deg) != n:
+            raise ValueError(f"pitch_deg: must have {n} entries like x")
+        if self.yaw_deg is not None and len(self.yaw_deg) != n:
+            raise ValueError(f"yaw_deg: must have {n} entries like x")
+        return self
+
+
+class AttitudeHold(SpecModel):
+    """Hold the inertial attitude the vehicle had at the phase start."""
+
+    law: Literal["hold"] = "hold"
+
+
+class Coast(SpecModel):
+    """Unpowered flight with the attitude held (no engine burns in a coast phase)."""
+
+    law: Literal["coast"] = "coast"
+
+
+AttitudeLaw = Annotated[
+    Union[VerticalRise, PitchKick, GravityTurn, AttitudeTable, AttitudeHold, Coast],
+    Field(discriminator="law"),
+]
+
+
+# --- end conditions ---------------------------------------------------------------------------
+# A condition is edge-triggered: it fires when its quantity crosses the value in the stated
+# direction after the phase has started (for example 'dynamic_pressure below 1 kPa' fires when q
+# falls back through 1 kPa after max q, not at lift-off).
+
+ConditionKind = Literal[
+    "time",
+    "mission_time",
+    "burnout",
+    "altitude",
+    "velocity_inertial",
+    "velocity_relative",
+    "dynamic_pressure",
+    "apoapsis",
+    "apogee_altitude",
+    "perigee_altitude",
+]
+
+
+class Condition(SpecModel):
+    """A single end condition."""
+
+    kind: ConditionKind = text(
+        description="time: phase duration; mission_time: time since lift-off; burnout: an "
+        "element's propellant is spent; altitude, velocity_*, dynamic_pressure, apogee_altitude, "
+        "perigee_altitude: the quantity crosses value; apoapsis: radial velocity turns negative"
+    )
+    value: float | None = quantity(
+        None, unit="s | m | m/s | Pa",
+        description="Threshold in SI: s, m, m/s or Pa after kind (none for burnout/apoapsis)",
+    )
+    direction: Literal["above", "below"] = text(
+        "above", description="Fire when the quantity rises above or falls below value"
+    )
+    element: str | None = text(None, description="burnout: the element whose propellant runs out")
+
+    @model_validator(mode="after")
+    def _check(self) -> Condition:
+        if self.kind == "burnout":
+            if self.element is None:
+                raise ValueError("element: required for a burnout condition")
+        elif self.kind != "apoapsis" and self.value is None:
+            raise ValueError(f"value: required for a {self.kind} condition")
+        if self.kind in ("time", "mission_time") and self.direction != "above":
+            raise ValueError("direction: a time condition can only be 'above'")
+        return self
+
+
+class AnyOf(SpecModel):
+    """Fires when the first of its conditions fires (or)."""
+
+    any: list[Union[Condition, AnyOf, AllOf]] = text(description="Conditions", min_length=1)
+
+
+class AllOf(SpecModel):
+    """Fires once all of its conditions hold (and)."""
+
+    all: list[Union[Condition, AnyOf, AllOf]] = text(description="Conditions", min_length=1)
+
+
+EndCondition = Union[Condition, AnyOf, AllOf]
+
+
+class PhaseEnd(SpecModel):
+    """How a phase ends, with an optional back-up timer (reference 001 section 13)."""
+
+    condition: EndCondition = text(description="The end condition")
+    backup_time_s: float | None = quantity(
+        None, unit="s", description="Back-up timer: end the phase this long after its start", gt=0
+    )
+
+
+class PhaseEvent(SpecModel):
+    """An event at the end of a phase, such as a separation or a fairing jettison."""
+
+    name: str = text(description="Event name, such as 'stage 1 separation'")
+    drop: list[str] = text(default_factory=list, description="Elements released at the event")
+
+
+class Phase(SpecModel):
+    """A flight phase: a configuration, its burning elements, an attitude law and an end."""
+
+    name: str = text(description="Unique phase name")
+    configuration: str = text(description="Name of the configuration flown in this phase")
+    burning: list[str] = text(default_factory=list, description="Elements whose propulsion burns")
+    throttle: float = quantity(1.0, unit="1", description="Throttle of the liquid engines", gt=0)
+    attitude: AttitudeLaw = text(description="Attitude law")
+    end: PhaseEnd = text(description="End condition")
+    event: PhaseEvent | None = text(None, description="Event at the end of the phase")
+
+
+class TargetOrbit(SpecModel):
+    """Target orbit at injection."""
+
+    perigee_alt_m: float = quantity(unit="m", description="Perigee altitude above the equator", gt=0)
+    apogee_alt_m: float = quantity(unit="m", description="Apogee altitude above the equator", gt=0)
+    inclination_deg: float = quantity(unit="deg", description="Inclination", ge=0, le=180)
+    raan_deg: float | None = quantity(
+        None, unit="deg", description="Right ascension of the ascending node, from the lift-off meridian"
+    )
+    arg_perigee_deg: float | None = quantity(None, unit="deg", description="Argument of perigee")
+
+    @model_validator(mode="after")
+    def _check(self) -> TargetOrbit:
+        if self.apogee_alt_m < self.perigee_alt_m:
+            raise ValueError("apogee_alt_m: must be >= perigee_alt_m")
+        return self
+
+
+class Mission(SpecModel):
+    """Launch site, launch azimuth, phase sequence and target orbit."""
+
+    launch_site: LaunchSite = text(description="Launch site")
+    launch_azimuth_deg: float = quantity(
+        unit="deg", description="Launch azimuth, clockwise from north", ge=-360, le=360
+    )
+    phases: list[Phase] = text(description="Phases in flight order", min_length=1)
+    target_orbit: TargetOrbit | None = text(None, description="Target orbit")
+    max_duration_s: float = quantity(
+        7200.0, unit="s", description="Stop the simulation at this mission time", gt=0
+    )

@@ -1,0 +1,220 @@
+"""Vehicle section of a scenario: elements, engines, configurations and aerodynamics."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import Field, model_validator
+
+from .base import SpecModel, quantity, text
+
+
+class Engine(SpecModel):
+    """A liquid engine type fitted to an element (count engines of this type per unit)."""
+
+    name: str = text("engine", description="Engine name")
+    count: int = text(1, description="Number of engines of this type per element unit", ge=1)
+    thrust_vac_N: float = quantity(unit="N", description="Vacuum thrust of one engine", gt=0)
+    isp_vac_s: float = quantity(unit="s", description="Vacuum specific impulse", gt=0)
+    exit_area_m2: float = quantity(
+        0.0, unit="m^2", description="Nozzle exit area of one engine (back-pressure loss)", ge=0
+    )
+    throttle_min: float = quantity(1.0, unit="1", description="Lowest throttle setting", gt=0, le=1)
+    throttle_max: float = quantity(1.0, unit="1", description="Highest throttle setting", gt=0, le=1.2)
+
+    @model_validator(mode="after")
+    def _check(self) -> Engine:
+        if self.throttle_min > self.throttle_max:
+            raise ValueError("throttle_min: must be <= throttle_max")
+        return self
+
+
+class SolidMotor(SpecModel):
+    """A solid rocket motor given by its vacuum thrust vs time since ignition."""
+
+    time_s: list[float] = quantity(
+        unit="s", description="Times since ignition, strictly increasing, from 0", min_length=2
+    )
+    thrust_vac_N: list[float] = quantity(unit="N", description="Vacuum thrust at each time")
+    isp_vac_s: float = quantity(unit="s", description="Vacuum specific impulse", gt=0)
+    exit_area_m2: float = quantity(
+        0.0, unit="m^2", description="Nozzle exit area (back-pressure loss)", ge=0
+    )
+
+    @model_validator(mode="after")
+    def _check(self) -> SolidMotor:
+        if len(self.thrust_vac_N) != len(self.time_s):
+            raise ValueError("thrust_vac_N: must have as many entries as time_s")
+        if self.time_s[0] != 0.0:
+            raise ValueError("time_s: must start at 0")
+        if any(b <= a for a, b in zip(self.time_s, self.time_s[1:], strict=False)):
+            raise ValueError("time_s: must be strictly increasing")
+        if any(f < 0 for f in self.thrust_vac_N):
+            raise ValueError("thrust_vac_N: every entry must be >= 0")
+        return self
+
+    def total_impulse_Ns(self) -> float:
+        """Vacuum total impulse of the table (trapezoidal)."""
+        t, f = self.time_s, self.thrust_vac_N
+        return sum(0.5 * (f[i] + f[i + 1]) * (t[i + 1] - t[i]) for i in range(len(t) - 1))
+
+
+class Element(SpecModel):
+    """A part of the vehicle: core stage, group of strap-on boosters, fairing or payload.
+
+    A booster group holds ``count`` identical units; masses, engines and motors are per unit.
+    """
+
+    name: str = text(description="Unique element name, referenced by configurations and phases")
+    kind: Literal["stage", "booster_group", "fairing", "payload", "other"] = text(
+        "stage", description="Role of the element"
+    )
+    count: int = text(1, description="Number of identical units (booster groups)", ge=1)
+    dry_mass_kg: float = quantity(unit="kg", description="Dry (inert) mass of one unit", ge=0)
+    propellant_mass_kg: float = quantity(
+        0.0, unit="kg", description="Loaded usable propellant of one unit", ge=0
+    )
+    engines: list[Engine] = Field(default_factory=list, description="Liquid engines per unit")
+    solid_motor: SolidMotor | None = text(None, description="Solid motor per unit, if any")
+    length_m: float = quantity(0.0, unit="m", description="Length of the element", ge=0)
+    diameter_m: float = quantity(0.0, unit="m", description="Diameter of the element", ge=0)
+
+    @model_validator(mode="after")
+    def _check(self) -> Element:
+        if self.engines and self.solid_motor is not None:
+            raise ValueError("solid_motor: an element has liquid engines or a solid motor, not both")
+        if (self.engines or self.solid_motor) and self.propellant_mass_kg <= 0:
+            raise ValueError("propellant_mass_kg: must be > 0 for an element with propulsion")
+        if self.solid_motor is not None:
+            needed = self.solid_motor.total_impulse_Ns() / (self.solid_motor.isp_vac_s * 9.80665)
+            if needed > 1.001 * self.propellant_mass_kg:
+                raise ValueError(
+                    f"solid_motor: the thrust table burns {needed:.1f} kg, more than "
+                    f"propellant_mass_kg ({self.propellant_mass_kg:.1f} kg)"
+                )
+        return self
+
+    @property
+    def has_propulsion(self) -> bool:
+        return bool(self.engines) or self.solid_motor is not None
+
+
+class AeroTables(SpecModel):
+    """Axial and normal force coefficients tabulated vs Mach and total angle of attack."""
+
+    mach: list[float] = quantity(unit="1", description="Mach breakpoints, increasing", min_length=2)
+    alpha_deg: list[float] = quantity(
+        unit="deg", description="Total angle of attack breakpoints, increasing, from 0", min_length=2
+    )
+    ca: list[list[float]] = quantity(unit="1", description="C_A[mach][alpha]")
+    cn: list[list[float]] = quantity(unit="1", description="C_N[mach][alpha]")
+
+    @model_validator(mode="after")
+    def _check(self) -> AeroTables:
+        for name, axis in (("mach", self.mach), ("alpha_deg", self.alpha_deg)):
+            if any(b <= a for a, b in zip(axis, axis[1:], strict=False)):
+                raise ValueError(f"{name}: must be strictly increasing")
+        if self.alpha_deg[0] != 0.0:
+            raise ValueError("alpha_deg: must start at 0")
+        for name in ("ca", "cn"):
+            rows = getattr(self, name)
+            if len(rows) != len(self.mach) or any(len(r) != len(self.alpha_deg) for r in rows):
+                raise ValueError(
+                    f"{name}: must be {len(self.mach)} rows (mach) of {len(self.alpha_deg)} (alpha)"
+                )
+        if any(abs(r[0]) > 1e-12 for r in self.cn):
+            raise ValueError("cn: must be 0 at alpha 0 (an axisymmetric vehicle)")
+        return self
+
+
+class AeroSlope(SpecModel):
+    """Linear aerodynamics: C_A(Mach), C_N = C_N_alpha(Mach) * alpha, and x_cp(Mach)."""
+
+    mach: list[float] = quantity(unit="1", description="Mach breakpoints, increasing", min_length=2)
+    ca: list[float] = quantity(unit="1", description="Axial force coefficient at each Mach")
+    cn_alpha_per_rad: list[float] = quantity(
+        unit="1/rad", description="Normal force slope at each Mach"
+    )
+    x_cp_m: list[float] | None = quantity(
+        None, unit="m", description="Centre of pressure from the nose at each Mach"
+    )
+
+    @model_validator(mode="after")
+    def _check(self) -> AeroSlope:
+        n = len(self.mach)
+        if any(b <= a for a, b in zip(self.mach, self.mach[1:], strict=False)):
+            raise ValueError("mach: must be strictly increasing")
+        for name in ("ca", "cn_alpha_per_rad", "x_cp_m"):
+            v = getattr(self, name)
+            if v is not None and len(v) != n:
+                raise ValueError(f"{name}: must have {n} entries like mach")
+        return self
+
+
+class Aerodynamics(SpecModel):
+    """Aerodynamic model of one configuration."""
+
+    name: str = text(description="Unique name, referenced by configurations")
+    reference_area_m2: float = quantity(unit="m^2", description="Reference area", gt=0)
+    reference_length_m: float = quantity(1.0, unit="m", description="Reference length", gt=0)
+    tables: AeroTables | None = text(None, description="C_A and C_N vs Mach and alpha")
+    slope: AeroSlope | None = text(None, description="C_A, C_N_alpha and x_cp vs Mach")
+
+    @model_validator(mode="after")
+    def _check(self) -> Aerodynamics:
+        if (self.tables is None) == (self.slope is None):
+            raise ValueError("tables: give exactly one of 'tables' or 'slope'")
+        return self
+
+
+class Configuration(SpecModel):
+    """A set of attached elements and the aerodynamics that apply to it."""
+
+    name: str = text(description="Unique configuration name, referenced by phases")
+    elements: list[str] = text(description="Names of the attached elements", min_length=1)
+    aerodynamics: str | None = text(
+        None, description="Name of the aerodynamic model; none means no aerodynamic forces"
+    )
+
+
+class Vehicle(SpecModel):
+    """The launcher: its elements, configurations and aerodynamic models."""
+
+    name: str = text("launcher", description="Vehicle name")
+    elements: list[Element] = text(description="Stages, booster groups, fairing, payload", min_length=1)
+    aerodynamics: list[Aerodynamics] = Field(default_factory=list, description="Aerodynamic models")
+    configurations: list[Configuration] = text(description="Configurations flown", min_length=1)
+
+    @model_validator(mode="after")
+    def _check(self) -> Vehicle:
+        names = [e.name for e in self.elements]
+        _unique(names, "elements")
+        _unique([a.name for a in self.aerodynamics], "aerodynamics")
+        _unique([c.name for c in self.configurations], "configurations")
+        aero = {a.name for a in self.aerodynamics}
+        for i, c in enumerate(self.configurations):
+            for j, e in enumerate(c.elements):
+                if e not in names:
+                    raise ValueError(f"configurations[{i}].elements[{j}]: no element named {e!r}")
+            if c.aerodynamics is not None and c.aerodynamics not in aero:
+                raise ValueError(
+                    f"configurations[{i}].aerodynamics: no aerodynamic model named {c.aerodynamics!r}"
+                )
+        return self
+
+    def element(self, name: str) -> Element:
+        return next(e for e in self.elements if e.name == name)
+
+    def configuration(self, name: str) -> Configuration:
+        return next(c for c in self.configurations if c.name == name)
+
+    def aero(self, name: str) -> Aerodynamics:
+        return next(a for a in self.aerodynamics if a.name == name)
+
+
+def _unique(names: list[str], where: str) -> None:
+    seen: set[str] = set()
+    for i, n in enumerate(names):
+        if n in seen:
+            raise ValueError(f"{where}[{i}].name: duplicate name {n!r}")
+        seen.add(n)
