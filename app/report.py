@@ -1,0 +1,251 @@
+"""Self-contained, offline HTML report for a 3-DoF ascent simulation.
+
+The page embeds plotly.js from the installed ``plotly`` package once, inline, so
+it opens with no network access: there is no CDN link and no external script.
+The plots are the shared builders of :mod:`app.figures`, so the report shows
+exactly what the web dashboards show.
+"""
+
+from __future__ import annotations
+
+import html
+import math
+from collections.abc import Mapping, Sequence
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any
+
+import plotly.io as pio
+from plotly.offline import get_plotlyjs
+
+from app.figures import dashboard_figures
+
+_MISSING = "\u2014"
+_PLOT_CONFIG = {
+    "displaylogo": False,
+    "responsive": True,
+    "toImageButtonOptions": {"format": "png", "scale": 2},
+}
+# Summary keys rendered explicitly (or in the header); everything else scalar is
+# listed under its raw key so new engine outputs still show up.
+_KNOWN_TOP = {
+    "injection",
+    "max_q",
+    "max_qalpha",
+    "max_axial_load_g",
+    "events",
+    "scenario",
+    "engine_version",
+    "version",
+    "limits",
+}
+_KNOWN_INJECTION = {"perigee_alt_m", "apogee_alt_m", "inclination_deg", "time_s"}
+
+_CSS = """
+:root { --fg: #1f2933; --muted: #616e7c; --line: #e4e7eb; --accent: #0072B2; }
+* { box-sizing: border-box; }
+body { margin: 0; color: var(--fg); background: #f7f8fa;
+  font: 14px/1.5 Inter, "Segoe UI", Helvetica, Arial, sans-serif; }
+main { max-width: 1180px; margin: 0 auto; padding: 24px 28px 48px; }
+header { border-bottom: 3px solid var(--accent); margin-bottom: 20px; padding-bottom: 8px; }
+h1 { font-size: 24px; margin: 0 0 4px; }
+h2 { font-size: 17px; margin: 28px 0 10px; }
+.meta { color: var(--muted); margin: 0; }
+.meta span + span::before { content: "\\00b7"; margin: 0 8px; }
+.cards { display: grid; grid-template-columns: repeat(auto-fit, minmax(320px, 1fr)); gap: 20px; }
+.card, .figure { background: #fff; border: 1px solid var(--line); border-radius: 6px;
+  padding: 12px 16px; }
+.figure { margin: 16px 0; padding: 8px; }
+table { border-collapse: collapse; width: 100%; }
+th, td { text-align: left; padding: 5px 8px; border-bottom: 1px solid var(--line); }
+th { color: var(--muted); font-weight: 600; }
+td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
+nav a { color: var(--accent); text-decoration: none; margin-right: 14px; white-space: nowrap; }
+pre.extra { white-space: pre-wrap; font: 13px/1.45 Menlo, Consolas, monospace; margin: 0; }
+@media print { body { background: #fff; } .figure { break-inside: avoid; } nav { display: none; } }
+"""
+
+
+def _esc(value: Any) -> str:
+    return html.escape(str(value), quote=True)
+
+
+def _number(value: Any, scale: float = 1.0, fmt: str = ".2f") -> str:
+    """Formatted ``value * scale``, or an em dash when missing or not finite."""
+    try:
+        number = float(value) * scale
+    except (TypeError, ValueError):
+        return _MISSING
+    return format(number, fmt) if math.isfinite(number) else _MISSING
+
+
+def _scalar_text(value: Any) -> str | None:
+    if isinstance(value, bool) or value is None:
+        return None if value is None else str(value)
+    if isinstance(value, int | float):
+        return _number(value, fmt=".6g")
+    if isinstance(value, str):
+        return value
+    return None
+
+
+def _peak(entry: Any, value_key: str, unit: str) -> str:
+    """``"<value> <unit> at t = <time> s"`` for a max_q-style summary entry (Pa based)."""
+    if not isinstance(entry, Mapping):
+        return _MISSING
+    value = _number(entry.get(value_key), 1e-3)
+    if value == _MISSING:
+        return _MISSING
+    time = _number(entry.get("time_s"), fmt=".1f")
+    return f"{value} {unit}" if time == _MISSING else f"{value} {unit} at t = {time} s"
+
+
+def _summary_rows(summary: Mapping[str, Any]) -> list[tuple[str, str]]:
+    injection = summary.get("injection")
+    injection = injection if isinstance(injection, Mapping) else {}
+    rows = [
+        ("Injection perigee altitude", f"{_number(injection.get('perigee_alt_m'), 1e-3)} km"),
+        ("Injection apogee altitude", f"{_number(injection.get('apogee_alt_m'), 1e-3)} km"),
+        ("Injection inclination", f"{_number(injection.get('inclination_deg'), fmt='.3f')} deg"),
+        ("Injection time", f"{_number(injection.get('time_s'), fmt='.1f')} s"),
+        ("Max dynamic pressure", _peak(summary.get("max_q"), "value_Pa", "kPa")),
+        ("Max Q\u03b1", _peak(summary.get("max_qalpha"), "value_Pa_deg", "kPa\u00b7deg")),
+        ("Max axial load", f"{_number(summary.get('max_axial_load_g'))} g"),
+    ]
+    rows = [(label, _MISSING if text.startswith(_MISSING) else text) for label, text in rows]
+    for key, value in injection.items():
+        text = _scalar_text(value)
+        if key not in _KNOWN_INJECTION and text is not None:
+            rows.append((f"Injection {key}", text))
+    for key, value in summary.items():
+        text = _scalar_text(value)
+        if key not in _KNOWN_TOP and text is not None:
+            rows.append((str(key), text))
+    return rows
+
+
+def _table(headers: Sequence[str], rows: Sequence[Sequence[str]], numeric: set[int]) -> str:
+    head = "".join(f"<th>{_esc(h)}</th>" for h in headers)
+    body = "".join(
+        "<tr>"
+        + "".join(
+            f'<td class="num">{_esc(cell)}</td>' if i in numeric else f"<td>{_esc(cell)}</td>"
+            for i, cell in enumerate(row)
+        )
+        + "</tr>"
+        for row in rows
+    )
+    if not rows:
+        body = f'<tr><td colspan="{len(headers)}">{_MISSING}</td></tr>'
+    return f"<table><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
+
+
+def _event_rows(events: Sequence[Mapping[str, Any]]) -> list[tuple[str, str]]:
+    rows = []
+    for event in events:
+        if not isinstance(event, Mapping):
+            continue
+        rows.append((str(event.get("name", "")), _number(event.get("time_s"), fmt=".2f")))
+    return sorted(rows, key=lambda row: math.inf if row[1] == _MISSING else float(row[1]))
+
+
+def _header(title: str, summary: Mapping[str, Any]) -> str:
+    meta = []
+    if summary.get("scenario") is not None:
+        meta.append(f"<span>Scenario: <strong>{_esc(summary['scenario'])}</strong></span>")
+    version = summary.get("engine_version", summary.get("version"))
+    if version is not None:
+        meta.append(f"<span>Engine {_esc(version)}</span>")
+    generated = datetime.now(UTC).strftime("%Y-%m-%d %H:%M:%S UTC")
+    meta.append(f"<span>Generated {_esc(generated)}</span>")
+    return f'<header><h1>{_esc(title)}</h1><p class="meta">{"".join(meta)}</p></header>'
+
+
+def _figures_html(figures: Sequence[tuple[str, dict[str, Any]]]) -> str:
+    if not figures:
+        return "<h2>Plots</h2><p>No plottable channels in this result.</p>"
+    nav = "".join(f'<a href="#fig-{i}">{_esc(name)}</a>' for i, (name, _) in enumerate(figures))
+    blocks = [f"<h2>Plots</h2><nav>{nav}</nav>"]
+    for i, (name, fig) in enumerate(figures):
+        div = pio.to_html(
+            fig,
+            include_plotlyjs=False,
+            full_html=False,
+            div_id=f"fig-{i}-plot",
+            config=_PLOT_CONFIG,
+        )
+        blocks.append(
+            f'<section class="figure" id="fig-{i}" aria-label="{_esc(name)}">{div}</section>'
+        )
+    return "\n".join(blocks)
+
+
+def _extra_html(extra_sections: Sequence[tuple[str, str]] | None) -> str:
+    return "\n".join(
+        f'<h2>{_esc(heading)}</h2><div class="card"><pre class="extra">{_esc(body)}</pre></div>'
+        for heading, body in extra_sections or ()
+    )
+
+
+def render_report(
+    title: str,
+    series: Mapping[str, Any],
+    units: Mapping[str, str],
+    events: Sequence[Mapping[str, Any]] | None,
+    summary: Mapping[str, Any],
+    extra_sections: list[tuple[str, str]] | None = None,
+) -> str:
+    """One self-contained HTML page: header, summary, events, every dashboard figure.
+
+    ``events=None`` falls back to ``summary["events"]``; ``summary["limits"]``
+    (``max_q_Pa``, ``max_qalpha_Pa_deg``) is drawn on the dynamic-pressure plot.
+    ``extra_sections`` are ``(heading, text)`` pairs; the text is escaped and
+    shown preformatted, never interpreted as HTML.
+    """
+    summary = summary or {}
+    events = list((summary.get("events") or []) if events is None else events)
+    figures = dashboard_figures(series, units, events, summary.get("limits"))
+    summary_table = _table(("Quantity", "Value"), _summary_rows(summary), {1})
+    events_table = _table(("Event", "Time [s]"), _event_rows(events), {1})
+    body = "\n".join(
+        (
+            _header(title, summary),
+            '<div class="cards">',
+            f'<section class="card"><h2>Summary</h2>{summary_table}</section>',
+            f'<section class="card"><h2>Events</h2>{events_table}</section>',
+            "</div>",
+            _figures_html(figures),
+            _extra_html(extra_sections),
+        )
+    )
+    return "\n".join(
+        (
+            "<!DOCTYPE html>",
+            '<html lang="en"><head><meta charset="utf-8">',
+            '<meta name="viewport" content="width=device-width, initial-scale=1">',
+            f"<title>{_esc(title)}</title>",
+            f"<style>{_CSS}</style>",
+            "<script>window.PlotlyConfig = {MathJaxConfig: 'local'};</script>",
+            f"<script>{get_plotlyjs()}</script>",
+            "</head><body><main>",
+            body,
+            "</main></body></html>",
+        )
+    )
+
+
+def write_report(
+    path: str | Path,
+    title: str,
+    series: Mapping[str, Any],
+    units: Mapping[str, str],
+    events: Sequence[Mapping[str, Any]] | None,
+    summary: Mapping[str, Any],
+    extra_sections: list[tuple[str, str]] | None = None,
+) -> Path:
+    """Render the report and write it to ``path`` as UTF-8; returns the path."""
+    target = Path(path)
+    target.write_text(
+        render_report(title, series, units, events, summary, extra_sections), encoding="utf-8"
+    )
+    return target

@@ -1,0 +1,64 @@
+"""Layout of the parameter vector ``p`` of the dynamics functions ``f(t, x, u, p)``.
+
+Everything Monte Carlo may disperse without changing the structure of the equations is an entry
+of ``p``, so one compiled function serves a whole campaign. ``p`` is laid out as
+
+    [ global (N_GLOBAL) | element 0 (N_ELEMENT) | ... | element E-1 | phase (N_PHASE) ]
+
+Global entries (index, unit):
+    0 density_scale (1), 1 temperature_scale (1), 2 wind_scale (1), 3 ca_scale (1),
+    4 cn_scale (1), 5 launch latitude (rad, geodetic), 6 launch longitude (rad),
+    7 launch altitude (m), 8 launch azimuth (rad)
+Element entries (per element, all units of a booster group together):
+    0 dry mass (kg), 1 thrust multiplier (liquid: total vacuum thrust in N; solid: unit count),
+    2 vacuum Isp (s), 3 total nozzle exit area (m^2), 4 ignition time (s, mission time)
+Phase entries (set by the simulator at each phase start):
+    0 throttle (1), 1 phase start time (s), 2-4 held body axis in I (unit vector),
+    5 kick angle (rad), 6 kick rate (rad/s)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+GLOBAL_NAMES = (
+    "density_scale", "temperature_scale", "wind_scale", "ca_scale", "cn_scale",
+    "launch_lat_rad", "launch_lon_rad", "launch_alt_m", "launch_azimuth_rad",
+)
+ELEMENT_NAMES = ("dry_mass_kg", "thrust_mult", "isp_vac_s", "exit_area_m2", "t_ignition_s")
+PHASE_NAMES = ("throttle", "t_start_s", "hold_x", "hold_y", "hold_z", "kick_rad", "kick_rate_rad_s")
+
+N_GLOBAL = len(GLOBAL_NAMES)
+N_ELEMENT = len(ELEMENT_NAMES)
+N_PHASE = len(PHASE_NAMES)
+
+
+@dataclass(frozen=True)
+class ParamLayout:
+    """Index arithmetic for ``p`` of a vehicle with ``n_elements`` elements."""
+
+    n_elements: int
+
+    @property
+    def size(self) -> int:
+        return N_GLOBAL + N_ELEMENT * self.n_elements + N_PHASE
+
+    def g(self, name: str) -> int:
+        return GLOBAL_NAMES.index(name)
+
+    def e(self, k: int, name: str) -> int:
+        return N_GLOBAL + N_ELEMENT * k + ELEMENT_NAMES.index(name)
+
+    def ph(self, name: str) -> int:
+        return N_GLOBAL + N_ELEMENT * self.n_elements + PHASE_NAMES.index(name)
+
+    def names(self) -> list[str]:
+        out = list(GLOBAL_NAMES)
+        for k in range(self.n_elements):
+            out += [f"element{k}.{n}" for n in ELEMENT_NAMES]
+        return out + [f"phase.{n}" for n in PHASE_NAMES]
+
+    def empty(self) -> np.ndarray:
+        return np.zeros(self.size)

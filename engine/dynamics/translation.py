@@ -1,0 +1,175 @@
+"""3-DoF translational dynamics: a point mass over the rotating, oblate Earth, in frame I.
+
+State (see ``engine.vehicle.model``):
+    x = [ r_I (3, m) | v_I (3, m/s) | v_ng (1, m/s) | m_prop[0..E-1] (E, kg) ]
+Input:
+    u = [ b_I (3, unit vector of the vehicle axis in I) | throttle (1) ]
+Parameters ``p``: see ``engine.dynamics.params``.
+
+Forces: thrust along b_I, reduced by ambient pressure times nozzle exit area; aerodynamic axial
+and normal force from the tables, with the angle of attack between b_I and the air-relative
+velocity (Earth rotation and wind included); gravity from the chosen zonal model.
+
+The same expressions serve the simulator's step functions, the optimizer's transcription and
+the linearizer's Jacobians: nothing here is duplicated in numpy.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+
+from engine.environment.atmosphere import atmosphere_symbolic
+from engine.environment.frames import (
+    ecef_to_geodetic,
+    geodetic_to_ecef,
+    inertial_to_ecef,
+    ned_rotation,
+)
+from engine.environment.gravity import gravity_accel
+from engine.environment.wind import wind_from_spec
+from engine.spec import Scenario
+from engine.vehicle.aerodynamics import coefficients
+from engine.vehicle.model import N_KINEMATIC, PhaseStructure, VehicleModel
+from engine.vehicle.propulsion import G0, thrust_shape
+
+
+@dataclass
+class Forces:
+    """Intermediate quantities of one evaluation, kept for the output channels."""
+
+    xdot: ca.SX
+    lat: ca.SX
+    lon: ca.SX
+    alt: ca.SX
+    v_air_I: ca.SX
+    mach: ca.SX
+    q: ca.SX
+    alpha: ca.SX
+    mass: ca.SX
+    thrust: ca.SX
+    drag: ca.SX
+    a_ng_I: ca.SX
+    density: ca.SX
+    pressure: ca.SX
+    gravity_I: ca.SX
+
+
+def rotation_IE(t, omega):
+    """Matrix C_IE taking Earth-fixed components to inertial ones at mission time t."""
+    c, s = ca.cos(omega * t), ca.sin(omega * t)
+    return ca.vertcat(ca.horzcat(c, -s, 0), ca.horzcat(s, c, 0), ca.horzcat(0, 0, 1))
+
+
+def launch_frame(scn: Scenario, p, model: VehicleModel):
+    """C_IL: columns are north, east, down of the launch site at lift-off, in I."""
+    L = model.layout
+    c_ne = ned_rotation(p[L.g("launch_lat_rad")], p[L.g("launch_lon_rad")])
+    return c_ne.T
+
+
+def launch_position(scn: Scenario, p, model: VehicleModel):
+    """r_I of the launch site at lift-off (I = E at t = 0)."""
+    L, pl = model.layout, scn.environment.planet
+    return geodetic_to_ecef(
+        p[L.g("launch_lat_rad")], p[L.g("launch_lon_rad")], p[L.g("launch_alt_m")],
+        pl.equatorial_radius_m, pl.flattening,
+    )
+
+
+def _propulsion(model: VehicleModel, ph: PhaseStructure, t, x, throttle, p, p_amb):
+    """Total delivered thrust (N) and per-element propellant flow (kg/s, list of E)."""
+    L = model.layout
+    thrust = 0
+    mdot = [0] * model.n_elements
+    for k in ph.burning:
+        el = model.elements[k]
+        tau = t - p[L.e(k, "t_ignition_s")]
+        f_vac = p[L.e(k, "thrust_mult")] * thrust_shape(el, tau)
+        if el.solid_motor is None:
+            f_vac = f_vac * throttle
+        f_vac = ca.if_else(x[N_KINEMATIC + k] > 0, f_vac, 0)
+        mdot[k] = f_vac / (p[L.e(k, "isp_vac_s")] * G0)
+        thrust = thrust + ca.fmax(f_vac - p_amb * p[L.e(k, "exit_area_m2")], 0)
+    return thrust, mdot
+
+
+@dataclass
+class AirState:
+    """Where the vehicle is and how it moves through the air; independent of the controls."""
+
+    lat: ca.SX
+    lon: ca.SX
+    alt: ca.SX
+    temperature: ca.SX
+    pressure: ca.SX
+    density: ca.SX
+    sound_speed: ca.SX
+    v_air_I: ca.SX
+
+
+def air_state(scn: Scenario, model: VehicleModel, t, x, p) -> AirState:
+    """Geodetic position, atmosphere and air-relative velocity (Earth rotation and wind)."""
+    env, L = scn.environment, model.layout
+    pl = env.planet
+    r, v = x[0:3], x[3:6]
+    r_E = inertial_to_ecef(r, t, pl.rotation_rate_rad_s)
+    lat, lon, alt = ecef_to_geodetic(r_E, pl.equatorial_radius_m, pl.flattening)
+    atm = atmosphere_symbolic(
+        alt, env.atmosphere, p[L.g("density_scale")], p[L.g("temperature_scale")]
+    )
+    wind_N = wind_from_spec(alt, env.wind, p[L.g("wind_scale")])
+    wind_I = rotation_IE(t, pl.rotation_rate_rad_s) @ (ned_rotation(lat, lon).T @ wind_N)
+    omega_I = ca.vertcat(0, 0, pl.rotation_rate_rad_s)
+    v_air = v - ca.cross(omega_I, r) - wind_I
+    return AirState(lat, lon, alt, atm[0], atm[1], atm[2], atm[3], v_air)
+
+
+def forces(scn: Scenario, model: VehicleModel, ph: PhaseStructure, t, x, u, p,
+           air: AirState | None = None) -> Forces:
+    """Evaluate the translational dynamics and their intermediate quantities."""
+    env, L = scn.environment, model.layout
+    pl = env.planet
+    air = air if air is not None else air_state(scn, model, t, x, p)
+    r, v = x[0:3], x[3:6]
+    b, throttle = u[0:3], u[3]
+    speed = ca.sqrt(ca.dot(air.v_air_I, air.v_air_I) + 1e-12)
+    v_hat = air.v_air_I / speed
+    cos_a = ca.dot(b, v_hat)
+    alpha = ca.atan2(ca.norm_2(ca.cross(b, v_hat)) + 1e-15, cos_a)
+    mach = speed / air.sound_speed
+    q = 0.5 * air.density * speed**2
+    mass = 0
+    for k in ph.attached:
+        mass = mass + p[L.e(k, "dry_mass_kg")] + ca.fmax(x[N_KINEMATIC + k], 0)
+    thrust, mdot = _propulsion(model, ph, t, x, throttle, p, air.pressure)
+    f_aero = ca.DM.zeros(3)
+    if ph.aero is not None:
+        c_a, cn_over_sin = coefficients(ph.aero, mach, alpha)
+        qs = q * ph.aero.reference_area_m2
+        f_axial = -qs * c_a * p[L.g("ca_scale")] * b
+        f_normal = -qs * cn_over_sin * p[L.g("cn_scale")] * (v_hat - cos_a * b)
+        f_aero = f_axial + f_normal
+    a_ng = (thrust * b + f_aero) / mass
+    g_I = gravity_accel(
+        r, pl.mu_m3_s2, pl.equatorial_radius_m, pl.j2, pl.j3, pl.j4, env.gravity.model
+    )
+    xdot = ca.vertcat(v, a_ng + g_I, ca.sqrt(ca.dot(a_ng, a_ng) + 1e-30), -ca.vertcat(*mdot))
+    return Forces(
+        xdot=xdot, lat=air.lat, lon=air.lon, alt=air.alt, v_air_I=air.v_air_I, mach=mach, q=q,
+        alpha=alpha, mass=mass, thrust=thrust, drag=-ca.dot(f_aero, v_hat), a_ng_I=a_ng,
+        density=air.density, pressure=air.pressure, gravity_I=g_I,
+    )
+
+
+def translation_function(scn: Scenario, model: VehicleModel, ph: PhaseStructure) -> ca.Function:
+    """f(t, x, u, p) -> xdot for one phase's structure, as a CasADi Function."""
+    t = ca.SX.sym("t")
+    x = ca.SX.sym("x", model.n_states)
+    u = ca.SX.sym("u", 4)
+    p = ca.SX.sym("p", model.layout.size)
+    fr = forces(scn, model, ph, t, x, u, p)
+    return ca.Function(
+        f"f_{ph.index}", [t, x, u, p], [fr.xdot], ["t", "x", "u", "p"], ["xdot"]
+    )

@@ -1,0 +1,174 @@
+"""Result objects and their files: time series with units, events and summaries."""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from engine.simulation.channels import DESCRIPTIONS, NAMES, UNITS
+from engine.spec import Scenario
+
+
+@dataclass
+class SimulationResult:
+    """A simulated trajectory: samples of the state and output channels, events, summary.
+
+    ``outputs[:, j]`` is channel ``channels.NAMES[j]`` (units in ``units``). ``states`` are the
+    raw state vectors (see ``engine.vehicle.model``).
+    """
+
+    time_s: np.ndarray
+    phase_index: np.ndarray
+    states: np.ndarray
+    outputs: np.ndarray
+    events: list[dict[str, Any]]
+    params: np.ndarray
+    scenario: Scenario
+    status: str
+    stats: dict[str, Any]
+    summary: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def channels(self) -> tuple[str, ...]:
+        return NAMES
+
+    @property
+    def units(self) -> dict[str, str]:
+        return dict(UNITS)
+
+    def channel(self, name: str) -> np.ndarray:
+        if name == "time_s":
+            return self.time_s
+        if name == "phase_index":
+            return self.phase_index
+        return self.outputs[:, NAMES.index(name)]
+
+    def series(self) -> dict[str, np.ndarray]:
+        """Channel name -> samples, including time_s and phase_index."""
+        out = {"time_s": self.time_s, "phase_index": self.phase_index}
+        out.update({n: self.outputs[:, j] for j, n in enumerate(NAMES)})
+        return out
+
+    def to_pandas(self):
+        """A DataFrame of all channels, with units in ``df.attrs['units']``."""
+        import pandas as pd
+
+        df = pd.DataFrame(self.series())
+        phases = [ph.name for ph in self.scenario.mission.phases]
+        df.insert(2, "phase", [phases[i] for i in self.phase_index])
+        df.attrs["units"] = self.units
+        return df
+
+    def save(self, directory: str | Path) -> dict[str, Path]:
+        """Write trajectory.parquet (units in the column metadata), trajectory.csv, summary.json."""
+        d = Path(directory)
+        d.mkdir(parents=True, exist_ok=True)
+        paths = {
+            "parquet": write_parquet(self.series(), self.units, d / "trajectory.parquet"),
+            "csv": d / "trajectory.csv",
+            "summary": d / "summary.json",
+        }
+        self.to_pandas().to_csv(paths["csv"], index=False)
+        paths["summary"].write_text(json.dumps(self.summary, indent=2, default=_json_default))
+        return paths
+
+
+def write_parquet(series: dict[str, np.ndarray], units: dict[str, str], path: Path) -> Path:
+    """Parquet with each column's unit and description in its field metadata."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    fields, arrays = [], []
+    for name, values in series.items():
+        arr = pa.array(np.asarray(values))
+        meta = {"unit": units.get(name, ""), "description": DESCRIPTIONS.get(name, "")}
+        fields.append(pa.field(name, arr.type, metadata=meta))
+        arrays.append(arr)
+    pq.write_table(pa.Table.from_arrays(arrays, schema=pa.schema(fields)), path)
+    return path
+
+
+def _json_default(o: Any) -> Any:
+    if isinstance(o, np.generic):
+        return o.item()
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    raise TypeError(f"not JSON serializable: {type(o).__name__}")
+
+
+def _at(res: SimulationResult, j: int) -> dict[str, float]:
+    keys = ("perigee_alt_m", "apogee_alt_m", "inc_deg", "sma_m", "ecc", "raan_deg", "argp_deg",
+            "alt_m", "speed_I_m_s", "flight_path_angle_I_deg", "mass_kg")
+    row = {k: float(res.outputs[j, NAMES.index(k)]) for k in keys}
+    row["inclination_deg"] = row.pop("inc_deg")
+    row["time_s"] = float(res.time_s[j])
+    return row
+
+
+def _injection_index(res: SimulationResult) -> int:
+    """Last sample of the last phase with burning propulsion (or the last sample)."""
+    phases = res.scenario.mission.phases
+    powered = [i for i, ph in enumerate(phases) if ph.burning]
+    if not powered:
+        return len(res.time_s) - 1
+    idx = np.nonzero(res.phase_index == powered[-1])[0]
+    return int(idx[-1]) if len(idx) else len(res.time_s) - 1
+
+
+def _peak(res: SimulationResult, name: str, key: str) -> dict[str, float]:
+    v = res.channel(name)
+    j = int(np.argmax(v))
+    return {key: float(v[j]), "time_s": float(res.time_s[j])}
+
+
+def summarize(res: SimulationResult) -> dict[str, Any]:
+    """The summary a GNC engineer reads first (keys documented in the README)."""
+    from engine import __version__
+
+    inj = _injection_index(res)
+    injection = _at(res, inj)
+    injection["orbit_closed"] = bool(injection["perigee_alt_m"] > 0 and injection["ecc"] < 1)
+    s = res.scenario
+    summary: dict[str, Any] = {
+        "scenario": s.name,
+        "scenario_hash": s.content_hash(),
+        "engine_version": __version__,
+        "status": res.status,
+        "dof": 3,
+        "injection": injection,
+        "final": _at(res, len(res.time_s) - 1),
+        "max_q": _peak(res, "q_Pa", "value_Pa"),
+        "max_qalpha": _peak(res, "qalpha_Pa_deg", "value_Pa_deg"),
+        "max_axial_load_g": float(np.max(res.channel("n_axial_g"))),
+        "events": [{"name": e["name"], "time_s": e["time_s"], "reason": e.get("reason", "")}
+                   for e in res.events],
+        "propellant_remaining_kg": {
+            el.name: float(max(res.states[inj, 7 + k], 0.0))
+            for k, el in enumerate(s.vehicle.elements) if el.has_propulsion
+        },
+        "stats": {k: v for k, v in res.stats.items()},
+    }
+    tgt = s.mission.target_orbit
+    if tgt is not None:
+        summary["target_errors"] = {
+            "perigee_alt_m": injection["perigee_alt_m"] - tgt.perigee_alt_m,
+            "apogee_alt_m": injection["apogee_alt_m"] - tgt.apogee_alt_m,
+            "inclination_deg": injection["inclination_deg"] - tgt.inclination_deg,
+        }
+    return _finite(summary)
+
+
+def _finite(o: Any) -> Any:
+    """Replace non-finite floats by None so summary.json stays valid JSON."""
+    if isinstance(o, dict):
+        return {k: _finite(v) for k, v in o.items()}
+    if isinstance(o, list):
+        return [_finite(v) for v in o]
+    if isinstance(o, float) and not math.isfinite(o):
+        return None
+    return o

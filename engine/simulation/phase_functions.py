@@ -1,0 +1,180 @@
+"""CasADi functions of one phase: closed-loop right-hand side, step, end conditions, outputs.
+
+Every function of a phase takes (t, x, p) with x and p laid out as in
+``engine.vehicle.model`` and ``engine.dynamics.params``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import casadi as ca
+
+from engine.dynamics.translation import air_state, forces, launch_frame
+from engine.environment.frames import great_circle_distance, ned_rotation
+from engine.environment.orbit import orbital_elements
+from engine.gnc.attitude_laws import angles_from_axis, attitude_law
+from engine.spec import Scenario
+from engine.spec.mission import Condition
+from engine.vehicle.model import N_KINEMATIC, VehicleModel
+from engine.vehicle.propulsion import G0, burn_time
+
+from .conditions import flatten
+
+# Dormand & Prince (1980), "A family of embedded Runge-Kutta formulae", J. Comp. Appl. Math. 6.
+_A = (
+    (),
+    (1 / 5,),
+    (3 / 40, 9 / 40),
+    (44 / 45, -56 / 15, 32 / 9),
+    (19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729),
+    (9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656),
+    (35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84),
+)
+_C = (0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0)
+_B5 = _A[6] + (0.0,)
+_B4 = (5179 / 57600, 0.0, 7571 / 16695, 393 / 640, -92097 / 339200, 187 / 2100, 1 / 40)
+
+RAD = 180.0 / math.pi
+
+
+def _symbols(model: VehicleModel):
+    return ca.SX.sym("t"), ca.SX.sym("x", model.n_states), ca.SX.sym("p", model.layout.size)
+
+
+def _closed_loop(scn: Scenario, model: VehicleModel, i: int, t, x, p):
+    ph = model.phase(i)
+    air = air_state(scn, model, t, x, p)
+    c_il = launch_frame(scn, p, model)
+    u = attitude_law(scn, model, i, t, x, p, c_il, air.v_air_I, air.alt)
+    return forces(scn, model, ph, t, x, u, p, air), u, c_il
+
+
+def rhs_function(scn: Scenario, model: VehicleModel, i: int) -> ca.Function:
+    """xdot = f(t, x, p) of phase i with its attitude law closed."""
+    t, x, p = _symbols(model)
+    fr, _, _ = _closed_loop(scn, model, i, t, x, p)
+    return ca.Function(f"rhs_{i}", [t, x, p], [ca.cse(fr.xdot)], ["t", "x", "p"], ["xdot"])
+
+
+def step_function(rhs: ca.Function, n_states: int, n_params: int, i: int) -> ca.Function:
+    """One Dormand-Prince 5(4) step: (t, x, h, p, rtol, atol) -> (x_next, error ratio).
+
+    The error ratio is Hairer's RMS norm of the embedded error estimate; a step is accepted
+    when it is <= 1.
+    """
+    t, h = ca.MX.sym("t"), ca.MX.sym("h")
+    x, p = ca.MX.sym("x", n_states), ca.MX.sym("p", n_params)
+    rtol, atol = ca.MX.sym("rtol"), ca.MX.sym("atol", n_states)
+    k = []
+    for s in range(7):
+        xs = x
+        for j, a in enumerate(_A[s]):
+            if a != 0.0:
+                xs = xs + h * a * k[j]
+        k.append(rhs(t + _C[s] * h, xs, p))
+    x5 = x + h * sum(b * kk for b, kk in zip(_B5, k, strict=True) if b != 0.0)
+    err = h * sum((b5 - b4) * kk for b5, b4, kk in zip(_B5, _B4, k, strict=True) if b5 != b4)
+    scale = atol + rtol * ca.fmax(ca.fabs(x), ca.fabs(x5))
+    ratio = ca.sqrt(ca.sumsqr(err / scale) / n_states)
+    return ca.Function(
+        f"step_{i}", [t, x, h, p, rtol, atol], [x5, ratio],
+        ["t", "x", "h", "p", "rtol", "atol"], ["x_next", "err"],
+    )
+
+
+def _leaf(scn: Scenario, model: VehicleModel, c: Condition, t, x, p, fr, t_start):
+    """g >= 0 once the condition holds."""
+    pl = scn.environment.planet
+    r, v = x[0:3], x[3:6]
+    sign = 1.0 if c.direction == "above" else -1.0
+    kind = c.kind
+    if kind == "time":
+        return (t - t_start) - c.value
+    if kind == "mission_time":
+        return t - c.value
+    if kind == "burnout":
+        k = model.index(c.element)
+        bt = burn_time(model.elements[k])
+        if bt is not None:
+            return (t - p[model.layout.e(k, "t_ignition_s")]) - bt
+        return -x[N_KINEMATIC + k]
+    if kind == "apoapsis":
+        return -ca.dot(r, v) / ca.norm_2(r)
+    if kind == "altitude":
+        q = fr.alt
+    elif kind == "velocity_inertial":
+        q = ca.norm_2(v)
+    elif kind == "velocity_relative":
+        q = ca.norm_2(v - ca.cross(ca.vertcat(0, 0, pl.rotation_rate_rad_s), r))
+    elif kind == "dynamic_pressure":
+        q = fr.q
+    else:
+        rp, ra = _apsides(r, v, pl.mu_m3_s2)
+        q = (ra if kind == "apogee_altitude" else rp) - pl.equatorial_radius_m
+    return sign * (q - c.value)
+
+
+def _apsides(r, v, mu):
+    """Perigee and apogee radii of the osculating orbit (apogee 1e12 m when unbound)."""
+    rn = ca.norm_2(r)
+    hv = ca.cross(r, v)
+    ev = ((ca.dot(v, v) - mu / rn) * r - ca.dot(r, v) * v) / mu
+    e = ca.sqrt(ca.dot(ev, ev) + 1e-30)
+    semi_latus = ca.dot(hv, hv) / mu
+    ra = ca.if_else(e < 1 - 1e-9, semi_latus / ca.fmax(1 - e, 1e-9), 1e12)
+    return semi_latus / (1 + e), ra
+
+
+def conditions_function(scn: Scenario, model: VehicleModel, i: int) -> ca.Function:
+    """Leaf values g(t, x, p) of phase i's end condition, then its back-up timer and impact."""
+    t, x, p = _symbols(model)
+    fr, _, _ = _closed_loop(scn, model, i, t, x, p)
+    end = scn.mission.phases[i].end
+    t_start = p[model.layout.ph("t_start_s")]
+    leaves = [_leaf(scn, model, c, t, x, p, fr, t_start) for c in flatten(end.condition)]
+    backup = (t - t_start) - end.backup_time_s if end.backup_time_s else -1.0 + 0 * t
+    impact = -(fr.alt + 100.0)
+    g = ca.vertcat(*leaves, backup, impact)
+    return ca.Function(f"cond_{i}", [t, x, p], [ca.cse(g)], ["t", "x", "p"], ["g"])
+
+
+def outputs_function(scn: Scenario, model: VehicleModel, i: int) -> ca.Function:
+    """All output channels (``channels.NAMES`` order) of phase i at (t, x, p)."""
+    t, x, p = _symbols(model)
+    fr, u, c_il = _closed_loop(scn, model, i, t, x, p)
+    pl, L = scn.environment.planet, model.layout
+    r, v, b = x[0:3], x[3:6], u[0:3]
+    el = orbital_elements(r, v, pl.mu_m3_s2)
+    rp, ra = _apsides(r, v, pl.mu_m3_s2)
+    omega = ca.vertcat(0, 0, pl.rotation_rate_rad_s)
+    v_rel = v - ca.cross(omega, r)
+    c, s = ca.cos(pl.rotation_rate_rad_s * t), ca.sin(pl.rotation_rate_rad_s * t)
+    c_ie = ca.vertcat(ca.horzcat(c, -s, 0), ca.horzcat(s, c, 0), ca.horzcat(0, 0, 1))
+    ned_I = c_ie @ ned_rotation(fr.lat, fr.lon).T  # columns: north, east, down in I
+    vn, ve, vd = ca.dot(v_rel, ned_I[:, 0]), ca.dot(v_rel, ned_I[:, 1]), ca.dot(v_rel, ned_I[:, 2])
+    speed_e = ca.sqrt(vn**2 + ve**2 + vd**2 + 1e-12)
+    rn = ca.norm_2(r)
+    vr = ca.dot(r, v) / rn
+    a_ng = fr.a_ng_I
+    n_ax = ca.dot(a_ng, b)
+    n_no = ca.sqrt(ca.fmax(ca.dot(a_ng, a_ng) - n_ax**2, 0) + 1e-30)
+    pitch, yaw = angles_from_axis(c_il, b)
+    lat0, lon0 = p[L.g("launch_lat_rad")], p[L.g("launch_lon_rad")]
+    values = [
+        fr.alt, fr.lat * RAD, fr.lon * RAD,
+        great_circle_distance(lat0, lon0, fr.lat, fr.lon, pl.equatorial_radius_m),
+        r[0], r[1], r[2], v[0], v[1], v[2], ca.norm_2(v), speed_e,
+        ca.asin(-vd / speed_e) * RAD, ca.atan2(ve, vn) * RAD,
+        ca.asin(ca.fmin(ca.fmax(vr / ca.norm_2(v), -1), 1)) * RAD, vr,
+        fr.mach, fr.q, fr.alpha * RAD, fr.q * fr.alpha * RAD, n_ax / G0, n_no / G0,
+        fr.mass, fr.thrust, fr.drag, pitch * RAD, yaw * RAD, x[6],
+        _el(el, "a"), _el(el, "e"), _el(el, "i") * RAD, _el(el, "raan") * RAD,
+        _el(el, "argp") * RAD, rp - pl.equatorial_radius_m, ra - pl.equatorial_radius_m,
+        fr.density, fr.pressure, b[0], b[1], b[2],
+    ]
+    return ca.Function(f"out_{i}", [t, x, p], [ca.cse(ca.vertcat(*values))], ["t", "x", "p"], ["y"])
+
+
+def _el(el, key):
+    return el[key] if isinstance(el, dict) else getattr(el, key)

@@ -1,0 +1,194 @@
+"""3-DoF ascent simulation: phase sequencing, events, and the public ``simulate`` function."""
+
+from __future__ import annotations
+
+import logging
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from engine.dynamics.translation import launch_position
+from engine.results import SimulationResult, summarize
+from engine.spec import Scenario
+from engine.vehicle.model import VehicleModel
+
+from .channels import NAMES
+from .compiled import compile_functions
+from .conditions import describe, flatten
+from .fastcall import FastCall
+from .integrate import PhaseFunctions, PhaseIntegrator, Tolerances
+from .phase_functions import conditions_function, outputs_function, rhs_function, step_function
+
+log = logging.getLogger(__name__)
+
+Progress = Callable[[float, str], None]
+Cancel = Callable[[], bool]
+
+
+@dataclass
+class _Prepared:
+    step: list
+    cond: list
+    out: list
+    compiled: bool
+    build_s: float
+
+
+@dataclass
+class Simulator:
+    """Builds the phase functions of a scenario once and runs them (possibly many times).
+
+    The constructor computes nothing; the functions are built (and compiled) on first use.
+    """
+
+    scenario: Scenario
+    compiled: bool | None = None
+    _prep: _Prepared | None = field(default=None, init=False, repr=False)
+
+    @property
+    def model(self) -> VehicleModel:
+        return VehicleModel(self.scenario)
+
+    def prepare(self) -> _Prepared:
+        if self._prep is None:
+            self._prep = self._build()
+        return self._prep
+
+    def _build(self) -> _Prepared:
+        t0 = time.perf_counter()
+        scn, model = self.scenario, self.model
+        n, n_p = model.n_states, model.layout.size
+        funcs: list = []
+        for i in range(len(scn.mission.phases)):
+            rhs = rhs_function(scn, model, i)
+            funcs += [step_function(rhs, n, n_p, i), conditions_function(scn, model, i),
+                      outputs_function(scn, model, i)]
+        want = scn.simulation.compiled if self.compiled is None else self.compiled
+        by_name, ok = compile_functions(funcs) if want else ({f.name(): f for f in funcs}, False)
+        k = len(scn.mission.phases)
+        return _Prepared(
+            step=[by_name[f"step_{i}"] for i in range(k)],
+            cond=[by_name[f"cond_{i}"] for i in range(k)],
+            out=[by_name[f"out_{i}"] for i in range(k)],
+            compiled=ok, build_s=time.perf_counter() - t0,
+        )
+
+    def initial_state(self, p: np.ndarray) -> np.ndarray:
+        """Vehicle at rest on the rotating Earth at the launch site, tanks full."""
+        model = self.model
+        pl = self.scenario.environment.planet
+        r0 = np.array(launch_position(self.scenario, p, model), dtype=float).ravel()
+        v0 = np.cross([0.0, 0.0, pl.rotation_rate_rad_s], r0)
+        return np.concatenate([r0, v0, [0.0], model.initial_propellant()])
+
+    def run(self, params: np.ndarray | None = None, progress: Progress | None = None,
+            should_cancel: Cancel | None = None) -> SimulationResult:
+        """Fly the mission's phases in order and collect the time series and events."""
+        prep = self.prepare()
+        scn, model = self.scenario, self.model
+        L = model.layout
+        p = model.nominal_params() if params is None else np.array(params, dtype=float)
+        x = self.initial_state(p)
+        tol = _tolerances(scn, model)
+        t, h = 0.0, 0.05
+        rows_t, rows_x, rows_ph = [0.0], [x.copy()], [0]
+        events = [{"name": "lift-off", "time_s": 0.0, "phase": scn.mission.phases[0].name,
+                   "kind": "liftoff", "reason": ""}]
+        ignited: set[int] = set()
+        stats = {"steps": 0, "rejected": 0, "rhs_evaluations": 0}
+        outs = [FastCall(f) for f in prep.out]
+        t_wall = time.perf_counter()
+        status = "completed"
+        for i, ph in enumerate(scn.mission.phases):
+            struct = model.phase(i)
+            for k in struct.burning:
+                if k not in ignited:
+                    ignited.add(k)
+                    p[L.e(k, "t_ignition_s")] = t
+            _set_phase_params(p, L, ph, t, x, outs[max(i - 1, 0)], i)
+            if i > 0:
+                rows_t.append(t)
+                rows_x.append(x.copy())
+                rows_ph.append(i)
+            fn = PhaseFunctions(FastCall(prep.step[i]), FastCall(prep.cond[i]),
+                                ph.end.condition, len(flatten(ph.end.condition)))
+            run = PhaseIntegrator(fn, p.copy(), tol).run(
+                t, x, scn.mission.max_duration_s, h, should_cancel)
+            outs[i].args[2][:] = p
+            rows_t += run.samples_t + [run.t_end]
+            rows_x += run.samples_x + [run.x_end]
+            rows_ph += [i] * (len(run.samples_t) + 1)
+            stats["steps"] += run.steps
+            stats["rejected"] += run.rejected
+            stats["rhs_evaluations"] += 7 * fn.step.calls
+            t, x = run.t_end, run.x_end
+            events.append(_end_event(ph, run.reason, t, i))
+            if progress is not None:
+                progress((i + 1) / len(scn.mission.phases), f"phase {ph.name} ended at {t:.1f} s")
+            if run.reason in ("impact", "max_duration"):
+                status = run.reason
+                break
+        stats["integration_s"] = time.perf_counter() - t_wall
+        return _result(self, prep, outs, p, rows_t, rows_x, rows_ph, events, stats, status)
+
+
+def _tolerances(scn: Scenario, model: VehicleModel) -> Tolerances:
+    s = scn.simulation
+    atol = np.concatenate([np.full(3, 1e-3), np.full(3, 1e-6), [1e-6],
+                           np.full(model.n_elements, 1e-4)])
+    return Tolerances(rtol=s.rtol, atol=atol, max_step=s.max_step_s, output_step=s.output_step_s)
+
+
+def _set_phase_params(p, L, ph, t, x, prev_out: FastCall, i: int) -> None:
+    """Phase entries of p: throttle, start time, held attitude, kick."""
+    p[L.ph("throttle")] = ph.throttle
+    p[L.ph("t_start_s")] = t
+    if i > 0:
+        prev_out.args[0][0] = t
+        prev_out.args[1][:] = x
+        prev_out()
+        b = prev_out.res[0][[NAMES.index("b_I_x"), NAMES.index("b_I_y"), NAMES.index("b_I_z")]]
+        p[L.ph("hold_x"):L.ph("hold_z") + 1] = b
+    else:
+        p[L.ph("hold_x"):L.ph("hold_z") + 1] = [1.0, 0.0, 0.0]
+    law = ph.attitude
+    if law.law == "kick":
+        p[L.ph("kick_rad")] = np.radians(law.kick_deg)
+        p[L.ph("kick_rate_rad_s")] = np.radians(law.rate_deg_s)
+
+
+def _end_event(ph, reason: str, t: float, i: int) -> dict:
+    name = ph.event.name if ph.event else f"end of {ph.name}"
+    why = {"condition": describe(ph.end.condition), "backup": "back-up timer",
+           "impact": "impact", "max_duration": "maximum mission duration"}[reason]
+    return {"name": name, "time_s": t, "phase": ph.name, "kind": "phase_end", "reason": why,
+            "drop": list(ph.event.drop) if ph.event else []}
+
+
+def _result(sim: Simulator, prep: _Prepared, outs, p, rows_t, rows_x, rows_ph, events, stats,
+            status) -> SimulationResult:
+    n = len(rows_t)
+    y = np.empty((n, len(NAMES)))
+    for j in range(n):
+        o = outs[rows_ph[j]]
+        o.args[0][0] = rows_t[j]
+        o.args[1][:] = rows_x[j]
+        o()
+        y[j] = o.res[0]
+    stats["compiled"] = prep.compiled
+    stats["build_s"] = prep.build_s
+    res = SimulationResult(
+        time_s=np.array(rows_t), phase_index=np.array(rows_ph), states=np.array(rows_x),
+        outputs=y, events=events, params=p.copy(), scenario=sim.scenario, status=status,
+        stats=stats,
+    )
+    res.summary = summarize(res)
+    return res
+
+
+def simulate(scenario: Scenario, *, progress: Progress | None = None,
+             should_cancel: Cancel | None = None, compiled: bool | None = None) -> SimulationResult:
+    """Simulate a scenario in 3-DoF from lift-off through its phases."""
+    return Simulator(scenario, compiled=compiled).run(progress=progress, should_cancel=should_cancel)
