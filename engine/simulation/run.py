@@ -84,13 +84,19 @@ class Simulator:
         return np.concatenate([r0, v0, [0.0], model.initial_propellant()])
 
     def run(self, params: np.ndarray | None = None, progress: Progress | None = None,
-            should_cancel: Cancel | None = None) -> SimulationResult:
-        """Fly the mission's phases in order and collect the time series and events."""
+            should_cancel: Cancel | None = None, x0: np.ndarray | None = None) -> SimulationResult:
+        """Fly the mission's phases in order and collect the time series and events.
+
+        ``params`` overrides the nominal parameter vector (``engine.dynamics.params``) and
+        ``x0`` the initial state (default: at rest on the pad, tanks full).
+        """
         prep = self.prepare()
         scn, model = self.scenario, self.model
         L = model.layout
         p = model.nominal_params() if params is None else np.array(params, dtype=float)
-        x = self.initial_state(p)
+        x = self.initial_state(p) if x0 is None else np.array(x0, dtype=float)
+        if x.shape != (model.n_states,):
+            raise ValueError(f"x0: expected {model.n_states} states, got shape {x.shape}")
         tol = _tolerances(scn, model)
         t, h = 0.0, 0.05
         rows_t, rows_x, rows_ph = [0.0], [x.copy()], [0]

@@ -24,9 +24,9 @@ from .mission import (
 )
 from .scenario import SCHEMA_VERSION, Scenario, SimulationSettings
 from .vehicle import (
+    Aerodynamics,
     AeroSlope,
     AeroTables,
-    Aerodynamics,
     Configuration,
     Element,
     Engine,

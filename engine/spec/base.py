@@ -25,3 +25,15 @@ def quantity(default: Any = ..., *, unit: str, description: str, **constraints: 
 def text(default: Any = ..., *, description: str, **kw: Any) -> Any:
     """A non-numeric field with its description."""
     return Field(default, description=description, **kw)
+
+
+def require_increasing(values: list[float], name: str) -> None:
+    """Raise ``name: must be strictly increasing`` unless values are."""
+    if any(b <= a for a, b in zip(values, values[1:], strict=False)):
+        raise ValueError(f"{name}: must be strictly increasing")
+
+
+def require_length(values: list | None, n: int, name: str, like: str) -> None:
+    """Raise ``name: must have n entries like <like>`` unless len(values) == n (or None)."""
+    if values is not None and len(values) != n:
+        raise ValueError(f"{name}: must have {n} entries like {like}")

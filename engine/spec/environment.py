@@ -6,7 +6,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
-from .base import SpecModel, quantity, text
+from .base import SpecModel, quantity, require_increasing, text
 
 # WGS84 (NIMA TR8350.2, 3rd ed., Table 3.1 and 3.4; EGM96 zonal coefficients J_n = -C_n0 * sqrt(2n+1)).
 WGS84_MU = 3.986004418e14
@@ -63,8 +63,7 @@ class AtmosphereTable(SpecModel):
                 raise ValueError(f"{name}: must have as many entries as altitude_m ({n})")
             if any(v <= 0 for v in getattr(self, name)):
                 raise ValueError(f"{name}: every entry must be > 0")
-        if any(b <= a for a, b in zip(self.altitude_m, self.altitude_m[1:], strict=False)):
-            raise ValueError("altitude_m: must be strictly increasing")
+        require_increasing(self.altitude_m, "altitude_m")
         return self
 
 
@@ -115,8 +114,7 @@ class Wind(SpecModel):
         n = len(self.altitude_m)
         if len(self.speed_m_s) != n or len(self.direction_deg) != n:
             raise ValueError(f"speed_m_s and direction_deg: must have {n} entries like altitude_m")
-        if any(b <= a for a, b in zip(self.altitude_m, self.altitude_m[1:], strict=False)):
-            raise ValueError("altitude_m: must be strictly increasing")
+        require_increasing(self.altitude_m, "altitude_m")
         if any(s < 0 for s in self.speed_m_s):
             raise ValueError("speed_m_s: every entry must be >= 0")
         return self

@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Literal, Union
+from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
-from .base import SpecModel, quantity, text
+from .base import SpecModel, quantity, require_increasing, text
 
 
 class LaunchSite(SpecModel):
@@ -68,8 +68,7 @@ class AttitudeTable(SpecModel):
     @model_validator(mode="after")
     def _check(self) -> AttitudeTable:
         n = len(self.x)
-        if any(b <= a for a, b in zip(self.x, self.x[1:], strict=False)):
-            raise ValueError("x: must be strictly increasing")
+        require_increasing(self.x, "x")
         if len(self.pitch_deg) != n:
             raise ValueError(f"pitch_deg: must have {n} entries like x")
         if self.yaw_deg is not None and len(self.yaw_deg) != n:
@@ -90,7 +89,7 @@ class Coast(SpecModel):
 
 
 AttitudeLaw = Annotated[
-    Union[VerticalRise, PitchKick, GravityTurn, AttitudeTable, AttitudeHold, Coast],
+    VerticalRise | PitchKick | GravityTurn | AttitudeTable | AttitudeHold | Coast,
     Field(discriminator="law"),
 ]
 
@@ -146,16 +145,16 @@ class Condition(SpecModel):
 class AnyOf(SpecModel):
     """Fires when the first of its conditions fires (or)."""
 
-    any: list[Union[Condition, AnyOf, AllOf]] = text(description="Conditions", min_length=1)
+    any: list[Condition | AnyOf | AllOf] = text(description="Conditions", min_length=1)
 
 
 class AllOf(SpecModel):
     """Fires once all of its conditions hold (and)."""
 
-    all: list[Union[Condition, AnyOf, AllOf]] = text(description="Conditions", min_length=1)
+    all: list[Condition | AnyOf | AllOf] = text(description="Conditions", min_length=1)
 
 
-EndCondition = Union[Condition, AnyOf, AllOf]
+EndCondition = Condition | AnyOf | AllOf
 
 
 class PhaseEnd(SpecModel):

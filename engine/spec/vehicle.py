@@ -6,7 +6,7 @@ from typing import Literal
 
 from pydantic import Field, model_validator
 
-from .base import SpecModel, quantity, text
+from .base import SpecModel, quantity, require_increasing, text
 
 
 class Engine(SpecModel):
@@ -47,8 +47,7 @@ class SolidMotor(SpecModel):
             raise ValueError("thrust_vac_N: must have as many entries as time_s")
         if self.time_s[0] != 0.0:
             raise ValueError("time_s: must start at 0")
-        if any(b <= a for a, b in zip(self.time_s, self.time_s[1:], strict=False)):
-            raise ValueError("time_s: must be strictly increasing")
+        require_increasing(self.time_s, "time_s")
         if any(f < 0 for f in self.thrust_vac_N):
             raise ValueError("thrust_vac_N: every entry must be >= 0")
         return self
@@ -142,8 +141,7 @@ class AeroSlope(SpecModel):
     @model_validator(mode="after")
     def _check(self) -> AeroSlope:
         n = len(self.mach)
-        if any(b <= a for a, b in zip(self.mach, self.mach[1:], strict=False)):
-            raise ValueError("mach: must be strictly increasing")
+        require_increasing(self.mach, "mach")
         for name in ("ca", "cn_alpha_per_rad", "x_cp_m"):
             v = getattr(self, name)
             if v is not None and len(v) != n:

@@ -7,6 +7,7 @@ import json
 from pathlib import Path
 
 import pytest
+from pydantic import ValidationError
 
 from engine.spec import ScenarioError, json_schema, load_scenario, scenario_from_dict
 
@@ -59,8 +60,9 @@ def test_phase_naming_missing_element(data):
 
 def test_configuration_naming_missing_element(data):
     data["vehicle"]["configurations"][0]["elements"].append("booster")
+    j = len(data["vehicle"]["configurations"][0]["elements"]) - 1
     got = problems(data)
-    assert any(p.startswith("vehicle.configurations[0].elements[4]:") for p in got)
+    assert any(p.startswith(f"vehicle.configurations[0].elements[{j}]:") for p in got)
 
 
 def test_phase_naming_missing_configuration(data):
@@ -108,7 +110,7 @@ def test_yaml_round_trip(tmp_path, data):
 
 def test_frozen(data):
     scn = scenario_from_dict(data)
-    with pytest.raises(Exception):
+    with pytest.raises(ValidationError):
         scn.name = "other"  # type: ignore[misc]
 
 
