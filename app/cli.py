@@ -50,7 +50,12 @@ def _simulate_to(scn, out: Path, quiet: bool = False) -> int:
     from engine.simulation.run import simulate
 
     bar = TerminalProgress(f"simulate {scn.name}", enabled=not quiet)
-    res = simulate(scn, progress=bar)
+    try:
+        res = simulate(scn, progress=bar)
+    except (FloatingPointError, ValueError, InterruptedError) as err:
+        bar.close()
+        print(f"simulation of '{scn.name}' failed: {err}", file=sys.stderr)
+        return 1
     bar.close()
     paths = res.save(out)
     series = {k: v.tolist() for k, v in res.series().items()}

@@ -2,8 +2,8 @@
 
 Each leaf has a value g that is >= 0 once it holds. A leaf is *armed* once it has been seen
 not to hold (g < 0) after the phase started, so a condition fires on a crossing, never because
-it already held at the phase start. 'any' fires with its first armed child; 'all' once every
-child has fired or holds while armed. The composite value is continuous (max for 'any', min for
+it already held at the phase start. 'any' fires when its first armed child holds; 'all' when
+every child is armed and holds at the same time. The composite value is continuous (max for 'any', min for
 'all'), so the crossing time is found by root finding on it.
 """
 

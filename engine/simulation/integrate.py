@@ -137,5 +137,5 @@ class PhaseIntegrator:
             xs, _ = self._step(t, x, next_out - t) if next_out > t else (x, 0.0)
             out.samples_t.append(next_out)
             out.samples_x.append(xs)
-            next_out += self.tol.output_step
+            next_out = (round(next_out / self.tol.output_step) + 1) * self.tol.output_step
         return next_out

@@ -1,0 +1,85 @@
+"""End conditions (edge-triggered, and/or, back-up timer) and attitude-table schedules."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from engine.simulation.run import simulate
+from engine.spec import scenario_from_dict
+
+EXAMPLES = Path(__file__).resolve().parents[3] / "examples"
+
+
+def _example() -> dict:
+    d = json.loads((EXAMPLES / "small_launcher_2stage.json").read_text())
+    d["simulation"] = {"compiled": False}
+    return d
+
+
+def _truncate(d: dict, n_phases: int) -> dict:
+    d["mission"]["phases"] = d["mission"]["phases"][:n_phases]
+    d["mission"]["phases"][-1].pop("event", None)
+    return d
+
+
+def test_dynamic_pressure_below_fires_after_max_q():
+    d = _truncate(_example(), 3)
+    d["mission"]["phases"][2]["end"] = {
+        "condition": {"kind": "dynamic_pressure", "value": 20000, "direction": "below"}}
+    res = simulate(scenario_from_dict(d))
+    t_end = res.events[-1]["time_s"]
+    assert t_end > res.summary["max_q"]["time_s"]
+    q = res.channel("q_Pa")
+    assert abs(q[-1] - 20000) < 1.0  # located on the crossing
+    assert np.max(q) > 20000
+
+
+def test_backup_timer_fires_when_the_condition_does_not():
+    d = _truncate(_example(), 3)
+    d["mission"]["phases"][2]["end"] = {"condition": {"kind": "altitude", "value": 1e7},
+                                        "backup_time_s": 5.0}
+    res = simulate(scenario_from_dict(d))
+    ev = res.events[-1]
+    assert ev["reason"] == "back-up timer"
+    assert abs(ev["time_s"] - (16.0 + 5.0)) < 1e-6
+
+
+def test_all_of_waits_for_every_condition():
+    d = _truncate(_example(), 3)
+    d["mission"]["phases"][2]["end"] = {"condition": {"all": [
+        {"kind": "mission_time", "value": 30},
+        {"kind": "altitude", "value": 2000}]}}
+    res = simulate(scenario_from_dict(d))
+    ev = res.events[-1]
+    assert abs(ev["time_s"] - 30.0) < 1e-6  # altitude passes 2 km before 30 s
+    assert res.channel("alt_m")[-1] > 2000
+
+
+def test_pitch_table_by_altitude_is_followed():
+    d = _truncate(_example(), 2)
+    d["mission"]["phases"][1]["attitude"] = {
+        "law": "table", "schedule": "altitude", "x": [0, 2000, 6000], "pitch_deg": [90, 80, 60]}
+    d["mission"]["phases"][1]["end"] = {"condition": {"kind": "altitude", "value": 5000}}
+    res = simulate(scenario_from_dict(d))
+    sel = res.phase_index == 1
+    alt, pitch = res.channel("alt_m")[sel], res.channel("pitch_deg")[sel]
+    expected = np.interp(alt, [0, 2000, 6000], [90, 80, 60])
+    assert np.max(np.abs(pitch - expected)) < 1e-6
+
+
+def test_pitch_table_by_non_gravitational_velocity_is_followed():
+    d = _truncate(_example(), 2)
+    d["mission"]["phases"][1]["attitude"] = {
+        "law": "table", "schedule": "velocity_ng", "x": [0, 400, 800], "pitch_deg": [89, 85, 75],
+        "yaw_deg": [190, 192, 194]}
+    d["mission"]["phases"][1]["end"] = {"condition": {"kind": "time", "value": 20}}
+    res = simulate(scenario_from_dict(d))
+    sel = res.phase_index == 1
+    vng = res.channel("velocity_ng_m_s")[sel]
+    pitch = res.channel("pitch_deg")[sel]
+    yaw = np.mod(res.channel("yaw_deg")[sel], 360)
+    assert np.max(np.abs(pitch - np.interp(vng, [0, 400, 800], [89, 85, 75]))) < 1e-6
+    assert np.max(np.abs(yaw - np.interp(vng, [0, 400, 800], [190, 192, 194]))) < 1e-6
