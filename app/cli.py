@@ -1,4 +1,4 @@
-"""The ``ascent`` command line: validate, schema, simulate, demo."""
+"""The ``ascent`` command line: validate, schema, simulate, demo, serve, api, worker, reaper."""
 
 from __future__ import annotations
 
@@ -77,6 +77,94 @@ def cmd_demo(args: argparse.Namespace) -> int:
     return _simulate_to(scn, Path(args.out), quiet=args.quiet)
 
 
+def cmd_serve(args: argparse.Namespace) -> int:
+    """Embedded mode: migrate, bootstrap, uvicorn plus one Celery worker subprocess."""
+    from app.serve import prepare, run_api, start_worker, stop_worker
+    from app.services.bootstrap import ensure_admin
+    from app.settings import get_settings
+
+    settings = get_settings()
+    prepare(settings)
+    from app.db import make_engine
+
+    engine = make_engine(settings.database_url)
+    token = ensure_admin(engine, settings.secret)
+    engine.dispose()
+    worker = start_worker(settings)
+    if token:
+        print("Created the local admin and loaded the example scenarios. Sign in (once) at:")
+        print(f"    http://{args.host}:{args.port}/api/v1/auth/token-login?token={token}")
+    print(f"Ascent API on http://{args.host}:{args.port}/api/v1 (docs at /docs); Ctrl-C stops.")
+    try:
+        run_api(settings, args.host, args.port)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        stop_worker(worker)
+    return 0
+
+
+def cmd_api(args: argparse.Namespace) -> int:
+    """The API alone (distributed mode); migrates first."""
+    from app.serve import prepare, run_api
+    from app.settings import get_settings
+
+    settings = get_settings()
+    prepare(settings)
+    run_api(settings, args.host, args.port)
+    return 0
+
+
+def cmd_worker(args: argparse.Namespace) -> int:
+    """A Celery worker alone (runs the reaper in a thread as well)."""
+    import os
+
+    from app.serve import worker_command
+    from app.settings import get_settings
+
+    cmd = worker_command(get_settings(), args.concurrency, args.pool)
+    os.execv(cmd[0], cmd)
+    return 0
+
+
+def cmd_reaper(args: argparse.Namespace) -> int:
+    """Re-queue or fail the jobs whose heartbeat stopped (once, or every interval)."""
+    import threading
+
+    from app.db import make_engine
+    from app.services.dispatch import Dispatcher
+    from app.settings import get_settings
+    from worker.reaper import reap_once, reaper_loop
+
+    settings = get_settings()
+    engine = make_engine(settings.database_url)
+    dispatcher = Dispatcher(settings)
+    if args.once:
+        print(f"reaped jobs: {reap_once(engine, settings, dispatcher.enqueue)}")
+        return 0
+    try:
+        reaper_loop(engine, settings, dispatcher.enqueue, threading.Event())
+    except KeyboardInterrupt:
+        pass
+    return 0
+
+
+def _add_service_commands(sub) -> None:
+    for name, func, text in (("serve", cmd_serve, "API and one worker (embedded mode)"),
+                             ("api", cmd_api, "the API alone")):
+        p = sub.add_parser(name, help=text)
+        p.add_argument("--host", default="127.0.0.1")
+        p.add_argument("--port", type=int, default=8000)
+        p.set_defaults(func=func)
+    p = sub.add_parser("worker", help="a Celery worker alone")
+    p.add_argument("--concurrency", type=int, default=None, help="default: number of cores")
+    p.add_argument("--pool", default="prefork", choices=("prefork", "solo", "threads"))
+    p.set_defaults(func=cmd_worker)
+    p = sub.add_parser("reaper", help="re-queue jobs whose worker was lost")
+    p.add_argument("--once", action="store_true")
+    p.set_defaults(func=cmd_reaper)
+
+
 def build_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="ascent", description="Launcher trajectory and GNC workbench")
     ap.add_argument("-v", "--verbose", action="store_true", help="log progress details")
@@ -96,6 +184,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default="var/demo", help="output directory (default var/demo)")
     p.add_argument("--quiet", action="store_true")
     p.set_defaults(func=cmd_demo)
+    _add_service_commands(sub)
     return ap
 
 

@@ -78,8 +78,13 @@ def launch_position(scn: Scenario, p, model: VehicleModel):
     )
 
 
-def _propulsion(model: VehicleModel, ph: PhaseStructure, t, x, throttle, p, p_amb):
-    """Total delivered thrust (N) and per-element propellant flow (kg/s, list of E)."""
+def _propulsion(model: VehicleModel, ph: PhaseStructure, t, x, throttle, p, p_amb,
+                guard: bool = True):
+    """Total delivered thrust (N) and per-element propellant flow (kg/s, list of E).
+
+    With ``guard``, an empty element stops thrusting (the simulator's safety net); without it
+    the expressions stay smooth for the optimizer, which bounds propellant >= 0 instead.
+    """
     L = model.layout
     thrust = 0
     mdot = [0] * model.n_elements
@@ -89,7 +94,8 @@ def _propulsion(model: VehicleModel, ph: PhaseStructure, t, x, throttle, p, p_am
         f_vac = p[L.e(k, "thrust_mult")] * thrust_shape(el, tau)
         if el.solid_motor is None:
             f_vac = f_vac * throttle
-        f_vac = ca.if_else(x[N_KINEMATIC + k] > 0, f_vac, 0)
+        if guard:
+            f_vac = ca.if_else(x[N_KINEMATIC + k] > 0, f_vac, 0)
         mdot[k] = f_vac / (p[L.e(k, "isp_vac_s")] * G0)
         thrust = thrust + ca.fmax(f_vac - p_amb * p[L.e(k, "exit_area_m2")], 0)
     return thrust, mdot
@@ -127,7 +133,7 @@ def air_state(scn: Scenario, model: VehicleModel, t, x, p) -> AirState:
 
 
 def forces(scn: Scenario, model: VehicleModel, ph: PhaseStructure, t, x, u, p,
-           air: AirState | None = None) -> Forces:
+           air: AirState | None = None, smooth: bool = False) -> Forces:
     """Evaluate the translational dynamics and their intermediate quantities."""
     env, L = scn.environment, model.layout
     pl = env.planet
@@ -137,16 +143,18 @@ def forces(scn: Scenario, model: VehicleModel, ph: PhaseStructure, t, x, u, p,
     speed = ca.sqrt(ca.dot(air.v_air_I, air.v_air_I) + 1e-12)
     v_hat = air.v_air_I / speed
     cos_a = ca.dot(b, v_hat)
-    alpha = ca.atan2(ca.norm_2(ca.cross(b, v_hat)) + 1e-15, cos_a)
+    s2 = ca.sumsqr(ca.cross(b, v_hat))  # sin^2(alpha), smooth everywhere
+    alpha = ca.atan2(ca.sqrt(s2 + 1e-24), cos_a)
     mach = speed / air.sound_speed
     q = 0.5 * air.density * speed**2
     mass = 0
     for k in ph.attached:
-        mass = mass + p[L.e(k, "dry_mass_kg")] + ca.fmax(x[N_KINEMATIC + k], 0)
-    thrust, mdot = _propulsion(model, ph, t, x, throttle, p, air.pressure)
+        prop = x[N_KINEMATIC + k]
+        mass = mass + p[L.e(k, "dry_mass_kg")] + (prop if smooth else ca.fmax(prop, 0))
+    thrust, mdot = _propulsion(model, ph, t, x, throttle, p, air.pressure, guard=not smooth)
     f_aero = ca.DM.zeros(3)
     if ph.aero is not None:
-        c_a, cn_over_sin = coefficients(ph.aero, mach, alpha)
+        c_a, cn_over_sin = coefficients(ph.aero, mach, s2, cos_a, alpha)
         qs = q * ph.aero.reference_area_m2
         f_axial = -qs * c_a * p[L.g("ca_scale")] * b
         f_normal = -qs * cn_over_sin * p[L.g("cn_scale")] * (v_hat - cos_a * b)
@@ -155,7 +163,10 @@ def forces(scn: Scenario, model: VehicleModel, ph: PhaseStructure, t, x, u, p,
     g_I = gravity_accel(
         r, pl.mu_m3_s2, pl.equatorial_radius_m, pl.j2, pl.j3, pl.j4, env.gravity.model
     )
-    xdot = ca.vertcat(v, a_ng + g_I, ca.sqrt(ca.dot(a_ng, a_ng) + 1e-30), -ca.vertcat(*mdot))
+    # |a_ng|; its curvature at a_ng = 0 (coasting in vacuum) is bounded by 1/eps
+    eps = 1e-3 if smooth else 1e-6
+    v_ng_rate = ca.sqrt(ca.dot(a_ng, a_ng) + eps**2) - eps
+    xdot = ca.vertcat(v, a_ng + g_I, v_ng_rate, -ca.vertcat(*mdot))
     return Forces(
         xdot=xdot, lat=air.lat, lon=air.lon, alt=air.alt, v_air_I=air.v_air_I, mach=mach, q=q,
         alpha=alpha, mass=mass, thrust=thrust, drag=-ca.dot(f_aero, v_hat), a_ng_I=a_ng,

@@ -43,6 +43,7 @@ CHANNELS: tuple[tuple[str, str, str], ...] = (
     ("b_I_x", "1", "Vehicle axis in I, x"),
     ("b_I_y", "1", "Vehicle axis in I, y"),
     ("b_I_z", "1", "Vehicle axis in I, z"),
+    ("heat_flux_W_m2", "W/m^2", "Free-molecular heat flux 1/2 rho V^3 (air-relative)"),
 )
 
 NAMES = tuple(c[0] for c in CHANNELS)

@@ -13,7 +13,7 @@ import casadi as ca
 from engine.dynamics.translation import air_state, forces, launch_frame
 from engine.environment.frames import great_circle_distance, ned_rotation
 from engine.environment.orbit import orbital_elements
-from engine.gnc.attitude_laws import angles_from_axis, attitude_law
+from engine.gnc.attitude_laws import angles_from_axis, attitude_law, axis_from_angles
 from engine.spec import Scenario
 from engine.spec.mission import Condition
 from engine.vehicle.model import N_KINEMATIC, VehicleModel
@@ -42,12 +42,18 @@ def _symbols(model: VehicleModel):
     return ca.SX.sym("t"), ca.SX.sym("x", model.n_states), ca.SX.sym("p", model.layout.size)
 
 
-def _closed_loop(scn: Scenario, model: VehicleModel, i: int, t, x, p):
+def _closed_loop(scn: Scenario, model: VehicleModel, i: int, t, x, p, angles=None,
+                 smooth: bool = False):
+    """Forces with the phase's attitude law, or with commanded (pitch, yaw) when given."""
     ph = model.phase(i)
     air = air_state(scn, model, t, x, p)
     c_il = launch_frame(scn, p, model)
-    u = attitude_law(scn, model, i, t, x, p, c_il, air.v_air_I, air.alt)
-    return forces(scn, model, ph, t, x, u, p, air), u, c_il
+    if angles is None:
+        u = attitude_law(scn, model, i, t, x, p, c_il, air.v_air_I, air.alt)
+    else:
+        b = axis_from_angles(c_il, angles[0], angles[1])
+        u = ca.vertcat(b, p[model.layout.ph("throttle")])
+    return forces(scn, model, ph, t, x, u, p, air, smooth=smooth), u, c_il
 
 
 def rhs_function(scn: Scenario, model: VehicleModel, i: int) -> ca.Function:
@@ -55,6 +61,23 @@ def rhs_function(scn: Scenario, model: VehicleModel, i: int) -> ca.Function:
     t, x, p = _symbols(model)
     fr, _, _ = _closed_loop(scn, model, i, t, x, p)
     return ca.Function(f"rhs_{i}", [t, x, p], [ca.cse(fr.xdot)], ["t", "x", "p"], ["xdot"])
+
+
+def controlled_rhs_function(scn: Scenario, model: VehicleModel, i: int,
+                            controlled: bool) -> ca.Function:
+    """f(t, x, u, p) of phase i: u = (pitch, yaw) in rad when controlled, else empty."""
+    t, x, p = _symbols(model)
+    u = ca.SX.sym("u", 2 if controlled else 0)
+    fr, _, _ = _closed_loop(scn, model, i, t, x, p, u if controlled else None, smooth=True)
+    return ca.Function(f"frhs_{i}", [t, x, u, p], [ca.cse(fr.xdot)], ["t", "x", "u", "p"], ["xdot"])
+
+
+def channels_function(scn: Scenario, model: VehicleModel, i: int, controlled: bool) -> ca.Function:
+    """All output channels of phase i at (t, x, u, p), u as in ``controlled_rhs_function``."""
+    t, x, p = _symbols(model)
+    u = ca.SX.sym("u", 2 if controlled else 0)
+    values = _channel_values(scn, model, i, t, x, p, u if controlled else None, smooth=True)
+    return ca.Function(f"ch_{i}", [t, x, u, p], [ca.cse(values)], ["t", "x", "u", "p"], ["y"])
 
 
 def step_function(rhs: ca.Function, n_states: int, n_params: int, i: int) -> ca.Function:
@@ -142,7 +165,13 @@ def conditions_function(scn: Scenario, model: VehicleModel, i: int) -> ca.Functi
 def outputs_function(scn: Scenario, model: VehicleModel, i: int) -> ca.Function:
     """All output channels (``channels.NAMES`` order) of phase i at (t, x, p)."""
     t, x, p = _symbols(model)
-    fr, u, c_il = _closed_loop(scn, model, i, t, x, p)
+    values = _channel_values(scn, model, i, t, x, p, None)
+    return ca.Function(f"out_{i}", [t, x, p], [ca.cse(values)], ["t", "x", "p"], ["y"])
+
+
+def _channel_values(scn: Scenario, model: VehicleModel, i: int, t, x, p, angles,
+                    smooth: bool = False):
+    fr, u, c_il = _closed_loop(scn, model, i, t, x, p, angles, smooth)
     pl, L = scn.environment.planet, model.layout
     r, v, b = x[0:3], x[3:6], u[0:3]
     el = orbital_elements(r, v, pl.mu_m3_s2)
@@ -171,9 +200,9 @@ def outputs_function(scn: Scenario, model: VehicleModel, i: int) -> ca.Function:
         fr.mass, fr.thrust, fr.drag, pitch * RAD, yaw * RAD, x[6],
         _el(el, "a"), _el(el, "e"), _el(el, "i") * RAD, _el(el, "raan") * RAD,
         _el(el, "argp") * RAD, rp - pl.equatorial_radius_m, ra - pl.equatorial_radius_m,
-        fr.density, fr.pressure, b[0], b[1], b[2],
+        fr.density, fr.pressure, b[0], b[1], b[2], 0.5 * fr.density * ca.norm_2(fr.v_air_I) ** 3,
     ]
-    return ca.Function(f"out_{i}", [t, x, p], [ca.cse(ca.vertcat(*values))], ["t", "x", "p"], ["y"])
+    return ca.vertcat(*values)
 
 
 def _el(el, key):

@@ -11,6 +11,7 @@ from pydantic import Field, model_validator
 from .base import SpecModel, quantity, text
 from .environment import Environment
 from .mission import Condition, EndCondition, Mission
+from .optimization import Optimization
 from .vehicle import Vehicle
 
 SCHEMA_VERSION = 1
@@ -41,10 +42,12 @@ class Scenario(SpecModel):
     simulation: SimulationSettings = Field(
         default_factory=SimulationSettings, description="Simulation settings"
     )
+    optimization: Optimization | None = text(None, description="Ascent optimization problem")
 
     @model_validator(mode="after")
     def _check_references(self) -> Scenario:
         _check_phases(self)
+        _check_optimization(self)
         return self
 
     def content_hash(self) -> str:
@@ -106,3 +109,23 @@ def _check_condition(c: EndCondition, at: str, attached: list[str], elements: di
     key = "any" if hasattr(c, "any") else "all"
     for j, child in enumerate(children):
         _check_condition(child, f"{at}.{key}[{j}]", attached, elements)
+
+
+def _check_optimization(s: Scenario) -> None:
+    opt = s.optimization
+    if opt is None:
+        return
+    phases = [ph.name for ph in s.mission.phases]
+    events = [ph.event.name for ph in s.mission.phases if ph.event]
+    for j, pf in enumerate(opt.phases):
+        if pf.phase not in phases:
+            raise ValueError(f"optimization.phases[{j}].phase: no phase named {pf.phase!r}")
+    for j, ev in enumerate(opt.events):
+        if ev.event not in events:
+            raise ValueError(f"optimization.events[{j}].event: no event named {ev.event!r}")
+    if opt.payload_element is not None and opt.payload_element not in [
+            e.name for e in s.vehicle.elements]:
+        raise ValueError(
+            f"optimization.payload_element: no element named {opt.payload_element!r}")
+    if not opt.terminal and s.mission.target_orbit is None:
+        raise ValueError("optimization.terminal: give terminal targets or mission.target_orbit")

@@ -3,6 +3,13 @@
 Axial force along -body axis: F_A = q S C_A. Normal force perpendicular to the body axis, in the
 plane of body axis and air-relative velocity, on the side away from the velocity:
 F_N = q S C_N. Tables are held constant beyond their ends.
+
+Smoothness at alpha = 0. A gravity turn flies at alpha = 0 exactly, where alpha itself (an
+arccos of the axis-velocity angle) has unbounded curvature. The coefficients are therefore
+written in sin^2(alpha) near 0: C_N / sin(alpha) through alpha / sin(alpha) (even, smooth), and
+in the first table interval C_N linear in alpha (as tabulated) and C_A quadratic in alpha
+(C_A is even in alpha), which is the table's linear interpolation except that C_A's first
+interval is interpolated in alpha^2 instead of alpha.
 """
 
 from __future__ import annotations
@@ -21,39 +28,37 @@ def _ident(name: str) -> str:
     return "".join(c if c.isalnum() else "_" for c in name)
 
 
-def coefficients(model: Aerodynamics, mach, alpha):
-    """(C_A, C_N / sin(alpha)) at Mach ``mach`` and total angle of attack ``alpha`` (rad).
+def alpha_over_sin(s2, cos_a, alpha):
+    """alpha / sin(alpha) from s2 = sin^2(alpha): its series below 30 deg, exact above."""
+    series = 1 + s2 / 6 + 3 * s2**2 / 40 + 5 * s2**3 / 112 + 35 * s2**4 / 1152
+    exact = alpha / ca.sqrt(ca.fmax(s2, 1e-12))
+    return ca.if_else(ca.logic_and(s2 < 0.25, cos_a > 0), series, exact)
 
-    Returning C_N / sin(alpha) keeps the normal force smooth through alpha = 0, where the
-    normal-force direction is undefined but its magnitude vanishes.
-    """
+
+def coefficients(model: Aerodynamics, mach, s2, cos_a, alpha):
+    """(C_A, C_N / sin(alpha)) at Mach ``mach``; s2 = sin^2(alpha), cos_a = cos(alpha),
+    alpha the total angle of attack (rad)."""
     tag = _ident(model.name)
+    g = alpha_over_sin(s2, cos_a, alpha)
     if model.slope is not None:
         s = model.slope
         mg = np.asarray(s.mach, dtype=float)
         m = _clamp(mach, mg[0], mg[-1])
         ca_t = ca.interpolant(f"ca_{tag}", "linear", [mg], np.asarray(s.ca, dtype=float))
         cna = ca.interpolant(f"cna_{tag}", "linear", [mg], np.asarray(s.cn_alpha_per_rad, dtype=float))
-        ratio = cna(m) * _alpha_over_sin(alpha)
-        return ca_t(m), ratio
+        return ca_t(m), cna(m) * g
     t = model.tables
     mg = np.asarray(t.mach, dtype=float)
     ag = np.radians(np.asarray(t.alpha_deg, dtype=float))
     m = _clamp(mach, mg[0], mg[-1])
     a = _clamp(alpha, ag[0], ag[-1])
-    ca_vals = np.asarray(t.ca, dtype=float).ravel(order="F")
-    cn_vals = np.asarray(t.cn, dtype=float).ravel(order="F")
-    ca_t = ca.interpolant(f"ca_{tag}", "linear", [mg, ag], ca_vals)
-    cn_t = ca.interpolant(f"cn_{tag}", "linear", [mg, ag], cn_vals)
-    cn = cn_t(ca.vertcat(m, a))
-    # slope at alpha -> 0 from the first alpha interval, for the 0/0 limit
-    cn1 = cn_t(ca.vertcat(m, ag[1]))
-    slope0 = (cn1 - cn_t(ca.vertcat(m, ag[0]))) / ag[1]
-    small = alpha < 1e-6
-    ratio = ca.if_else(small, slope0, cn / ca.sin(ca.fmax(alpha, 1e-6)))
-    return ca_t(ca.vertcat(m, a)), ratio
-
-
-def _alpha_over_sin(alpha):
-    """alpha / sin(alpha), with its series near 0."""
-    return ca.if_else(alpha < 1e-4, 1 + alpha**2 / 6, alpha / ca.sin(ca.fmax(alpha, 1e-4)))
+    ca_t = ca.interpolant(f"ca_{tag}", "linear", [mg, ag], np.asarray(t.ca, dtype=float).ravel(order="F"))
+    cn_t = ca.interpolant(f"cn_{tag}", "linear", [mg, ag], np.asarray(t.cn, dtype=float).ravel(order="F"))
+    a1 = float(ag[1])
+    cn1 = cn_t(ca.vertcat(m, a1))
+    ca0, ca1 = ca_t(ca.vertcat(m, 0.0)), ca_t(ca.vertcat(m, a1))
+    alpha2 = s2 * g**2
+    first = alpha2 < a1**2
+    ratio = ca.if_else(first, cn1 / a1 * g, cn_t(ca.vertcat(m, a)) / ca.sqrt(ca.fmax(s2, 1e-12)))
+    c_axial = ca.if_else(first, ca0 + (ca1 - ca0) * alpha2 / a1**2, ca_t(ca.vertcat(m, a)))
+    return c_axial, ratio

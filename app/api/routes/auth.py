@@ -1,0 +1,93 @@
+"""Sign-in (password or one-time token), sign-out, the caller, API keys."""
+
+from __future__ import annotations
+
+from fastapi import APIRouter, Query, Request, Response
+from fastapi.responses import RedirectResponse
+from sqlmodel import delete, select
+
+from app.api.deps import DB, SESSION_COOKIE, Id, SettingsDep, UserDep
+from app.api.schemas.auth import ApiKeyCreate, ApiKeyCreated, ApiKeyOut, Login, Me, TeamRole
+from app.models import ApiKey, User, UserSession
+from app.models.base import utcnow
+from app.problems import Problem
+from app.security import token_hash, verify_password
+from app.services import accounts
+
+router = APIRouter(prefix="/auth", tags=["auth"])
+
+
+def _set_cookie(response: Response, token: str, max_age: int) -> None:
+    response.set_cookie(SESSION_COOKIE, token, max_age=max_age, httponly=True, samesite="lax")
+
+
+def _me(db, user: User) -> Me:
+    teams = [TeamRole(id=t.id, name=t.name, role=m.role)
+             for m, t in accounts.memberships(db, user.id)]
+    return Me(id=user.id, username=user.username, teams=teams)
+
+
+@router.post("/login")
+def login(body: Login, response: Response, db: DB, settings: SettingsDep) -> Me:
+    user = db.exec(select(User).where(User.username == body.username)).first()
+    if user is None or not verify_password(body.password, user.password_hash):
+        raise Problem(401, "wrong user name or password")
+    token = accounts.create_session(db, settings.secret, user.id, settings.session_max_age_s)
+    db.commit()
+    _set_cookie(response, token, settings.session_max_age_s)
+    return _me(db, user)
+
+
+@router.get("/token-login", response_class=RedirectResponse, status_code=303)
+def token_login(db: DB, settings: SettingsDep,
+                token: str = Query(min_length=1, max_length=200)) -> RedirectResponse:
+    """One-time sign-in link (printed by ``ascent serve``); sets the session, then redirects."""
+    row = accounts.session_row(db, settings.secret, token, kind="signin")
+    if row is None:
+        raise Problem(401, "this sign-in link is invalid, used or expired")
+    db.delete(row)
+    session = accounts.create_session(db, settings.secret, row.user_id,
+                                      settings.session_max_age_s)
+    db.commit()
+    resp = RedirectResponse("/api/v1/auth/me", status_code=303)
+    _set_cookie(resp, session, settings.session_max_age_s)
+    return resp
+
+
+@router.post("/logout", status_code=204)
+def logout(request: Request, response: Response, db: DB, settings: SettingsDep) -> None:
+    token = request.cookies.get(SESSION_COOKIE)
+    if token:
+        db.exec(delete(UserSession).where(
+            UserSession.token_hash == token_hash(settings.secret, token)))
+        db.commit()
+    response.delete_cookie(SESSION_COOKIE)
+
+
+@router.get("/me")
+def me(db: DB, user: UserDep) -> Me:
+    return _me(db, user)
+
+
+@router.post("/api-keys", status_code=201)
+def create_key(body: ApiKeyCreate, db: DB, user: UserDep) -> ApiKeyCreated:
+    new = accounts.create_api_key(db, user.id, body.name)
+    db.commit()
+    return ApiKeyCreated(**new.row.model_dump(), key=new.key)
+
+
+@router.get("/api-keys")
+def list_keys(db: DB, user: UserDep) -> list[ApiKeyOut]:
+    rows = db.exec(select(ApiKey).where(ApiKey.user_id == user.id).order_by(ApiKey.id)).all()
+    return [ApiKeyOut(**r.model_dump()) for r in rows]
+
+
+@router.delete("/api-keys/{key_id}", status_code=204)
+def revoke_key(key_id: Id, db: DB, user: UserDep) -> None:
+    row = db.get(ApiKey, key_id)
+    if row is None or row.user_id != user.id:
+        raise Problem(404, "no such API key")
+    if row.revoked_at is None:
+        row.revoked_at = utcnow()
+        db.add(row)
+        db.commit()

@@ -1,0 +1,65 @@
+"""Jobs: submit, list, read, cancel, and follow progress as Server-Sent Events."""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+from fastapi import APIRouter, Query, Request
+from fastapi.responses import StreamingResponse
+
+from app.api.deps import DB, MAX_ID, CallerDep, EditorDep, Id, Limit, Offset, SettingsDep
+from app.api.schemas.jobs import JobIn, JobOut, JobPage
+from app.api.sse import job_events
+from app.models import JobState
+from app.services import jobs as svc
+from app.services.jobtypes import job_types
+
+router = APIRouter(prefix="/jobs", tags=["jobs"])
+
+
+@router.get("/types")
+def list_types() -> dict[str, str]:
+    """Supported job types and what they do."""
+    return {name: t.description for name, t in job_types().items()}
+
+
+@router.post("", status_code=201)
+def submit(body: JobIn, request: Request, db: DB, c: EditorDep, settings: SettingsDep) -> JobOut:
+    job = svc.submit(db, settings, c.team_id, c.user.id, body.type, body.scenario_version,
+                     body.options)
+    request.app.state.dispatcher.enqueue(job.id)
+    return JobOut(**job.model_dump())
+
+
+@router.get("")
+def list_jobs(db: DB, c: CallerDep,
+              type: Annotated[str | None, Query(max_length=40)] = None,
+              state: JobState | None = None,
+              scenario: Annotated[int | None, Query(ge=1, le=MAX_ID)] = None,
+              limit: Limit = 50, offset: Offset = 0) -> JobPage:
+    total, rows = svc.search(db, c.team_id, job_type=type, state=state.value if state else None,
+                             scenario=scenario, limit=limit, offset=offset)
+    return JobPage(total=total, limit=limit, offset=offset,
+                   items=[JobOut(**r.model_dump()) for r in rows])
+
+
+@router.get("/{job_id}")
+def read(job_id: Id, db: DB, c: CallerDep) -> JobOut:
+    return JobOut(**svc.get(db, c.team_id, job_id).model_dump())
+
+
+@router.post("/{job_id}/cancel", status_code=202)
+def cancel(job_id: Id, db: DB, c: EditorDep) -> JobOut:
+    job = svc.get(db, c.team_id, job_id)
+    if job.state in (JobState.queued.value, JobState.running.value):
+        job = svc.request_cancel(db, job)
+    return JobOut(**job.model_dump())
+
+
+@router.get("/{job_id}/events", response_class=StreamingResponse,
+            responses={200: {"content": {"text/event-stream": {}}}})
+def events(job_id: Id, request: Request, db: DB, c: CallerDep) -> StreamingResponse:
+    """``event: progress`` with the job as JSON on each change, then ``event: end``."""
+    svc.get(db, c.team_id, job_id)
+    return StreamingResponse(job_events(request, job_id), media_type="text/event-stream",
+                             headers={"Cache-Control": "no-cache", "X-Accel-Buffering": "no"})

@@ -1,0 +1,121 @@
+"""Scenarios: create, read, list, update (new immutable version), delete, versions, diff."""
+
+from __future__ import annotations
+
+from typing import Annotated, Any
+
+from fastapi import APIRouter, Body, Query
+from sqlmodel import select
+
+from app.api.deps import DB, MAX_ID, CallerDep, EditorDep, Id, Limit, Offset, SettingsDep
+from app.api.schemas.scenarios import (
+    DiffOut,
+    ScenarioIn,
+    ScenarioItem,
+    ScenarioOut,
+    ScenarioPage,
+    Validation,
+    VersionOut,
+)
+from app.models import Scenario, ScenarioVersion
+from app.models.base import utcnow
+from app.problems import Problem
+from app.services import scenarios as svc
+from app.services.diff import json_diff
+
+router = APIRouter(tags=["scenarios"])
+VersionNo = Annotated[int, Query(ge=1, le=MAX_ID)]
+
+
+def _out(scn: Scenario, ver: ScenarioVersion) -> ScenarioOut:
+    return ScenarioOut(id=scn.id, name=scn.name, team_id=scn.team_id, created_at=scn.created_at,
+                       updated_at=scn.updated_at, content=ver.content,
+                       version=VersionOut(**ver.model_dump()))
+
+
+@router.get("/schema")
+def schema() -> dict[str, Any]:
+    """The scenario JSON Schema (every number states its unit)."""
+    from engine.spec import json_schema
+
+    return json_schema()
+
+
+@router.post("/scenarios/validate")
+def validate(content: Annotated[dict[str, Any], Body()], c: CallerDep,
+             settings: SettingsDep) -> Validation:
+    """Validate scenario JSON without saving it (the body is the scenario itself)."""
+    try:
+        scn = svc.check_content(content, settings.max_scenario_bytes)
+    except Problem as p:
+        if p.status != 422:
+            raise
+        return Validation(valid=False, errors=p.errors or [])
+    return Validation(valid=True, content_hash=scn.content_hash())
+
+
+@router.post("/scenarios", status_code=201)
+def create(body: ScenarioIn, db: DB, c: EditorDep, settings: SettingsDep) -> ScenarioOut:
+    spec = svc.check_content(body.content, settings.max_scenario_bytes)
+    scn, ver = svc.create(db, c.team_id, body.name or spec.name, body.content,
+                          spec.content_hash(), c.user.id)
+    db.commit()
+    return _out(scn, ver)
+
+
+@router.get("/scenarios")
+def list_scenarios(db: DB, c: CallerDep, q: Annotated[str | None, Query(max_length=200)] = None,
+                   limit: Limit = 50, offset: Offset = 0) -> ScenarioPage:
+    total, rows = svc.search(db, c.team_id, q, limit, offset)
+    return ScenarioPage(total=total, limit=limit, offset=offset,
+                        items=[ScenarioItem(**r.model_dump()) for r in rows])
+
+
+@router.get("/scenarios/{scenario_id}")
+def read(scenario_id: Id, db: DB, c: CallerDep, version: VersionNo | None = None) -> ScenarioOut:
+    scn = svc.get(db, c.team_id, scenario_id)
+    return _out(scn, svc.version(db, scn.id, version or scn.latest_version))
+
+
+@router.put("/scenarios/{scenario_id}")
+def update(scenario_id: Id, body: ScenarioIn, db: DB, c: EditorDep,
+           settings: SettingsDep) -> ScenarioOut:
+    """Save a new immutable version (unless the content equals the latest one)."""
+    scn = svc.get(db, c.team_id, scenario_id)
+    spec = svc.check_content(body.content, settings.max_scenario_bytes)
+    latest = svc.version(db, scn.id, scn.latest_version)
+    if body.name:
+        scn.name = body.name
+    if latest.content == body.content:
+        scn.updated_at = utcnow()
+        db.add(scn)
+        ver = latest
+    else:
+        ver = svc.add_version(db, scn, body.content, spec.content_hash(), c.user.id)
+    db.commit()
+    return _out(scn, ver)
+
+
+@router.delete("/scenarios/{scenario_id}", status_code=204)
+def delete(scenario_id: Id, db: DB, c: EditorDep) -> None:
+    """Hide the scenario; its versions stay, so the jobs that ran them stay readable."""
+    scn = svc.get(db, c.team_id, scenario_id)
+    scn.deleted_at = utcnow()
+    db.add(scn)
+    db.commit()
+
+
+@router.get("/scenarios/{scenario_id}/versions")
+def versions(scenario_id: Id, db: DB, c: CallerDep) -> list[VersionOut]:
+    scn = svc.get(db, c.team_id, scenario_id)
+    rows = db.exec(select(ScenarioVersion).where(ScenarioVersion.scenario_id == scn.id)
+                   .order_by(ScenarioVersion.number)).all()
+    return [VersionOut(**r.model_dump()) for r in rows]
+
+
+@router.get("/scenarios/{scenario_id}/diff")
+def diff(scenario_id: Id, a: VersionNo, b: VersionNo, db: DB, c: CallerDep) -> DiffOut:
+    """Field paths changed from version ``a`` to version ``b``."""
+    scn = svc.get(db, c.team_id, scenario_id)
+    va, vb = svc.version(db, scn.id, a), svc.version(db, scn.id, b)
+    return DiffOut(a=a, b=b, changes=json_diff(va.content, vb.content))

@@ -1,0 +1,66 @@
+from __future__ import annotations
+
+from datetime import datetime
+from typing import Any
+
+from pydantic import BaseModel, ConfigDict, Field
+
+
+class ScenarioIn(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    name: str | None = Field(default=None, min_length=1, max_length=200,
+                             description="defaults to the scenario's own name")
+    content: dict[str, Any] = Field(description="the scenario JSON (see GET /schema)")
+
+
+class VersionOut(BaseModel):
+    id: int
+    number: int
+    content_hash: str
+    created_at: datetime
+
+
+class ScenarioOut(BaseModel):
+    id: int
+    name: str
+    team_id: int
+    created_at: datetime
+    updated_at: datetime
+    version: VersionOut
+    content: dict[str, Any]
+
+
+class ScenarioItem(BaseModel):
+    id: int
+    name: str
+    latest_version: int
+    updated_at: datetime
+
+
+class Page(BaseModel):
+    total: int
+    limit: int
+    offset: int
+
+
+class ScenarioPage(Page):
+    items: list[ScenarioItem]
+
+
+class Validation(BaseModel):
+    valid: bool
+    content_hash: str | None = None
+    errors: list[dict[str, str]] = []
+
+
+class Change(BaseModel):
+    path: str
+    op: str
+    a: Any = None
+    b: Any = None
+
+
+class DiffOut(BaseModel):
+    a: int
+    b: int
+    changes: list[Change]

@@ -1,0 +1,37 @@
+"""The FastAPI application factory."""
+
+from __future__ import annotations
+
+from contextlib import asynccontextmanager
+
+from fastapi import FastAPI
+
+from app import problems
+from app.api.routes import api_router
+from app.db import make_engine
+from app.limits import BodyLimit
+from app.services.dispatch import Dispatcher
+from app.settings import Settings, get_settings
+
+
+def create_app(settings: Settings | None = None) -> FastAPI:
+    """Build the API on ``settings`` (default: the environment). Migrations are run by the
+    caller (``ascent serve``/``ascent api`` or the tests), not here."""
+    settings = settings or get_settings()
+    engine = make_engine(settings.database_url)
+
+    @asynccontextmanager
+    async def lifespan(_app: FastAPI):
+        yield
+        engine.dispose()
+
+    app = FastAPI(title="Ascent", version="0.1.0", lifespan=lifespan,
+                  description="Launch-vehicle trajectory and GNC workbench: scenarios, jobs, "
+                              "results. Errors are RFC 9457 application/problem+json.")
+    app.state.settings = settings
+    app.state.engine = engine
+    app.state.dispatcher = Dispatcher(settings)
+    problems.install(app)
+    app.include_router(api_router())
+    app.add_middleware(BodyLimit, max_bytes=settings.max_request_bytes)
+    return app

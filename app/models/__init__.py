@@ -1,0 +1,11 @@
+"""SQL tables (SQLModel). Importing this package registers every table on ``SQLModel.metadata``."""
+
+from app.models.auth import ApiKey, Membership, Role, Team, User, UserSession
+from app.models.jobs import TERMINAL_STATES, Job, JobState
+from app.models.results import Artifact, Result
+from app.models.scenarios import Scenario, ScenarioVersion
+
+__all__ = [
+    "ApiKey", "Artifact", "Job", "JobState", "Membership", "Result", "Role", "Scenario",
+    "ScenarioVersion", "TERMINAL_STATES", "Team", "User", "UserSession",
+]

@@ -1,0 +1,43 @@
+"""Jobs: the SQL row is the truth about a job's state, progress and heartbeat."""
+
+from __future__ import annotations
+
+from datetime import datetime
+from enum import StrEnum
+from typing import Any
+
+from sqlalchemy import JSON, Column, Text
+from sqlmodel import Field, SQLModel
+
+from app.models.base import utcnow
+
+
+class JobState(StrEnum):
+    queued = "queued"
+    running = "running"
+    succeeded = "succeeded"
+    failed = "failed"
+    cancelled = "cancelled"
+
+
+TERMINAL_STATES = frozenset({JobState.succeeded, JobState.failed, JobState.cancelled})
+
+
+class Job(SQLModel, table=True):
+    __tablename__ = "jobs"
+    id: int | None = Field(default=None, primary_key=True)
+    team_id: int = Field(foreign_key="teams.id", index=True)
+    type: str = Field(max_length=40, index=True)
+    state: str = Field(default=JobState.queued.value, max_length=20, index=True)
+    progress: float = 0.0
+    message: str = Field(default="", max_length=500)
+    heartbeat_at: datetime | None = None
+    attempts: int = 0
+    cancel_requested: bool = False
+    error: str | None = Field(default=None, sa_column=Column(Text))
+    options: dict[str, Any] = Field(default_factory=dict, sa_column=Column(JSON, nullable=False))
+    scenario_version_id: int = Field(foreign_key="scenario_versions.id", index=True)
+    created_by: int | None = Field(default=None, foreign_key="users.id")
+    created_at: datetime = Field(default_factory=utcnow)
+    started_at: datetime | None = None
+    finished_at: datetime | None = None

@@ -1,0 +1,86 @@
+"""RFC 9457 problem details: every error the API returns is application/problem+json."""
+
+from __future__ import annotations
+
+import logging
+from http import HTTPStatus
+from typing import Any
+
+from fastapi import FastAPI, Request
+from fastapi.exceptions import RequestValidationError
+from fastapi.responses import JSONResponse
+from sqlalchemy.exc import DataError
+from starlette.exceptions import HTTPException as StarletteHTTPException
+
+log = logging.getLogger(__name__)
+MEDIA_TYPE = "application/problem+json"
+
+
+class Problem(Exception):
+    """An error to answer with problem+json. ``errors`` are ``{path, message}`` items."""
+
+    def __init__(self, status: int, detail: str = "", *, title: str | None = None,
+                 errors: list[dict[str, str]] | None = None, type_: str = "about:blank",
+                 headers: dict[str, str] | None = None):
+        super().__init__(detail)
+        self.status = status
+        self.detail = detail
+        self.title = title or HTTPStatus(status).phrase
+        self.errors = errors
+        self.type = type_
+        self.headers = headers
+
+
+def problem_response(status: int, detail: str = "", *, title: str | None = None,
+                     errors: list[dict[str, str]] | None = None, type_: str = "about:blank",
+                     headers: dict[str, str] | None = None) -> JSONResponse:
+    body: dict[str, Any] = {"type": type_, "title": title or HTTPStatus(status).phrase,
+                            "status": status, "detail": detail}
+    if errors is not None:
+        body["errors"] = errors
+    return JSONResponse(body, status_code=status, media_type=MEDIA_TYPE, headers=headers)
+
+
+def loc_path(loc: tuple[Any, ...] | list[Any]) -> str:
+    """('body', 'options', 0, 'dof') -> 'options[0].dof' (the request part is dropped)."""
+    parts = list(loc)
+    if parts and parts[0] in ("body", "query", "path", "header", "cookie"):
+        parts = parts[1:]
+    out = ""
+    for part in parts:
+        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
+    return out
+
+
+async def _problem(_request: Request, exc: Problem) -> JSONResponse:
+    return problem_response(exc.status, exc.detail, title=exc.title, errors=exc.errors,
+                            type_=exc.type, headers=exc.headers)
+
+
+async def _http(_request: Request, exc: StarletteHTTPException) -> JSONResponse:
+    return problem_response(exc.status_code, str(exc.detail or ""),
+                            headers=getattr(exc, "headers", None))
+
+
+async def _validation(_request: Request, exc: RequestValidationError) -> JSONResponse:
+    errors = [{"path": loc_path(e.get("loc", ())), "message": str(e.get("msg", ""))}
+              for e in exc.errors()]
+    return problem_response(422, "the request is not valid", errors=errors)
+
+
+async def _data_error(_request: Request, exc: DataError) -> JSONResponse:
+    log.info("value refused by the database: %s", exc.orig)
+    return problem_response(422, "a value cannot be stored (out of range or invalid characters)")
+
+
+async def _unhandled(request: Request, exc: Exception) -> JSONResponse:
+    log.exception("unhandled error on %s %s", request.method, request.url.path)
+    return problem_response(500, "internal error")
+
+
+def install(app: FastAPI) -> None:
+    app.add_exception_handler(Problem, _problem)
+    app.add_exception_handler(StarletteHTTPException, _http)
+    app.add_exception_handler(RequestValidationError, _validation)
+    app.add_exception_handler(DataError, _data_error)
+    app.add_exception_handler(Exception, _unhandled)

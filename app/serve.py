@@ -1,0 +1,61 @@
+"""Processes behind ``ascent serve``, ``ascent api`` and ``ascent worker``."""
+
+from __future__ import annotations
+
+import logging
+import os
+import signal
+import subprocess
+import sys
+
+from app.settings import Settings
+
+log = logging.getLogger(__name__)
+
+
+def prepare(settings: Settings) -> None:
+    """Create the var folders and migrate the database."""
+    from app.migrate import upgrade
+
+    settings.artifact_root.mkdir(parents=True, exist_ok=True)
+    upgrade(settings.database_url)
+
+
+def worker_command(settings: Settings, concurrency: int | None = None,
+                   pool: str = "prefork") -> list[str]:
+    return [sys.executable, "-m", "celery", "-A", "worker.celery_app", "worker",
+            "-P", pool, "-c", str(concurrency or settings.cores), "-Q", settings.queue,
+            "--without-gossip", "--without-mingle", "--without-heartbeat", "-l", "INFO"]
+
+
+def run_api(settings: Settings, host: str, port: int) -> None:
+    import uvicorn
+
+    from app.main import create_app
+
+    uvicorn.run(create_app(settings), host=host, port=port, log_level="warning",
+                access_log=False)
+
+
+def start_worker(settings: Settings, concurrency: int | None = None) -> subprocess.Popen:
+    """One Celery worker subprocess, in its own process group (stopped by ``stop_worker``)."""
+    env = {**os.environ, **settings_env(settings)}
+    return subprocess.Popen(worker_command(settings, concurrency), env=env,
+                            start_new_session=True)
+
+
+def stop_worker(proc: subprocess.Popen, timeout: float = 20.0) -> None:
+    if proc.poll() is not None:
+        return
+    proc.terminate()  # warm shutdown: the main process stops its pool children itself
+    try:
+        proc.wait(timeout)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+
+
+def settings_env(settings: Settings) -> dict[str, str]:
+    """The environment that gives a child process the same settings."""
+    values = settings.model_dump(mode="json")
+    return {k.upper(): str(v) for k, v in values.items() if v is not None}

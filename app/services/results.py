@@ -1,0 +1,88 @@
+"""Results and artifacts of a team's jobs, and the series read back from Parquet."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+from sqlmodel import Session, select
+
+from app.models import Artifact, Result
+from app.problems import Problem
+from app.services import jobs
+from app.services.artifacts import ArtifactStore
+from app.services.downsample import downsample
+from app.settings import Settings
+
+_MEDIA = {".parquet": "application/vnd.apache.parquet", ".csv": "text/csv",
+          ".mat": "application/x-matlab-data", ".json": "application/json"}
+SERIES_FILE = "trajectory.parquet"
+
+
+def media_type(name: str) -> str:
+    return _MEDIA.get(Path(name).suffix, "application/octet-stream")
+
+
+def get(db: Session, team_id: int, job_id: int) -> tuple[Result, list[Artifact]]:
+    job = jobs.get(db, team_id, job_id)
+    result = db.exec(select(Result).where(Result.job_id == job.id)).first()
+    if result is None:
+        raise Problem(404, f"job {job_id} has no result (state {job.state})")
+    rows = db.exec(select(Artifact).where(Artifact.result_id == result.id)
+                   .order_by(Artifact.id)).all()
+    return result, list(rows)
+
+
+def artifact_out(job_id: int, a: Artifact):
+    from app.api.schemas.results import ArtifactOut
+
+    return ArtifactOut(name=a.name, kind=a.kind, sha256=a.sha256, size=a.size,
+                       url=f"/api/v1/results/{job_id}/artifacts/{a.name}")
+
+
+def artifact(db: Session, team_id: int, job_id: int, name: str) -> Artifact:
+    _, rows = get(db, team_id, job_id)
+    for a in rows:
+        if a.name == name:
+            return a
+    raise Problem(404, f"job {job_id} has no artifact {name!r}")
+
+
+def artifact_path(settings: Settings, art: Artifact) -> Path:
+    path = ArtifactStore(settings.artifact_root).resolve(art.path)
+    if not path.is_file():
+        raise Problem(410, f"the file of artifact {art.name!r} is gone")
+    return path
+
+
+def _read(path: Path, names: list[str] | None) -> tuple[dict[str, np.ndarray], dict[str, str]]:
+    import pyarrow.parquet as pq
+
+    schema = pq.read_schema(path)
+    available = schema.names
+    if names is not None:
+        unknown = [n for n in names if n not in available]
+        if unknown:
+            raise Problem(422, f"unknown channel(s): {', '.join(unknown)}",
+                          errors=[{"path": "channels", "message": f"unknown: {n}"}
+                                  for n in unknown])
+    cols = available if names is None else ["time_s", *[n for n in names if n != "time_s"]]
+    table = pq.read_table(path, columns=cols)
+    units = {f.name: (f.metadata or {}).get(b"unit", b"").decode() for f in table.schema}
+    return {c: table.column(c).to_numpy() for c in cols}, units
+
+
+def series(db: Session, settings: Settings, team_id: int, job_id: int, names: list[str] | None,
+           t0: float | None, t1: float | None, n: int, method: str):
+    art = artifact(db, team_id, job_id, SERIES_FILE)
+    data, units = _read(artifact_path(settings, art), names)
+    t = data["time_s"]
+    mask = np.ones(len(t), dtype=bool)
+    if t0 is not None:
+        mask &= t >= t0
+    if t1 is not None:
+        mask &= t <= t1
+    data = downsample({k: np.asarray(v, dtype=float)[mask] for k, v in data.items()}, n, method)
+    clean = {k: [x if math.isfinite(x) else None for x in v.tolist()] for k, v in data.items()}
+    return clean, units

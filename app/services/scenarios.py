@@ -1,0 +1,85 @@
+"""Scenarios: validation with field paths, immutable versions, team-scoped lookups."""
+
+from __future__ import annotations
+
+import json
+from typing import Any
+
+from sqlalchemy import func
+from sqlmodel import Session, select
+
+from app.models import Scenario, ScenarioVersion
+from app.models.base import utcnow
+from app.problems import Problem
+
+
+def check_content(content: Any, max_bytes: int):
+    """Validate scenario JSON; the engine.spec Scenario, or a 413/422 Problem with field paths."""
+    from engine.spec import ScenarioError, scenario_from_dict
+
+    size = len(json.dumps(content, separators=(",", ":")))
+    if size > max_bytes:
+        raise Problem(413, f"the scenario is {size} bytes; the limit is {max_bytes}")
+    try:
+        return scenario_from_dict(content)
+    except ScenarioError as err:
+        raise Problem(422, "the scenario is not valid", title="Invalid scenario",
+                      errors=[{"path": p.path, "message": p.message} for p in err.problems]
+                      ) from None
+    except (ValueError, TypeError, RecursionError) as err:
+        raise Problem(422, f"the scenario is not valid: {err}", title="Invalid scenario",
+                      errors=[{"path": "", "message": str(err)}]) from None
+
+
+def add_version(db: Session, scn: Scenario, content: dict[str, Any], content_hash: str,
+                user_id: int | None) -> ScenarioVersion:
+    scn.latest_version += 1
+    scn.updated_at = utcnow()
+    ver = ScenarioVersion(scenario_id=scn.id, number=scn.latest_version, content=content,
+                          content_hash=content_hash, created_by=user_id)
+    db.add(scn)
+    db.add(ver)
+    db.flush()
+    return ver
+
+
+def create(db: Session, team_id: int, name: str, content: dict[str, Any], content_hash: str,
+           user_id: int | None) -> tuple[Scenario, ScenarioVersion]:
+    scn = Scenario(team_id=team_id, name=name, created_by=user_id)
+    db.add(scn)
+    db.flush()
+    return scn, add_version(db, scn, content, content_hash, user_id)
+
+
+def get(db: Session, team_id: int, scenario_id: int) -> Scenario:
+    scn = db.get(Scenario, scenario_id)
+    if scn is None or scn.team_id != team_id or scn.deleted_at is not None:
+        raise Problem(404, f"no scenario {scenario_id} in this team")
+    return scn
+
+
+def version(db: Session, scenario_id: int, number: int) -> ScenarioVersion:
+    ver = db.exec(select(ScenarioVersion).where(ScenarioVersion.scenario_id == scenario_id,
+                                                ScenarioVersion.number == number)).first()
+    if ver is None:
+        raise Problem(404, f"scenario {scenario_id} has no version {number}")
+    return ver
+
+
+def version_by_id(db: Session, team_id: int, version_id: int) -> ScenarioVersion:
+    row = db.exec(select(ScenarioVersion).join(Scenario, Scenario.id == ScenarioVersion.scenario_id)
+                  .where(ScenarioVersion.id == version_id, Scenario.team_id == team_id,
+                         Scenario.deleted_at.is_(None))).first()
+    if row is None:
+        raise Problem(404, f"no scenario version {version_id} in this team")
+    return row
+
+
+def search(db: Session, team_id: int, q: str | None, limit: int, offset: int):
+    where = [Scenario.team_id == team_id, Scenario.deleted_at.is_(None)]
+    if q:
+        where.append(func.lower(Scenario.name).contains(q.lower(), autoescape=True))
+    total = db.exec(select(func.count()).select_from(Scenario).where(*where)).one()
+    rows = db.exec(select(Scenario).where(*where).order_by(Scenario.id)
+                   .limit(limit).offset(offset)).all()
+    return total, list(rows)

@@ -1,0 +1,63 @@
+"""One configuration for app, worker and CLI, read from the environment (never at import time)."""
+
+from __future__ import annotations
+
+import os
+from functools import lru_cache
+from pathlib import Path
+
+from pydantic import model_validator
+from pydantic_settings import BaseSettings, SettingsConfigDict
+
+
+class Settings(BaseSettings):
+    """Service settings. Each field is read from the environment variable of its upper-case name
+    (``DATABASE_URL``, ``BROKER_URL``, ...). Empty URLs and roots default to files under
+    ``VAR_DIR`` (``./var``): SQLite in WAL mode, the filesystem broker and the artifact store."""
+
+    model_config = SettingsConfigDict(extra="ignore")
+
+    var_dir: Path = Path("var")
+    database_url: str = ""
+    broker_url: str = ""
+    artifact_root: Path | None = None
+    queue: str = "ascent"
+
+    max_request_bytes: int = 2_000_000
+    max_scenario_bytes: int = 1_000_000
+    max_samples: int = 200_000
+    job_time_limit_s: float = 3600.0
+
+    heartbeat_interval_s: float = 0.5
+    heartbeat_timeout_s: float = 30.0
+    reaper_interval_s: float = 5.0
+    max_attempts: int = 3
+
+    secret: str = "change-me"
+    session_max_age_s: int = 14 * 24 * 3600
+
+    @model_validator(mode="after")
+    def _defaults(self) -> Settings:
+        var = self.var_dir.resolve()
+        if not self.database_url:
+            self.database_url = f"sqlite:///{var / 'ascent.db'}"
+        if not self.broker_url:
+            self.broker_url = "filesystem://"
+        if self.artifact_root is None:
+            self.artifact_root = var / "artifacts"
+        return self
+
+    @property
+    def broker_dir(self) -> Path:
+        """Folder of the filesystem broker (used when BROKER_URL is ``filesystem://``)."""
+        return self.var_dir.resolve() / "broker"
+
+    @property
+    def cores(self) -> int:
+        return os.cpu_count() or 1
+
+
+@lru_cache(maxsize=1)
+def get_settings() -> Settings:
+    """The process-wide settings, read once from the environment on first use."""
+    return Settings()

@@ -1,0 +1,1 @@
+"""Ascent trajectory optimization: problem | transcription | solve, then re-simulate."""

@@ -1,0 +1,105 @@
+"""How each phase ends in the OCP: fixed or free duration, and end-point constraints.
+
+Mission end conditions become equalities at the phase end (altitude = value, propellant = 0,
+radial velocity = 0, ...). A cutoff that races a burnout ('any' with a liquid burnout) becomes a
+free duration bounded by the propellant, as does the injection phase, whose end is given by the
+terminal targets instead. Back-up timers play no part in the optimum.
+"""
+
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+
+from engine.simulation.channels import NAMES
+from engine.spec import Scenario
+from engine.spec.mission import AnyOf, Condition
+from engine.spec.optimization import Optimization, PhaseFreedom
+from engine.vehicle.model import N_KINEMATIC, VehicleModel
+from engine.vehicle.propulsion import burn_time
+
+from .ocp import BoundaryConstraint, Guess
+
+_CHANNEL = {
+    "altitude": ("alt_m", 1e4),
+    "velocity_inertial": ("speed_I_m_s", 1e3),
+    "velocity_relative": ("speed_E_m_s", 1e3),
+    "dynamic_pressure": ("q_Pa", 1e4),
+    "apogee_altitude": ("apogee_alt_m", 1e5),
+    "perigee_altitude": ("perigee_alt_m", 1e5),
+}
+
+
+def _end_channel(ch: ca.Function, j: int, name: str):
+    idx = NAMES.index(name)
+    return lambda ends, p: ch(ends[j].tf, ends[j].xf, ends[j].uf, ends[j].p)[idx]
+
+
+def _leaf(model: VehicleModel, c: Condition, j: int, ch, fixed: list) -> list[BoundaryConstraint]:
+    tag = f"phase[{j}].end.{c.kind}"
+    if c.kind == "time":
+        fixed.append(float(c.value))
+        return []
+    if c.kind == "mission_time":
+        return [BoundaryConstraint(tag, lambda e, p: e[j].tf, c.value, c.value, 100.0)]
+    if c.kind == "burnout":
+        k = model.index(c.element)
+        bt = burn_time(model.elements[k])
+        if bt is None:
+            scale = max(model.initial_propellant()[k], 1.0)
+            return [BoundaryConstraint(tag, lambda e, p: e[j].xf[N_KINEMATIC + k], 0, 0, scale)]
+        ign = model.layout.e(k, "t_ignition_s")
+        return [BoundaryConstraint(tag, lambda e, p: e[j].tf - e[j].p[ign], bt, bt, 10.0)]
+    if c.kind == "apoapsis":
+        return [BoundaryConstraint(tag, _end_channel(ch, j, "radial_velocity_m_s"), 0, 0, 100.0)]
+    name, scale = _CHANNEL[c.kind]
+    return [BoundaryConstraint(tag, _end_channel(ch, j, name), c.value, c.value, scale)]
+
+
+def _has_liquid_burnout(model: VehicleModel, c) -> bool:
+    if isinstance(c, Condition):
+        return c.kind == "burnout" and burn_time(model.elements[model.index(c.element)]) is None
+    kids = c.any if isinstance(c, AnyOf) else c.all
+    return any(_has_liquid_burnout(model, k) for k in kids)
+
+
+def _condition(model: VehicleModel, c, j: int, ch, fixed: list) -> list[BoundaryConstraint]:
+    if isinstance(c, Condition):
+        return _leaf(model, c, j, ch, fixed)
+    if isinstance(c, AnyOf):
+        if _has_liquid_burnout(model, c):
+            return []  # a cutoff racing a burnout: free duration, propellant >= 0
+        return _condition(model, c.any[0], j, ch, fixed)
+    out = []
+    for kid in c.all:  # 'all': every child holds at the end
+        out += _condition(model, kid, j, ch, fixed)
+    return out
+
+
+def _solid_limit(scn: Scenario, model: VehicleModel, mi: int, j: int) -> list[BoundaryConstraint]:
+    """A solid motor cannot burn past its table."""
+    out = []
+    for k in model.phase(mi).burning:
+        bt = burn_time(model.elements[k])
+        if bt is not None:
+            ign = model.layout.e(k, "t_ignition_s")
+            out.append(BoundaryConstraint(f"phase[{j}].solid_burn", lambda e, p, ign=ign: e[j].tf - e[j].p[ign],
+                                          -np.inf, bt, 10.0))
+    return out
+
+
+def phase_ending(scn: Scenario, model: VehicleModel, opt: Optimization, fr: PhaseFreedom, mi: int,
+                 j: int, injection: bool, guess: Guess, ch: ca.Function):
+    """(duration bounds, end-point constraints) of mission phase mi (OCP phase j)."""
+    ph = scn.mission.phases[mi]
+    T_guess = float(guess.t[-1] - guess.t[0])
+    fixed: list[float] = []
+    cons: list[BoundaryConstraint] = []
+    if not injection:
+        cons = _condition(model, ph.end.condition, j, ch, fixed)
+    cons += _solid_limit(scn, model, mi, j)
+    if fixed and not fr.free_duration:
+        return (fixed[0], fixed[0]), cons
+    lo = fr.duration_min_s if fr.duration_min_s is not None else max(0.5, 0.2 * T_guess)
+    hi = fr.duration_max_s if fr.duration_max_s is not None else 3.0 * T_guess + 60.0
+    return (lo, hi), cons

@@ -1,0 +1,223 @@
+"""Build the multi-phase optimal control problem of a scenario's ascent.
+
+The phases up to injection (the end of the last powered phase) become OCP phases, flown by the
+same CasADi dynamics as the simulator. Free quantities: the attitude history of phases with
+free control, kick angles, durations not fixed by the mission, the payload mass and the launch
+azimuth. Scaling is canonical (planet radius, circular speed, sqrt(R^3/mu), element masses).
+The initial guess is a simulation of the scenario's own program.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import casadi as ca
+import numpy as np
+
+from engine.results import SimulationResult
+from engine.simulation.channels import NAMES
+from engine.simulation.phase_functions import channels_function, controlled_rhs_function
+from engine.simulation.run import Simulator
+from engine.spec import Scenario
+from engine.spec.optimization import Optimization, PhaseFreedom
+from engine.vehicle.model import N_KINEMATIC, VehicleModel
+
+from .endings import phase_ending
+from .ocp import OCP, FreeParameter, Guess, PathConstraint, Phase
+from .targets import objective, terminal_constraints
+
+
+@dataclass
+class LauncherProblem:
+    """The OCP of a scenario with what is needed to read its solution back."""
+
+    scenario: Scenario
+    ocp: OCP
+    phase_index: list[int]
+    controlled: list[bool]
+    channels: list[ca.Function]
+    kick_slot: dict[int, int]
+    guess: SimulationResult
+    n_layout: int
+    notes: list[str] = field(default_factory=list)
+
+
+def injection_phase(scn: Scenario) -> int:
+    powered = [i for i, ph in enumerate(scn.mission.phases) if ph.burning]
+    if not powered:
+        raise ValueError("mission.phases: nothing burns, so there is nothing to optimize")
+    return powered[-1]
+
+
+def _freedom(opt: Optimization, name: str) -> PhaseFreedom:
+    return next((f for f in opt.phases if f.phase == name), PhaseFreedom(phase=name))
+
+
+def _is_controlled(scn: Scenario, i: int, fr: PhaseFreedom) -> bool:
+    law = scn.mission.phases[i].attitude.law
+    if fr.control is not None:
+        return fr.control == "attitude" and law != "coast"
+    return law == "table"
+
+
+def _scales(scn: Scenario, model: VehicleModel) -> tuple[np.ndarray, float]:
+    pl = scn.environment.planet
+    R, mu = pl.equatorial_radius_m, pl.mu_m3_s2
+    V = math.sqrt(mu / R)
+    prop = np.maximum(model.initial_propellant(), 1.0)
+    return np.concatenate([np.full(3, R), np.full(3, V), [V], prop]), math.sqrt(R**3 / mu)
+
+
+def _guess(res: SimulationResult, i: int, controlled: bool, azimuth: float) -> Guess:
+    sel = res.phase_index == i
+    t, x = res.time_s[sel], res.states[sel]
+    if not controlled:
+        return Guess(t, x, np.zeros((len(t), 0)))
+    pitch = np.radians(res.channel("pitch_deg")[sel])
+    yaw = np.radians(res.channel("yaw_deg")[sel])
+    yaw = azimuth + np.angle(np.exp(1j * (yaw - azimuth)))
+    return Guess(t, x, np.column_stack([pitch, yaw]))
+
+
+def _path(scn: Scenario, opt: Optimization, ch: ca.Function, i: int) -> list[PathConstraint]:
+    limits = [("q_Pa", opt.path.max_q_Pa, "max_q", 1e4), ("qalpha_Pa_deg", opt.path.max_qalpha_Pa_deg,
+               "max_qalpha", 1e5), ("n_axial_g", opt.path.max_axial_g, "max_axial_g", 1.0)]
+    out = []
+    t, x, u, p = (ca.SX.sym("t"), ca.SX.sym("x", ch.size1_in(1)), ca.SX.sym("u", ch.size1_in(2)),
+                  ca.SX.sym("p", ch.size1_in(3)))
+    y = ch(t, x, u, p)
+    for chan, bound, name, scale in limits:
+        if bound is not None:
+            fn = ca.Function(name, [t, x, u, p], [y[NAMES.index(chan)]])
+            out.append(PathConstraint(name, fn, np.array([-np.inf]), np.array([bound]),
+                                      np.array([scale])))
+    if opt.path.min_altitude_m is not None and i > 0:
+        fn = ca.Function("min_alt", [t, x, u, p], [y[NAMES.index("alt_m")]])
+        out.append(PathConstraint("min_altitude", fn, np.array([opt.path.min_altitude_m]),
+                                  np.array([np.inf]), np.array([1e4])))
+    return out
+
+
+def _phase_params_hook(scn: Scenario, model: VehicleModel, phase_index, hold, kick_slot):
+    """p of each OCP phase: throttle, start time, held axis, kick, ignition times."""
+    L = model.layout
+    first_burn: dict[int, int] = {}
+    for j, mi in enumerate(phase_index):
+        for k in model.phase(mi).burning:
+            first_burn.setdefault(k, j)
+
+    def hook(j: int, p_ext: ca.MX, starts: list) -> ca.MX:
+        mi = phase_index[j]
+        ph = scn.mission.phases[mi]
+        p = p_ext[: L.size]
+        p[L.ph("throttle")] = ph.throttle
+        p[L.ph("t_start_s")] = starts[j]
+        for c, name in enumerate(("hold_x", "hold_y", "hold_z")):
+            p[L.ph(name)] = hold[j][c]
+        if ph.attitude.law == "kick":
+            kick = p_ext[kick_slot[mi]] if mi in kick_slot else math.radians(ph.attitude.kick_deg)
+            p[L.ph("kick_rad")] = kick
+            p[L.ph("kick_rate_rad_s")] = math.radians(ph.attitude.rate_deg_s)
+        for k, jb in first_burn.items():
+            if jb <= j:
+                p[L.e(k, "t_ignition_s")] = starts[jb]
+        return p
+
+    return hook
+
+
+def _hold_axes(res: SimulationResult, phase_index: list[int]) -> list[np.ndarray]:
+    cols = [NAMES.index(c) for c in ("b_I_x", "b_I_y", "b_I_z")]
+    out = []
+    for mi in phase_index:
+        prev = np.nonzero(res.phase_index == mi - 1)[0]
+        out.append(res.outputs[prev[-1], cols] if mi > 0 and len(prev) else np.array([1.0, 0, 0]))
+    return out
+
+
+def _state_lower_bounds(model: VehicleModel, mi: int) -> np.ndarray:
+    """Propellant >= 0 for burning elements only, with a small margin so that a burnout
+    equality (propellant = 0) is not also an active bound (a degenerate pair for IPOPT)."""
+    lb = np.full(model.n_states, -np.inf)
+    prop = model.initial_propellant()
+    for k in model.phase(mi).burning:
+        lb[N_KINEMATIC + k] = -1e-3 * max(prop[k], 1.0)
+    return lb
+
+
+def _intervals(opt: Optimization, mph, g: Guess, ctrl: bool) -> int:
+    """Enough intervals that none spans more than 30 s powered or 150 s unpowered."""
+    T = float(g.t[-1] - g.t[0])
+    longest = 30.0 if mph.burning else 150.0
+    base = opt.transcription.intervals if ctrl else 2
+    return max(base, math.ceil(T / longest))
+
+
+def _kick_limit(mph, guess: SimulationResult, mi: int) -> float:
+    """The kick cannot exceed rate x duration of its phase (the law saturates there)."""
+    sel = guess.time_s[guess.phase_index == mi]
+    T = float(sel[-1] - sel[0]) if len(sel) else 0.0
+    cap = math.radians(mph.attitude.rate_deg_s) * T if mph.end.condition.kind == "time" else math.inf
+    return min(math.radians(45), cap) if cap > 0 else math.radians(45)
+
+
+def build_problem(scn: Scenario, guess: SimulationResult | None = None) -> LauncherProblem:
+    """The OCP of ``scn.optimization`` (defaults apply when the section is absent)."""
+    opt = scn.optimization or Optimization()
+    model = VehicleModel(scn)
+    L = model.layout
+    guess = guess if guess is not None else Simulator(scn, compiled=False).run()
+    if guess.status != "completed":
+        raise ValueError(f"mission: the nominal program does not complete ({guess.status}); "
+                         "the initial guess needs a trajectory through every phase")
+    inj = injection_phase(scn)
+    phase_index = list(range(inj + 1))
+    x_scale, t_scale = _scales(scn, model)
+    p_nom = guess.params.copy()
+    free, kick_slot, extra = [], {}, []
+    az = math.radians(scn.mission.launch_azimuth_deg)
+    phases, controlled, chans, boundary = [], [], [], []
+    for j, mi in enumerate(phase_index):
+        mph = scn.mission.phases[mi]
+        fr = _freedom(opt, mph.name)
+        ctrl = _is_controlled(scn, mi, fr)
+        if mph.attitude.law == "kick" and fr.free_kick:
+            kick_slot[mi] = L.size + len(extra)
+            ub = _kick_limit(mph, guess, mi)
+            extra.append(min(math.radians(mph.attitude.kick_deg), ub))
+            free.append(FreeParameter(f"{mph.name}.kick_rad", kick_slot[mi], math.radians(0.05),
+                                      ub, extra[-1], 0.1))
+        f = controlled_rhs_function(scn, model, mi, ctrl)
+        ch = channels_function(scn, model, mi, ctrl)
+        g = _guess(guess, mi, ctrl, az)
+        bounds, cons = phase_ending(scn, model, opt, fr, mi, j, mi == inj, g, ch)
+        boundary += cons
+        n_int = fr.intervals or _intervals(opt, mph, g, ctrl)
+        x_lb = _state_lower_bounds(model, mi)
+        rate = None
+        if ctrl and fr.pitch_rate_max_deg_s:
+            rate = np.full(2, math.radians(fr.pitch_rate_max_deg_s))
+        u_lb = np.array([-math.pi / 2, az - math.pi]) if ctrl else np.zeros(0)
+        u_ub = np.array([math.pi / 2, az + math.pi]) if ctrl else np.zeros(0)
+        phases.append(Phase(mph.name, f, n_int, bounds, g, x_lb, np.full(model.n_states, np.inf),
+                            u_lb, u_ub, np.ones(2 if ctrl else 0), rate, _path(scn, opt, ch, mi)))
+        controlled.append(ctrl)
+        chans.append(ch)
+    p_ext = np.concatenate([p_nom, extra])
+    if opt.free_launch_azimuth:
+        free.append(FreeParameter("launch_azimuth_rad", L.g("launch_azimuth_rad"), az - 0.5,
+                                  az + 0.5, az, 0.1))
+    if opt.objective == "max_payload":
+        k = model.index(opt.payload_element)
+        m = scn.vehicle.elements[k].dry_mass_kg
+        free.append(FreeParameter("payload_mass_kg", L.e(k, "dry_mass_kg"), opt.payload_min_kg,
+                                  opt.payload_max_kg, m, max(m, 1.0)))
+    boundary += terminal_constraints(scn, opt, model, chans[-1], len(phases) - 1)
+    obj, obj_scale = objective(scn, opt, model)
+    ocp = OCP(phases=phases, x_scale=x_scale, t_scale=t_scale, p_nominal=p_ext, objective=obj,
+              objective_scale=obj_scale, free=free, x_initial=guess.states[0],
+              boundary=boundary,
+              phase_params=_phase_params_hook(scn, model, phase_index,
+                                              _hold_axes(guess, phase_index), kick_slot))
+    return LauncherProblem(scn, ocp, phase_index, controlled, chans, kick_slot, guess, L.size)

@@ -1,0 +1,96 @@
+"""Write an optimal solution back into a scenario, so it can be simulated directly."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from engine.spec import Scenario, scenario_from_dict
+from engine.spec.mission import AnyOf
+
+from .endings import _has_liquid_burnout
+from .problem import LauncherProblem
+from .transcription.base import PhaseSolution
+
+
+def _table(sol: PhaseSolution) -> dict[str, Any]:
+    t = np.asarray(sol.u_t, dtype=float)
+    keep = np.concatenate([[True], np.diff(t) > 1e-9])
+    return {"law": "table", "schedule": "time", "time_reference": "mission",
+            "x": [float(v) for v in t[keep]],
+            "pitch_deg": [float(v) for v in np.degrees(sol.u[keep, 0])],
+            "yaw_deg": [float(v) for v in np.degrees(sol.u[keep, 1])]}
+
+
+def _burnouts(prob: LauncherProblem, mi: int) -> list[dict]:
+    from engine.vehicle.model import VehicleModel
+    from engine.vehicle.propulsion import burn_time
+
+    model = VehicleModel(prob.scenario)
+    return [{"kind": "burnout", "element": model.elements[k].name}
+            for k in model.phase(mi).burning if burn_time(model.elements[k]) is None]
+
+
+def _injection_cutoff(prob: LauncherProblem, sol: PhaseSolution, mi: int, ch_values) -> dict | None:
+    """Cut off on the apsis the final burn moves most (as a guidance cutoff would)."""
+    burnouts = _burnouts(prob, mi)
+    if not burnouts:
+        return None  # a solid motor burns to its end
+    tgt = prob.scenario.mission.target_orbit
+    start, end = ch_values(sol, 0), ch_values(sol, -1)
+    d_rp = abs(end["perigee_alt_m"] - start["perigee_alt_m"])
+    d_ra = abs(end["apogee_alt_m"] - start["apogee_alt_m"])
+    if tgt is None:
+        return {"condition": {"any": [{"kind": "time", "value": float(sol.t[-1] - sol.t[0])}] + burnouts}}
+    leaf = ({"kind": "apogee_altitude", "value": tgt.apogee_alt_m} if d_ra >= d_rp
+            else {"kind": "perigee_altitude", "value": tgt.perigee_alt_m})
+    return {"condition": {"any": [leaf] + burnouts}}
+
+
+def optimal_scenario(prob: LauncherProblem, phases: list[PhaseSolution], p_ext: np.ndarray,
+                     ch_values) -> Scenario:
+    """The scenario with the optimal program, kick, durations, payload and azimuth."""
+    scn = prob.scenario
+    data = scn.model_dump(mode="json")
+    L = prob.n_layout
+    for j, mi in enumerate(prob.phase_index):
+        ph, sol, out = scn.mission.phases[mi], phases[j], data["mission"]["phases"][mi]
+        if mi in prob.kick_slot:
+            out["attitude"]["kick_deg"] = math.degrees(float(p_ext[prob.kick_slot[mi]]))
+        if prob.controlled[j]:
+            out["attitude"] = _table(sol)
+        duration = float(sol.t[-1] - sol.t[0])
+        cond = ph.end.condition
+        if mi == prob.phase_index[-1]:
+            cut = _injection_cutoff(prob, sol, mi, ch_values)
+            if cut is not None:
+                out["end"] = cut
+        elif isinstance(cond, AnyOf) and _has_liquid_burnout(_model(prob), cond):
+            out["end"] = {"condition": {"any": [{"kind": "time", "value": duration}] + _burnouts(prob, mi)}}
+        elif getattr(cond, "kind", None) == "time":
+            out["end"] = {"condition": {"kind": "time", "value": duration},
+                          "backup_time_s": ph.end.backup_time_s}
+    _write_parameters(prob, data, p_ext[:L])
+    return scenario_from_dict(data)
+
+
+def _model(prob: LauncherProblem):
+    from engine.vehicle.model import VehicleModel
+
+    return VehicleModel(prob.scenario)
+
+
+def _write_parameters(prob: LauncherProblem, data: dict, p: np.ndarray) -> None:
+    from engine.vehicle.model import VehicleModel
+
+    scn = prob.scenario
+    model = VehicleModel(scn)
+    lay = model.layout
+    data["mission"]["launch_azimuth_deg"] = math.degrees(float(p[lay.g("launch_azimuth_rad")]))
+    opt = scn.optimization
+    if opt is not None and opt.objective == "max_payload":
+        k = model.index(opt.payload_element)
+        el = scn.vehicle.elements[k]
+        data["vehicle"]["elements"][k]["dry_mass_kg"] = float(p[lay.e(k, "dry_mass_kg")]) / el.count

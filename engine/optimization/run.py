@@ -1,0 +1,117 @@
+"""``optimize(scenario)``: build the problem, transcribe, solve with IPOPT, re-simulate."""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+from engine.simulation.channels import NAMES
+from engine.simulation.run import Simulator
+from engine.spec import Scenario
+from engine.spec.optimization import Optimization
+from engine.vehicle.model import VehicleModel
+
+from . import transcription as tr
+from .problem import LauncherProblem, build_problem
+from .program import optimal_scenario
+from .result import OptimizationResult
+from .solve import solve
+
+log = logging.getLogger(__name__)
+
+_DEFECTS = ("collocation", "continuity", "linkage", "initial_state", "control_rate")
+
+
+def _constraint_table(built, wopt: np.ndarray, report) -> list[dict]:
+    """Boundary and path constraints: worst value, bounds, active or not."""
+    import casadi as ca
+
+    nlp = built.nlp
+    arrays = nlp.arrays()
+    g = np.array(ca.Function("g", [ca.vertcat(*nlp.w)], [ca.vertcat(*nlp.g)])(wopt)).ravel()
+    rows = []
+    for b in nlp.blocks:
+        if b.name.split(".")[-1].startswith(_DEFECTS) or b.name.endswith(_DEFECTS):
+            continue
+        sl = slice(b.start, b.stop)
+        val, lb, ub = g[sl] * b.scale, arrays["lbg"][sl] * b.scale, arrays["ubg"][sl] * b.scale
+        margin = np.minimum(val - lb, ub - val)
+        j = int(np.argmin(margin))
+        tol = 1e-6 * max(1.0, abs(lb[j]) if np.isfinite(lb[j]) else abs(ub[j]))
+        rows.append({"name": b.name, "value": float(val[j]),
+                     "lower": float(lb[j]) if np.isfinite(lb[j]) else None,
+                     "upper": float(ub[j]) if np.isfinite(ub[j]) else None,
+                     "active": bool(margin[j] <= tol), "satisfied": bool(margin[j] >= -10 * tol)})
+    return rows
+
+
+def _parameters(prob: LauncherProblem, phases, p_ext: np.ndarray) -> dict[str, float]:
+    model = VehicleModel(prob.scenario)
+    L = model.layout
+    out = {f"{prob.scenario.mission.phases[mi].name}.kick_deg": math.degrees(float(p_ext[s]))
+           for mi, s in prob.kick_slot.items()}
+    out["launch_azimuth_deg"] = math.degrees(float(p_ext[L.g("launch_azimuth_rad")]))
+    for sol in phases:
+        out[f"{sol.name}.duration_s"] = float(sol.t[-1] - sol.t[0])
+    opt = prob.scenario.optimization
+    if opt is not None and opt.objective == "max_payload":
+        k = model.index(opt.payload_element)
+        out["payload_mass_kg"] = float(p_ext[L.e(k, "dry_mass_kg")])
+    return out
+
+
+def _channel_reader(prob: LauncherProblem, p_of_phase):
+    def values(sol, idx):
+        j = [s.name for s in prob_phases].index(sol.name)
+        u = sol.u[idx] if sol.u.shape[1] else np.zeros(0)
+        y = np.array(prob.channels[j](sol.t[idx], sol.x[idx], u, p_of_phase[j])).ravel()
+        return dict(zip(NAMES, y, strict=True))
+
+    prob_phases = p_of_phase.phases
+    return values
+
+
+def optimize(scenario: Scenario, *, method: str | None = None, progress: Callable | None = None,
+             should_cancel: Callable | None = None, resimulate: bool = True) -> OptimizationResult:
+    """Optimize the scenario's ascent; the result holds the optimal scenario re-simulated."""
+    t_start = time.perf_counter()
+    opt = scenario.optimization or Optimization()
+    prob = build_problem(scenario)
+    setting = opt.transcription
+    method = method or setting.method
+    trans = tr.make(method, **({"degree": setting.degree} if method == "collocation"
+                               else {"steps": setting.steps}))
+    built = trans.build(prob.ocp)
+    setup = time.perf_counter() - t_start
+    wopt, report = solve(built, opt.ipopt, progress, should_cancel, setup_s=setup)
+    phases = built.phases(wopt)
+    p_ext = built.params(wopt)
+    p_phase = _PhaseParams(prob, built, wopt, phases)
+    optimal = optimal_scenario(prob, phases, p_ext, _channel_reader(prob, p_phase))
+    res = OptimizationResult(
+        report=report, phases=phases, phase_index=prob.phase_index, controlled=prob.controlled,
+        parameters=_parameters(prob, phases, p_ext), constraints=_constraint_table(built, wopt, report),
+        optimal=optimal, input_scenario=scenario, transcription=method)
+    if resimulate:
+        res.trajectory = Simulator(optimal, compiled=False).run()
+    if progress is not None:
+        progress(1.0, f"optimization {report.status}")
+    return res
+
+
+class _PhaseParams(list):
+    """Numeric p of each OCP phase at the solution (for evaluating channels)."""
+
+    def __init__(self, prob: LauncherProblem, built, wopt, phases):
+        import casadi as ca
+
+        super().__init__()
+        self.phases = phases
+        p_ext = ca.DM(built.params(wopt))
+        starts = [ca.DM(s.t[0]) for s in phases]
+        for j in range(len(phases)):
+            self.append(np.array(prob.ocp.params(j, p_ext, starts[: j + 1])).ravel())

@@ -1,0 +1,159 @@
+"""What transcriptions share: scaled decision variables, constraint blocks, the NLP."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import casadi as ca
+import numpy as np
+
+from ..ocp import OCP, Endpoint
+
+
+@dataclass
+class Block:
+    """A named run of constraints in g, for reporting violations by name."""
+
+    name: str
+    start: int
+    stop: int
+    scale: np.ndarray
+
+
+@dataclass
+class NLP:
+    """Decision variables (scaled), constraints (scaled), objective and their bounds."""
+
+    w: list = field(default_factory=list)
+    lbw: list = field(default_factory=list)
+    ubw: list = field(default_factory=list)
+    w0: list = field(default_factory=list)
+    g: list = field(default_factory=list)
+    lbg: list = field(default_factory=list)
+    ubg: list = field(default_factory=list)
+    blocks: list[Block] = field(default_factory=list)
+    f: ca.MX | None = None
+    _n_w: int = 0
+    _n_g: int = 0
+
+    def var(self, name: str, n: int, lb, ub, guess, scale) -> tuple[ca.MX, slice]:
+        """A variable of n entries, stored scaled: value = scale * w. Returns (value, slice)."""
+        scale = np.broadcast_to(np.asarray(scale, dtype=float), (n,)).copy()
+        sym = ca.MX.sym(name, n)
+        self.w.append(sym)
+        self.lbw.append(np.broadcast_to(lb, (n,)) / scale)
+        self.ubw.append(np.broadcast_to(ub, (n,)) / scale)
+        self.w0.append(np.broadcast_to(guess, (n,)) / scale)
+        sl = slice(self._n_w, self._n_w + n)
+        self._n_w += n
+        return sym * scale, sl
+
+    def con(self, name: str, expr: ca.MX, lb, ub, scale=1.0) -> None:
+        """Constraint lb <= expr <= ub, stored divided by scale."""
+        n = expr.numel()
+        expr = ca.vec(expr)
+        scale = np.broadcast_to(np.asarray(scale, dtype=float), (n,)).copy()
+        self.g.append(expr / scale)
+        self.lbg.append(np.broadcast_to(lb, (n,)) / scale)
+        self.ubg.append(np.broadcast_to(ub, (n,)) / scale)
+        self.blocks.append(Block(name, self._n_g, self._n_g + n, scale))
+        self._n_g += n
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        cat = lambda parts: np.concatenate([np.ravel(p) for p in parts]) if parts else np.zeros(0)  # noqa: E731
+        return {"lbx": cat(self.lbw), "ubx": cat(self.ubw), "x0": cat(self.w0),
+                "lbg": cat(self.lbg), "ubg": cat(self.ubg)}
+
+
+@dataclass
+class PhaseSolution:
+    """Numeric solution of one phase on its transcription grid."""
+
+    name: str
+    t: np.ndarray
+    x: np.ndarray
+    u_t: np.ndarray
+    u: np.ndarray
+
+
+@dataclass
+class Built:
+    """A transcribed problem and the functions that read a solution back."""
+
+    nlp: NLP
+    readers: list
+    p_fn: ca.Function
+    times_fn: ca.Function
+
+    def phases(self, w: np.ndarray) -> list[PhaseSolution]:
+        tt = np.array(self.times_fn(w)).ravel()
+        return [read(w, (tt[2 * i], tt[2 * i + 1])) for i, read in enumerate(self.readers)]
+
+    def params(self, w: np.ndarray) -> np.ndarray:
+        return np.array(self.p_fn(w)).ravel()
+
+
+class Transcription:
+    """Common driver: free parameters, phase times, linkage, boundary constraints, objective."""
+
+    name = "base"
+
+    def build(self, ocp: OCP) -> Built:
+        nlp = NLP()
+        p = ca.MX(ocp.p_nominal)
+        for fp in ocp.free:
+            val, _ = nlp.var(fp.name, 1, fp.lb, fp.ub, fp.guess, fp.scale)
+            p[fp.index] = val
+        t0 = ca.MX(ocp.t_initial)
+        ends: list[Endpoint] = []
+        readers = []
+        times = []
+        starts: list = []
+        for i, ph in enumerate(ocp.phases):
+            lo, hi = ph.duration_bounds
+            guess_T = float(np.clip(ph.guess.t[-1] - ph.guess.t[0], lo, hi))
+            if ph.fixed_duration:
+                T = ca.MX(lo)
+            else:
+                T, _ = nlp.var(f"{ph.name}.duration", 1, lo, hi, guess_T, ocp.t_scale)
+            starts.append(t0)
+            p_i = ocp.params(i, p, starts)
+            end, read = self.phase(nlp, ocp, i, t0, T, p_i)
+            if i == 0 and ocp.x_initial is not None:
+                nlp.con(f"{ph.name}.initial_state", end.x0 - ocp.x_initial, 0, 0, ocp.x_scale)
+            if i > 0:
+                nlp.con(f"{ph.name}.linkage", end.x0 - ends[-1].xf, 0, 0, ocp.x_scale)
+            ends.append(end)
+            readers.append(read)
+            times += [t0, t0 + T]
+            t0 = t0 + T
+        for bc in ocp.boundary:
+            nlp.con(bc.name, bc.expr(ends, p), bc.lb, bc.ub, bc.scale)
+        nlp.f = ocp.objective(ends, p) / ocp.objective_scale
+        w = ca.vertcat(*nlp.w)
+        return Built(nlp, readers, ca.Function("p_of_w", [w], [p]),
+                     ca.Function("times_of_w", [w], [ca.vertcat(*times)]))
+
+    def phase(self, nlp: NLP, ocp: OCP, i: int, t0, T, p) -> tuple[Endpoint, callable]:
+        raise NotImplementedError
+
+
+def path_constraints(nlp: NLP, ph, t, X, U, p) -> None:
+    """Path constraints of a phase at the given node times/states/controls (columns)."""
+    n = X.shape[1]
+    for pc in ph.path:
+        g = pc.fn.map(n)(t, X, U, ca.repmat(p, 1, n))
+        nlp.con(f"{ph.name}.{pc.name}", g, np.tile(pc.lb, n), np.tile(pc.ub, n), np.tile(pc.scale, n))
+
+
+def rate_constraints(nlp: NLP, ph, t, U) -> None:
+    """|du/dt| <= rate between consecutive control nodes."""
+    if ph.u_rate_max is None or U.shape[1] < 2:
+        return
+    du = U[:, 1:] - U[:, :-1]
+    dt = t[1:] - t[:-1]
+    for j, rate in enumerate(ph.u_rate_max):
+        if np.isfinite(rate):
+            lim = rate * dt
+            nlp.con(f"{ph.name}.control_rate[{j}]", ca.vertcat(du[j, :] - lim, -du[j, :] - lim).T,
+                    -np.inf, 0, float(np.mean(ph.u_scale)))

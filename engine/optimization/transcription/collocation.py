@@ -1,0 +1,69 @@
+"""Legendre-Gauss-Radau collocation (Garg et al., Automatica 46, 2010; Biegler, Nonlinear
+Programming, SIAM 2010, ch. 10): per interval, a degree-d polynomial through the interval start
+and d Radau points, the last of which is the next interval's start."""
+
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+
+from ..ocp import OCP, Endpoint
+from .base import NLP, PhaseSolution, Transcription, path_constraints, rate_constraints
+
+
+def radau_matrices(d: int) -> tuple[np.ndarray, np.ndarray]:
+    """Points tau (0 and d Radau points on (0, 1]) and C[r, j] = dL_r/dtau at tau_j."""
+    tau = np.append(0.0, ca.collocation_points(d, "radau"))
+    C = np.zeros((d + 1, d + 1))
+    for r in range(d + 1):
+        coeff = np.poly1d([1.0])
+        for s in range(d + 1):
+            if s != r:
+                coeff *= np.poly1d([1.0, -tau[s]]) / (tau[r] - tau[s])
+        der = np.polyder(coeff)
+        for j in range(d + 1):
+            C[r, j] = der(tau[j])
+    return tau, C
+
+
+class RadauCollocation(Transcription):
+    """Radau collocation with ``degree`` points per interval; controls at the Radau points."""
+
+    name = "collocation"
+
+    def __init__(self, degree: int = 3):
+        self.degree = degree
+        self.tau, self.C = radau_matrices(degree)
+
+    def phase(self, nlp: NLP, ocp: OCP, i: int, t0, T, p) -> tuple[Endpoint, callable]:
+        ph, d, N = ocp.phases[i], self.degree, ocp.phases[i].n_intervals
+        frac = np.concatenate([[0.0]] + [(k + self.tau[1:]) / N for k in range(N)])
+        t_guess = ph.guess.t[0] + frac * (ph.guess.t[-1] - ph.guess.t[0])
+        xg, ug = ph.guess.at(t_guess)
+        X, xs = nlp.var(f"{ph.name}.x", ph.nx * len(frac), np.tile(ph.x_lb, len(frac)),
+                        np.tile(ph.x_ub, len(frac)), xg.ravel(), np.tile(ocp.x_scale, len(frac)))
+        X = ca.reshape(X, ph.nx, len(frac))
+        n_u = N * d
+        U, us = nlp.var(f"{ph.name}.u", ph.nu * n_u, np.tile(ph.u_lb, n_u), np.tile(ph.u_ub, n_u),
+                        ug[1:].ravel(), np.tile(ph.u_scale, n_u))
+        U = ca.reshape(U, ph.nu, n_u)
+        t = t0 + T * ca.DM(frac).T
+        tc = t[1:]
+        F = ph.dynamics.map(n_u)(tc, X[:, 1:], U, ca.repmat(p, 1, n_u))
+        h = T / N
+        C = ca.DM(self.C)
+        for k in range(N):
+            Xk = X[:, k * d:(k + 1) * d + 1]
+            defect = Xk @ C[:, 1:] - h * F[:, k * d:(k + 1) * d]
+            nlp.con(f"{ph.name}.collocation", defect, 0, 0, np.tile(ocp.x_scale, d))
+        path_constraints(nlp, ph, tc, X[:, 1:], U, p)
+        rate_constraints(nlp, ph, tc, U)
+        end = Endpoint(t0=t0, tf=t0 + T, x0=X[:, 0], xf=X[:, -1], uf=U[:, -1], p=p)
+
+        def read(wopt: np.ndarray, t_num: tuple[float, float]) -> PhaseSolution:
+            xv = (wopt[xs] * np.tile(ocp.x_scale, len(frac))).reshape(len(frac), ph.nx)
+            uv = (wopt[us] * np.tile(ph.u_scale, n_u)).reshape(n_u, ph.nu)
+            tv = t_num[0] + frac * (t_num[1] - t_num[0])
+            return PhaseSolution(ph.name, tv, xv, tv[1:], uv)
+
+        return end, read

@@ -1,0 +1,77 @@
+"""Scenarios over HTTP: create, read, list, versions, diff, validate, delete."""
+
+from __future__ import annotations
+
+from support.scenarios import small
+
+
+def _create(client, m, content=None, name=None):
+    r = client.post("/api/v1/scenarios", json={"name": name, "content": content or small()},
+                    headers=m.headers)
+    assert r.status_code == 201, r.text
+    return r.json()
+
+
+def test_create_read_update_versions_diff(client, member):
+    m = member()
+    s = _create(client, m, name="two-stage")
+    assert s["version"]["number"] == 1 and len(s["version"]["content_hash"]) == 64
+    got = client.get(f"/api/v1/scenarios/{s['id']}", headers=m.headers).json()
+    assert got["content"] == s["content"]
+    changed = small()
+    changed["vehicle"]["elements"][1]["dry_mass_kg"] = 250
+    r = client.put(f"/api/v1/scenarios/{s['id']}", json={"content": changed}, headers=m.headers)
+    assert r.status_code == 200 and r.json()["version"]["number"] == 2
+    vs = client.get(f"/api/v1/scenarios/{s['id']}/versions", headers=m.headers).json()
+    assert [v["number"] for v in vs] == [1, 2]
+    assert vs[0]["content_hash"] != vs[1]["content_hash"]
+    d = client.get(f"/api/v1/scenarios/{s['id']}/diff?a=1&b=2", headers=m.headers).json()
+    assert d["changes"] == [{"path": "vehicle.elements[1].dry_mass_kg", "op": "changed",
+                             "a": 240, "b": 250}]
+    v1 = client.get(f"/api/v1/scenarios/{s['id']}?version=1", headers=m.headers).json()
+    assert v1["content"]["vehicle"]["elements"][1]["dry_mass_kg"] == 240
+
+
+def test_same_content_keeps_version(client, member):
+    m = member()
+    s = _create(client, m)
+    r = client.put(f"/api/v1/scenarios/{s['id']}", json={"content": small()}, headers=m.headers)
+    assert r.json()["version"]["number"] == 1
+
+
+def test_list_filter_and_paginate(client, member):
+    m = member()
+    for name in ("alpha one", "alpha two", "beta"):
+        _create(client, m, name=name)
+    page = client.get("/api/v1/scenarios?q=ALPHA&limit=1", headers=m.headers).json()
+    assert page["total"] == 2 and len(page["items"]) == 1
+    page2 = client.get("/api/v1/scenarios?q=alpha&limit=1&offset=1", headers=m.headers).json()
+    assert page2["items"][0]["id"] != page["items"][0]["id"]
+    assert client.get("/api/v1/scenarios", headers=m.headers).json()["total"] == 3
+
+
+def test_delete_hides(client, member):
+    m = member()
+    s = _create(client, m)
+    assert client.delete(f"/api/v1/scenarios/{s['id']}", headers=m.headers).status_code == 204
+    assert client.get(f"/api/v1/scenarios/{s['id']}", headers=m.headers).status_code == 404
+
+
+def test_validate_without_saving(client, member):
+    m = member()
+    bad = small()
+    bad["vehicle"]["elements"][1]["engines"][0]["isp_vac_s"] = 0
+    r = client.post("/api/v1/scenarios/validate", json=bad, headers=m.headers)
+    assert r.status_code == 200
+    body = r.json()
+    assert body["valid"] is False
+    assert {"path": "vehicle.elements[1].engines[0].isp_vac_s", "message": "must be > 0"} in \
+        body["errors"]
+    ok = client.post("/api/v1/scenarios/validate", json=small(), headers=m.headers).json()
+    assert ok["valid"] is True
+    assert client.get("/api/v1/scenarios", headers=m.headers).json()["total"] == 0
+
+
+def test_schema(client):
+    schema = client.get("/api/v1/schema").json()
+    assert "properties" in schema and "vehicle" in schema["properties"]

@@ -1,0 +1,30 @@
+"""Scenario JSON for the service tests."""
+
+from __future__ import annotations
+
+import copy
+import json
+from functools import lru_cache
+from pathlib import Path
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+
+
+@lru_cache(maxsize=4)
+def _example(name: str) -> str:
+    return (EXAMPLES / name).read_text()
+
+
+def small(**simulation) -> dict:
+    """The two-stage example (interpreted step functions unless told otherwise)."""
+    data = json.loads(_example("small_launcher_2stage.json"))
+    data["simulation"] = {"compiled": False, **simulation}
+    return data
+
+
+def long_running(coast_s: float = 4000.0) -> dict:
+    """The example with a long final coast on a tiny step: a few seconds of real work."""
+    data = small(max_step_s=0.01, output_step_s=5.0)
+    data["mission"]["phases"][-1]["end"]["condition"]["value"] = coast_s
+    data["mission"]["max_duration_s"] = 20000
+    return copy.deepcopy(data)

@@ -1,0 +1,50 @@
+"""Worker fixtures: settings per broker (filesystem + SQLite, Redis + PostgreSQL)."""
+
+from __future__ import annotations
+
+import secrets
+
+import pytest
+
+from app.db import make_engine
+from app.migrate import upgrade
+from app.settings import Settings
+
+
+def _settings(tmp_path, database_url: str, broker_url: str) -> Settings:
+    return Settings(var_dir=tmp_path / "var", database_url=database_url, broker_url=broker_url,
+                    queue=f"ascent-test-{secrets.token_hex(4)}", heartbeat_interval_s=0.3,
+                    heartbeat_timeout_s=5.0, reaper_interval_s=1.0, max_attempts=3,
+                    job_time_limit_s=300)
+
+
+@pytest.fixture
+def fs_settings(tmp_path):
+    s = _settings(tmp_path, f"sqlite:///{tmp_path / 'ascent.db'}", "filesystem://")
+    upgrade(s.database_url)
+    return s
+
+
+@pytest.fixture
+def redis_settings(tmp_path, redis_url, postgres_url):
+    upgrade(postgres_url)
+    return _settings(tmp_path, postgres_url, redis_url)
+
+
+@pytest.fixture(params=["filesystem", "redis"])
+def broker_settings(request):
+    return request.getfixturevalue("fs_settings" if request.param == "filesystem"
+                                   else "redis_settings")
+
+
+@pytest.fixture
+def engine_of():
+    engines = []
+
+    def make(settings):
+        engines.append(make_engine(settings.database_url))
+        return engines[-1]
+
+    yield make
+    for e in engines:
+        e.dispose()

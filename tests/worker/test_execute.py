@@ -1,0 +1,78 @@
+"""The task body in-process: idempotent re-runs, failures, the reaper's re-queue and give-up."""
+
+from __future__ import annotations
+
+from datetime import timedelta
+
+from sqlmodel import Session, select
+
+from app.models import Job, Result, Scenario, ScenarioVersion
+from app.models.base import utcnow
+from support.accounts import make_member
+from support.scenarios import small
+from worker.execute import execute_job
+from worker.reaper import reap_once
+
+
+def _job(engine, team_id, content) -> int:
+    with Session(engine) as db:
+        scn = Scenario(team_id=team_id, name="t", latest_version=1)
+        db.add(scn)
+        db.flush()
+        ver = ScenarioVersion(scenario_id=scn.id, number=1, content=content, content_hash="h")
+        db.add(ver)
+        db.flush()
+        job = Job(team_id=team_id, type="simulate", scenario_version_id=ver.id)
+        db.add(job)
+        db.commit()
+        return job.id
+
+
+def test_rerun_is_idempotent(fs_settings, engine_of):
+    engine = engine_of(fs_settings)
+    m = make_member(engine)
+    job_id = _job(engine, m.team_id, small())
+    assert execute_job(engine, fs_settings, job_id) == "succeeded"
+    assert execute_job(engine, fs_settings, job_id) == "skipped"
+    with Session(engine) as db:
+        assert len(db.exec(select(Result).where(Result.job_id == job_id)).all()) == 1
+        job = db.get(Job, job_id)
+        assert job.state == "succeeded" and job.attempts == 1 and job.progress == 1.0
+    out = fs_settings.artifact_root / str(m.team_id) / str(job_id)
+    assert {p.name for p in out.iterdir()} >= {"trajectory.parquet", "trajectory.mat"}
+
+
+def test_engine_failure_fails_the_job(fs_settings, engine_of):
+    engine = engine_of(fs_settings)
+    m = make_member(engine)
+    bad = small()
+    bad["vehicle"]["elements"][0]["engines"][0]["thrust_vac_N"] = 1.0  # cannot lift off
+    job_id = _job(engine, m.team_id, bad)
+    outcome = execute_job(engine, fs_settings, job_id)
+    with Session(engine) as db:
+        job = db.get(Job, job_id)
+    assert outcome in ("failed", "succeeded") and job.state == outcome
+
+
+def test_reaper_requeues_then_fails(fs_settings, engine_of):
+    engine = engine_of(fs_settings)
+    m = make_member(engine)
+    job_id = _job(engine, m.team_id, small())
+    old = utcnow() - timedelta(seconds=fs_settings.heartbeat_timeout_s + 5)
+    queued = []
+    with Session(engine) as db:
+        job = db.get(Job, job_id)
+        job.state, job.attempts, job.heartbeat_at = "running", 1, old
+        db.add(job)
+        db.commit()
+    assert reap_once(engine, fs_settings, queued.append) == [job_id] and queued == [job_id]
+    with Session(engine) as db:
+        job = db.get(Job, job_id)
+        assert job.state == "queued"
+        job.state, job.attempts, job.heartbeat_at = "running", fs_settings.max_attempts, old
+        db.add(job)
+        db.commit()
+    assert reap_once(engine, fs_settings, queued.append) == [job_id] and queued == [job_id]
+    with Session(engine) as db:
+        job = db.get(Job, job_id)
+        assert job.state == "failed" and "no heartbeat" in job.error

@@ -1,0 +1,80 @@
+"""Run one job: claim it, run the engine adapter, store the result once, set the state."""
+
+from __future__ import annotations
+
+import logging
+import traceback
+
+from sqlalchemy.engine import Engine
+from sqlalchemy.exc import IntegrityError
+from sqlmodel import Session, select
+
+from app.models import TERMINAL_STATES, Artifact, Job, JobState, Result, ScenarioVersion
+from app.services.artifacts import ArtifactStore
+from app.settings import Settings
+from worker import lifecycle
+from worker.monitor import LostOwnership, Monitor
+from worker.runners import RunOutput, runner_for
+
+log = logging.getLogger(__name__)
+
+
+def execute_job(engine: Engine, settings: Settings, job_id: int) -> str:
+    """Idempotent: a terminal or foreign-owned job is skipped. Returns what happened."""
+    with Session(engine) as db:
+        job = db.get(Job, job_id)
+        if job is None:
+            return "missing"
+        if job.state in TERMINAL_STATES:
+            return "skipped"
+    if lifecycle.cancel_if_queued(engine, job_id):
+        return "cancelled"
+    attempt = lifecycle.claim(engine, job_id, settings.heartbeat_timeout_s, settings.max_attempts)
+    if attempt is None:
+        return "skipped"
+    mon = Monitor(engine, job_id, attempt, settings.heartbeat_interval_s, settings.job_time_limit_s)
+    try:
+        output = _run(engine, settings, job_id, mon)
+    except LostOwnership:
+        log.warning("job %s attempt %s lost ownership; stopping", job_id, attempt)
+        return "lost"
+    except InterruptedError:
+        lifecycle.finish(engine, job_id, attempt, JobState.cancelled, message="cancelled")
+        return "cancelled"
+    except Exception as err:  # an engine failure is the job's outcome, not the worker's
+        log.info("job %s failed: %s", job_id, err)
+        lifecycle.finish(engine, job_id, attempt, JobState.failed, message="failed",
+                         error=f"{type(err).__name__}: {err}\n{traceback.format_exc(limit=5)}")
+        return "failed"
+    _store(engine, settings, job_id, output)
+    lifecycle.finish(engine, job_id, attempt, JobState.succeeded, message="done", progress=1.0)
+    return "succeeded"
+
+
+def _run(engine: Engine, settings: Settings, job_id: int, mon: Monitor) -> RunOutput:
+    with Session(engine) as db:
+        job = db.get(Job, job_id)
+        version = db.get(ScenarioVersion, job.scenario_version_id)
+        content, options, job_type, team_id = version.content, job.options, job.type, job.team_id
+    out_dir = ArtifactStore(settings.artifact_root).job_dir(team_id, job_id)
+    return runner_for(job_type)(content, options, out_dir, progress=mon.progress,
+                                should_cancel=mon.should_cancel)
+
+
+def _store(engine: Engine, settings: Settings, job_id: int, output: RunOutput) -> None:
+    """Insert the result and its artifacts exactly once (``results.job_id`` is unique)."""
+    store = ArtifactStore(settings.artifact_root)
+    files = [store.record(path, kind) for path, kind in output.files]
+    try:
+        with Session(engine) as db:
+            if db.exec(select(Result.id).where(Result.job_id == job_id)).first() is not None:
+                return
+            result = Result(job_id=job_id, summary=output.summary, verdicts=output.verdicts)
+            db.add(result)
+            db.flush()
+            for f in files:
+                db.add(Artifact(result_id=result.id, name=f.name, kind=f.kind, path=f.path,
+                                sha256=f.sha256, size=f.size))
+            db.commit()
+    except IntegrityError:
+        log.info("result of job %s already stored", job_id)

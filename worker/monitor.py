@@ -1,0 +1,58 @@
+"""Progress and cancel callbacks for the engine, throttled, backed by the job row."""
+
+from __future__ import annotations
+
+import time
+
+from sqlalchemy.engine import Engine
+from sqlmodel import Session, select
+
+from app.models import Job
+from worker import lifecycle
+
+
+class LostOwnership(InterruptedError):
+    """The job was re-queued or finished elsewhere while this attempt ran."""
+
+
+class JobTimeLimit(TimeoutError):
+    pass
+
+
+class Monitor:
+    """``progress(fraction, message)`` writes at most ``1/interval`` times per second;
+    ``should_cancel()`` heartbeats and reads ``cancel_requested`` at the same rate, and raises
+    when the attempt lost the job or ran past the job time limit."""
+
+    def __init__(self, engine: Engine, job_id: int, attempt: int, interval_s: float,
+                 time_limit_s: float, clock=time.monotonic):
+        self.engine, self.job_id, self.attempt = engine, job_id, attempt
+        self.interval_s, self.clock = interval_s, clock
+        self.deadline = clock() + time_limit_s
+        self._last_progress = -float("inf")
+        self._last_check = clock()
+        self._cancel = False
+
+    def progress(self, fraction: float, message: str = "") -> None:
+        now = self.clock()
+        if now - self._last_progress < self.interval_s and fraction < 1.0:
+            return
+        self._last_progress = now
+        frac = min(max(float(fraction), 0.0), 1.0)
+        if not lifecycle.beat(self.engine, self.job_id, self.attempt, progress=frac,
+                              message=str(message)[:500]):
+            raise LostOwnership("job no longer owned by this attempt")
+
+    def should_cancel(self) -> bool:
+        now = self.clock()
+        if now > self.deadline:
+            raise JobTimeLimit("job time limit exceeded")
+        if now - self._last_check < self.interval_s:
+            return self._cancel
+        self._last_check = now
+        if not lifecycle.beat(self.engine, self.job_id, self.attempt):
+            raise LostOwnership("job no longer owned by this attempt")
+        with Session(self.engine) as db:
+            self._cancel = bool(db.exec(select(Job.cancel_requested)
+                                        .where(Job.id == self.job_id)).one())
+        return self._cancel

@@ -1,0 +1,39 @@
+"""The simulate job: 3-DoF simulation, written as Parquet, CSV, MATLAB .mat and summary.json."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import scipy.io
+
+from engine.simulation.run import simulate
+from engine.spec import scenario_from_dict
+from worker.runners import RunOutput
+
+
+def _mat_name(name: str) -> str:
+    out = "".join(c if c.isalnum() or c == "_" else "_" for c in name)
+    return out if out[:1].isalpha() else f"x_{out}"
+
+
+def write_mat(series: dict[str, np.ndarray], units: dict[str, str], path: Path) -> Path:
+    """A .mat file with one variable per channel and a ``units`` struct."""
+    data: dict[str, Any] = {_mat_name(k): np.asarray(v, dtype=float) for k, v in series.items()}
+    data["units"] = {_mat_name(k): units.get(k, "") for k in series}
+    scipy.io.savemat(path, data, do_compression=True)
+    return path
+
+
+def run(content: dict[str, Any], options: dict[str, Any], out_dir: Path, *, progress,
+        should_cancel) -> RunOutput:
+    scn = scenario_from_dict(content)
+    res = simulate(scn, progress=progress, should_cancel=should_cancel)
+    paths = res.save(out_dir)
+    mat = write_mat(res.series(), res.units, out_dir / "trajectory.mat")
+    summary = json.loads(paths["summary"].read_text())
+    files = [(paths["parquet"], "timeseries"), (paths["csv"], "timeseries"), (mat, "timeseries"),
+             (paths["summary"], "summary")]
+    return RunOutput(summary=summary, verdicts=[], files=files)

@@ -1,0 +1,50 @@
+"""Celery tasks: thin adapters around ``worker.execute``. Registered on an app by ``register``."""
+
+from __future__ import annotations
+
+import logging
+import os
+from functools import lru_cache
+
+from celery import Celery
+from celery.signals import worker_ready, worker_shutdown
+
+from app.db import make_engine
+from app.settings import Settings
+from worker.celery_app import RUN_JOB
+
+log = logging.getLogger(__name__)
+
+
+@lru_cache(maxsize=4)
+def _engine(url: str, pid: int):
+    """One SQL engine per process (a forked child must not reuse its parent's connections)."""
+    return make_engine(url)
+
+
+def register(app: Celery, settings: Settings) -> None:
+    @app.task(name=RUN_JOB, ignore_result=True)
+    def run_job(job_id: int) -> str:
+        from worker.execute import execute_job
+
+        outcome = execute_job(_engine(settings.database_url, os.getpid()), settings, int(job_id))
+        log.info("job %s: %s", job_id, outcome)
+        return outcome
+
+    stops = []
+
+    def _start(**_kw) -> None:
+        from worker.reaper import start_reaper_thread
+
+        def enqueue(job_id: int) -> None:
+            app.send_task(RUN_JOB, args=[job_id], queue=settings.queue)
+
+        stops.append(start_reaper_thread(_engine(settings.database_url, os.getpid()), settings,
+                                         enqueue))
+
+    def _stop(**_kw) -> None:
+        for stop in stops:
+            stop.set()
+
+    worker_ready.connect(_start, weak=False)
+    worker_shutdown.connect(_stop, weak=False)
