@@ -14,7 +14,9 @@ Element entries (per element, all units of a booster group together):
     2 vacuum Isp (s), 3 total nozzle exit area (m^2), 4 ignition time (s, mission time)
 Phase entries (set by the simulator at each phase start):
     0 throttle (1), 1 phase start time (s), 2-4 held body axis in I (unit vector),
-    5 kick angle (rad), 6 kick rate (rad/s)
+    5 kick angle (rad), 6 kick rate (rad/s), 7 pitch bias and 8 yaw bias added to attitude
+    tables (rad), 9 shift added to a phase-duration end condition (s); 7-9 are corrections
+    (re-targeting, dispersions) and are 0 unless a caller sets them
 """
 
 from __future__ import annotations
@@ -28,7 +30,10 @@ GLOBAL_NAMES = (
     "launch_lat_rad", "launch_lon_rad", "launch_alt_m", "launch_azimuth_rad",
 )
 ELEMENT_NAMES = ("dry_mass_kg", "thrust_mult", "isp_vac_s", "exit_area_m2", "t_ignition_s")
-PHASE_NAMES = ("throttle", "t_start_s", "hold_x", "hold_y", "hold_z", "kick_rad", "kick_rate_rad_s")
+PHASE_NAMES = (
+    "throttle", "t_start_s", "hold_x", "hold_y", "hold_z", "kick_rad", "kick_rate_rad_s",
+    "pitch_bias_rad", "yaw_bias_rad", "time_shift_s",
+)
 
 N_GLOBAL = len(GLOBAL_NAMES)
 N_ELEMENT = len(ELEMENT_NAMES)

@@ -69,7 +69,7 @@ def attitude_law(scn: Scenario, model: VehicleModel, phase_index: int, t, x, p, 
         else:
             s = x[6]
         pitch, yaw = _table_angles(law, s, az)
-        b = axis_from_angles(c_il, pitch, yaw)
+        b = axis_from_angles(c_il, pitch + p[L.ph("pitch_bias_rad")], yaw + p[L.ph("yaw_bias_rad")])
     else:  # hold, coast
         b = hold / ca.sqrt(ca.dot(hold, hold) + 1e-30)
     return ca.vertcat(b, throttle)

@@ -1,7 +1,7 @@
 """How each phase ends in the OCP: fixed or free duration, and end-point constraints.
 
 Mission end conditions become equalities at the phase end (altitude = value, propellant = 0,
-radial velocity = 0, ...). A cutoff that races a burnout ('any' with a liquid burnout) becomes a
+...). A coast to apoapsis becomes a free coast length. A cutoff that races a burnout ('any' with a liquid burnout) becomes a
 free duration bounded by the propellant, as does the injection phase, whose end is given by the
 terminal targets instead. Back-up timers play no part in the optimum.
 """
@@ -35,8 +35,8 @@ def _end_channel(ch: ca.Function, j: int, name: str):
     return lambda ends, p: ch(ends[j].tf, ends[j].xf, ends[j].uf, ends[j].p)[idx]
 
 
-def _leaf(model: VehicleModel, c: Condition, j: int, ch, fixed: list) -> list[BoundaryConstraint]:
-    tag = f"phase[{j}].end.{c.kind}"
+def _leaf(model: VehicleModel, c: Condition, j: int, ch, fixed: list, name: str) -> list[BoundaryConstraint]:
+    tag = f"{name}.end.{c.kind}"
     if c.kind == "time":
         fixed.append(float(c.value))
         return []
@@ -51,7 +51,9 @@ def _leaf(model: VehicleModel, c: Condition, j: int, ch, fixed: list) -> list[Bo
         ign = model.layout.e(k, "t_ignition_s")
         return [BoundaryConstraint(tag, lambda e, p: e[j].tf - e[j].p[ign], bt, bt, 10.0)]
     if c.kind == "apoapsis":
-        return [BoundaryConstraint(tag, _end_channel(ch, j, "radial_velocity_m_s"), 0, 0, 100.0)]
+        # Near-circular orbits make the apoapsis ill-conditioned; the optimizer picks the coast
+        # length freely instead (the optimum burns near the apsis anyway).
+        return []
     name, scale = _CHANNEL[c.kind]
     return [BoundaryConstraint(tag, _end_channel(ch, j, name), c.value, c.value, scale)]
 
@@ -63,16 +65,16 @@ def _has_liquid_burnout(model: VehicleModel, c) -> bool:
     return any(_has_liquid_burnout(model, k) for k in kids)
 
 
-def _condition(model: VehicleModel, c, j: int, ch, fixed: list) -> list[BoundaryConstraint]:
+def _condition(model: VehicleModel, c, j: int, ch, fixed: list, name: str) -> list[BoundaryConstraint]:
     if isinstance(c, Condition):
-        return _leaf(model, c, j, ch, fixed)
+        return _leaf(model, c, j, ch, fixed, name)
     if isinstance(c, AnyOf):
         if _has_liquid_burnout(model, c):
             return []  # a cutoff racing a burnout: free duration, propellant >= 0
-        return _condition(model, c.any[0], j, ch, fixed)
+        return _condition(model, c.any[0], j, ch, fixed, name)
     out = []
     for kid in c.all:  # 'all': every child holds at the end
-        out += _condition(model, kid, j, ch, fixed)
+        out += _condition(model, kid, j, ch, fixed, name)
     return out
 
 
@@ -83,7 +85,7 @@ def _solid_limit(scn: Scenario, model: VehicleModel, mi: int, j: int) -> list[Bo
         bt = burn_time(model.elements[k])
         if bt is not None:
             ign = model.layout.e(k, "t_ignition_s")
-            out.append(BoundaryConstraint(f"phase[{j}].solid_burn", lambda e, p, ign=ign: e[j].tf - e[j].p[ign],
+            out.append(BoundaryConstraint(f"{scn.mission.phases[mi].name}.solid_burn", lambda e, p, ign=ign: e[j].tf - e[j].p[ign],
                                           -np.inf, bt, 10.0))
     return out
 
@@ -96,7 +98,7 @@ def phase_ending(scn: Scenario, model: VehicleModel, opt: Optimization, fr: Phas
     fixed: list[float] = []
     cons: list[BoundaryConstraint] = []
     if not injection:
-        cons = _condition(model, ph.end.condition, j, ch, fixed)
+        cons = _condition(model, ph.end.condition, j, ch, fixed, ph.name)
     cons += _solid_limit(scn, model, mi, j)
     if fixed and not fr.free_duration:
         return (fixed[0], fixed[0]), cons

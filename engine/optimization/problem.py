@@ -118,7 +118,7 @@ def _phase_params_hook(scn: Scenario, model: VehicleModel, phase_index, hold, ki
         if ph.attitude.law == "kick":
             kick = p_ext[kick_slot[mi]] if mi in kick_slot else math.radians(ph.attitude.kick_deg)
             p[L.ph("kick_rad")] = kick
-            p[L.ph("kick_rate_rad_s")] = math.radians(ph.attitude.rate_deg_s)
+            p[L.ph("kick_rate_rad_s")] = _kick_rate(ph, kick, mi in kick_slot)
         for k, jb in first_burn.items():
             if jb <= j:
                 p[L.e(k, "t_ignition_s")] = starts[jb]
@@ -142,29 +142,43 @@ def _state_lower_bounds(model: VehicleModel, mi: int) -> np.ndarray:
     lb = np.full(model.n_states, -np.inf)
     prop = model.initial_propellant()
     for k in model.phase(mi).burning:
-        lb[N_KINEMATIC + k] = -1e-3 * max(prop[k], 1.0)
+        lb[N_KINEMATIC + k] = -1e-6 * max(prop[k], 1.0)
     return lb
 
 
 def _intervals(opt: Optimization, mph, g: Guess, ctrl: bool) -> int:
-    """Enough intervals that none spans more than 30 s powered or 150 s unpowered."""
+    """Enough intervals that none spans more than 5 s powered or 60 s unpowered."""
     T = float(g.t[-1] - g.t[0])
-    longest = 30.0 if mph.burning else 150.0
+    longest = 5.0 if mph.burning else 60.0
     base = opt.transcription.intervals if ctrl else 2
     return max(base, math.ceil(T / longest))
 
 
+def _kick_rate(ph, kick, free: bool):
+    """A free kick in a time-ended phase pitches over at kick / duration, so the angle is
+    reached exactly at the phase end and the law stays smooth in the kick angle."""
+    if free and getattr(ph.end.condition, "kind", None) == "time":
+        return kick / ph.end.condition.value
+    return math.radians(ph.attitude.rate_deg_s)
+
+
 def _kick_limit(mph, guess: SimulationResult, mi: int) -> float:
-    """The kick cannot exceed rate x duration of its phase (the law saturates there)."""
+    """Upper bound of a free kick: 45 deg, or rate x duration when the phase does not end by
+    time (the law saturates at the kick angle)."""
+    if getattr(mph.end.condition, "kind", None) == "time":
+        return math.radians(45)
     sel = guess.time_s[guess.phase_index == mi]
     T = float(sel[-1] - sel[0]) if len(sel) else 0.0
-    cap = math.radians(mph.attitude.rate_deg_s) * T if mph.end.condition.kind == "time" else math.inf
+    cap = math.radians(mph.attitude.rate_deg_s) * T
     return min(math.radians(45), cap) if cap > 0 else math.radians(45)
 
 
 def build_problem(scn: Scenario, guess: SimulationResult | None = None) -> LauncherProblem:
     """The OCP of ``scn.optimization`` (defaults apply when the section is absent)."""
     opt = scn.optimization or Optimization()
+    if not opt.terminal and scn.mission.target_orbit is None:
+        raise ValueError("mission.target_orbit: required to optimize (or give "
+                         "optimization.terminal targets)")
     model = VehicleModel(scn)
     L = model.layout
     guess = guess if guess is not None else Simulator(scn, compiled=False).run()

@@ -15,13 +15,21 @@ from .problem import LauncherProblem
 from .transcription.base import PhaseSolution
 
 
-def _table(sol: PhaseSolution) -> dict[str, Any]:
+def _table(sol: PhaseSolution, piecewise_constant: bool) -> dict[str, Any]:
+    """Attitude table of a free-attitude phase. Collocation controls are interpolated
+    linearly between their nodes; shooting controls are held over their intervals, written
+    as a step table (each value at its interval start and just before the next)."""
     t = np.asarray(sol.u_t, dtype=float)
+    u = np.degrees(sol.u)
+    if piecewise_constant:
+        ends = np.append(t[1:], sol.t[-1]) - 1e-6
+        t = np.column_stack([t, ends]).ravel()
+        u = np.repeat(u, 2, axis=0)
     keep = np.concatenate([[True], np.diff(t) > 1e-9])
     return {"law": "table", "schedule": "time", "time_reference": "mission",
             "x": [float(v) for v in t[keep]],
-            "pitch_deg": [float(v) for v in np.degrees(sol.u[keep, 0])],
-            "yaw_deg": [float(v) for v in np.degrees(sol.u[keep, 1])]}
+            "pitch_deg": [float(v) for v in u[keep, 0]],
+            "yaw_deg": [float(v) for v in u[keep, 1]]}
 
 
 def _burnouts(prob: LauncherProblem, mi: int) -> list[dict]:
@@ -50,7 +58,7 @@ def _injection_cutoff(prob: LauncherProblem, sol: PhaseSolution, mi: int, ch_val
 
 
 def optimal_scenario(prob: LauncherProblem, phases: list[PhaseSolution], p_ext: np.ndarray,
-                     ch_values) -> Scenario:
+                     ch_values, piecewise_constant: bool = False) -> Scenario:
     """The scenario with the optimal program, kick, durations, payload and azimuth."""
     scn = prob.scenario
     data = scn.model_dump(mode="json")
@@ -58,9 +66,12 @@ def optimal_scenario(prob: LauncherProblem, phases: list[PhaseSolution], p_ext: 
     for j, mi in enumerate(prob.phase_index):
         ph, sol, out = scn.mission.phases[mi], phases[j], data["mission"]["phases"][mi]
         if mi in prob.kick_slot:
-            out["attitude"]["kick_deg"] = math.degrees(float(p_ext[prob.kick_slot[mi]]))
+            kick = math.degrees(float(p_ext[prob.kick_slot[mi]]))
+            out["attitude"]["kick_deg"] = kick
+            if getattr(ph.end.condition, "kind", None) == "time":
+                out["attitude"]["rate_deg_s"] = kick / ph.end.condition.value
         if prob.controlled[j]:
-            out["attitude"] = _table(sol)
+            out["attitude"] = _table(sol, piecewise_constant)
         duration = float(sol.t[-1] - sol.t[0])
         cond = ph.end.condition
         if mi == prob.phase_index[-1]:
@@ -69,7 +80,7 @@ def optimal_scenario(prob: LauncherProblem, phases: list[PhaseSolution], p_ext: 
                 out["end"] = cut
         elif isinstance(cond, AnyOf) and _has_liquid_burnout(_model(prob), cond):
             out["end"] = {"condition": {"any": [{"kind": "time", "value": duration}] + _burnouts(prob, mi)}}
-        elif getattr(cond, "kind", None) == "time":
+        elif getattr(cond, "kind", None) in ("time", "apoapsis"):
             out["end"] = {"condition": {"kind": "time", "value": duration},
                           "backup_time_s": ph.end.backup_time_s}
     _write_parameters(prob, data, p_ext[:L])

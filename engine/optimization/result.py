@@ -33,6 +33,7 @@ class OptimizationResult:
     trajectory: SimulationResult | None = None
     transcription: str = ""
     notes: list[str] = field(default_factory=list)
+    retarget: Any = None
 
     @property
     def converged(self) -> bool:
@@ -71,6 +72,11 @@ class OptimizationResult:
             "parameters": self.parameters, "constraints": self.constraints,
             "violations": r.violations, "notes": self.notes,
         }
+        if self.retarget is not None:
+            rt = self.retarget
+            s["retarget"] = {"knobs": rt.knobs, "corrections": rt.corrections,
+                             "errors_before": rt.errors_before, "errors_after": rt.errors_after,
+                             "simulations": rt.simulations}
         if self.trajectory is not None:
             ts = self.trajectory.summary
             for key in ("injection", "max_q", "max_qalpha", "max_axial_load_g", "events",

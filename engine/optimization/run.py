@@ -19,6 +19,7 @@ from . import transcription as tr
 from .problem import LauncherProblem, build_problem
 from .program import optimal_scenario
 from .result import OptimizationResult
+from .retarget import retarget
 from .solve import solve
 
 log = logging.getLogger(__name__)
@@ -41,7 +42,7 @@ def _constraint_table(built, wopt: np.ndarray, report) -> list[dict]:
         val, lb, ub = g[sl] * b.scale, arrays["lbg"][sl] * b.scale, arrays["ubg"][sl] * b.scale
         margin = np.minimum(val - lb, ub - val)
         j = int(np.argmin(margin))
-        tol = 1e-6 * max(1.0, abs(lb[j]) if np.isfinite(lb[j]) else abs(ub[j]))
+        tol = 1e-6 * float(b.scale[j])
         rows.append({"name": b.name, "value": float(val[j]),
                      "lower": float(lb[j]) if np.isfinite(lb[j]) else None,
                      "upper": float(ub[j]) if np.isfinite(ub[j]) else None,
@@ -91,16 +92,41 @@ def optimize(scenario: Scenario, *, method: str | None = None, progress: Callabl
     phases = built.phases(wopt)
     p_ext = built.params(wopt)
     p_phase = _PhaseParams(prob, built, wopt, phases)
-    optimal = optimal_scenario(prob, phases, p_ext, _channel_reader(prob, p_phase))
+    optimal = optimal_scenario(prob, phases, p_ext, _channel_reader(prob, p_phase),
+                               piecewise_constant=method == "multiple_shooting")
     res = OptimizationResult(
         report=report, phases=phases, phase_index=prob.phase_index, controlled=prob.controlled,
         parameters=_parameters(prob, phases, p_ext), constraints=_constraint_table(built, wopt, report),
         optimal=optimal, input_scenario=scenario, transcription=method)
     if resimulate:
-        res.trajectory = Simulator(optimal, compiled=False).run()
+        _resimulate(res, prob)
     if progress is not None:
         progress(1.0, f"optimization {report.status}")
     return res
+
+
+def _cut_on(scn: Scenario, inj: int) -> str | None:
+    cond = scn.mission.phases[inj].end.condition
+    leaves = getattr(cond, "any", [cond])
+    for leaf in leaves:
+        kind = getattr(leaf, "kind", None)
+        if kind in ("apogee_altitude", "perigee_altitude"):
+            return kind.replace("_altitude", "_alt_m")
+    return None
+
+
+def _resimulate(res: OptimizationResult, prob: LauncherProblem) -> None:
+    """Fly the optimal scenario; re-target it when a target orbit is given and converged."""
+    inj = prob.phase_index[-1]
+    if res.input_scenario.mission.target_orbit is None or not res.converged:
+        res.trajectory = Simulator(res.optimal, compiled=False).run()
+        return
+    fixed, traj, info = retarget(res.optimal, inj, _cut_on(res.optimal, inj))
+    res.optimal, res.trajectory, res.retarget = fixed, traj, info
+    res.notes.append(
+        "re-targeted the open-loop replay: " + ", ".join(
+            f"{k} {v:+.4g}" for k, v in zip(info.knobs, info.corrections, strict=True))
+        + f" ({info.simulations} simulations)")
 
 
 class _PhaseParams(list):

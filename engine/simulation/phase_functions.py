@@ -113,7 +113,7 @@ def _leaf(scn: Scenario, model: VehicleModel, c: Condition, t, x, p, fr, t_start
     sign = 1.0 if c.direction == "above" else -1.0
     kind = c.kind
     if kind == "time":
-        return (t - t_start) - c.value
+        return (t - t_start) - (c.value + p[model.layout.ph("time_shift_s")])
     if kind == "mission_time":
         return t - c.value
     if kind == "burnout":

@@ -84,11 +84,13 @@ class Simulator:
         return np.concatenate([r0, v0, [0.0], model.initial_propellant()])
 
     def run(self, params: np.ndarray | None = None, progress: Progress | None = None,
-            should_cancel: Cancel | None = None, x0: np.ndarray | None = None) -> SimulationResult:
+            should_cancel: Cancel | None = None, x0: np.ndarray | None = None,
+            phase_params: dict[int, dict[str, float]] | None = None) -> SimulationResult:
         """Fly the mission's phases in order and collect the time series and events.
 
-        ``params`` overrides the nominal parameter vector (``engine.dynamics.params``) and
-        ``x0`` the initial state (default: at rest on the pad, tanks full).
+        ``params`` overrides the nominal parameter vector (``engine.dynamics.params``), ``x0``
+        the initial state (default: at rest on the pad, tanks full), and ``phase_params`` sets
+        phase entries per phase index (for example ``{5: {"pitch_bias_rad": 1e-3}}``).
         """
         prep = self.prepare()
         scn, model = self.scenario, self.model
@@ -114,6 +116,8 @@ class Simulator:
                     ignited.add(k)
                     p[L.e(k, "t_ignition_s")] = t
             _set_phase_params(p, L, ph, t, x, outs[max(i - 1, 0)], i)
+            for name, value in (phase_params or {}).get(i, {}).items():
+                p[L.ph(name)] = value
             if i > 0:
                 rows_t.append(t)
                 rows_x.append(x.copy())
@@ -151,6 +155,8 @@ def _set_phase_params(p, L, ph, t, x, prev_out: FastCall, i: int) -> None:
     """Phase entries of p: throttle, start time, held attitude, kick."""
     p[L.ph("throttle")] = ph.throttle
     p[L.ph("t_start_s")] = t
+    for name in ("pitch_bias_rad", "yaw_bias_rad", "time_shift_s"):
+        p[L.ph(name)] = 0.0
     if i > 0:
         prev_out.args[0][0] = t
         prev_out.args[1][:] = x

@@ -1,0 +1,89 @@
+"""Optimize the bundled examples, then re-simulate the optimal program (solve, then
+re-simulate), compare the transcriptions, and check failure reporting."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from engine.optimization.run import optimize
+from engine.simulation.run import simulate
+from engine.spec import load_scenario, scenario_from_dict
+
+EXAMPLES = Path(__file__).resolve().parents[3] / "examples"
+
+
+@pytest.fixture(scope="module")
+def small():
+    return optimize(load_scenario(EXAMPLES / "small_launcher_2stage.json"))
+
+
+@pytest.fixture(scope="module")
+def small_shooting():
+    return optimize(load_scenario(EXAMPLES / "small_launcher_2stage.json"),
+                    method="multiple_shooting")
+
+
+@pytest.fixture(scope="module")
+def boosted():
+    return optimize(load_scenario(EXAMPLES / "boosted_3stage.json"))
+
+
+def _check_target(res):
+    assert res.converged, res.summary()
+    err = res.trajectory.summary["target_errors"]
+    assert abs(err["perigee_alt_m"]) < 1000.0
+    assert abs(err["apogee_alt_m"]) < 1000.0
+    assert abs(err["inclination_deg"]) < 0.01
+
+
+def test_small_launcher_resimulation_reaches_target(small):
+    _check_target(small)
+
+
+def test_boosted_resimulation_reaches_target(boosted):
+    _check_target(boosted)
+    assert 500 < boosted.parameters["payload_mass_kg"] < 5000
+
+
+def test_optimal_scenario_simulates_directly(small):
+    scn = small.scenario()
+    again = simulate(scenario_from_dict(json.loads(json.dumps(scn.model_dump(mode="json")))),
+                     compiled=False)
+    assert again.summary["injection"] == pytest.approx(small.trajectory.summary["injection"],
+                                                       rel=1e-9, abs=1e-6)
+
+
+def test_transcriptions_agree_on_the_objective(small, small_shooting):
+    assert small_shooting.converged
+    a, b = small.report.objective, small_shooting.report.objective
+    assert abs(a - b) <= 1e-3 * abs(a)
+
+
+def test_outputs_hold_tables_and_constraints(small):
+    tables = small.control_tables()
+    assert tables, "free-attitude phases give control tables"
+    for table in tables.values():
+        assert len(table["time_s"]) == len(table["pitch_deg"]) == len(table["yaw_deg"])
+        assert len(table["altitude_m"]) == len(table["velocity_ng_m_s"])
+    names = [c["name"] for c in small.constraints]
+    assert "target.inclination" in names and any(n.endswith(".max_q") for n in names)
+    s = small.summary()
+    for key in ("objective", "status", "converged", "iterations", "solve_time_s",
+                "max_constraint_violation", "injection", "max_q"):
+        assert key in s
+
+
+def test_infeasible_target_fails_clearly():
+    """A 20,000 km circular orbit is beyond this launcher: a clear status, no exception."""
+    data = json.loads((EXAMPLES / "small_launcher_2stage.json").read_text())
+    data["mission"]["target_orbit"].update(perigee_alt_m=2.0e7, apogee_alt_m=2.0e7)
+    data["optimization"]["ipopt"] = {"max_iter": 60}
+    res = optimize(scenario_from_dict(data))
+    assert not res.converged
+    assert res.report.status in ("infeasible", "iteration_limit", "restoration_failed",
+                                 "search_direction_too_small", "step_computation_error")
+    assert res.report.max_constraint_violation > 1.0
+    assert res.report.violations and res.report.worst_constraint

@@ -1,0 +1,31 @@
+"""The optimize job: optimize the ascent, re-simulate the optimal program, write its files."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+from engine.optimization.run import optimize
+from engine.spec import scenario_from_dict
+from worker.runners import RunOutput
+from worker.runners.simulate import write_mat
+
+
+def run(content: dict[str, Any], options: dict[str, Any], out_dir: Path, *, progress,
+        should_cancel) -> RunOutput:
+    scn = scenario_from_dict(content)
+    res = optimize(scn, method=options.get("method"), progress=progress,
+                   should_cancel=should_cancel)
+    paths = res.save(out_dir)
+    files = [(paths["scenario"], "scenario"), (paths["summary"], "summary")]
+    if res.trajectory is not None:
+        mat = write_mat(res.trajectory.series(), res.trajectory.units, out_dir / "trajectory.mat")
+        files += [(paths["parquet"], "timeseries"), (paths["csv"], "timeseries"),
+                  (mat, "timeseries")]
+    summary = json.loads(paths["summary"].read_text())
+    if not res.converged:
+        raise RuntimeError(f"optimization {res.report.status}: worst constraint "
+                           f"{res.report.worst_constraint} violated by "
+                           f"{res.report.max_constraint_violation:.3g}")
+    return RunOutput(summary=summary, verdicts=[], files=files)
