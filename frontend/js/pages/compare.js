@@ -1,0 +1,83 @@
+// Compare runs: the same channels of two or more results overlaid, and their summary differences.
+import { api } from "../api.js";
+import { card, clear, fmtNumber, h, notice, table } from "../dom.js";
+import { attachZoom, drawFigure } from "../plots.js";
+import { jobRows } from "./jobs.js";
+
+const CHANNELS = [
+  ["alt_m", "Altitude", "km", 1e-3], ["speed_I_m_s", "Inertial speed", "km/s", 1e-3],
+  ["q_Pa", "Dynamic pressure", "kPa", 1e-3], ["mass_kg", "Mass", "t", 1e-3],
+  ["pitch_deg", "Pitch", "deg", 1], ["n_axial_g", "Axial load factor", "g", 1],
+  ["downrange_m", "Downrange", "km", 1e-3], ["flight_path_angle_deg", "Flight-path angle", "deg", 1],
+];
+const METRICS = [
+  ["Perigee altitude [km]", (s) => s.injection?.perigee_alt_m, 1e-3],
+  ["Apogee altitude [km]", (s) => s.injection?.apogee_alt_m, 1e-3],
+  ["Inclination [deg]", (s) => s.injection?.inclination_deg, 1],
+  ["Injection time [s]", (s) => s.injection?.time_s, 1],
+  ["Mass at injection [kg]", (s) => s.injection?.mass_kg, 1],
+  ["Max q [kPa]", (s) => s.max_q?.value_Pa, 1e-3],
+  ["Max Qα [kPa·deg]", (s) => s.max_qalpha?.value_Pa_deg, 1e-3],
+  ["Max axial load [g]", (s) => s.max_axial_load_g, 1],
+];
+const COLORS = ["#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000"];
+
+function differences(jobs, results) {
+  const head = ["Quantity", ...jobs.map((j) => `#${j}`), ...jobs.slice(1).map((j) => `Δ #${j} − #${jobs[0]}`)];
+  const rows = METRICS.map(([label, get, scale]) => {
+    const values = results.map((r) => { const v = get(r.summary); return typeof v === "number" ? v * scale : null; });
+    const deltas = values.slice(1).map((v) => (v === null || values[0] === null ? null : v - values[0]));
+    return [label, ...values.map((v) => h("span", { class: "num" }, fmtNumber(v, 6))),
+      ...deltas.map((d) => h("span", { class: `num ${d ? "changed" : ""}` }, fmtNumber(d, 4)))];
+  });
+  return table(head, rows, { id: "summary-diff" });
+}
+
+function overlay(channel, label, unit, scale, jobs, series) {
+  const data = jobs.map((job, i) => ({
+    type: "scatter", mode: "lines", name: `#${job}`, x: series[i].series.time_s,
+    y: series[i].series[channel].map((v) => (v === null ? null : v * scale)),
+    line: { color: COLORS[i % COLORS.length], width: 2 },
+    meta: { channel, scale, job },
+  }));
+  const axis = (text) => ({ title: { text }, showline: true, zeroline: false, gridcolor: "#eceff3" });
+  const layout = { height: 380, title: { text: label, x: 0 }, paper_bgcolor: "#fff", plot_bgcolor: "#fff",
+    font: { family: "Inter, 'Segoe UI', Helvetica, Arial, sans-serif", size: 12 },
+    margin: { l: 70, r: 30, t: 60, b: 55 }, hovermode: "x unified",
+    xaxis: axis("Time [s]"), yaxis: axis(`${label} [${unit}]`),
+    legend: { orientation: "h", x: 1, xanchor: "right", y: 1.02, yanchor: "bottom" } };
+  return { data, layout };
+}
+
+async function picker(root, ctx) {
+  const page = await api("/jobs", { query: { state: "succeeded", limit: 100 } });
+  const selected = new Set();
+  const go = h("button", { type: "button", class: "primary", id: "compare-go", disabled: true,
+    onclick: () => ctx.navigate(`/compare?jobs=${[...selected].join(",")}`) }, "Compare");
+  const pick = (job, on) => { if (on) selected.add(job.id); else selected.delete(job.id); go.disabled = selected.size < 2; };
+  clear(root, h("h1", {}, "Compare runs"), card("Pick two or more succeeded runs",
+    page.items.length ? [jobRows(page.items, { pick }), go] : notice("No succeeded runs yet.")));
+}
+
+export async function comparePage(root, { query, ctx, isCurrent, show }) {
+  const jobs = (query.jobs || "").split(",").map(Number).filter((n) => n > 0);
+  if (jobs.length < 2) return picker(root, ctx);
+  const channels = CHANNELS.map((c) => c[0]).join(",");
+  const [results, series] = await Promise.all([
+    Promise.all(jobs.map((j) => api(`/results/${j}`))),
+    Promise.all(jobs.map((j) => api(`/results/${j}/series`, { query: { channels, n: 1500 } })))]);
+  const grid = h("div", { class: "plots", id: "plots" });
+  const names = h("ul", {}, jobs.map((j, i) => h("li", {}, h("a", { href: `#/results/${j}` }, `#${j}`),
+    ` ${results[i].summary.scenario || ""} (scenario ${results[i].summary.scenario_hash?.slice(0, 10) || "?"}…)`)));
+  clear(root, h("h1", {}, `Compare ${jobs.map((j) => `#${j}`).join(", ")}`),
+    h("div", { class: "cards" }, card("Runs", names), card("Summary differences", differences(jobs, results))),
+    grid);
+  const divs = CHANNELS.map(() => h("div", { class: "plot" }));
+  clear(grid, divs);
+  show(); // plotly measures its box: draw into the page
+  await Promise.all(CHANNELS.map(async ([ch, label, unit, scale], i) => {
+    await drawFigure(divs[i], overlay(ch, label, unit, scale, jobs, series));
+    attachZoom(divs[i], jobs[0]);
+  }));
+  if (isCurrent()) grid.dataset.ready = "1";
+}

@@ -1,0 +1,57 @@
+// The editor's history tab (versions, diff picker, jobs run from this scenario) and Run menu.
+import { api } from "../api.js";
+import { card, clear, fmtDate, h, notice, table } from "../dom.js";
+import { memberNames } from "../members.js";
+import { jobRows } from "./jobs.js";
+
+export function runMenu(ctx, scenario, isDirty) {
+  const list = h("div", { class: "menu-list", role: "menu" }, h("span", { class: "muted" }, "loading…"));
+  const menu = h("details", { class: "menu", id: "run-menu" },
+    h("summary", { class: "button" }, "Run ▾"), list);
+  const message = h("span", { class: "bad" });
+  api("/jobs/types").then((types) => {
+    clear(list, Object.entries(types).map(([type, description]) => h("button", {
+      type: "button", role: "menuitem", class: "menu-item", dataset: { type },
+      onclick: async () => {
+        if (isDirty()) { message.textContent = "Save first: runs use a saved version."; menu.open = false; return; }
+        const job = await api("/jobs", { method: "POST",
+          body: { type, scenario_version: scenario.version.id, options: {} } });
+        ctx.navigate(`/jobs/${job.id}`);
+      } }, h("strong", {}, type), h("span", { class: "muted small" }, description))));
+  });
+  return h("span", { class: "run" }, menu, message);
+}
+
+function versionsTable(scenario, versions, names) {
+  const last = versions.length;
+  const radio = (name, n, checked) => h("input", { type: "radio", name, value: n, checked,
+    "aria-label": `${name === "a" ? "from" : "to"} version ${n}` });
+  const rows = versions.slice().reverse().map((v) => [
+    h("a", { href: `#/scenarios/${scenario.id}?v=${v.number}` }, `v${v.number}`),
+    fmtDate(v.created_at), names[v.created_by] || "–", h("code", {}, v.content_hash.slice(0, 12)),
+    radio("a", v.number, v.number === Math.max(1, last - 1)), radio("b", v.number, v.number === last)]);
+  return table(["Version", "Saved", "By", "Content hash", "Diff from", "to"], rows, { id: "versions" });
+}
+
+export async function historyPanel(panel, ctx, scenario) {
+  const [versions, names, jobs] = await Promise.all([
+    api(`/scenarios/${scenario.id}/versions`), memberNames(ctx),
+    api("/jobs", { query: { scenario: scenario.id, limit: 50 } })]);
+  const form = h("form", { class: "toolbar", onsubmit: (e) => {
+    e.preventDefault();
+    const a = e.target.elements.a.value;
+    const b = e.target.elements.b.value;
+    ctx.navigate(`/scenarios/${scenario.id}/diff?a=${a}&b=${b}`);
+  } }, versionsTable(scenario, versions, names),
+  h("button", { type: "submit", id: "diff-versions", disabled: versions.length < 2 }, "Show differences"));
+  const selected = new Set();
+  const compare = h("button", { type: "button", id: "compare-jobs", disabled: true, onclick: () =>
+    ctx.navigate(`/compare?jobs=${[...selected].join(",")}`) }, "Compare selected runs");
+  const pick = (job, on) => {
+    if (on) selected.add(job.id); else selected.delete(job.id);
+    compare.disabled = selected.size < 2;
+  };
+  clear(panel, card("Versions", form),
+    card("Runs of this scenario", jobs.items.length
+      ? [jobRows(jobs.items, { pick }), compare] : notice("No runs yet.")));
+}

@@ -1,0 +1,101 @@
+// Result dashboard: figures from /results/{job}/figures, injection orbit, events, requirement
+// checks, downloads. Zooming a time axis re-queries the series for the window.
+import { api, artifactUrl } from "../api.js";
+import { card, clear, fmtBytes, fmtNumber, h, notice, table } from "../dom.js";
+import { attachZoom, drawFigure, plotly } from "../plots.js";
+
+const KM = 1e-3;
+
+function orbitTable(inj) {
+  if (!inj) return notice("No injection: the vehicle did not reach orbit.");
+  const row = (label, value, unit, scale = 1) => [label,
+    h("span", { class: "num" }, fmtNumber(typeof value === "number" ? value * scale : value, 6)), unit];
+  return table(["Element", "Value", "Unit"], [
+    row("Perigee altitude", inj.perigee_alt_m, "km", KM),
+    row("Apogee altitude", inj.apogee_alt_m, "km", KM),
+    row("Semi-major axis", inj.sma_m, "km", KM),
+    row("Eccentricity", inj.ecc, "–"),
+    row("Inclination", inj.inclination_deg, "deg"),
+    row("RAAN (from lift-off meridian)", inj.raan_deg, "deg"),
+    row("Argument of perigee", inj.argp_deg, "deg"),
+    row("Altitude", inj.alt_m, "km", KM),
+    row("Inertial speed", inj.speed_I_m_s, "m/s"),
+    row("Flight-path angle (inertial)", inj.flight_path_angle_I_deg, "deg"),
+    row("Mass", inj.mass_kg, "kg"),
+    row("Time", inj.time_s, "s"),
+  ], { id: "orbit-table" });
+}
+
+function peaks(summary) {
+  const items = [
+    ["Max q", summary.max_q?.value_Pa, KM, "kPa", summary.max_q?.time_s],
+    ["Max Qα", summary.max_qalpha?.value_Pa_deg, KM, "kPa·deg", summary.max_qalpha?.time_s],
+    ["Max axial load", summary.max_axial_load_g, 1, "g"],
+  ];
+  const rows = items.map(([label, v, scale, unit, t]) => [label,
+    h("span", { class: "num" }, fmtNumber(typeof v === "number" ? v * scale : v)), unit,
+    t === undefined ? "–" : `${fmtNumber(t)} s`]);
+  for (const [el, kg] of Object.entries(summary.propellant_remaining_kg || {})) {
+    rows.push([`Propellant left: ${el}`, h("span", { class: "num" }, fmtNumber(kg)), "kg", "–"]);
+  }
+  return table(["Quantity", "Value", "Unit", "At"], rows);
+}
+
+export function verdictTable(verdicts) {
+  const rows = (verdicts || []).map((v) => [v.name || v.requirement || v.expression || "–",
+    fmtNumber(v.value), fmtNumber(v.limit), fmtNumber(v.margin),
+    h("span", { class: `badge ${v.passed ?? v.pass ? "state-succeeded" : "state-failed"}` },
+      (v.passed ?? v.pass) ? "pass" : "fail")]);
+  if (!rows.length) {
+    rows.push([h("td", { colspan: 5, class: "muted" }, "No requirements are defined for this scenario yet.")]);
+  }
+  return table(["Requirement", "Value", "Limit", "Margin", "Verdict"], rows, { id: "requirements" });
+}
+
+function downloads(artifacts) {
+  return h("ul", { class: "downloads", id: "downloads" }, artifacts.map((a) => h("li", {},
+    h("a", { href: artifactUrl(a.url), download: a.name }, a.name),
+    h("span", { class: "muted small" }, ` ${fmtBytes(a.size)} · sha256 ${a.sha256.slice(0, 12)}…`))));
+}
+
+async function drawAll(grid, figures, jobId) {
+  const divs = figures.map(({ title }) => h("div", { class: "plot", "aria-label": title }));
+  clear(grid, divs);
+  await Promise.all(figures.map(async ({ figure }, i) => {
+    await drawFigure(divs[i], figure);
+    attachZoom(divs[i], jobId);
+  }));
+}
+
+export async function resultPage(root, { params, ctx, isCurrent, show }) {
+  const id = Number(params[0]);
+  const started = performance.now();
+  // plotly.js loads while the server builds the figures.
+  const [result, figures] = await Promise.all([api(`/results/${id}`), api(`/results/${id}/figures`),
+    plotly()]);
+  const fetched = performance.now();
+  const s = result.summary;
+  const grid = h("div", { class: "plots", id: "plots" }, h("p", { class: "muted" }, "Drawing…"));
+  const events = (s.events || []).map((e) => [h("span", { class: "num" }, fmtNumber(e.time_s, 6)), e.name, e.reason || ""]);
+  clear(root,
+    h("div", { class: "editor-head" }, h("h1", {}, `Result of job #${id}`),
+      h("span", { class: "badge" }, s.scenario || ""), h("span", { class: "badge" }, `${s.dof || 3}-DoF`),
+      h("span", { class: `badge ${s.status === "completed" ? "state-succeeded" : "state-failed"}` }, s.status || ""),
+      h("a", { class: "button", href: `#/compare?jobs=${id}` }, "Compare with…"),
+      h("a", { class: "button", href: `#/jobs/${id}` }, "Job")),
+    h("div", { class: "cards" },
+      card("Orbit at injection", orbitTable(s.injection)),
+      card("Peaks", peaks(s)),
+      card("Events", table(["t [s]", "Event", "Reason"], events, { id: "events" })),
+      card("Requirement checks", verdictTable(result.verdicts)),
+      card("Downloads", downloads(result.artifacts))),
+    h("p", { class: "muted small" }, `Scenario hash ${s.scenario_hash || "–"} · engine ${s.engine_version || "–"}`),
+    grid);
+  show(); // plotly measures its box: draw into the page, not a detached box
+  await drawAll(grid, figures, id);
+  if (!isCurrent()) return;
+  grid.dataset.fetchMs = String(Math.round(fetched - started));
+  grid.dataset.renderMs = String(Math.round(performance.now() - started));
+  grid.dataset.ready = "1";
+  ctx.lastDashboardMs = Number(grid.dataset.renderMs);
+}

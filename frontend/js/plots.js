@@ -1,0 +1,65 @@
+// Plotly helpers: draw server-built figures and re-query the series when a time axis is zoomed.
+import { api } from "./api.js";
+import { loadScript } from "./dom.js";
+
+export const PLOTLY_SRC = "vendor/plotly.min.js"; // served from the installed plotly package
+const CONFIG = { responsive: true, displaylogo: false, modeBarButtonsToRemove: ["lasso2d", "select2d"] };
+const ZOOM_POINTS = 1000;
+
+export async function plotly() {
+  await loadScript(PLOTLY_SRC);
+  return window.Plotly;
+}
+
+export async function drawFigure(div, figure) {
+  const Plotly = await plotly();
+  // Responsive plots fill their box: give the box the figure's height.
+  div.style.height = `${figure.layout.height || 430}px`;
+  await Plotly.newPlot(div, figure.data, figure.layout, CONFIG);
+  return div;
+}
+
+function zoomWindow(ev) {
+  if (ev["xaxis.autorange"]) return { t0: null, t1: null };
+  const range = ev["xaxis.range"] || (ev["xaxis.range[0]"] !== undefined
+    ? [ev["xaxis.range[0]"], ev["xaxis.range[1]"]] : null);
+  return range ? { t0: Number(range[0]), t1: Number(range[1]) } : undefined;
+}
+
+// Traces tagged meta.channel (and meta.scale, meta.job) are redrawn from /series on zoom.
+export function attachZoom(div, defaultJob) {
+  const tagged = div.data.map((tr, i) => [i, tr.meta || {}]).filter(([, m]) => m.channel);
+  if (!tagged.length) return;
+  let sequence = 0;
+  div.dataset.zoomQueries = "0";
+  div.on("plotly_relayout", async (ev) => {
+    const win = zoomWindow(ev);
+    if (win === undefined) return;
+    const mine = ++sequence;
+    const byJob = new Map();
+    for (const [i, m] of tagged) {
+      const job = m.job || defaultJob;
+      if (!byJob.has(job)) byJob.set(job, []);
+      byJob.get(job).push([i, m]);
+    }
+    const xs = [];
+    const ys = [];
+    const indices = [];
+    for (const [job, traces] of byJob) {
+      const channels = [...new Set(traces.map(([, m]) => m.channel))].join(",");
+      const out = await api(`/results/${job}/series`, { query: { channels, t0: win.t0 ?? undefined,
+        t1: win.t1 ?? undefined, n: ZOOM_POINTS } });
+      for (const [i, m] of traces) {
+        const scale = m.scale ?? 1;
+        indices.push(i);
+        xs.push(out.series.time_s);
+        ys.push(out.series[m.channel].map((v) => (v === null ? null : v * scale)));
+      }
+    }
+    if (mine !== sequence) return;
+    const Plotly = await plotly();
+    await Plotly.restyle(div, { x: xs, y: ys }, indices);
+    div.dataset.window = win.t0 === null ? "all" : `${win.t0},${win.t1}`;
+    div.dataset.zoomQueries = String(Number(div.dataset.zoomQueries) + 1);
+  });
+}

@@ -1,0 +1,194 @@
+"""The browser UI end to end in headless Chromium, against a real server and Celery worker."""
+
+from __future__ import annotations
+
+import json
+import os
+import time
+
+import pytest
+
+from support.scenarios import long_running, small
+
+try:
+    from playwright.sync_api import expect
+except ImportError:  # a laptop without the test extras; CI has them and must not skip
+    if os.environ.get("CI", "").lower() == "true":
+        raise
+    pytest.skip("playwright is not installed (pip install -e '.[test]')", allow_module_level=True)
+
+from ui_steps import field, login, open_groups, plot_points, run_simulation, set_field  # noqa: E402
+
+ISP = "vehicle.elements[1].engines[0].isp_vac_s"
+
+
+def _create_from_example(page, shots):
+    page.click("#new-scenario")
+    page.click('button.template[data-file="small_launcher_2stage.json"]')
+    page.click("#tab-section-simulation")
+    field(page, "simulation.compiled").select_option("false")  # interpreted: quicker here
+    page.click("#tab-section-vehicle")
+    open_groups(page, "vehicle.elements[1]", "vehicle.elements[1].engines",
+                "vehicle.elements[1].engines[0]")
+    set_field(page, ISP, "-5")
+    page.click("#save")
+    error = page.locator(f'[data-path="{ISP}"] > .field-error')
+    expect(error).to_contain_text("must be > 0")
+    expect(page.locator("#error-summary")).to_contain_text(ISP)
+    shots(page, "03-editor-error-at-field")
+    set_field(page, ISP, "343")
+    page.click("#save")
+    page.wait_for_url("**/#/scenarios/*")
+    expect(page.locator("#version-badge")).to_have_text("version 1")
+    return int(page.url.rsplit("/", 1)[1])
+
+
+def _edit_as_json(page):
+    page.click("#tab-json")
+    raw = page.locator("#raw-json")
+    content = json.loads(raw.input_value())
+    raw.fill(raw.input_value() + "}")
+    expect(page.locator("#raw-status")).to_contain_text("JSON syntax error")
+    content["vehicle"]["elements"][4]["dry_mass_kg"] = 170
+    raw.fill(json.dumps(content, indent=2))
+    expect(page.locator("#raw-status")).to_have_text("JSON syntax OK")
+    page.click("#tab-form")
+    expect(field(page, "vehicle.elements[4].dry_mass_kg")).to_have_value("170")
+    page.click("#save")
+    expect(page.locator("#version-badge")).to_have_text("version 2")
+
+
+def _mission_section(page, shots):
+    """Unions render as a variant picker: the attitude law and an any-of end condition."""
+    page.click("#tab-section-mission")
+    open_groups(page, "mission.phases[4]")
+    law = field(page, "mission.phases[4].attitude")
+    expect(law).to_have_value(law.locator("option", has_text="table").get_attribute("value"))
+    expect(field(page, "mission.phases[4].attitude.pitch_deg")).to_have_value(
+        "23.84, 1.49, 0.09, -8.42, -15.92")
+    open_groups(page, "mission.phases[4].end.condition.any")
+    expect(field(page, "mission.phases[4].end.condition.any[1].kind")).to_have_value(
+        "apogee_altitude")
+    shots(page, "04-editor-mission")
+
+
+def _history_and_diff(page, shots):
+    page.click("#tab-history")
+    expect(page.locator("#versions tbody tr")).to_have_count(2)
+    shots(page, "05-editor-history")
+    page.click("#diff-versions")
+    expect(page.locator("#diff-table")).to_contain_text("vehicle.elements[4].dry_mass_kg")
+    shots(page, "06-diff")
+
+
+def _open_dashboard(page) -> str:
+    """Click "Open the result" on a job page; the time until every plot is drawn."""
+    started = time.perf_counter()
+    page.click("#open-result")
+    expect(page.locator('#plots[data-ready="1"]')).to_be_attached(timeout=60_000)
+    elapsed = time.perf_counter() - started
+    plots = page.locator("#plots")
+    in_page, fetch = plots.get_attribute("data-render-ms"), plots.get_attribute("data-fetch-ms")
+    return (f"{elapsed * 1000:.0f} ms (in page: {in_page} ms, of which {fetch} ms fetching "
+            "figures and plotly.js)")
+
+
+def _dashboard(page, base, shots, job_id, capsys):
+    first = _open_dashboard(page)
+    page.goto(f"{base}/ui/#/jobs/{job_id}")
+    second = _open_dashboard(page)
+    with capsys.disabled():  # reported, never asserted
+        print(f"\ndashboard open, click to all plots drawn: first {first}; "  # noqa: T201
+              f"again {second}")
+    points = plot_points(page)
+    assert len(points) >= 6, points
+    assert all(max(p) > 10 for p in points), points
+    expect(page.locator("#orbit-table")).to_contain_text("Perigee altitude")
+    expect(page.locator("#requirements")).to_contain_text("No requirements")
+    expect(page.locator("#events")).to_contain_text("stage 1 separation")
+    for name in ("trajectory.csv", "trajectory.parquet", "trajectory.mat"):
+        expect(page.locator("#downloads")).to_contain_text(name)
+    csv = page.request.get(f"{base}/api/v1/results/{job_id}/artifacts/trajectory.csv")
+    assert csv.ok and csv.text().startswith("time_s")
+    shots(page, "08-dashboard")
+
+
+def _zoom(page):
+    """Zooming the first time plot re-queries /series for the window: denser, in range."""
+    before = page.evaluate("""() => { const d = document.querySelector('.js-plotly-plot');
+        return d.data[0].x.filter((t) => t >= 100 && t <= 200).length; }""")
+    page.evaluate("""() => Plotly.relayout(document.querySelector('.js-plotly-plot'),
+        {'xaxis.range': [100, 200]})""")
+    expect(page.locator(".js-plotly-plot").first).to_have_attribute("data-zoom-queries", "1")
+    xs = page.evaluate("() => document.querySelector('.js-plotly-plot').data[0].x")
+    assert min(xs) >= 100 and max(xs) <= 200 and len(xs) > before, (before, len(xs))
+
+
+def test_end_to_end(page, server, editor, shots, capsys):
+    page.goto(f"{server}/ui/")
+    expect(page.locator("#login-form")).to_be_visible()
+    shots(page, "01-login")
+    login(page, server, editor)
+    shots(page, "02-scenarios-empty")
+    scenario_id = _create_from_example(page, shots)
+    _edit_as_json(page)
+    _mission_section(page, shots)
+    _history_and_diff(page, shots)
+    page.goto(f"{server}/ui/#/scenarios/{scenario_id}")
+    v2_job = run_simulation(page)
+    shots(page, "07-job-done")
+    _dashboard(page, server, shots, v2_job, capsys)
+    _zoom(page)
+    page.goto(f"{server}/ui/#/scenarios/{scenario_id}?v=1")
+    expect(page.locator("#version-badge")).to_have_text("version 1")
+    v1_job = run_simulation(page)
+    page.goto(f"{server}/ui/#/compare?jobs={v1_job},{v2_job}")
+    expect(page.locator('#plots[data-ready="1"]')).to_be_attached(timeout=60_000)
+    assert all(len(p) == 2 and min(p) > 10 for p in plot_points(page))
+    mass_row = page.locator("#summary-diff tr", has_text="Mass at injection")
+    expect(mass_row.locator(".changed")).to_have_count(1)
+    shots(page, "09-compare")
+    page.goto(f"{server}/ui/#/scenarios")
+    expect(page.locator("#scenario-table")).to_contain_text(editor.username)
+    shots(page, "10-scenarios")
+
+
+def _api_job(http, member, content) -> int:
+    s = http.post("/api/v1/scenarios", json={"content": content}, headers=member.headers)
+    assert s.status_code == 201, s.text
+    job = http.post("/api/v1/jobs", json={"type": "simulate", "options": {},
+                                          "scenario_version": s.json()["version"]["id"]},
+                    headers=member.headers)
+    assert job.status_code == 201, job.text
+    return job.json()["id"]
+
+
+def test_cancel_job(page, server, http, editor, shots):
+    job_id = _api_job(http, editor, long_running(15000))
+    login(page, server, editor)
+    page.goto(f"{server}/ui/#/jobs/{job_id}")
+    expect(page.locator("#job-state [data-state]")).to_have_text("running", timeout=60_000)
+    page.click("#cancel-job")
+    expect(page.locator("#job-state [data-state]")).to_have_text("cancelled", timeout=60_000)
+    expect(page.locator("#open-result")).to_have_count(0)
+    shots(page, "11-job-cancelled")
+
+
+def test_viewer_sees_no_edit_controls(page, server, http, editor, viewer, shots):
+    content = small()
+    s = http.post("/api/v1/scenarios", json={"content": content, "name": "viewer check"},
+                  headers=editor.headers).json()
+    login(page, server, viewer)
+    expect(page.locator("#scenario-table")).to_contain_text("viewer check")
+    expect(page.locator("#new-scenario")).to_have_count(0)
+    page.goto(f"{server}/ui/#/scenarios/{s['id']}")
+    expect(page.locator("#validate")).to_be_visible()
+    for control in ("#save", "#run-menu", "button.icon", "button.small"):
+        expect(page.locator(control)).to_have_count(0)
+    enabled = page.locator(".schema-form input:enabled, .schema-form select:enabled, "
+                           ".schema-form textarea:enabled")
+    expect(enabled).to_have_count(0)
+    expect(page.locator("#scenario-name")).to_be_disabled()
+    shots(page, "12-viewer-editor")
+    page.goto(f"{server}/ui/#/scenarios/new")
+    expect(page.locator(".notice-error")).to_contain_text("Viewers cannot")

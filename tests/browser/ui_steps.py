@@ -1,0 +1,49 @@
+"""Steps shared by the browser tests."""
+
+from __future__ import annotations
+
+from playwright.sync_api import Page, expect
+
+from support.accounts import Member
+
+
+def login(page: Page, base: str, member: Member) -> None:
+    page.goto(f"{base}/ui/")
+    page.fill("input[name=username]", member.username)
+    page.fill("input[name=password]", member.password)
+    page.click("#login-form button[type=submit]")
+    expect(page.locator("#team-switcher")).to_be_visible()
+
+
+def field(page: Page, path: str):
+    """The input, select or textarea of the form field at ``path``."""
+    return page.locator(f'[data-path="{path}"] > .field-line').locator("input, select, textarea")
+
+
+def open_groups(page: Page, *paths: str) -> None:
+    for path in paths:
+        group = page.locator(f'details[data-path="{path}"]')
+        if group.get_attribute("open") is None:
+            group.locator("> summary").click()
+
+
+def set_field(page: Page, path: str, value: str) -> None:
+    box = field(page, path)
+    box.fill(value)
+    box.press("Tab")
+
+
+def run_simulation(page: Page) -> int:
+    """From a scenario page: Run > simulate, then wait on the job page for 100 %."""
+    page.click("#run-menu > summary")
+    page.click('#run-menu .menu-item[data-type="simulate"]')
+    page.wait_for_url("**/#/jobs/*")
+    expect(page.locator("#job-percent")).to_have_text("100 %", timeout=120_000)
+    expect(page.locator("#job-state [data-state]")).to_have_text("succeeded")
+    return int(page.url.rsplit("/", 1)[1])
+
+
+def plot_points(page: Page) -> list[list[int]]:
+    """Points per trace of every Plotly plot on the page."""
+    return page.evaluate("""() => [...document.querySelectorAll('.js-plotly-plot')].map(
+        (d) => d.data.map((t) => (t.x || []).filter((v) => v !== null).length))""")
