@@ -1,0 +1,231 @@
+"""Pure Plotly figure builders for Monte Carlo campaigns.
+
+Every builder maps plain campaign data to a figure dict (``go.Figure.to_dict()``), so the CLI
+report and the web dashboards draw the same plots. Inputs:
+
+``table``
+    Mapping column -> sequence, one entry per sample (``samples.parquet`` as a DataFrame or a
+    dict): ``sample``, ``status``, dispersed inputs and scalar outputs.
+``units``
+    Mapping column (and envelope channel) -> unit (SI; angles in deg). Lengths, pressures and
+    forces are shown in km, kPa and kN.
+``summary``
+    The campaign ``summary.json`` (``requirements``, ``tornado``, ``outputs``, ...).
+``envelopes``
+    Mapping ``time_s`` and ``<channel>.p<q>`` -> sequence (``envelopes.parquet``).
+"""
+
+from __future__ import annotations
+
+import html
+import math
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+import plotly.graph_objects as go
+from plotly.subplots import make_subplots
+
+from app.figures import _style
+
+FigureDict = dict[str, Any]
+_DISPLAY = {"m": ("km", 1e-3), "Pa": ("kPa", 1e-3), "Pa*deg": ("kPa*deg", 1e-3),
+            "N": ("kN", 1e-3), "m/s": ("km/s", 1e-3)}
+DEFAULT_OUTPUTS = ("injection.perigee_alt_m", "injection.apogee_alt_m",
+                   "injection.inclination_deg", "max_q.value_Pa")
+CHI2_2DOF = {1: 2.2788, 2: 6.1801, 3: 11.8290}  # chi^2(2) quantiles of the 1/2/3-sigma masses
+
+
+def display(values: Any, unit: str) -> tuple[np.ndarray, str]:
+    """Values in the display unit (km, kPa, kN) and that unit."""
+    v = np.asarray(values, dtype=float)
+    to, factor = _DISPLAY.get(unit, (unit, 1.0))
+    return v * factor, to
+
+
+def _column(table: Mapping[str, Any], name: str, units: Mapping[str, str]):
+    if name not in table:
+        return None, ""
+    return display(table[name], units.get(name, ""))
+
+
+def _ok(table: Mapping[str, Any]) -> np.ndarray:
+    status = table.get("status")
+    n = len(table["sample"])
+    return np.ones(n, bool) if status is None else np.array([s == "completed" for s in status])
+
+
+def _label(name: str, unit: str) -> str:
+    return _style.axis_title(name, unit)
+
+
+def histograms(table: Mapping[str, Any], units: Mapping[str, str],
+               names: Sequence[str]) -> FigureDict:
+    """One histogram per output over the completed samples."""
+    names = [n for n in names if n in table]
+    cols = min(3, max(len(names), 1))
+    rows = max(1, math.ceil(len(names) / cols))
+    fig = make_subplots(rows=rows, cols=cols, subplot_titles=[html.escape(n) for n in names])
+    ok = _ok(table)
+    for i, name in enumerate(names):
+        v, unit = _column(table, name, units)
+        fig.add_trace(go.Histogram(x=_style.plain_list(v[ok]), name=name, showlegend=False,
+                                   marker={"color": _style.color(i)}, nbinsx=40),
+                      row=i // cols + 1, col=i % cols + 1)
+        fig.update_xaxes(title_text=unit, row=i // cols + 1, col=i % cols + 1)
+    fig.update_layout(template=_style.TEMPLATE, font=_style.FONT, height=300 * rows,
+                      title={"text": "Output histograms", "x": 0.0}, bargap=0.02)
+    return fig.to_dict()
+
+
+def scatter_matrix(table: Mapping[str, Any], units: Mapping[str, str],
+                   names: Sequence[str]) -> FigureDict:
+    """Scatter matrix of the chosen outputs (completed samples), hover shows the sample."""
+    ok = _ok(table)
+    dims = []
+    for name in names:
+        v, unit = _column(table, name, units)
+        if v is not None:
+            dims.append({"label": _label(name.split(".")[-1], unit),
+                         "values": _style.plain_list(v[ok])})
+    samples = np.asarray(table["sample"])[ok].tolist()
+    fig = go.Figure(go.Splom(dimensions=dims, text=[f"sample {k}" for k in samples],
+                             marker={"size": 4, "color": _style.color(0), "opacity": 0.6},
+                             diagonal={"visible": False}, showupperhalf=False))
+    fig.update_layout(template=_style.TEMPLATE, font=_style.FONT, title={
+        "text": "Scatter matrix of outputs", "x": 0.0}, height=max(450, 180 * len(dims)))
+    return fig.to_dict()
+
+
+def ellipse(x: np.ndarray, y: np.ndarray, n_sigma: int, points: int = 90
+            ) -> tuple[np.ndarray, np.ndarray]:
+    """Boundary of the n-sigma probability ellipse of the sample covariance of (x, y)."""
+    cov = np.cov(np.vstack([x, y]))
+    vals, vecs = np.linalg.eigh(cov)
+    vals = np.clip(vals, 0.0, None)
+    a = np.linspace(0.0, 2 * np.pi, points)
+    circle = np.vstack([np.cos(a), np.sin(a)]) * np.sqrt(CHI2_2DOF[n_sigma] * vals)[:, None]
+    xy = vecs @ circle
+    return x.mean() + xy[0], y.mean() + xy[1]
+
+
+def injection_ellipses(table: Mapping[str, Any], units: Mapping[str, str],
+                       pairs: Sequence[tuple[str, str]] = (
+                           ("injection.perigee_alt_m", "injection.apogee_alt_m"),
+                           ("injection.raan_deg", "injection.inclination_deg"))) -> FigureDict:
+    """Injection dispersion: samples and 1, 2, 3-sigma ellipses for pairs of elements."""
+    pairs = [p for p in pairs if p[0] in table and p[1] in table]
+    fig = make_subplots(rows=1, cols=max(len(pairs), 1))
+    ok = _ok(table)
+    for c, (xn, yn) in enumerate(pairs, start=1):
+        (x, xu), (y, yu) = _column(table, xn, units), _column(table, yn, units)
+        x, y = x[ok], y[ok]
+        good = np.isfinite(x) & np.isfinite(y)
+        x, y = x[good], y[good]
+        fig.add_trace(go.Scatter(x=_style.plain_list(x), y=_style.plain_list(y), mode="markers",
+                                 name="samples", showlegend=c == 1,
+                                 marker={"size": 4, "color": _style.color(0), "opacity": 0.5}),
+                      row=1, col=c)
+        if x.size >= 3:
+            for s in (1, 2, 3):
+                ex, ey = ellipse(x, y, s)
+                fig.add_trace(go.Scatter(x=_style.plain_list(ex), y=_style.plain_list(ey),
+                                         mode="lines", name=f"{s}\u03c3", showlegend=c == 1,
+                                         line={"color": _style.color(s), "width": 1.5}),
+                              row=1, col=c)
+        fig.update_xaxes(title_text=_label(xn.split(".")[-1], xu), row=1, col=c)
+        fig.update_yaxes(title_text=_label(yn.split(".")[-1], yu), row=1, col=c)
+    fig.update_layout(template=_style.TEMPLATE, font=_style.FONT, height=_style.FIGURE_HEIGHT,
+                      title={"text": "Injection dispersion", "x": 0.0})
+    return fig.to_dict()
+
+
+def envelope(envelopes: Mapping[str, Any], channel: str, unit: str) -> FigureDict:
+    """Percentile envelope of one channel vs time: band between the outer percentiles."""
+    t = np.asarray(envelopes["time_s"], dtype=float)
+    keys = sorted((k for k in envelopes if k.startswith(f"{channel}.p")),
+                  key=lambda k: float(k.rsplit(".p", 1)[1]))
+    fig = go.Figure()
+    to = unit
+    if keys:
+        lo, hi = keys[0], keys[-1]
+        (vlo, to), (vhi, _) = display(envelopes[lo], unit), display(envelopes[hi], unit)
+        fig.add_trace(go.Scatter(x=_style.plain_list(t), y=_style.plain_list(vhi), mode="lines",
+                                 line={"width": 0}, name=hi.rsplit(".", 1)[1], showlegend=False))
+        fig.add_trace(go.Scatter(x=_style.plain_list(t), y=_style.plain_list(vlo), mode="lines",
+                                 line={"width": 0}, fill="tonexty",
+                                 fillcolor="rgba(0, 114, 178, 0.2)",
+                                 name=f"{lo.rsplit('.', 1)[1]}-{hi.rsplit('.', 1)[1]}"))
+        for i, k in enumerate(keys):
+            v, _ = display(envelopes[k], unit)
+            dash = "solid" if k.endswith(".p50") else "dot"
+            fig.add_trace(go.Scatter(x=_style.plain_list(t), y=_style.plain_list(v), mode="lines",
+                                     name=k.rsplit(".", 1)[1],
+                                     line={"color": _style.color(i), "dash": dash, "width": 1.5}))
+    fig.update_layout(**_style.base_layout(f"{channel}: percentiles vs time", "Time [s]",
+                                           _style.axis_title(channel, to)))
+    return fig.to_dict()
+
+
+def requirements_table(summary: Mapping[str, Any]) -> FigureDict:
+    """Requirement, required and estimated probability, 95 % interval, verdict, worst case."""
+    reqs = list(summary.get("requirements") or [])
+
+    def pct(v: Any) -> str:
+        return "\u2014" if v is None else f"{100 * v:.2f} %"
+
+    cells = [[r["name"] for r in reqs], [r["expression"] for r in reqs],
+             [pct(r["required"]) for r in reqs], [pct(r["probability"]) for r in reqs],
+             [f"{pct(r['interval_95'][0])} \u2013 {pct(r['interval_95'][1])}" for r in reqs],
+             [r["verdict"] for r in reqs],
+             [f"{r['worst_sample']}" if r["worst_sample"] is not None else "\u2014" for r in reqs],
+             ["\u2014" if r["worst_margin"] is None else f"{r['worst_margin']:.4g} {r['unit']}"
+              for r in reqs]]
+    head = ["Requirement", "Expression", "Required", "Estimated", "95 % Wilson interval",
+            "Verdict", "Worst sample", "Worst margin"]
+    fig = go.Figure(go.Table(header={"values": head, "align": "left"},
+                             cells={"values": [[html.escape(str(c)) for c in col] for col in cells],
+                                    "align": "left"}))
+    fig.update_layout(template=_style.TEMPLATE, font=_style.FONT,
+                      title={"text": "Requirements", "x": 0.0},
+                      height=140 + 32 * max(len(reqs), 1))
+    return fig.to_dict()
+
+
+def tornado(summary: Mapping[str, Any], output: str, top: int = 12) -> FigureDict:
+    """Spearman rank correlation of each dispersed input with one output, largest first."""
+    rows = list((summary.get("tornado") or {}).get(output, []))[:top][::-1]
+    fig = go.Figure(go.Bar(
+        x=[r["spearman"] for r in rows], y=[html.escape(r["parameter"]) for r in rows],
+        orientation="h",
+        marker={"color": [_style.color(0 if r["spearman"] >= 0 else 1) for r in rows]},
+        hovertemplate="%{y}: \u03c1 = %{x:.3f}<extra></extra>"))
+    layout = _style.base_layout(f"Tornado: {output}", "Spearman \u03c1", "", "closest")
+    layout["xaxis"]["range"] = [-1, 1]
+    layout["height"] = 120 + 28 * max(len(rows), 1)
+    fig.update_layout(**layout)
+    return fig.to_dict()
+
+
+def montecarlo_figures(table: Mapping[str, Any], units: Mapping[str, str],
+                       summary: Mapping[str, Any], envelopes: Mapping[str, Any] | None,
+                       outputs: Sequence[str] | None = None) -> list[tuple[str, FigureDict]]:
+    """``(title, figure)`` of the campaign dashboard, in report order."""
+    chosen = [n for n in (outputs or DEFAULT_OUTPUTS) if n in table]
+    figs: list[tuple[str, FigureDict]] = [("Requirements", requirements_table(summary))]
+    figs.append(("Histograms", histograms(table, units, chosen)))
+    if len(chosen) >= 2:
+        figs.append(("Scatter matrix", scatter_matrix(table, units, chosen)))
+    figs.append(("Injection dispersion", injection_ellipses(table, units)))
+    if envelopes:
+        channels: list[str] = []
+        for k in envelopes:
+            c = k.rsplit(".p", 1)[0]
+            if ".p" in k and c not in channels:
+                channels.append(c)
+        for c in channels:
+            figs.append((f"Envelope {c}", envelope(envelopes, c, units.get(c, ""))))
+    for name in chosen:
+        if (summary.get("tornado") or {}).get(name):
+            figs.append((f"Tornado {name}", tornado(summary, name)))
+    return figs

@@ -1,0 +1,77 @@
+"""Self-contained, offline HTML report of a Monte Carlo campaign (plotly.js inline).
+
+It shares the page machinery (styles, header, tables, figure sections) of ``app.report`` and
+the figure builders of ``app.figures.montecarlo``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+from plotly.offline import get_plotlyjs
+
+from app.figures.montecarlo import montecarlo_figures
+from app.report import _CSS, _esc, _figures_html, _header, _number, _table
+
+
+def _overview_rows(summary: Mapping[str, Any]) -> list[tuple[str, str]]:
+    counts = summary.get("status_counts") or {}
+    return [
+        ("Samples", str(summary.get("samples"))),
+        ("Stopping", str(summary.get("stop_reason"))),
+        ("Sampling", str(summary.get("sampling"))),
+        ("Seed", str(summary.get("seed"))),
+        ("Status", ", ".join(f"{k}: {v}" for k, v in counts.items()) or "\u2014"),
+        ("Fast path (one simulator, p per sample)", str(summary.get("fast_path"))),
+        ("Compiled", str(summary.get("compiled"))),
+        ("Scenario hash", str(summary.get("scenario_hash", ""))[:16]),
+    ]
+
+
+def _stat_rows(summary: Mapping[str, Any], names: Sequence[str]) -> list[tuple[str, ...]]:
+    rows = []
+    outputs = summary.get("outputs") or {}
+    for name in names:
+        s = outputs.get(name) or {}
+        pct = s.get("percentiles") or {}
+        rows.append((name, s.get("unit", ""), _number(s.get("mean"), fmt=".6g"),
+                     _number(s.get("std"), fmt=".4g"), _number(pct.get("p1"), fmt=".6g"),
+                     _number(pct.get("p50"), fmt=".6g"), _number(pct.get("p99"), fmt=".6g"),
+                     _number(s.get("min"), fmt=".6g"), _number(s.get("max"), fmt=".6g")))
+    return rows
+
+
+def render_montecarlo_report(title: str, table: Mapping[str, Any], units: Mapping[str, str],
+                             summary: Mapping[str, Any], envelopes: Mapping[str, Any] | None,
+                             outputs: Sequence[str] | None = None) -> str:
+    figures = montecarlo_figures(table, units, summary, envelopes, outputs)
+    overview = _table(("Campaign", ""), _overview_rows(summary), set())
+    names = list((summary.get("outputs") or {}).keys())
+    stats = _table(("Output", "Unit", "Mean", "\u03c3", "P1", "P50", "P99", "Min", "Max"),
+                   _stat_rows(summary, names), {2, 3, 4, 5, 6, 7, 8})
+    body = "\n".join((
+        _header(title, summary),
+        f'<section class="card"><h2>Campaign</h2>{overview}</section>',
+        _figures_html(figures),
+        f'<h2>Statistics</h2><section class="card">{stats}</section>',
+    ))
+    return "\n".join((
+        "<!DOCTYPE html>", '<html lang="en"><head><meta charset="utf-8">',
+        '<meta name="viewport" content="width=device-width, initial-scale=1">',
+        f"<title>{_esc(title)}</title>", f"<style>{_CSS}</style>",
+        "<script>window.PlotlyConfig = {MathJaxConfig: 'local'};</script>",
+        f"<script>{get_plotlyjs()}</script>", "</head><body><main>", body,
+        "</main></body></html>",
+    ))
+
+
+def write_montecarlo_report(path: str | Path, title: str, table: Mapping[str, Any],
+                            units: Mapping[str, str], summary: Mapping[str, Any],
+                            envelopes: Mapping[str, Any] | None,
+                            outputs: Sequence[str] | None = None) -> Path:
+    target = Path(path)
+    target.write_text(render_montecarlo_report(title, table, units, summary, envelopes, outputs),
+                      encoding="utf-8")
+    return target

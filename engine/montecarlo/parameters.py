@@ -1,0 +1,113 @@
+"""Which scenario fields map onto the parameter vector p, and how dispersed values are applied.
+
+This is the one place that says which dispersed fields take the fast path. A field listed in
+``P_FIELDS`` enters the dynamics only through ``VehicleModel.nominal_params()`` (the entries of
+p named alongside, see ``engine.dynamics.params``), so a sample that disperses only such fields
+runs on the one prepared (compiled) Simulator of the nominal scenario with its own p. Any other
+field (a table value, a propellant load, an engine count, ...) changes the generated functions:
+its samples rebuild the scenario and a new Simulator (the slow path, correct but slower).
+
+Every sample applies its values the same way: a path update on the scenario's dict, then full
+validation, so a draw outside a field's bounds (a negative mass) is reported per sample. On the
+fast path p is then ``VehicleModel(modified).nominal_params()``; there is no second formula.
+"""
+
+from __future__ import annotations
+
+import copy
+import re
+from dataclasses import dataclass
+from typing import Any
+
+from engine.spec import Scenario
+from engine.spec.dispersions import Dispersion, format_path, parse_path, resolve
+
+_E = r"vehicle\.elements\[(?P<k>\d+)\]"
+# (pattern of the path, entries of p it sets); {k} is the element index of the match.
+P_FIELDS: tuple[tuple[str, tuple[str, ...]], ...] = (
+    (r"environment\.atmosphere\.density_scale", ("density_scale",)),
+    (r"environment\.atmosphere\.temperature_scale", ("temperature_scale",)),
+    (r"environment\.wind\.scale", ("wind_scale",)),
+    (r"vehicle\.ca_scale", ("ca_scale",)),
+    (r"vehicle\.cn_scale", ("cn_scale",)),
+    (r"mission\.launch_site\.latitude_deg", ("launch_lat_rad",)),
+    (r"mission\.launch_site\.longitude_deg", ("launch_lon_rad",)),
+    (r"mission\.launch_site\.altitude_m", ("launch_alt_m",)),
+    (r"mission\.launch_azimuth_deg", ("launch_azimuth_rad",)),
+    (_E + r"\.dry_mass_kg", ("element{k}.dry_mass_kg",)),
+    (_E + r"\.engines\[\d+\]\.thrust_vac_N",
+     ("element{k}.thrust_mult", "element{k}.isp_vac_s")),
+    (_E + r"\.engines\[\d+\]\.isp_vac_s", ("element{k}.isp_vac_s",)),
+    (_E + r"\.engines\[\d+\]\.exit_area_m2", ("element{k}.exit_area_m2",)),
+    (_E + r"\.solid_motor\.isp_vac_s", ("element{k}.isp_vac_s",)),
+    (_E + r"\.solid_motor\.exit_area_m2", ("element{k}.exit_area_m2",)),
+)
+
+
+def p_entries(path: str) -> tuple[str, ...] | None:
+    """Names of the p entries (``ParamLayout.names()``) a field sets, or None (slow path)."""
+    canonical = format_path(parse_path(path))
+    for pattern, entries in P_FIELDS:
+        m = re.fullmatch(pattern, canonical)
+        if m is not None:
+            k = m.groupdict().get("k")
+            return tuple(e.format(k=k) for e in entries)
+    return None
+
+
+def is_fast(path: str) -> bool:
+    return p_entries(path) is not None
+
+
+@dataclass(frozen=True)
+class Target:
+    """A dispersed field: its parsed path, nominal value, and whether it is an integer."""
+
+    dispersion: Dispersion
+    parts: tuple
+    nominal: float
+    integer: bool
+    fast: bool
+
+    @property
+    def label(self) -> str:
+        return self.dispersion.label
+
+    def applied(self, x: float) -> float:
+        """The field's value for a drawn x, after the dispersion's mode."""
+        mode = self.dispersion.mode
+        v = x if mode == "absolute" else (self.nominal + x if mode == "delta" else self.nominal * x)
+        return float(round(v)) if self.integer else v
+
+
+def targets(scenario: Scenario) -> list[Target]:
+    """The dispersed fields of a scenario, in the order of ``dispersions.parameters``."""
+    disp = scenario.dispersions
+    out = []
+    for d in disp.parameters if disp else []:
+        parts = tuple(parse_path(d.path))
+        value = resolve(scenario, list(parts))
+        out.append(Target(d, parts, float(value), isinstance(value, int), is_fast(d.path)))
+    return out
+
+
+def set_path(data: dict, parts: tuple, value: float) -> None:
+    """Write ``value`` at ``parts`` into a scenario dict (model_dump form) in place."""
+    node: Any = data
+    for p in parts[:-1]:
+        node = node[p]
+    node[parts[-1]] = int(value) if isinstance(node[parts[-1]], int) and \
+        not isinstance(node[parts[-1]], bool) and float(value).is_integer() else value
+
+
+def apply(nominal_data: dict, tgts: list[Target], values: list[float]) -> Scenario:
+    """The scenario with each target set to its applied value, fully validated.
+
+    Raises ``engine.spec.ScenarioError`` if a value breaks a constraint of its field.
+    """
+    from engine.spec import scenario_from_dict
+
+    data = copy.deepcopy(nominal_data)
+    for t, v in zip(tgts, values, strict=True):
+        set_path(data, t.parts, v)
+    return scenario_from_dict(data)

@@ -1,0 +1,234 @@
+"""The result of a campaign (or of a chunk of one): the sample table, envelopes, statistics."""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from engine.requirements.probability import RequirementProbability, requirement_probability
+from engine.spec import Scenario
+
+from .outputs import unit_of
+from .statistics import describe, envelope_percentiles, spearman, tornado
+
+
+@dataclass(frozen=True)
+class CampaignInfo:
+    """What identifies a campaign and what a re-run of one of its samples needs."""
+
+    scenario_hash: str
+    engine_version: str
+    seed: int
+    n_strata: int
+    sampling: str
+    compiled: bool
+    fast_path: bool
+    seed_rule: str = "numpy Generator(PCG64(SeedSequence(seed, spawn_key=(sample,))))"
+
+    def as_dict(self) -> dict[str, Any]:
+        return dict(self.__dict__)
+
+
+@dataclass
+class CampaignResult:
+    """Samples of a campaign, one row each, in sample order.
+
+    ``inputs[i, j]`` is the value of dispersed field ``input_names[j]`` in sample
+    ``sample[i]``; ``outputs[i, m]`` the scalar ``output_names[m]``; ``passed``/``margins``
+    the outcome of ``requirements[r]``; ``envelopes[c][i, g]`` channel ``envelope_channels[c]``
+    at ``grid_s[g]``.
+    """
+
+    scenario: Scenario
+    info: CampaignInfo
+    sample: np.ndarray
+    input_names: list[str]
+    input_units: list[str]
+    inputs: np.ndarray
+    output_names: list[str]
+    outputs: np.ndarray
+    status: list[str]
+    messages: list[str]
+    passed: np.ndarray
+    margins: np.ndarray
+    grid_s: np.ndarray
+    envelope_channels: list[str]
+    envelopes: list[np.ndarray]
+    stop_reason: str = "fixed"
+    stats: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def n(self) -> int:
+        return len(self.sample)
+
+    @property
+    def requirements(self):
+        return list(self.scenario.requirements)
+
+    @property
+    def requirement_units(self) -> list[str]:
+        units = self.stats.get("requirement_units")
+        return list(units) if units is not None else [""] * len(self.requirements)
+
+    def row(self, k: int) -> dict[str, float]:
+        """Inputs and outputs of sample k by name."""
+        i = int(np.nonzero(self.sample == k)[0][0])
+        return dict(zip(self.input_names, self.inputs[i].tolist(), strict=True)) | dict(
+            zip(self.output_names, self.outputs[i].tolist(), strict=True))
+
+    # --- statistics -----------------------------------------------------------------------
+
+    def probabilities(self) -> list[RequirementProbability]:
+        units = self.requirement_units
+        return [requirement_probability(
+            r.name, r.expression, r.probability, self.passed[:, j].tolist(),
+            self.margins[:, j].tolist(), self.sample.tolist(), units[j] if j < len(units) else "")
+            for j, r in enumerate(self.requirements)]
+
+    def envelope_percentiles(self) -> dict[str, dict[str, np.ndarray]]:
+        qs = self._percentiles()
+        return {c: envelope_percentiles(self.envelopes[i], qs)
+                for i, c in enumerate(self.envelope_channels)}
+
+    def _percentiles(self) -> list[float]:
+        disp = self.scenario.dispersions
+        qs = list(disp.envelopes.percentiles) if disp else [1.0, 50.0, 99.0]
+        return sorted(set(qs) | {1.0, 50.0, 99.0})
+
+    def summary(self) -> dict[str, Any]:
+        """Statistics, requirement probabilities, worst samples and tornado data (JSON-ready)."""
+        qs = self._percentiles()
+        ok = np.array([s == "completed" for s in self.status], dtype=bool)
+        rho = spearman(self.inputs[ok], self.outputs[ok]) if ok.any() else np.full(
+            (len(self.input_names), len(self.output_names)), np.nan)
+        counts: dict[str, int] = {}
+        for s in self.status:
+            counts[s] = counts.get(s, 0) + 1
+        out = {
+            "scenario": self.scenario.name,
+            **self.info.as_dict(),
+            "samples": self.n,
+            "stop_reason": self.stop_reason,
+            "status_counts": counts,
+            "inputs": {n: describe(self.inputs[:, j], self.sample, qs) | {"unit": u}
+                       for j, (n, u) in enumerate(zip(self.input_names, self.input_units,
+                                                      strict=True))},
+            "outputs": {n: describe(self.outputs[ok, j], self.sample[ok], qs) | {"unit": unit_of(n)}
+                        for j, n in enumerate(self.output_names)},
+            "requirements": [p.as_dict() for p in self.probabilities()],
+            "failed_samples": [int(k) for k, s in zip(self.sample, self.status, strict=True)
+                               if s != "completed"][:100],
+            "tornado": tornado(rho, self.input_names, self.output_names),
+            "stats": {k: v for k, v in self.stats.items() if k != "requirement_units"},
+        }
+        return _clean(out)
+
+    # --- tables and files -----------------------------------------------------------------
+
+    def to_pandas(self):
+        """One row per sample: sample, inputs, outputs, requirement outcomes, status."""
+        import pandas as pd
+
+        cols: dict[str, Any] = {"sample": self.sample.astype(np.int64)}
+        cols |= {n: self.inputs[:, j] for j, n in enumerate(self.input_names)}
+        cols |= {n: self.outputs[:, j] for j, n in enumerate(self.output_names)}
+        for j, r in enumerate(self.requirements):
+            cols[f"req.{r.name}.passed"] = self.passed[:, j].astype(bool)
+            cols[f"req.{r.name}.margin"] = self.margins[:, j]
+        cols["status"] = list(self.status)
+        cols["message"] = list(self.messages)
+        df = pd.DataFrame(cols)
+        df.attrs["units"] = self.column_units()
+        return df
+
+    def column_units(self) -> dict[str, str]:
+        units = dict(zip(self.input_names, self.input_units, strict=True))
+        units |= {n: unit_of(n) for n in self.output_names}
+        ru = self.requirement_units
+        for j, r in enumerate(self.requirements):
+            units[f"req.{r.name}.margin"] = ru[j] if j < len(ru) else ""
+        return units
+
+    def save(self, directory: str | Path) -> dict[str, Path]:
+        """samples.parquet, envelopes.parquet, summary.json, campaign.json, scenario.json."""
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+
+        d = Path(directory)
+        d.mkdir(parents=True, exist_ok=True)
+        paths = {k: d / f for k, f in (("samples", "samples.parquet"),
+                                        ("envelopes", "envelopes.parquet"),
+                                        ("summary", "summary.json"),
+                                        ("campaign", "campaign.json"),
+                                        ("scenario", "scenario.json"))}
+        units = self.column_units()
+        table = pa.Table.from_pandas(self.to_pandas(), preserve_index=False)
+        schema = pa.schema([f.with_metadata({"unit": units.get(f.name, "")}) for f in table.schema])
+        pq.write_table(table.cast(schema), paths["samples"])
+        pq.write_table(self._envelope_table(pa), paths["envelopes"])
+        paths["summary"].write_text(json.dumps(self.summary(), indent=2))
+        paths["campaign"].write_text(json.dumps(self.info.as_dict() | {
+            "samples_run": self.n, "stop_reason": self.stop_reason}, indent=2))
+        paths["scenario"].write_text(self.scenario.model_dump_json(indent=1))
+        return paths
+
+    def _envelope_table(self, pa):
+        from engine.simulation.channels import UNITS
+
+        fields = [pa.field("time_s", pa.float64(), metadata={"unit": "s"})]
+        arrays = [pa.array(self.grid_s)]
+        for c, pct in self.envelope_percentiles().items():
+            for q, values in pct.items():
+                fields.append(pa.field(f"{c}.{q}", pa.float64(), metadata={"unit": UNITS[c]}))
+                arrays.append(pa.array(np.asarray(values, dtype=float), from_pandas=True))
+        return pa.Table.from_arrays(arrays, schema=pa.schema(fields))
+
+
+def merge(parts: list[CampaignResult], stop_reason: str | None = None) -> CampaignResult:
+    """One result from chunks of the same campaign (any order), sorted by sample."""
+    if not parts:
+        raise ValueError("merge: no chunks")
+    first = parts[0]
+    for p in parts[1:]:
+        if p.info != first.info or p.output_names != first.output_names:
+            raise ValueError("merge: chunks of different campaigns")
+    sample = np.concatenate([p.sample for p in parts])
+    order = np.argsort(sample, kind="stable")
+    if len(np.unique(sample)) != len(sample):
+        raise ValueError("merge: a sample appears in two chunks")
+
+    def cat(get) -> np.ndarray:
+        return np.concatenate([get(p) for p in parts])[order]
+
+    statuses = [s for p in parts for s in p.status]
+    messages = [m for p in parts for m in p.messages]
+    stats = dict(first.stats)
+    stats["requirement_units"] = next((p.stats["requirement_units"] for p in parts
+                                       if p.stats.get("requirement_units") is not None), None)
+    stats["wall_s"] = float(sum(p.stats.get("wall_s", 0.0) for p in parts))
+    return replace(
+        first, sample=sample[order], inputs=cat(lambda p: p.inputs),
+        outputs=cat(lambda p: p.outputs), passed=cat(lambda p: p.passed),
+        margins=cat(lambda p: p.margins),
+        status=[statuses[i] for i in order], messages=[messages[i] for i in order],
+        envelopes=[np.concatenate([p.envelopes[c] for p in parts])[order]
+                   for c in range(len(first.envelope_channels))],
+        stop_reason=stop_reason or first.stop_reason, stats=stats,
+    )
+
+
+def _clean(o: Any) -> Any:
+    if isinstance(o, dict):
+        return {k: _clean(v) for k, v in o.items()}
+    if isinstance(o, list | tuple):
+        return [_clean(v) for v in o]
+    if isinstance(o, np.generic):
+        o = o.item()
+    if isinstance(o, float) and not math.isfinite(o):
+        return None
+    return o

@@ -1,0 +1,205 @@
+"""Run samples of a campaign: draw, apply, simulate (3-DoF), collect scalars and envelopes.
+
+A ``SampleRunner`` serves one campaign. On the fast path (every dispersed field maps onto p,
+see ``parameters``) it builds one Simulator of the nominal scenario and runs every sample on it
+with the sample's p; otherwise each sample builds its own scenario and an interpreted Simulator
+(generating and compiling C per sample would cost seconds each). ``run_range(a, b)`` runs
+samples [a, b), which is what a service chunk task calls.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from engine.requirements.evaluate import evaluate_all, namespace_from_result
+from engine.results import SimulationResult
+from engine.simulation.run import Simulator
+from engine.spec import Scenario, ScenarioError
+from engine.spec.dispersions import Dispersions
+from engine.vehicle.model import VehicleModel
+
+from .outputs import envelope_grid, output_names, resample, scalar_row
+from .parameters import apply, targets
+from .result import CampaignInfo, CampaignResult
+from .sampling import Sampler
+
+log = logging.getLogger(__name__)
+
+Progress = Callable[[float, str], None]
+Cancel = Callable[[], bool]
+SIM_ERRORS = (FloatingPointError, ArithmeticError, ValueError, RuntimeError)
+
+
+@dataclass
+class SampleOutcome:
+    """One sample: its field values, scalars, requirement outcomes and resampled channels."""
+
+    k: int
+    values: np.ndarray
+    outputs: np.ndarray
+    status: str
+    message: str
+    passed: np.ndarray
+    margins: np.ndarray
+    curves: list[np.ndarray]
+    result: SimulationResult | None = None
+
+
+@dataclass
+class SampleRunner:
+    """Runs the samples of the campaign of ``scenario`` (its ``dispersions`` section).
+
+    ``samples`` and ``seed`` override the section's values. The constructor computes nothing.
+    """
+
+    scenario: Scenario
+    samples: int | None = None
+    seed: int | None = None
+    compiled: bool | None = None
+    _sim: Simulator | None = field(default=None, init=False, repr=False)
+    _grid: np.ndarray | None = field(default=None, init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        self.spec = self.scenario.dispersions or Dispersions()
+        self.n_strata = int(self.samples if self.samples is not None else self.spec.samples)
+        self.campaign_seed = int(self.seed if self.seed is not None else self.spec.seed)
+        if self.n_strata < 1:
+            raise ValueError(f"samples: must be >= 1, got {self.n_strata}")
+        if self.campaign_seed < 0:
+            raise ValueError(f"seed: must be >= 0, got {self.campaign_seed}")
+        self.targets = targets(self.scenario)
+        self.fast = all(t.fast for t in self.targets)
+        self.sampler = Sampler(self.targets, self.spec, self.campaign_seed, self.n_strata)
+        self.output_names = output_names(self.scenario)
+        self._data = self.scenario.model_dump(mode="json")
+        self._req_units: list[str] | None = None  # known after the first completed run
+
+    @property
+    def simulator(self) -> Simulator:
+        """The Simulator of the nominal scenario (prepared on first use)."""
+        if self._sim is None:
+            self._sim = Simulator(self.scenario, compiled=self.compiled)
+            self._sim.prepare()
+        return self._sim
+
+    @property
+    def uses_compiled(self) -> bool:
+        if self.fast:
+            return bool(self.simulator.prepare().compiled)
+        return bool(self.compiled)
+
+    @property
+    def grid(self) -> np.ndarray:
+        """Envelope grid; its default end is the nominal run's final time."""
+        if self._grid is None:
+            env = self.spec.envelopes
+            t_max = env.t_max_s
+            if t_max is None:
+                sim = self.simulator if self.fast else Simulator(self.scenario, compiled=False)
+                t_max = float(sim.run().time_s[-1])
+            self._grid = envelope_grid(t_max, env.step_s)
+        return self._grid
+
+    def info(self) -> CampaignInfo:
+        from engine import __version__
+
+        return CampaignInfo(self.scenario.content_hash(), __version__, self.campaign_seed,
+                            self.n_strata, self.spec.sampling, self.uses_compiled, self.fast)
+
+    def simulate(self, k: int, should_cancel: Cancel | None = None
+                 ) -> tuple[np.ndarray, SimulationResult | None, str, str]:
+        """Sample k's field values and its run (None with a status when it could not run)."""
+        values = self.sampler.values(k)
+        try:
+            modified = apply(self._data, self.targets, values.tolist()) if self.targets \
+                else self.scenario
+        except ScenarioError as err:
+            return values, None, "invalid", "; ".join(str(p) for p in err.problems)
+        try:
+            if self.fast:
+                p = VehicleModel(modified).nominal_params()
+                res = self.simulator.run(params=p, should_cancel=should_cancel)
+            else:
+                slow = False if self.compiled is None else self.compiled
+                res = Simulator(modified, compiled=slow).run(should_cancel=should_cancel)
+        except SIM_ERRORS as err:
+            log.info("sample %d failed: %s", k, err)
+            return values, None, "failed", str(err)
+        return values, res, res.status, ""
+
+    def run_sample(self, k: int, should_cancel: Cancel | None = None,
+                   keep_result: bool = False) -> SampleOutcome:
+        values, res, status, message = self.simulate(k, should_cancel)
+        n_req = len(self.scenario.requirements)
+        grid = self.grid
+        channels = self.spec.envelopes.channels
+        if res is None:
+            nan = np.full(len(self.output_names), math.nan)
+            return SampleOutcome(k, values, nan, status, message, np.zeros(n_req, bool),
+                                 np.full(n_req, math.nan),
+                                 [np.full(grid.size, np.nan, np.float32) for _ in channels])
+        verdicts = evaluate_all(self.scenario.requirements, namespace_from_result(res))
+        self._req_units = [v.unit for v in verdicts]
+        curves = [resample(res.time_s, res.channel(c), grid).astype(np.float32) for c in channels]
+        return SampleOutcome(
+            k, values, scalar_row(res.summary, self.output_names), status, message,
+            np.array([v.passed for v in verdicts], dtype=bool),
+            np.array([v.margin for v in verdicts], dtype=float), curves,
+            res if keep_result else None)
+
+    def run_range(self, a: int, b: int, progress: Progress | None = None,
+                  should_cancel: Cancel | None = None) -> CampaignResult:
+        """Run samples [a, b) and return them as a (partial) CampaignResult."""
+        if not 0 <= a <= b <= self.n_strata:
+            raise ValueError(f"chunk: need 0 <= a <= b <= {self.n_strata}, got [{a}, {b})")
+        t0 = time.perf_counter()
+        outcomes = []
+        for k in range(a, b):
+            if should_cancel is not None and should_cancel():
+                raise InterruptedError("cancelled")
+            outcomes.append(self.run_sample(k, should_cancel))
+            if progress is not None:
+                progress((k + 1 - a) / max(b - a, 1), f"sample {k + 1 - a} of {b - a}")
+        return self._collect(outcomes, time.perf_counter() - t0)
+
+    def _collect(self, outcomes: list[SampleOutcome], wall_s: float) -> CampaignResult:
+        n_in, n_req = len(self.targets), len(self.scenario.requirements)
+        grid = self.grid
+        channels = list(self.spec.envelopes.channels)
+
+        def stack(get, shape, dtype=float) -> np.ndarray:
+            return np.array([get(o) for o in outcomes], dtype=dtype).reshape((-1, *shape))
+
+        return CampaignResult(
+            scenario=self.scenario, info=self.info(),
+            sample=np.array([o.k for o in outcomes], dtype=np.int64),
+            input_names=[t.label for t in self.targets],
+            input_units=[_field_unit(self.scenario, t.parts) for t in self.targets],
+            inputs=stack(lambda o: o.values, (n_in,)), output_names=list(self.output_names),
+            outputs=stack(lambda o: o.outputs, (len(self.output_names),)),
+            status=[o.status for o in outcomes], messages=[o.message for o in outcomes],
+            passed=stack(lambda o: o.passed, (n_req,), bool),
+            margins=stack(lambda o: o.margins, (n_req,)),
+            grid_s=grid, envelope_channels=channels,
+            envelopes=[np.array([o.curves[c] for o in outcomes], dtype=np.float32).reshape(
+                (-1, grid.size)) for c in range(len(channels))],
+            stats={"wall_s": wall_s, "requirement_units": self._req_units},
+        )
+
+
+def _field_unit(scenario: Scenario, parts: tuple) -> str:
+    """Unit of a dispersed field from its JSON Schema entry ('' if not stated)."""
+    node = scenario
+    for p in parts[:-1]:
+        node = node[p] if isinstance(p, int) else getattr(node, p)
+    if isinstance(parts[-1], int):
+        return _field_unit(scenario, parts[:-1])
+    info = type(node).model_fields.get(parts[-1])
+    extra = info.json_schema_extra if info is not None else None
+    return str(extra.get("unit", "")) if isinstance(extra, dict) else ""

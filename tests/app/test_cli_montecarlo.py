@@ -1,0 +1,93 @@
+"""``ascent montecarlo``: campaign files, report, and a re-run whose scalars equal row k."""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+from pathlib import Path
+
+import pandas as pd
+
+from app.cli import build_parser, main
+from app.figures.montecarlo import montecarlo_figures
+from engine.requirements.evaluate import flatten_summary
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+
+
+def scenario_file(tmp_path: Path) -> Path:
+    d = json.loads((EXAMPLES / "small_launcher_montecarlo.json").read_text())
+    d["simulation"] = {"compiled": False}
+    d["dispersions"]["envelopes"].update(t_max_s=300.0, step_s=5.0)
+    f = tmp_path / "mc.json"
+    f.write_text(json.dumps(d))
+    return f
+
+
+def test_montecarlo_writes_table_summary_report_and_reruns_a_sample(tmp_path, capsys):
+    out = tmp_path / "campaign"
+    assert main(["montecarlo", str(scenario_file(tmp_path)), "--samples", "12", "--seed", "7",
+                 "--out", str(out), "--quiet"]) == 0
+    text = capsys.readouterr().out
+    assert "max q: P = " in text and "report.html" in text
+    df = pd.read_parquet(out / "samples.parquet")
+    assert list(df["sample"]) == list(range(12))
+    assert {"stage1 thrust", "wind scale", "injection.perigee_alt_m", "max_q.value_Pa",
+            "status"} <= set(df.columns)
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["seed"] == 7 and summary["samples"] == 12
+    for r in summary["requirements"]:
+        assert len(r["interval_95"]) == 2 and r["verdict"] in ("met", "not met", "undetermined")
+    html = (out / "report.html").read_text()
+    assert "Plotly" in html and not re.search(r"<script[^>]*\bsrc\s*=", html, re.IGNORECASE)
+    for title in ("Requirements", "Histograms", "Scatter matrix", "Injection dispersion",
+                  "Envelope q_Pa", "Tornado max_q.value_Pa"):
+        assert title in html
+
+    rerun = tmp_path / "sample5"
+    assert main(["montecarlo", "rerun", str(out), "--sample", "5", "--out", str(rerun)]) == 0
+    flat = flatten_summary(json.loads((rerun / "summary.json").read_text()))
+    row = df[df["sample"] == 5].iloc[0]
+    compared = [c for c in df.columns if c in flat]
+    assert len(compared) > 20
+    for c in compared:
+        assert row[c] == flat[c] or (math.isnan(row[c]) and math.isnan(flat[c])), c
+    assert (rerun / "trajectory.parquet").exists() and (rerun / "report.html").exists()
+
+
+def test_montecarlo_errors_are_clean(tmp_path, capsys):
+    plain = EXAMPLES / "small_launcher_2stage.json"
+    assert main(["montecarlo", str(plain), "--out", str(tmp_path / "x")]) == 2
+    assert "no 'dispersions' section" in capsys.readouterr().err
+    assert main(["montecarlo", "rerun", str(tmp_path), "--sample", "1",
+                 "--out", str(tmp_path / "y")]) == 2
+    assert "not a campaign directory" in capsys.readouterr().err
+
+
+def test_existing_commands_are_kept():
+    sub = next(a for a in build_parser()._actions if a.dest == "command")
+    assert {"validate", "schema", "simulate", "demo", "montecarlo", "serve", "api", "worker",
+            "reaper"} <= set(sub.choices)
+
+
+def test_figures_are_pure_json():
+    table = {"sample": [0, 1, 2, 3], "status": ["completed"] * 4,
+             "injection.perigee_alt_m": [495e3, 490e3, 500e3, 497e3],
+             "injection.apogee_alt_m": [525e3, 515e3, 540e3, 530e3],
+             "injection.raan_deg": [4.7, 4.8, 4.6, 4.75],
+             "injection.inclination_deg": [97.40, 97.42, 97.38, 97.41],
+             "max_q.value_Pa": [41e3, 42e3, 40e3, 41.5e3]}
+    units = {"injection.perigee_alt_m": "m", "injection.apogee_alt_m": "m",
+             "max_q.value_Pa": "Pa", "q_Pa": "Pa"}
+    summary = {"requirements": [{"name": "q", "expression": "max(q) <= 45 kPa", "required": 0.99,
+                                 "probability": 1.0, "interval_95": [0.5, 1.0],
+                                 "verdict": "undetermined", "worst_sample": 1,
+                                 "worst_margin": 3.0, "unit": "kPa"}],
+               "tornado": {"max_q.value_Pa": [{"parameter": "density", "spearman": 0.9}]}}
+    env = {"time_s": [0, 1, 2], "q_Pa.p1": [0, 1, 2], "q_Pa.p50": [0, 2, 3],
+           "q_Pa.p99": [0, 3, None]}
+    figs = montecarlo_figures(table, units, summary, env)
+    names = [n for n, _ in figs]
+    assert names[:2] == ["Requirements", "Histograms"] and "Envelope q_Pa" in names
+    json.dumps([f for _, f in figs], allow_nan=False)
