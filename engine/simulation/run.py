@@ -5,7 +5,7 @@ from __future__ import annotations
 import logging
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -124,7 +124,9 @@ class Simulator:
                 rows_ph.append(i)
             fn = PhaseFunctions(FastCall(prep.step[i]), FastCall(prep.cond[i]),
                                 ph.end.condition, len(flatten(ph.end.condition)))
-            run = PhaseIntegrator(fn, p.copy(), tol).run(
+            step = tol.output_step if ph.burning else max(tol.output_step,
+                                                          scn.simulation.coast_output_step_s)
+            run = PhaseIntegrator(fn, p.copy(), replace(tol, output_step=step)).run(
                 t, x, scn.mission.max_duration_s, h, should_cancel)
             outs[i].args[2][:] = p
             rows_t += run.samples_t + [run.t_end]

@@ -9,9 +9,11 @@ from typing import Literal
 from pydantic import Field, model_validator
 
 from .base import SpecModel, quantity, text
+from .dispersions import Dispersions, check_paths
 from .environment import Environment
 from .mission import Condition, EndCondition, Mission
 from .optimization import Optimization
+from .requirements import Requirement, check_unique
 from .vehicle import Vehicle
 
 SCHEMA_VERSION = 1
@@ -23,6 +25,10 @@ class SimulationSettings(SpecModel):
     rtol: float = quantity(1e-9, unit="1", description="Relative tolerance of the integrator", gt=0, lt=1)
     output_step_s: float = quantity(
         1.0, unit="s", description="Spacing of the output time series", gt=0
+    )
+    coast_output_step_s: float = quantity(
+        10.0, unit="s", description="Spacing of the output time series in phases where nothing "
+        "burns (never finer than output_step_s)", gt=0
     )
     max_step_s: float = quantity(20.0, unit="s", description="Largest integration step", gt=0)
     compiled: bool = text(
@@ -43,11 +49,17 @@ class Scenario(SpecModel):
         default_factory=SimulationSettings, description="Simulation settings"
     )
     optimization: Optimization | None = text(None, description="Ascent optimization problem")
+    dispersions: Dispersions | None = text(
+        None, description="Monte Carlo campaign: dispersed fields, sampling, stopping rule")
+    requirements: list[Requirement] = Field(
+        default_factory=list, description="Requirements checked on runs and campaigns")
 
     @model_validator(mode="after")
     def _check_references(self) -> Scenario:
         _check_phases(self)
         _check_optimization(self)
+        check_paths(self)
+        check_unique(self.requirements)
         return self
 
     def content_hash(self) -> str:

@@ -24,6 +24,8 @@ def run(content: dict[str, Any], options: dict[str, Any], out_dir: Path, *, prog
         files += [(paths["parquet"], "timeseries"), (paths["csv"], "timeseries"),
                   (mat, "timeseries")]
     summary = json.loads(paths["summary"].read_text())
+    if res.report.status == "cancelled":
+        raise InterruptedError("cancelled")
     if not res.converged:
         raise RuntimeError(f"optimization {res.report.status}: worst constraint "
                            f"{res.report.worst_constraint} violated by "
