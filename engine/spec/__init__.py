@@ -3,6 +3,16 @@
 Importing this package is cheap; it pulls in no numerics.
 """
 
+from .dispersions import (
+    CorrelationGroup,
+    Discrete,
+    Dispersion,
+    Dispersions,
+    LogNormal,
+    Normal,
+    TruncatedNormal,
+    Uniform,
+)
 from .environment import Atmosphere, AtmosphereTable, Environment, Gravity, Planet, Wind
 from .loading import Problem, ScenarioError, json_schema, load_scenario, scenario_from_dict
 from .mission import (
@@ -22,6 +32,7 @@ from .mission import (
     TargetOrbit,
     VerticalRise,
 )
+from .requirements import Requirement
 from .scenario import SCHEMA_VERSION, Scenario, SimulationSettings
 from .vehicle import (
     Aerodynamics,
@@ -35,6 +46,8 @@ from .vehicle import (
 )
 
 __all__ = [
+    "CorrelationGroup", "Discrete", "Dispersion", "Dispersions", "LogNormal", "Normal",
+    "Requirement", "TruncatedNormal", "Uniform",
     "AeroSlope", "AeroTables", "Aerodynamics", "AllOf", "AnyOf", "Atmosphere", "AtmosphereTable",
     "AttitudeHold", "AttitudeTable", "Coast", "Condition", "Configuration", "Element", "Engine",
     "Environment", "Gravity", "GravityTurn", "LaunchSite", "Mission", "Phase", "PhaseEnd",

@@ -11,6 +11,7 @@ from typing import Any
 import yaml
 from pydantic import ValidationError
 
+from .dispersions import DISTRIBUTION_KINDS
 from .scenario import Scenario
 
 _PREFIX = re.compile(r"^(?:Value error, )?(?P<path>[A-Za-z_][\w.\[\]]*): (?P<msg>.+)$", re.S)
@@ -52,7 +53,7 @@ def format_loc(loc: tuple[Any, ...]) -> str:
 def _is_union_tag(part: str) -> bool:
     return part in {"Condition", "AnyOf", "AllOf"} or part in {
         "vertical", "kick", "gravity_turn", "table", "hold", "coast"
-    }
+    } or part in DISTRIBUTION_KINDS
 
 
 _MESSAGES = {
@@ -77,7 +78,7 @@ def problems_from(err: ValidationError) -> list[Problem]:
         m = _PREFIX.match(msg)
         if m and e["type"] == "value_error":
             sub = m.group("path")
-            path = sub if sub.startswith(("mission.", "vehicle.", "environment.")) else (
+            path = sub if sub.startswith(("mission.", "vehicle.", "environment.", "dispersions.", "requirements[")) else (
                 f"{path}.{sub}" if path else sub
             )
             msg = m.group("msg")

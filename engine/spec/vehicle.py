@@ -182,6 +182,12 @@ class Vehicle(SpecModel):
     elements: list[Element] = text(description="Stages, booster groups, fairing, payload", min_length=1)
     aerodynamics: list[Aerodynamics] = Field(default_factory=list, description="Aerodynamic models")
     configurations: list[Configuration] = text(description="Configurations flown", min_length=1)
+    ca_scale: float = quantity(
+        1.0, unit="1", description="Factor on the axial force coefficient of every aerodynamic "
+        "model (dispersed by Monte Carlo)", gt=0)
+    cn_scale: float = quantity(
+        1.0, unit="1", description="Factor on the normal force coefficient of every aerodynamic "
+        "model (dispersed by Monte Carlo)", gt=0)
 
     @model_validator(mode="after")
     def _check(self) -> Vehicle:

@@ -87,8 +87,8 @@ class VehicleModel:
         p[L.g("density_scale")] = atm.density_scale
         p[L.g("temperature_scale")] = atm.temperature_scale
         p[L.g("wind_scale")] = wind.scale
-        p[L.g("ca_scale")] = 1.0
-        p[L.g("cn_scale")] = 1.0
+        p[L.g("ca_scale")] = s.vehicle.ca_scale
+        p[L.g("cn_scale")] = s.vehicle.cn_scale
         p[L.g("launch_lat_rad")] = math.radians(site.latitude_deg)
         p[L.g("launch_lon_rad")] = math.radians(site.longitude_deg)
         p[L.g("launch_alt_m")] = site.altitude_m
