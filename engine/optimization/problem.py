@@ -147,9 +147,10 @@ def _state_lower_bounds(model: VehicleModel, mi: int) -> np.ndarray:
 
 
 def _intervals(opt: Optimization, mph, g: Guess, ctrl: bool) -> int:
-    """Enough intervals that none spans more than 5 s powered or 60 s unpowered."""
+    """Enough intervals that none is longer than the transcription's limits."""
     T = float(g.t[-1] - g.t[0])
-    longest = 5.0 if mph.burning else 60.0
+    ts = opt.transcription
+    longest = ts.max_interval_burn_s if mph.burning else ts.max_interval_coast_s
     base = opt.transcription.intervals if ctrl else 2
     return max(base, math.ceil(T / longest))
 

@@ -70,6 +70,12 @@ class TranscriptionSettings(SpecModel):
         3, unit="1", description="Collocation: polynomial degree per interval", ge=1, le=9)
     steps: int = quantity(
         4, unit="1", description="Multiple shooting: RK4 steps per interval", ge=1, le=50)
+    max_interval_burn_s: float = quantity(
+        5.0, unit="s", description="Longest interval in a powered phase (more intervals are "
+        "used when needed); the table and atmosphere kinks make accuracy first order in it",
+        gt=0)
+    max_interval_coast_s: float = quantity(
+        60.0, unit="s", description="Longest interval in a phase where nothing burns", gt=0)
 
 
 class Optimization(SpecModel):
