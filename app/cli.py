@@ -1,4 +1,5 @@
-"""The ``ascent`` command line: validate, schema, simulate, demo, serve, api, worker, reaper."""
+"""The ``ascent`` command line: validate, schema, simulate, demo, montecarlo, serve, api, worker,
+reaper."""
 
 from __future__ import annotations
 
@@ -111,7 +112,7 @@ def cmd_api(args: argparse.Namespace) -> int:
 
     settings = get_settings()
     prepare(settings)
-    run_api(settings, args.host, args.port)
+    run_api(settings, args.host, args.port, args.workers)
     return 0
 
 
@@ -149,6 +150,103 @@ def cmd_reaper(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_montecarlo(args: argparse.Namespace) -> int:
+    """``montecarlo FILE --samples N --out DIR`` or ``montecarlo rerun DIR --sample k --out D2``."""
+    if args.file == "rerun" and args.dir is not None:
+        return _montecarlo_rerun(Path(args.dir), args.sample, Path(args.out))
+    if args.dir is not None:
+        print("usage: ascent montecarlo FILE --out DIR | ascent montecarlo rerun DIR --sample k "
+              "--out D2", file=sys.stderr)
+        return 2
+    scn = _load(args.file)
+    if scn.dispersions is None:
+        print(f"{args.file}: no 'dispersions' section; nothing to disperse", file=sys.stderr)
+        return 2
+    from engine.montecarlo import run_campaign
+
+    bar = TerminalProgress(f"montecarlo {scn.name}", enabled=not args.quiet)
+    try:
+        res = run_campaign(scn, samples=args.samples, seed=args.seed, progress=bar,
+                           workers=args.workers)
+    except (ValueError, InterruptedError) as err:
+        bar.close()
+        print(f"campaign of '{scn.name}' failed: {err}", file=sys.stderr)
+        return 1
+    bar.close()
+    out = Path(args.out)
+    paths = res.save(out)
+    _montecarlo_report(out, scn)
+    summary = res.summary()
+    print(f"{summary['samples']} samples ({summary['stop_reason']}): {summary['status_counts']}")
+    for r in summary["requirements"]:
+        low, high = r["interval_95"]
+        print(f"  {r['name']}: P = {r['probability']:.4f} [{low:.4f}, {high:.4f}] "
+              f"(required {r['required']}) {r['verdict']}")
+    for key in ("samples", "envelopes", "summary", "campaign", "scenario"):
+        print(f"wrote {paths[key]}")
+    print(f"wrote {out / 'report.html'}")
+    return 0
+
+
+def _montecarlo_report(out: Path, scn) -> None:
+    import pyarrow.parquet as pq
+
+    from app.report_montecarlo import write_montecarlo_report
+
+    samples, envelopes = pq.read_table(out / "samples.parquet"), pq.read_table(out / "envelopes.parquet")
+    units = {f.name: (f.metadata or {}).get(b"unit", b"").decode() for f in samples.schema}
+    for f in envelopes.schema:
+        units[f.name.rsplit(".p", 1)[0]] = (f.metadata or {}).get(b"unit", b"").decode()
+    summary = json.loads((out / "summary.json").read_text())
+    outputs = scn.dispersions.report_outputs or None
+    write_montecarlo_report(out / "report.html", f"{scn.name}: Monte Carlo campaign",
+                            samples.to_pydict(), units, summary, envelopes.to_pydict(), outputs)
+
+
+def _montecarlo_rerun(campaign_dir: Path, k: int | None, out: Path) -> int:
+    from engine.montecarlo import rerun_sample
+
+    if k is None:
+        print("montecarlo rerun: --sample k is required", file=sys.stderr)
+        return 2
+    try:
+        meta = json.loads((campaign_dir / "campaign.json").read_text())
+    except (OSError, json.JSONDecodeError) as err:
+        print(f"{campaign_dir}: not a campaign directory ({err})", file=sys.stderr)
+        return 2
+    scn = _load(str(campaign_dir / "scenario.json"))
+    try:
+        res = rerun_sample(scn, k, meta["seed"], samples=meta["n_strata"],
+                           compiled=meta["compiled"])
+    except (ValueError, FloatingPointError) as err:
+        print(f"re-run of sample {k} failed: {err}", file=sys.stderr)
+        return 1
+    from app.report import write_report
+
+    paths = res.save(out)
+    series = {name: v.tolist() for name, v in res.series().items()}
+    write_report(out / "report.html", f"{scn.name}: Monte Carlo sample {k}", series, res.units,
+                 res.events, res.summary)
+    print(f"sample {k}: status {res.status}; wrote {paths['summary']} and {out / 'report.html'}")
+    return 0
+
+
+def _add_montecarlo_command(sub) -> None:
+    p = sub.add_parser("montecarlo", help="run a Monte Carlo campaign, or re-run one sample",
+                       description="ascent montecarlo FILE --samples N [--seed S] --out DIR\n"
+                       "ascent montecarlo rerun DIR --sample k --out D2",
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("file", help="scenario file with a 'dispersions' section, or 'rerun'")
+    p.add_argument("dir", nargs="?", help="rerun: the campaign's output directory")
+    p.add_argument("--samples", type=int, default=None, help="default: dispersions.samples")
+    p.add_argument("--seed", type=int, default=None, help="default: dispersions.seed")
+    p.add_argument("--sample", type=int, default=None, help="rerun: the sample to re-run")
+    p.add_argument("--workers", type=int, default=1, help="processes (default 1)")
+    p.add_argument("--out", required=True, help="output directory")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=cmd_montecarlo)
+
+
 def _add_service_commands(sub) -> None:
     for name, func, text in (("serve", cmd_serve, "API and one worker (embedded mode)"),
                              ("api", cmd_api, "the API alone")):
@@ -156,6 +254,7 @@ def _add_service_commands(sub) -> None:
         p.add_argument("--host", default="127.0.0.1")
         p.add_argument("--port", type=int, default=8000)
         p.set_defaults(func=func)
+    p.add_argument("--workers", type=int, default=1, help="API processes (default 1)")
     p = sub.add_parser("worker", help="a Celery worker alone")
     p.add_argument("--concurrency", type=int, default=None, help="default: number of cores")
     p.add_argument("--pool", default="prefork", choices=("prefork", "solo", "threads"))
@@ -184,7 +283,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default="var/demo", help="output directory (default var/demo)")
     p.add_argument("--quiet", action="store_true")
     p.set_defaults(func=cmd_demo)
+    _add_montecarlo_command(sub)
     _add_service_commands(sub)
+    from app.cli_optimize import add_optimize_command
+
+    add_optimize_command(sub)
     return ap
 
 

@@ -6,11 +6,12 @@ from contextlib import asynccontextmanager
 
 from fastapi import FastAPI
 
-from app import problems
+from app import problems, web
 from app.api.routes import api_router
-from app.db import make_engine
+from app.db import WriteGate, make_engine
 from app.limits import BodyLimit
 from app.services.dispatch import Dispatcher
+from app.services.validated import ValidatedVersions
 from app.settings import Settings, get_settings
 
 
@@ -31,7 +32,10 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.settings = settings
     app.state.engine = engine
     app.state.dispatcher = Dispatcher(settings)
+    app.state.validated = ValidatedVersions()
+    app.state.write_gate = WriteGate(engine)
     problems.install(app)
     app.include_router(api_router())
+    web.install(app)
     app.add_middleware(BodyLimit, max_bytes=settings.max_request_bytes)
     return app

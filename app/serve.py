@@ -28,13 +28,19 @@ def worker_command(settings: Settings, concurrency: int | None = None,
             "--without-gossip", "--without-mingle", "--without-heartbeat", "-l", "INFO"]
 
 
-def run_api(settings: Settings, host: str, port: int) -> None:
+def run_api(settings: Settings, host: str, port: int, workers: int = 1) -> None:
+    """uvicorn without access log (uvloop and httptools when installed). With ``workers > 1``
+    each worker process builds the app from the environment, which is set from ``settings``."""
     import uvicorn
 
     from app.main import create_app
 
-    uvicorn.run(create_app(settings), host=host, port=port, log_level="warning",
-                access_log=False)
+    opts = {"host": host, "port": port, "log_level": "warning", "access_log": False}
+    if workers <= 1:
+        uvicorn.run(create_app(settings), **opts)
+        return
+    os.environ.update(settings_env(settings))
+    uvicorn.run("app.main:create_app", factory=True, workers=workers, **opts)
 
 
 def start_worker(settings: Settings, concurrency: int | None = None) -> subprocess.Popen:

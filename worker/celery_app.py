@@ -15,17 +15,22 @@ from celery import Celery
 from app.settings import Settings, get_settings
 
 RUN_JOB = "ascent.run_job"
+MC_CHUNK = "ascent.montecarlo_chunk"
+MC_AGGREGATE = "ascent.montecarlo_aggregate"
 
 
 def broker_options(settings: Settings) -> dict[str, Any]:
+    """Transport options. The filesystem broker keeps every file under ``broker_dir``: queued
+    messages, the exchange tables (``control_folder``, which kombu otherwise creates as
+    ``./control`` in the working directory) and, if kept, processed messages."""
     if not settings.broker_url.startswith("filesystem"):
         return {"visibility_timeout": max(settings.job_time_limit_s * 2, 3600)}
     folder = settings.broker_dir
-    for sub in ("queue", "processed"):
+    for sub in ("queue", "processed", "control"):
         (folder / sub).mkdir(parents=True, exist_ok=True)
     return {"data_folder_in": str(folder / "queue"), "data_folder_out": str(folder / "queue"),
             "processed_folder": str(folder / "processed"), "store_processed": False,
-            "polling_interval": 0.05}
+            "control_folder": str(folder / "control"), "polling_interval": 0.05}
 
 
 def celery_config(settings: Settings) -> dict[str, Any]:

@@ -19,19 +19,23 @@ from worker.runners import RunOutput, runner_for
 log = logging.getLogger(__name__)
 
 
-def execute_job(engine: Engine, settings: Settings, job_id: int) -> str:
-    """Idempotent: a terminal or foreign-owned job is skipped. Returns what happened."""
+def execute_job(engine: Engine, settings: Settings, job_id: int, send=None) -> str:
+    """Idempotent: a terminal or foreign-owned job is skipped. Returns what happened. With
+    ``send(task_name, args)``, a montecarlo job fans out into chunk tasks (``worker.campaign``)."""
     with Session(engine) as db:
         job = db.get(Job, job_id)
         if job is None:
             return "missing"
         if job.state in TERMINAL_STATES:
             return "skipped"
+        fan_out = job.type == "montecarlo" and send is not None
     if lifecycle.cancel_if_queued(engine, job_id):
         return "cancelled"
     attempt = lifecycle.claim(engine, job_id, settings.heartbeat_timeout_s, settings.max_attempts)
     if attempt is None:
         return "skipped"
+    if fan_out:
+        return _fan_out(engine, job_id, attempt, send)
     mon = Monitor(engine, job_id, attempt, settings.heartbeat_interval_s, settings.job_time_limit_s)
     try:
         output = _run(engine, settings, job_id, mon)
@@ -46,9 +50,20 @@ def execute_job(engine: Engine, settings: Settings, job_id: int) -> str:
         lifecycle.finish(engine, job_id, attempt, JobState.failed, message="failed",
                          error=f"{type(err).__name__}: {err}\n{traceback.format_exc(limit=5)}")
         return "failed"
-    _store(engine, settings, job_id, output)
+    store_result(engine, settings, job_id, output)
     lifecycle.finish(engine, job_id, attempt, JobState.succeeded, message="done", progress=1.0)
     return "succeeded"
+
+
+def _fan_out(engine: Engine, job_id: int, attempt: int, send) -> str:
+    from worker.campaign import start
+
+    try:
+        return start(engine, job_id, send)
+    except Exception as err:
+        lifecycle.finish(engine, job_id, attempt, JobState.failed, message="failed",
+                         error=f"fan-out: {type(err).__name__}: {err}")
+        return "failed"
 
 
 def _run(engine: Engine, settings: Settings, job_id: int, mon: Monitor) -> RunOutput:
@@ -61,7 +76,7 @@ def _run(engine: Engine, settings: Settings, job_id: int, mon: Monitor) -> RunOu
                                 should_cancel=mon.should_cancel)
 
 
-def _store(engine: Engine, settings: Settings, job_id: int, output: RunOutput) -> None:
+def store_result(engine: Engine, settings: Settings, job_id: int, output: RunOutput) -> None:
     """Insert the result and its artifacts exactly once (``results.job_id`` is unique)."""
     store = ArtifactStore(settings.artifact_root)
     files = [store.record(path, kind) for path, kind in output.files]

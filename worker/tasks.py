@@ -11,7 +11,7 @@ from celery.signals import worker_ready, worker_shutdown
 
 from app.db import make_engine
 from app.settings import Settings
-from worker.celery_app import RUN_JOB
+from worker.celery_app import MC_AGGREGATE, MC_CHUNK, RUN_JOB
 
 log = logging.getLogger(__name__)
 
@@ -23,13 +23,19 @@ def _engine(url: str, pid: int):
 
 
 def register(app: Celery, settings: Settings) -> None:
+    def send(name: str, args: list) -> None:
+        app.send_task(name, args=args, queue=settings.queue)
+
     @app.task(name=RUN_JOB, ignore_result=True)
     def run_job(job_id: int) -> str:
         from worker.execute import execute_job
 
-        outcome = execute_job(_engine(settings.database_url, os.getpid()), settings, int(job_id))
+        outcome = execute_job(_engine(settings.database_url, os.getpid()), settings, int(job_id),
+                              send=send)
         log.info("job %s: %s", job_id, outcome)
         return outcome
+
+    _register_montecarlo(app, settings, send)
 
     stops = []
 
@@ -48,3 +54,22 @@ def register(app: Celery, settings: Settings) -> None:
 
     worker_ready.connect(_start, weak=False)
     worker_shutdown.connect(_stop, weak=False)
+
+
+def _register_montecarlo(app: Celery, settings: Settings, send) -> None:
+    @app.task(name=MC_CHUNK, ignore_result=True)
+    def montecarlo_chunk(job_id: int, a: int, b: int) -> str:
+        from worker.campaign_run import run_chunk
+
+        outcome = run_chunk(_engine(settings.database_url, os.getpid()), settings, int(job_id),
+                            int(a), int(b), send)
+        log.info("montecarlo job %s chunk %s-%s: %s", job_id, a, b, outcome)
+        return outcome
+
+    @app.task(name=MC_AGGREGATE, ignore_result=True)
+    def montecarlo_aggregate(job_id: int) -> str:
+        from worker.campaign_run import aggregate
+
+        outcome = aggregate(_engine(settings.database_url, os.getpid()), settings, int(job_id))
+        log.info("montecarlo job %s aggregation: %s", job_id, outcome)
+        return outcome

@@ -2,30 +2,49 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import AsyncIterator, Callable
 from dataclasses import dataclass
-from typing import Annotated
+from typing import Annotated, TypeVar
 
 from fastapi import Depends, Header, Query, Request
 from fastapi import Path as PathParam
 from sqlmodel import Session
+from starlette.concurrency import run_in_threadpool
 
-from app.models import User
+from app.db import reads_inline
 from app.models.auth import ROLE_RANK, Role
 from app.problems import Problem
 from app.services import accounts
+from app.services.accounts import Principal
 from app.settings import Settings
 
 SESSION_COOKIE = "ascent_session"
+T = TypeVar("T")
 
 
-def get_settings_dep(request: Request) -> Settings:
+async def get_settings_dep(request: Request) -> Settings:
     return request.app.state.settings
 
 
-def get_db(request: Request) -> Iterator[Session]:
-    with Session(request.app.state.engine, expire_on_commit=False) as db:
+async def get_db(request: Request) -> AsyncIterator[Session]:
+    """A session for a (sync) route. It connects at its first query, in the route's thread;
+    closing returns the connection: inline on SQLite, in the threadpool otherwise."""
+    db = Session(request.app.state.engine, expire_on_commit=False)
+    try:
         yield db
+    finally:
+        if db.in_transaction() and not reads_inline(db.get_bind()):
+            await run_in_threadpool(db.close)
+        else:
+            db.close()
+
+
+async def run_read(request: Request, fn: Callable[..., T], *args) -> T:
+    """Run a short read ``fn(*args)``: inline on SQLite, in the threadpool otherwise. Each
+    threadpool hop costs more than a SQLite query, so the hot routes take at most one."""
+    if reads_inline(request.app.state.engine):
+        return fn(*args)
+    return await run_in_threadpool(fn, *args)
 
 
 SettingsDep = Annotated[Settings, Depends(get_settings_dep)]
@@ -36,29 +55,41 @@ def _unauthorized(detail: str) -> Problem:
     return Problem(401, detail, headers={"WWW-Authenticate": "Bearer"})
 
 
-def current_user(request: Request, db: DB, settings: SettingsDep) -> User:
+def authenticate(request: Request) -> Principal:
+    """The caller, from ``Authorization: Bearer <api key>`` or the session cookie: one query on
+    a connection of its own, returned to the pool at once."""
+    engine = request.app.state.engine
     auth = request.headers.get("authorization", "")
     if auth:
         scheme, _, key = auth.partition(" ")
         if scheme.lower() != "bearer" or not key:
             raise _unauthorized("use 'Authorization: Bearer <api key>'")
-        user = accounts.user_for_api_key(db, key.strip())
-        if user is None:
+        with engine.connect() as conn:
+            principal = accounts.principal_for_api_key(conn, key.strip())
+        if principal is None:
             raise _unauthorized("unknown or revoked API key")
-        return user
+        return principal
     token = request.cookies.get(SESSION_COOKIE)
-    row = accounts.session_row(db, settings.secret, token) if token else None
-    if row is None:
+    principal = None
+    if token:
+        with engine.connect() as conn:
+            principal = accounts.principal_for_session(conn, request.app.state.settings.secret,
+                                                       token)
+    if principal is None:
         raise _unauthorized("sign in or pass an API key")
-    return db.get(User, row.user_id)
+    return principal
 
 
-UserDep = Annotated[User, Depends(current_user)]
+async def current_user(request: Request) -> Principal:
+    return await run_read(request, authenticate, request)
+
+
+UserDep = Annotated[Principal, Depends(current_user)]
 
 
 @dataclass(frozen=True)
 class Caller:
-    user: User
+    user: Principal
     team_id: int
     role: Role
 
@@ -67,15 +98,17 @@ class Caller:
             raise Problem(403, f"this needs the {role.value} role in the team")
 
 
-def caller(db: DB, user: UserDep,
-           x_team: Annotated[str | None, Header(description="team id or name")] = None,
-           team: Annotated[str | None, Query(description="team id or name")] = None) -> Caller:
-    """The caller in the team chosen by ``X-Team`` or ``?team=`` (default: their first team)."""
+async def caller(request: Request,
+                 x_team: Annotated[str | None, Header(description="team id or name")] = None,
+                 team: Annotated[str | None, Query(description="team id or name")] = None
+                 ) -> Caller:
+    """The caller in the team chosen by ``X-Team`` or ``?team=`` (default: their first team).
+    One query (user and teams), inline on SQLite."""
+    user = await run_read(request, authenticate, request)
     wanted = x_team or team
-    rows = accounts.memberships(db, user.id)
-    for m, t in rows:
-        if wanted is None or wanted in (str(t.id), t.name):
-            return Caller(user, t.id, Role(m.role))
+    for t in user.teams:
+        if wanted is None or wanted in (str(t.team_id), t.team_name):
+            return Caller(user, t.team_id, Role(t.role))
     if wanted is None:
         raise Problem(403, "you belong to no team")
     raise Problem(404, f"no team {wanted!r} among yours")
@@ -84,12 +117,12 @@ def caller(db: DB, user: UserDep,
 CallerDep = Annotated[Caller, Depends(caller)]
 
 
-def editor(c: CallerDep) -> Caller:
+async def editor(c: CallerDep) -> Caller:
     c.require(Role.editor)
     return c
 
 
-def admin(c: CallerDep) -> Caller:
+async def admin(c: CallerDep) -> Caller:
     c.require(Role.admin)
     return c
 

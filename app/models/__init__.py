@@ -2,10 +2,11 @@
 
 from app.models.auth import ApiKey, Membership, Role, Team, User, UserSession
 from app.models.jobs import TERMINAL_STATES, Job, JobState
+from app.models.montecarlo import McCampaign, McChunk
 from app.models.results import Artifact, Result
 from app.models.scenarios import Scenario, ScenarioVersion
 
 __all__ = [
-    "ApiKey", "Artifact", "Job", "JobState", "Membership", "Result", "Role", "Scenario",
-    "ScenarioVersion", "TERMINAL_STATES", "Team", "User", "UserSession",
+    "ApiKey", "Artifact", "Job", "JobState", "McCampaign", "McChunk", "Membership", "Result",
+    "Role", "Scenario", "ScenarioVersion", "TERMINAL_STATES", "Team", "User", "UserSession",
 ]

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from datetime import timedelta
+from functools import cache
 
+from sqlalchemy import Connection, Select, bindparam
 from sqlmodel import Session, select
 
 from app.models import ApiKey, Membership, Role, Team, User, UserSession
@@ -52,13 +54,6 @@ def create_api_key(db: Session, user_id: int, name: str = "") -> NewKey:
     return NewKey(row, key)
 
 
-def user_for_api_key(db: Session, key: str) -> User | None:
-    row = db.exec(select(ApiKey).where(ApiKey.key_hash == sha256_hex(key))).first()
-    if row is None or row.revoked_at is not None:
-        return None
-    return db.get(User, row.user_id)
-
-
 def create_session(db: Session, secret: str, user_id: int, max_age_s: float,
                    kind: str = "session") -> str:
     """A random token whose keyed hash is stored; returns the token."""
@@ -81,3 +76,55 @@ def memberships(db: Session, user_id: int) -> list[tuple[Membership, Team]]:
     stmt = (select(Membership, Team).join(Team, Team.id == Membership.team_id)
             .where(Membership.user_id == user_id).order_by(Team.id))
     return list(db.exec(stmt).all())
+
+
+@dataclass(frozen=True)
+class TeamRole:
+    team_id: int
+    team_name: str
+    role: str
+
+
+@dataclass(frozen=True)
+class Principal:
+    """The signed-in user and their teams (ordered by id), read by one query per request."""
+
+    id: int
+    username: str
+    teams: tuple[TeamRole, ...]
+
+
+@cache
+def _principal_stmt(by_session: bool) -> Select:
+    """The user owning a live API key or session (bound ``hash``, ``now``), one row per
+    membership. Built once per process."""
+    cred = UserSession if by_session else ApiKey
+    if by_session:
+        where = (UserSession.token_hash == bindparam("hash"), UserSession.kind == "session",
+                 UserSession.expires_at > bindparam("now"))
+    else:
+        where = (ApiKey.key_hash == bindparam("hash"), ApiKey.revoked_at.is_(None))
+    return (select(User.id, User.username, Team.id, Team.name, Membership.role)
+            .select_from(cred).join(User, User.id == cred.user_id)
+            .outerjoin(Membership, Membership.user_id == User.id)
+            .outerjoin(Team, Team.id == Membership.team_id)
+            .where(*where).order_by(Team.id))
+
+
+def _principal(rows) -> Principal | None:
+    if not rows:
+        return None
+    teams = tuple(TeamRole(tid, name, role) for _, _, tid, name, role in rows if tid is not None)
+    return Principal(rows[0][0], rows[0][1], teams)
+
+
+def principal_for_api_key(db: Session | Connection, key: str) -> Principal | None:
+    """The owner of a live API key, found by its sha256 (a fast hash suits random keys)."""
+    return _principal(db.execute(_principal_stmt(False), {"hash": sha256_hex(key)}).all())
+
+
+def principal_for_session(db: Session | Connection, secret: str,
+                          token: str) -> Principal | None:
+    """The owner of a live browser session (keyed hash of the cookie token)."""
+    params = {"hash": token_hash(secret, token), "now": utcnow()}
+    return _principal(db.execute(_principal_stmt(True), params).all())

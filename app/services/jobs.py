@@ -5,14 +5,15 @@ from __future__ import annotations
 from typing import Any
 
 from pydantic import ValidationError
-from sqlalchemy import and_, func, update
+from sqlalchemy import and_, func, insert, update
 from sqlmodel import Session, select
 
 from app.models import Job, JobState, ScenarioVersion
 from app.models.base import utcnow
 from app.problems import Problem, loc_path
-from app.services import scenarios
+from app.services import montecarlo, scenarios
 from app.services.jobtypes import job_types, sample_estimate
+from app.services.validated import ValidatedVersions
 from app.settings import Settings
 
 
@@ -31,9 +32,12 @@ def check_options(job_type: str, options: dict[str, Any]) -> dict[str, Any]:
             for e in err.errors(include_url=False)]) from None
 
 
-def check_samples(version: ScenarioVersion, settings: Settings) -> None:
-    spec = scenarios.check_content(version.content, settings.max_scenario_bytes)
-    n = sample_estimate(spec)
+def sample_bound(version: ScenarioVersion, settings: Settings) -> int:
+    """Validate a version's content in full; the number of samples it may produce."""
+    return sample_estimate(scenarios.check_content(version.content, settings.max_scenario_bytes))
+
+
+def check_samples(n: int, settings: Settings) -> None:
     if n > settings.max_samples:
         raise Problem(422, f"the scenario may produce {n} samples; the limit is "
                       f"{settings.max_samples} (raise simulation.output_step_s)",
@@ -41,16 +45,32 @@ def check_samples(version: ScenarioVersion, settings: Settings) -> None:
                                "message": f"too small: up to {n} samples"}])
 
 
+def new_job(team_id: int, user_id: int, job_type: str, version_id: int,
+            options: dict[str, Any]) -> dict[str, Any]:
+    """Every column of a queued job but its id."""
+    return {"team_id": team_id, "type": job_type, "state": JobState.queued.value,
+            "progress": 0.0, "message": "queued", "heartbeat_at": None, "attempts": 0,
+            "cancel_requested": False, "error": None, "options": options,
+            "scenario_version_id": version_id, "created_by": user_id, "created_at": utcnow(),
+            "started_at": None, "finished_at": None}
+
+
 def submit(db: Session, settings: Settings, team_id: int, user_id: int, job_type: str,
-           version_id: int, options: dict[str, Any]) -> Job:
+           version_id: int, options: dict[str, Any], validated: ValidatedVersions
+           ) -> dict[str, Any]:
+    """Check and insert a queued job; its row. The version's content is read and validated
+    only the first time this process sees its content hash (``validated``); the insert is one
+    Core statement (the ORM unit of work costs more than the rest of the request)."""
     opts = check_options(job_type, options)
-    version = scenarios.version_by_id(db, team_id, version_id)
-    check_samples(version, settings)
-    job = Job(team_id=team_id, type=job_type, scenario_version_id=version.id, options=opts,
-              created_by=user_id, message="queued")
-    db.add(job)
+    vid, content_hash = scenarios.version_ref(db, team_id, version_id)
+    check_samples(validated.sample_bound(
+        content_hash, lambda: sample_bound(db.get(ScenarioVersion, vid), settings)), settings)
+    if job_type == "montecarlo":
+        opts = montecarlo.resolve_options(db, vid, opts, settings)
+    row = new_job(team_id, user_id, job_type, vid, opts)
+    row["id"] = db.connection().execute(insert(Job), row).inserted_primary_key[0]
     db.commit()
-    return job
+    return row
 
 
 def get(db: Session, team_id: int, job_id: int) -> Job:

@@ -5,11 +5,26 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict
+from pydantic import BaseModel, ConfigDict, Field
 
 
 class SimulateOptions(BaseModel):
     model_config = ConfigDict(extra="forbid")
+    dof: Literal[3] = 3
+
+
+class OptimizeOptions(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    method: Literal["collocation", "multiple_shooting"] | None = None
+
+
+class MonteCarloOptions(BaseModel):
+    """``samples`` and ``seed`` default to the scenario's ``dispersions`` (pinned at submit)."""
+
+    model_config = ConfigDict(extra="forbid")
+    samples: int | None = Field(default=None, ge=1)
+    seed: int | None = Field(default=None, ge=0, le=2**63 - 1)
+    chunk_size: int = Field(default=50, ge=1, le=100_000)
     dof: Literal[3] = 3
 
 
@@ -22,6 +37,10 @@ class JobType:
 
 _TYPES: tuple[JobType, ...] = (
     JobType("simulate", SimulateOptions, "3-DoF simulation of a scenario version"),
+    JobType("optimize", OptimizeOptions,
+            "ascent optimization (IPOPT), then the optimal program re-simulated"),
+    JobType("montecarlo", MonteCarloOptions,
+            "Monte Carlo campaign (3-DoF), fanned out in chunks of samples over the workers"),
 )
 
 

@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import json
+from functools import cache
 from typing import Any
 
-from sqlalchemy import func
+from sqlalchemy import Select, and_, bindparam, func
 from sqlmodel import Session, select
 
 from app.models import Scenario, ScenarioVersion
@@ -66,13 +67,43 @@ def version(db: Session, scenario_id: int, number: int) -> ScenarioVersion:
     return ver
 
 
-def version_by_id(db: Session, team_id: int, version_id: int) -> ScenarioVersion:
-    row = db.exec(select(ScenarioVersion).join(Scenario, Scenario.id == ScenarioVersion.scenario_id)
-                  .where(ScenarioVersion.id == version_id, Scenario.team_id == team_id,
-                         Scenario.deleted_at.is_(None))).first()
+@cache
+def _with_version_stmt(latest: bool) -> Select:
+    """Built once per process (reused statements skip SQLAlchemy's per-call construction)."""
+    number = Scenario.latest_version if latest else bindparam("number")
+    return (select(Scenario, ScenarioVersion)
+            .join(ScenarioVersion, and_(ScenarioVersion.scenario_id == Scenario.id,
+                                        ScenarioVersion.number == number))
+            .where(Scenario.id == bindparam("scenario_id"), Scenario.team_id == bindparam("team_id"),
+                   Scenario.deleted_at.is_(None)))
+
+
+def get_with_version(db: Session, team_id: int, scenario_id: int,
+                     number: int | None = None) -> tuple[Scenario, ScenarioVersion]:
+    """The scenario and one version of it (default: the latest), in one query."""
+    row = db.execute(_with_version_stmt(number is None),
+                     {"scenario_id": scenario_id, "team_id": team_id, "number": number}).first()
+    if row is None:
+        get(db, team_id, scenario_id)  # 404 for the scenario itself
+        raise Problem(404, f"scenario {scenario_id} has no version {number}")
+    return row[0], row[1]
+
+
+@cache
+def _version_ref_stmt() -> Select:
+    return (select(ScenarioVersion.id, ScenarioVersion.content_hash)
+            .join(Scenario, Scenario.id == ScenarioVersion.scenario_id)
+            .where(ScenarioVersion.id == bindparam("version_id"),
+                   Scenario.team_id == bindparam("team_id"), Scenario.deleted_at.is_(None)))
+
+
+def version_ref(db: Session, team_id: int, version_id: int) -> tuple[int, str]:
+    """``(id, content_hash)`` of a version of a live scenario of the team (content not read)."""
+    row = db.connection().execute(_version_ref_stmt(),
+                                  {"version_id": version_id, "team_id": team_id}).first()
     if row is None:
         raise Problem(404, f"no scenario version {version_id} in this team")
-    return row
+    return row[0], row[1]
 
 
 def search(db: Session, team_id: int, q: str | None, limit: int, offset: int):

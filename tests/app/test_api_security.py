@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from fastapi.testclient import TestClient
 from sqlmodel import Session
 
@@ -150,7 +152,8 @@ def test_token_login_bootstrap(tmp_path):
         r = client.get(f"/api/v1/auth/token-login?token={token}", follow_redirects=False)
         assert r.status_code == 303
         assert client.get("/api/v1/auth/me").json()["username"] == "admin"
-        assert client.get("/api/v1/scenarios").json()["total"] == 2
+        n_examples = len(list((Path(__file__).resolve().parents[2] / "examples").glob("*.json")))
+        assert client.get("/api/v1/scenarios").json()["total"] == n_examples
         client.cookies.clear()
         again = client.get(f"/api/v1/auth/token-login?token={token}", follow_redirects=False)
         assert again.status_code == 401

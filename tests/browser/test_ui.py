@@ -27,6 +27,7 @@ def _create_from_example(page, shots):
     page.click('button.template[data-file="small_launcher_2stage.json"]')
     page.click("#tab-section-simulation")
     field(page, "simulation.compiled").select_option("false")  # interpreted: quicker here
+    set_field(page, "simulation.output_step_s", "0.25")  # dense enough that zooming adds points
     page.click("#tab-section-vehicle")
     open_groups(page, "vehicle.elements[1]", "vehicle.elements[1].engines",
                 "vehicle.elements[1].engines[0]")

@@ -28,3 +28,10 @@ def long_running(coast_s: float = 4000.0) -> dict:
     data["mission"]["phases"][-1]["end"]["condition"]["value"] = coast_s
     data["mission"]["max_duration_s"] = 20000
     return copy.deepcopy(data)
+
+
+def montecarlo_small() -> dict:
+    """The Monte Carlo example on interpreted step functions (samples and seed set per job)."""
+    data = json.loads(_example("small_launcher_montecarlo.json"))
+    data["simulation"] = {**data["simulation"], "compiled": False}
+    return data

@@ -80,8 +80,8 @@ def test_simulate_end_to_end(broker_settings, engine_of, tmp_path):
         kill_worker(worker)
 
 
-def test_cancel_running_job(fs_settings, engine_of, tmp_path):
-    s = fs_settings
+def test_cancel_running_job(broker_settings, engine_of, tmp_path):
+    s = broker_settings
     m = make_member(engine_of(s))
     worker = start_worker(s, tmp_path / "worker.log", pool="solo")
     try:
@@ -97,8 +97,10 @@ def test_cancel_running_job(fs_settings, engine_of, tmp_path):
         kill_worker(worker)
 
 
-def test_worker_loss_requeues_and_stores_once(redis_settings, engine_of, tmp_path):
-    s = redis_settings
+def test_worker_loss_requeues_and_stores_once(broker_settings, engine_of, tmp_path):
+    """kill -9 mid-job. The filesystem broker has no visibility timeout: the message died with
+    the worker, and only the job row's stale heartbeat and the reaper bring the job back."""
+    s = broker_settings
     engine = engine_of(s)
     m = make_member(engine)
     first = start_worker(s, tmp_path / "first.log")
@@ -114,6 +116,8 @@ def test_worker_loss_requeues_and_stores_once(redis_settings, engine_of, tmp_pat
             log = (tmp_path / "second.log").read_text()[-3000:]
             assert done["state"] == "succeeded", (done, log)
             assert done["attempts"] == 2
+            if s.broker_url.startswith("filesystem"):  # nothing but the reaper can recover it
+                assert "heartbeat stopped, re-queued" in (tmp_path / "second.log").read_text()
         with Session(engine) as db:
             results = db.exec(select(Result).where(Result.job_id == job["id"])).all()
             assert len(results) == 1

@@ -49,7 +49,7 @@ def token_login(db: DB, settings: SettingsDep,
     session = accounts.create_session(db, settings.secret, row.user_id,
                                       settings.session_max_age_s)
     db.commit()
-    resp = RedirectResponse("/api/v1/auth/me", status_code=303)
+    resp = RedirectResponse("/ui/", status_code=303)
     _set_cookie(resp, session, settings.session_max_age_s)
     return resp
 

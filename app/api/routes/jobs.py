@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
-from typing import Annotated
+from typing import Annotated, Any
 
 from fastapi import APIRouter, Query, Request
 from fastapi.responses import StreamingResponse
+from sqlmodel import Session
+from starlette.concurrency import run_in_threadpool
 
-from app.api.deps import DB, MAX_ID, CallerDep, EditorDep, Id, Limit, Offset, SettingsDep
+from app.api.deps import DB, MAX_ID, Caller, CallerDep, EditorDep, Id, Limit, Offset
 from app.api.schemas.jobs import JobIn, JobOut, JobPage
 from app.api.sse import job_events
 from app.models import JobState
@@ -23,12 +25,19 @@ def list_types() -> dict[str, str]:
     return {name: t.description for name, t in job_types().items()}
 
 
+def _submit(state, c: Caller, body: JobIn) -> dict[str, Any]:
+    with state.write_gate, Session(state.engine, expire_on_commit=False) as db:
+        job = svc.submit(db, state.settings, c.team_id, c.user.id, body.type,
+                         body.scenario_version, body.options, state.validated)
+    state.dispatcher.enqueue(job["id"])
+    return job
+
+
 @router.post("", status_code=201)
-def submit(body: JobIn, request: Request, db: DB, c: EditorDep, settings: SettingsDep) -> JobOut:
-    job = svc.submit(db, settings, c.team_id, c.user.id, body.type, body.scenario_version,
-                     body.options)
-    request.app.state.dispatcher.enqueue(job.id)
-    return JobOut(**job.model_dump())
+async def submit(body: JobIn, request: Request, c: EditorDep) -> JobOut:
+    """Validate and enqueue. A hot route: one threadpool hop for the SQL and the broker (a
+    plain ``def`` route takes two, FastAPI validates its response in the threadpool too)."""
+    return JobOut(**await run_in_threadpool(_submit, request.app.state, c, body))
 
 
 @router.get("")

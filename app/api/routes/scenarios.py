@@ -4,10 +4,21 @@ from __future__ import annotations
 
 from typing import Annotated, Any
 
-from fastapi import APIRouter, Body, Query
-from sqlmodel import select
+from fastapi import APIRouter, Body, Query, Request
+from sqlalchemy.engine import Engine
+from sqlmodel import Session, select
 
-from app.api.deps import DB, MAX_ID, CallerDep, EditorDep, Id, Limit, Offset, SettingsDep
+from app.api.deps import (
+    DB,
+    MAX_ID,
+    CallerDep,
+    EditorDep,
+    Id,
+    Limit,
+    Offset,
+    SettingsDep,
+    run_read,
+)
 from app.api.schemas.scenarios import (
     DiffOut,
     ScenarioIn,
@@ -71,10 +82,18 @@ def list_scenarios(db: DB, c: CallerDep, q: Annotated[str | None, Query(max_leng
                         items=[ScenarioItem(**r.model_dump()) for r in rows])
 
 
+def _read(engine: Engine, team_id: int, scenario_id: int, version: int | None) -> ScenarioOut:
+    with Session(engine) as db:
+        return _out(*svc.get_with_version(db, team_id, scenario_id, version))
+
+
 @router.get("/scenarios/{scenario_id}")
-def read(scenario_id: Id, db: DB, c: CallerDep, version: VersionNo | None = None) -> ScenarioOut:
-    scn = svc.get(db, c.team_id, scenario_id)
-    return _out(scn, svc.version(db, scn.id, version or scn.latest_version))
+async def read(scenario_id: Id, request: Request, c: CallerDep,
+               version: VersionNo | None = None) -> ScenarioOut:
+    """A scenario with one version (default: the latest); a hot route, so one query, run
+    inline on SQLite."""
+    return await run_read(request, _read, request.app.state.engine, c.team_id, scenario_id,
+                          version)
 
 
 @router.put("/scenarios/{scenario_id}")

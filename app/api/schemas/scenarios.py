@@ -18,6 +18,7 @@ class VersionOut(BaseModel):
     number: int
     content_hash: str
     created_at: datetime
+    created_by: int | None = None
 
 
 class ScenarioOut(BaseModel):
@@ -35,6 +36,7 @@ class ScenarioItem(BaseModel):
     name: str
     latest_version: int
     updated_at: datetime
+    created_by: int | None = None
 
 
 class Page(BaseModel):

@@ -3,6 +3,7 @@
 import { api, artifactUrl } from "../api.js";
 import { card, clear, fmtBytes, fmtNumber, h, notice, table } from "../dom.js";
 import { attachZoom, drawFigure, plotly } from "../plots.js";
+import { isCampaign, montecarloView } from "./montecarlo.js";
 
 const KM = 1e-3;
 
@@ -71,10 +72,18 @@ export async function resultPage(root, { params, ctx, isCurrent, show }) {
   const id = Number(params[0]);
   const started = performance.now();
   // plotly.js loads while the server builds the figures.
-  const [result, figures] = await Promise.all([api(`/results/${id}`), api(`/results/${id}/figures`),
+  // A Monte Carlo result has no trajectory series: its figures answer 404.
+  const [result, figures] = await Promise.all([api(`/results/${id}`),
+    api(`/results/${id}/figures`).catch((err) => (err.status === 404 ? null : Promise.reject(err))),
     plotly()]);
   const fetched = performance.now();
   const s = result.summary;
+  if (isCampaign(s)) {
+    montecarloView(root, id, result, downloads);
+    show();
+    return;
+  }
+  if (figures === null) await api(`/results/${id}/figures`); // raises the 404
   const grid = h("div", { class: "plots", id: "plots" }, h("p", { class: "muted" }, "Drawing…"));
   const events = (s.events || []).map((e) => [h("span", { class: "num" }, fmtNumber(e.time_s, 6)), e.name, e.reason || ""]);
   clear(root,

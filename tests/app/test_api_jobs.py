@@ -1,0 +1,40 @@
+"""Job submission: a stored version is validated once per process, then only its bound is read."""
+
+from __future__ import annotations
+
+from app.services import jobs
+from support.scenarios import small
+
+
+def test_submission_validates_a_version_once(client, member, monkeypatch):
+    m = member()
+    calls = []
+
+    def counting(version, settings):
+        calls.append(version.id)
+        return jobs.sample_estimate(jobs.scenarios.check_content(version.content, 10**7))
+
+    monkeypatch.setattr(jobs, "sample_bound", counting)
+    s = client.post("/api/v1/scenarios", json={"content": small()}, headers=m.headers).json()
+    body = {"type": "simulate", "scenario_version": s["version"]["id"]}
+    first = client.post("/api/v1/jobs", json=body, headers=m.headers)
+    second = client.post("/api/v1/jobs", json=body, headers=m.headers)
+    assert first.status_code == second.status_code == 201, second.text
+    assert calls == [s["version"]["id"]]
+    assert second.json()["id"] > first.json()["id"] and second.json()["state"] == "queued"
+    assert client.get(f"/api/v1/jobs/{first.json()['id']}", headers=m.headers).json() == \
+        first.json()
+
+
+def test_scenario_versions_read_by_number(client, member):
+    m = member()
+    s = client.post("/api/v1/scenarios", json={"content": small()}, headers=m.headers).json()
+    changed = small(output_step_s=2.0)
+    client.put(f"/api/v1/scenarios/{s['id']}", json={"content": changed}, headers=m.headers)
+    url = f"/api/v1/scenarios/{s['id']}"
+    assert client.get(url, headers=m.headers).json()["version"]["number"] == 2
+    assert client.get(url, params={"version": 1}, headers=m.headers).json()["content"] == \
+        s["content"]
+    r = client.get(url, params={"version": 3}, headers=m.headers)
+    assert r.status_code == 404 and "no version 3" in r.json()["detail"]
+    assert client.get("/api/v1/scenarios/999999", headers=m.headers).status_code == 404

@@ -1,0 +1,147 @@
+"""Monte Carlo fan-out in-process: chunks count once, the last enqueues the aggregation, the
+merged table equals a local campaign of the same seed, cancel stops the remaining chunks."""
+
+from __future__ import annotations
+
+import threading
+
+import numpy as np
+import pytest
+from sqlmodel import Session, select
+
+from app.migrate import upgrade
+from app.models import Artifact, Job, McCampaign, McChunk, Result, Scenario, ScenarioVersion
+from app.models.montecarlo import pooled
+from support.accounts import make_member
+from support.montecarlo import assert_same_table
+from support.scenarios import montecarlo_small
+from worker.campaign import chunk_ranges, count_done, start
+from worker.campaign_run import aggregate, run_chunk
+from worker.celery_app import MC_AGGREGATE, MC_CHUNK
+from worker.execute import execute_job
+
+OPTIONS = {"samples": 12, "seed": 7, "chunk_size": 5, "dof": 3}
+
+
+@pytest.fixture(params=["sqlite", "postgres"])
+def db_settings(request, fs_settings, tmp_path):
+    """SQLite, or the same settings on PostgreSQL (these tests use no broker)."""
+    if request.param == "sqlite":
+        return fs_settings
+    url = request.getfixturevalue("postgres_url")
+    upgrade(url)
+    return fs_settings.model_copy(update={"database_url": url})
+
+
+def _job(engine, team_id, content, options) -> int:
+    with Session(engine) as db:
+        scn = Scenario(team_id=team_id, name="mc", latest_version=1)
+        db.add(scn)
+        db.flush()
+        ver = ScenarioVersion(scenario_id=scn.id, number=1, content=content, content_hash="h")
+        db.add(ver)
+        db.flush()
+        job = Job(team_id=team_id, type="montecarlo", scenario_version_id=ver.id,
+                  options=options)
+        db.add(job)
+        db.commit()
+        return job.id
+
+
+def test_fan_out_counts_once_and_aggregates(db_settings, engine_of):
+    engine = engine_of(db_settings)
+    m = make_member(engine)
+    content = montecarlo_small()
+    job_id = _job(engine, m.team_id, content, OPTIONS)
+    sent: list = []
+    send = lambda name, args: sent.append((name, args))  # noqa: E731
+    assert execute_job(engine, db_settings, job_id, send=send) == "fanned out"
+    assert sent == [(MC_CHUNK, [job_id, 0, 5]), (MC_CHUNK, [job_id, 5, 10]),
+                    (MC_CHUNK, [job_id, 10, 12])]
+    chunks, sent[:] = list(sent), []
+    for _, (j, a, b) in chunks[:2]:
+        assert run_chunk(engine, db_settings, j, a, b, send) == "counted"
+    assert run_chunk(engine, db_settings, job_id, 0, 5, send) == "duplicate"  # re-delivered
+    assert sent == []
+    with Session(engine) as db:
+        job, camp = db.get(Job, job_id), db.get(McCampaign, job_id)
+        assert (camp.samples_done, camp.chunks_done) == (10, 2)
+        assert job.state == "running" and abs(job.progress - 10 / 12) < 1e-12
+        assert job.message.startswith("10 of 12 samples; injection.perigee_alt_m mean")
+    assert aggregate(engine, db_settings, job_id) == "not ready"
+    assert run_chunk(engine, db_settings, job_id, 10, 12, send) == "counted"
+    assert sent == [(MC_AGGREGATE, [job_id])]
+    assert aggregate(engine, db_settings, job_id) == "succeeded"
+    assert aggregate(engine, db_settings, job_id) == "skipped"
+    with Session(engine) as db:
+        job = db.get(Job, job_id)
+        assert job.state == "succeeded" and job.progress == 1.0
+        result = db.exec(select(Result).where(Result.job_id == job_id)).one()
+        names = {a.name for a in db.exec(select(Artifact).where(
+            Artifact.result_id == result.id)).all()}
+    assert {"samples.parquet", "samples.csv", "summary.json", "report.html"} <= names
+    assert result.summary["samples"] == 12
+    out = db_settings.artifact_root / str(m.team_id) / str(job_id)
+    assert {p.name for p in (out / "chunks").iterdir()} == {"0-5", "5-10", "10-12"}
+    assert_same_table(out / "samples.parquet", content, OPTIONS)
+
+
+def test_cancel_stops_the_remaining_chunks(db_settings, engine_of):
+    engine = engine_of(db_settings)
+    m = make_member(engine)
+    job_id = _job(engine, m.team_id, montecarlo_small(), OPTIONS)
+    sent: list = []
+    send = lambda name, args: sent.append((name, args))  # noqa: E731
+    execute_job(engine, db_settings, job_id, send=send)
+    assert run_chunk(engine, db_settings, job_id, 0, 5, send) == "counted"
+    with Session(engine) as db:
+        db.get(Job, job_id).cancel_requested = True
+        db.commit()
+    assert run_chunk(engine, db_settings, job_id, 5, 10, send) == "cancelled"
+    assert run_chunk(engine, db_settings, job_id, 10, 12, send) == "skipped"
+    with Session(engine) as db:
+        assert db.get(Job, job_id).state == "cancelled"
+        assert db.get(McCampaign, job_id).chunks_done == 1
+        assert not db.exec(select(McChunk).where(McChunk.job_id == job_id,
+                                                 McChunk.a == 5)).one().done
+        assert db.exec(select(Result).where(Result.job_id == job_id)).first() is None
+
+
+def test_pooled_statistics_match_numpy():
+    rng = np.random.default_rng(1)
+    x = rng.normal(size=23)
+    parts = [x[:5], x[5:6], x[6:]]
+    stats = [{"y": {"n": p.size, "mean": float(p.mean()),
+                    "m2": float(((p - p.mean()) ** 2).sum())}} for p in parts]
+    stats.append({"y": {"n": 0, "mean": None, "m2": None}})
+    got = pooled(stats)["y"]
+    assert got["n"] == 23
+    assert abs(got["mean"] - x.mean()) < 1e-12 and abs(got["std"] - x.std(ddof=1)) < 1e-12
+
+
+def test_concurrent_chunks_see_the_count_complete_once(db_settings, engine_of):
+    engine = engine_of(db_settings)
+    m = make_member(engine)
+    options = {**OPTIONS, "samples": 40, "chunk_size": 2}
+    job_id = _job(engine, m.team_id, montecarlo_small(), options)
+    sent: list = []
+    start(engine, job_id, lambda name, args: sent.append(args))
+    ranges = chunk_ranges(40, 2)
+    counts: list = []
+
+    def count(a, b):
+        barrier.wait()
+        counts.append(count_done(engine, job_id, a, b, {"y": {"n": 1, "mean": a, "m2": 0.0}}))
+
+    threads = [threading.Thread(target=count, args=r) for r in ranges * 2]  # twice each
+    barrier = threading.Barrier(len(threads))
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join(60)
+    counted = [c for c in counts if c is not None]
+    assert len(counts) == 40 and len(counted) == 20
+    assert sum(c.last for c in counted) == 1
+    with Session(engine) as db:
+        camp = db.get(McCampaign, job_id)
+        assert (camp.chunks_done, camp.samples_done) == (20, 40)

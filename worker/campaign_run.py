@@ -1,0 +1,94 @@
+"""The two Monte Carlo task bodies: run one chunk of samples, aggregate a counted campaign."""
+
+from __future__ import annotations
+
+import logging
+
+from sqlalchemy.engine import Engine
+from sqlmodel import Session, select
+
+from app.models import TERMINAL_STATES, JobState, McChunk
+from app.settings import Settings
+from worker import campaign as mc
+from worker.celery_app import MC_AGGREGATE
+from worker.runners import montecarlo as files
+
+log = logging.getLogger(__name__)
+
+
+def _stop_reason(parent: mc.Parent | None) -> str | None:
+    """Why a task of this parent must not run (None: it may)."""
+    if parent is None:
+        return "missing"
+    if parent.state in TERMINAL_STATES:
+        return "skipped"
+    if parent.cancel_requested:
+        return "cancelled"
+    return None
+
+
+def run_chunk(engine: Engine, settings: Settings, job_id: int, a: int, b: int,
+              send: mc.Send) -> str:
+    """Samples [a, b) of the parent's campaign; idempotent (a counted chunk is skipped, and a
+    re-run rewrites the same part)."""
+    from engine.montecarlo import run_campaign
+    from engine.spec import scenario_from_dict
+
+    parent = mc.load_parent(engine, job_id)
+    reason = _stop_reason(parent)
+    if reason == "cancelled":
+        mc.end(engine, job_id, JobState.cancelled, "cancelled")
+    if reason is not None:
+        return reason
+    if mc.is_counted(engine, job_id, a):
+        return "duplicate"
+    watch = mc.ParentWatch(engine, job_id, settings.heartbeat_interval_s)
+    opts = parent.options
+    try:
+        res = run_campaign(scenario_from_dict(parent.content), chunk=(a, b),
+                           samples=int(opts["samples"]), seed=int(opts["seed"]),
+                           should_cancel=watch.should_cancel)
+        files.save_part(res, files.chunk_dir(mc.job_dir(settings, parent, job_id), a, b))
+    except InterruptedError:
+        if watch.cancel_requested:
+            mc.end(engine, job_id, JobState.cancelled, "cancelled")
+        return "cancelled"
+    except Exception as err:  # the campaign's outcome, not the worker's
+        return mc.fail(engine, job_id, f"chunk {a}-{b}", err)
+    count = mc.count_done(engine, job_id, a, b, files.partial_stats(res))
+    if count is None:
+        return "duplicate"
+    if count.last:
+        send(MC_AGGREGATE, [job_id])
+    return "counted"
+
+
+def aggregate(engine: Engine, settings: Settings, job_id: int) -> str:
+    """Merge the parts of a fully counted campaign, store the result once, end the parent."""
+    from engine.montecarlo import merge
+    from engine.spec import scenario_from_dict
+    from worker.execute import store_result
+
+    parent = mc.load_parent(engine, job_id)
+    reason = _stop_reason(parent)
+    if reason == "cancelled":
+        mc.end(engine, job_id, JobState.cancelled, "cancelled")
+    if reason is not None:
+        return reason
+    with Session(engine) as db:
+        chunks = db.exec(select(McChunk.a, McChunk.b, McChunk.done).where(
+            McChunk.job_id == job_id).order_by(McChunk.a)).all()
+    if not chunks or not all(done for _, _, done in chunks):
+        return "not ready"
+    n = int(parent.options["samples"])
+    mc.touch(engine, job_id, message=f"merging {n} samples")
+    try:
+        scn = scenario_from_dict(parent.content)
+        out_dir = mc.job_dir(settings, parent, job_id)
+        parts = [files.load_part(files.chunk_dir(out_dir, a, b), scn) for a, b, _ in chunks]
+        output = files.write_campaign(merge(parts, "fixed"), out_dir)
+        store_result(engine, settings, job_id, output)
+    except Exception as err:
+        return mc.fail(engine, job_id, "aggregation", err)
+    mc.end(engine, job_id, JobState.succeeded, f"done: {n} samples", progress=1.0)
+    return "succeeded"
