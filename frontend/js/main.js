@@ -31,6 +31,20 @@ export function navigate(path) {
   else location.hash = path;
 }
 
+// A shared link carries its team (?team=ID), so another member opens the same page.
+function withTeam(path, query, teamId) {
+  const q = new URLSearchParams(query);
+  q.set("team", teamId);
+  return `#${path}?${q}`;
+}
+
+function adoptLinkTeam(ctx, query) {
+  if (!ctx.me || !query.team || query.team === currentTeam()) return false;
+  if (!ctx.me.teams.some((t) => String(t.id) === query.team)) return false;
+  setTeam(query.team);
+  return true;
+}
+
 function pickTeam(me) {
   const wanted = currentTeam();
   const team = me.teams.find((t) => String(t.id) === wanted) || me.teams[0] || null;
@@ -47,7 +61,12 @@ function renderChrome(ctx, rerender) {
     class: here.startsWith(href) ? "active" : "" }, text);
   clear(nav, link("/scenarios", "Scenarios"), link("/jobs", "Jobs"), link("/compare", "Compare"));
   const select = h("select", { id: "team-switcher", "aria-label": "Team",
-    onchange: (e) => { setTeam(e.target.value); rerender(true); } },
+    onchange: (e) => {
+      setTeam(e.target.value);
+      const { path, query } = parseHash();
+      history.replaceState(null, "", withTeam(path, query, e.target.value));
+      rerender(true);
+    } },
   ctx.me.teams.map((t) => h("option", { value: t.id, selected: ctx.team && t.id === ctx.team.id },
     `${t.name} (${t.role})`)));
   const logout = h("button", { class: "link", onclick: async () => {
@@ -79,8 +98,13 @@ function start() {
     const mine = ++generation;
     if (cleanup) { cleanup(); cleanup = null; }
     if (reloadSession || ctx.me === undefined) await loadSession(ctx);
+    let { path, query } = parseHash();
+    if (adoptLinkTeam(ctx, query)) await loadSession(ctx);
+    if (ctx.team && query.team !== String(ctx.team.id)) {
+      history.replaceState(null, "", withTeam(path, query, ctx.team.id));
+      ({ path, query } = parseHash());
+    }
     renderChrome(ctx, render);
-    const { path, query } = parseHash();
     const isCurrent = () => mine === generation;
     // Each render draws into its own box, shown only if no later navigation overtook it.
     const view = h("div", { class: "view" });

@@ -193,3 +193,32 @@ def test_viewer_sees_no_edit_controls(page, server, http, editor, viewer, shots)
     shots(page, "12-viewer-editor")
     page.goto(f"{server}/ui/#/scenarios/new")
     expect(page.locator(".notice-error")).to_contain_text("Viewers cannot")
+
+
+def test_shared_link_opens_in_its_team(page, server, db_engine_ui, editor, http):
+    """A link carries its team: a member of two teams opens a link to a scenario of the team
+    that is not their current one, and the page switches to that team and shows it."""
+    from sqlmodel import Session
+    from support.accounts import make_member
+
+    from app.services import accounts
+
+    other = make_member(db_engine_ui, "editor")  # a second team
+    both = make_member(db_engine_ui, "viewer", other.team_id)
+    with Session(db_engine_ui) as db:
+        accounts.set_membership(db, both.user_id, editor.team_id, "viewer")
+        db.commit()
+    ids = {}
+    for m in (editor, other):
+        r = http.post("/api/v1/scenarios", headers=m.headers,
+                      json={"name": f"scenario of team {m.team_id}", "content": small()})
+        assert r.status_code == 201, r.text
+        ids[m.team_id] = r.json()["id"]
+    login(page, server, both)
+    current = int(page.locator("#team-switcher").input_value())
+    target = editor.team_id if current == other.team_id else other.team_id
+    page.goto(f"{server}/ui/#/scenarios/{ids[target]}?team={target}")
+    expect(page.locator("#team-switcher")).to_have_value(str(target))
+    expect(page.locator("#version-badge")).to_have_text("version 1")
+    expect(page.locator("#page")).not_to_contain_text("not found")
+    assert f"team={target}" in page.url
