@@ -41,7 +41,7 @@ def _create_from_example(page, shots):
     page.click("#save")
     page.wait_for_url("**/#/scenarios/*")
     expect(page.locator("#version-badge")).to_have_text("version 1")
-    return int(page.url.rsplit("/", 1)[1])
+    return int(page.url.rsplit("/", 1)[1].split("?")[0])
 
 
 def _edit_as_json(page):
@@ -199,9 +199,9 @@ def test_shared_link_opens_in_its_team(page, server, db_engine_ui, editor, http)
     """A link carries its team: a member of two teams opens a link to a scenario of the team
     that is not their current one, and the page switches to that team and shows it."""
     from sqlmodel import Session
-    from support.accounts import make_member
 
     from app.services import accounts
+    from support.accounts import make_member
 
     other = make_member(db_engine_ui, "editor")  # a second team
     both = make_member(db_engine_ui, "viewer", other.team_id)

@@ -40,7 +40,7 @@ def run_simulation(page: Page) -> int:
     page.wait_for_url("**/#/jobs/*")
     expect(page.locator("#job-percent")).to_have_text("100 %", timeout=120_000)
     expect(page.locator("#job-state [data-state]")).to_have_text("succeeded")
-    return int(page.url.rsplit("/", 1)[1])
+    return int(page.url.rsplit("/", 1)[1].split("?")[0])
 
 
 def plot_points(page: Page) -> list[list[int]]:
