@@ -9,6 +9,8 @@ import numpy as np
 
 from engine.spec import Scenario, scenario_from_dict
 from engine.spec.mission import AnyOf
+from engine.vehicle.model import VehicleModel
+from engine.vehicle.propulsion import burn_time
 
 from .endings import _has_liquid_burnout
 from .problem import LauncherProblem
@@ -33,9 +35,6 @@ def _table(sol: PhaseSolution, piecewise_constant: bool) -> dict[str, Any]:
 
 
 def _burnouts(prob: LauncherProblem, mi: int) -> list[dict]:
-    from engine.vehicle.model import VehicleModel
-    from engine.vehicle.propulsion import burn_time
-
     model = VehicleModel(prob.scenario)
     return [{"kind": "burnout", "element": model.elements[k].name}
             for k in model.phase(mi).burning if burn_time(model.elements[k]) is None]
@@ -78,7 +77,7 @@ def optimal_scenario(prob: LauncherProblem, phases: list[PhaseSolution], p_ext: 
             cut = _injection_cutoff(prob, sol, mi, ch_values)
             if cut is not None:
                 out["end"] = cut
-        elif isinstance(cond, AnyOf) and _has_liquid_burnout(_model(prob), cond):
+        elif isinstance(cond, AnyOf) and _has_liquid_burnout(VehicleModel(prob.scenario), cond):
             out["end"] = {"condition": {"any": [{"kind": "time", "value": duration}] + _burnouts(prob, mi)}}
         elif getattr(cond, "kind", None) in ("time", "apoapsis"):
             out["end"] = {"condition": {"kind": "time", "value": duration},
@@ -87,15 +86,7 @@ def optimal_scenario(prob: LauncherProblem, phases: list[PhaseSolution], p_ext: 
     return scenario_from_dict(data)
 
 
-def _model(prob: LauncherProblem):
-    from engine.vehicle.model import VehicleModel
-
-    return VehicleModel(prob.scenario)
-
-
 def _write_parameters(prob: LauncherProblem, data: dict, p: np.ndarray) -> None:
-    from engine.vehicle.model import VehicleModel
-
     scn = prob.scenario
     model = VehicleModel(scn)
     lay = model.layout

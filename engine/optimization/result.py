@@ -4,7 +4,6 @@ optimal scenario re-simulated (solve, then re-simulate)."""
 from __future__ import annotations
 
 import json
-import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -96,6 +95,3 @@ class OptimizationResult:
         paths["summary"].write_text(json.dumps(self.summary(), indent=2, default=_json_default))
         return paths
 
-
-def finite(x: float) -> float | None:
-    return x if math.isfinite(x) else None

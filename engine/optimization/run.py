@@ -65,14 +65,26 @@ def _parameters(prob: LauncherProblem, phases, p_ext: np.ndarray) -> dict[str, f
     return out
 
 
-def _channel_reader(prob: LauncherProblem, p_of_phase):
+def _phase_params(prob: LauncherProblem, built, wopt: np.ndarray, phases) -> list[np.ndarray]:
+    """Numeric p of each OCP phase at the solution."""
+    import casadi as ca
+
+    p_ext = ca.DM(built.params(wopt))
+    starts = [ca.DM(s.t[0]) for s in phases]
+    return [np.array(prob.ocp.params(j, p_ext, starts[: j + 1])).ravel()
+            for j in range(len(phases))]
+
+
+def _channel_reader(prob: LauncherProblem, phases, p_of_phase: list[np.ndarray]):
+    """values(sol, idx): all output channels of a phase solution at node idx."""
+    index = {s.name: j for j, s in enumerate(phases)}
+
     def values(sol, idx):
-        j = [s.name for s in prob_phases].index(sol.name)
+        j = index[sol.name]
         u = sol.u[idx] if sol.u.shape[1] else np.zeros(0)
         y = np.array(prob.channels[j](sol.t[idx], sol.x[idx], u, p_of_phase[j])).ravel()
         return dict(zip(NAMES, y, strict=True))
 
-    prob_phases = p_of_phase.phases
     return values
 
 
@@ -91,8 +103,8 @@ def optimize(scenario: Scenario, *, method: str | None = None, progress: Callabl
     wopt, report = solve(built, opt.ipopt, progress, should_cancel, setup_s=setup)
     phases = built.phases(wopt)
     p_ext = built.params(wopt)
-    p_phase = _PhaseParams(prob, built, wopt, phases)
-    optimal = optimal_scenario(prob, phases, p_ext, _channel_reader(prob, p_phase),
+    p_phase = _phase_params(prob, built, wopt, phases)
+    optimal = optimal_scenario(prob, phases, p_ext, _channel_reader(prob, phases, p_phase),
                                piecewise_constant=method == "multiple_shooting")
     res = OptimizationResult(
         report=report, phases=phases, phase_index=prob.phase_index, controlled=prob.controlled,
@@ -127,17 +139,3 @@ def _resimulate(res: OptimizationResult, prob: LauncherProblem) -> None:
         "re-targeted the open-loop replay: " + ", ".join(
             f"{k} {v:+.4g}" for k, v in zip(info.knobs, info.corrections, strict=True))
         + f" ({info.simulations} simulations)")
-
-
-class _PhaseParams(list):
-    """Numeric p of each OCP phase at the solution (for evaluating channels)."""
-
-    def __init__(self, prob: LauncherProblem, built, wopt, phases):
-        import casadi as ca
-
-        super().__init__()
-        self.phases = phases
-        p_ext = ca.DM(built.params(wopt))
-        starts = [ca.DM(s.t[0]) for s in phases]
-        for j in range(len(phases)):
-            self.append(np.array(prob.ocp.params(j, p_ext, starts[: j + 1])).ravel())

@@ -124,13 +124,13 @@ class _Evaluator:
     def __init__(self, ns: Namespace):
         self.ns = ns
 
-    def eval(self, node: object) -> _Q:
+    def value(self, node: object) -> _Q:
         if isinstance(node, Number):
             return _Q(node.value, node.dim)
         if isinstance(node, Name):
             return self.name(node.name)
         if isinstance(node, Unary):
-            q = self.eval(node.operand)
+            q = self.value(node.operand)
             return _Q(-q.value if node.op == "-" else q.value, q.dim)
         if isinstance(node, Binary):
             return self.binary(node)
@@ -152,7 +152,7 @@ class _Evaluator:
             " (use a summary field such as injection.perigee_alt_m, or a channel in min/max)")
 
     def binary(self, node: Binary) -> _Q:
-        a, b = self.eval(node.left), self.eval(node.right)
+        a, b = self.value(node.left), self.value(node.right)
         if node.op in "+-":
             dim = _same(a, b, "add" if node.op == "+" else "subtract")
             return _Q(a.value + b.value if node.op == "+" else a.value - b.value, dim)
@@ -171,11 +171,11 @@ class _Evaluator:
 
     def call(self, node: Call) -> _Q:
         if node.func == "abs":
-            q = self.eval(node.args[0])
+            q = self.value(node.args[0])
             return _Q(abs(q.value), q.dim)
         if len(node.args) == 1:
             return self.aggregate(node.func, node.args[0].name)
-        qs = [self.eval(a) for a in node.args]
+        qs = [self.value(a) for a in node.args]
         dim = qs[0].dim
         for q in qs[1:]:
             dim = _same(_Q(0, dim), q, f"take {node.func} of")
@@ -207,7 +207,7 @@ def evaluate_expression(expression: str, ns: Namespace, name: str = "") -> Verdi
     """Evaluate one expression; RequirementError if it names unknown things or mixes units."""
     tree = parse(expression)
     ev = _Evaluator(ns)
-    qs = [ev.eval(o) for o in tree.operands]
+    qs = [ev.value(o) for o in tree.operands]
     dim: str | None = None
     for q in qs:
         dim = _same(_Q(0, dim), q, "compare")

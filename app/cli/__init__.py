@@ -11,7 +11,7 @@ from pathlib import Path
 
 from app.progress import TerminalProgress
 
-EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
 
 def _load(path: str):
@@ -285,7 +285,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_demo)
     _add_montecarlo_command(sub)
     _add_service_commands(sub)
-    from app.cli_optimize import add_optimize_command
+    from app.cli.optimize import add_optimize_command
 
     add_optimize_command(sub)
     return ap
