@@ -35,8 +35,10 @@ def broker_options(settings: Settings) -> dict[str, Any]:
 
 def celery_config(settings: Settings) -> dict[str, Any]:
     limit = settings.job_time_limit_s
+    filesystem = settings.broker_url.startswith("filesystem")
     return {
         "broker_url": settings.broker_url,
+        **({"broker_transport": "worker.fs_transport:Transport"} if filesystem else {}),
         "broker_transport_options": broker_options(settings),
         "broker_connection_retry_on_startup": True,
         "task_default_queue": settings.queue,

@@ -14,3 +14,69 @@ def test_filesystem_broker_writes_only_under_broker_dir(fs_settings, tmp_path, m
     broker = fs_settings.broker_dir
     assert list((broker / "control").glob("*.exchange"))
     assert len(list((broker / "queue").glob(f"*.{fs_settings.queue}.msg"))) == 1
+
+
+def test_consumer_never_sees_a_half_written_message(fs_settings, monkeypatch):
+    """kombu's stock filesystem transport creates a message file under its final name and then
+    writes it, so a consumer polling in between moves an empty file and the job is lost
+    (seen as a job left queued). Ours writes under a ``.part`` name and renames it into place:
+    at the moment of the write no file of the queue exists yet."""
+    from worker import fs_transport
+
+    queue_dir = fs_settings.broker_dir / "queue"
+    seen_while_writing: list[list[str]] = []
+    real_open = open
+
+    def spying_open(path, mode="r", *args, **kwargs):
+        if "w" in mode and str(path).endswith(".msg.part"):
+            seen_while_writing.append(sorted(p.name for p in queue_dir.glob(
+                f"*.{fs_settings.queue}.msg")))
+        return real_open(path, mode, *args, **kwargs)
+
+    monkeypatch.setattr(fs_transport, "open", spying_open, raising=False)
+    Dispatcher(fs_settings).enqueue(1)
+    Dispatcher(fs_settings).enqueue(2)
+    assert [len(names) for names in seen_while_writing] == [0, 1]
+    assert len(list(queue_dir.glob(f"*.{fs_settings.queue}.msg"))) == 2
+
+
+def test_messages_are_consumed_once_each(fs_settings):
+    """Two consumers draining one folder while a producer writes: every message exactly once."""
+    import threading
+
+    from kombu import Connection
+
+    from worker.celery_app import broker_options
+
+    sent = 300
+    received: list[int] = []
+    lock = threading.Lock()
+    done = threading.Event()
+
+    def consume():
+        with Connection("filesystem://", transport="worker.fs_transport:Transport",
+                        transport_options=broker_options(fs_settings)) as conn:
+            q = conn.SimpleQueue("once")
+            while not (done.is_set() and q.qsize() == 0):
+                try:
+                    msg = q.get(timeout=0.05)
+                except q.Empty:
+                    continue
+                msg.ack()
+                with lock:
+                    received.append(msg.payload)
+            q.close()
+
+    consumers = [threading.Thread(target=consume) for _ in range(2)]
+    for t in consumers:
+        t.start()
+    with Connection("filesystem://", transport="worker.fs_transport:Transport",
+                    transport_options=broker_options(fs_settings)) as conn:
+        q = conn.SimpleQueue("once")
+        for i in range(sent):
+            q.put(i)
+        q.close()
+    done.set()
+    for t in consumers:
+        t.join(30)
+    assert sorted(received) == list(range(sent))
