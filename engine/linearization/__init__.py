@@ -1,0 +1,37 @@
+"""Launcher linearization and control analysis (reference 000 §4.1-4.2).
+
+- ``PlantPoint`` (+ effect data) and ``Effects`` -> ``build_linear_model`` -> ``LinearModel``;
+- ``AutopilotPoint`` -> ``analyze_point`` / ``analyze_points`` -> ``MarginsResult``;
+- ``points_of_interest`` for the time grid.
+
+Imports are lazy: ``import engine.linearization`` loads nothing heavy.
+"""
+
+from typing import Any
+
+_LAZY = {
+    "PlantPoint": "point", "BendingMode": "point", "SloshMass": "point", "TvcEngine": "point",
+    "Actuator": "point", "AeroStation": "point",
+    "Effects": "effects",
+    "LinearModel": "linear_model", "Signal": "linear_model", "save_grid": "linear_model",
+    "build_linear_model": "builder", "linearize_points": "builder",
+    "AutopilotPoint": "autopilot", "AxisAutopilot": "autopilot", "AxisGains": "autopilot",
+    "DiscreteFilter": "autopilot", "GainSchedule": "autopilot",
+    "LoopSystem": "loop", "closed_loop": "loop", "open_loop": "loop",
+    "loop_margins": "margins", "LoopMargins": "margins", "FrequencyResponse": "margins",
+    "BendingMargin": "margins",
+    "analyze_point": "analysis", "analyze_points": "analysis", "PointAnalysis": "analysis",
+    "MarginsResult": "analysis",
+    "points_of_interest": "poi",
+}
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        import importlib
+
+        return getattr(importlib.import_module(f"{__name__}.{_LAZY[name]}"), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+__all__ = list(_LAZY)

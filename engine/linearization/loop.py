@@ -1,0 +1,166 @@
+"""The sampled autopilot loop: the continuous plant discretized, the discrete controller.
+
+Choice: the continuous plant from the deflection command to the measurements is discretized
+with a zero-order hold at the autopilot's sample time (exact at the sampling instants for a
+command held between samples), and the loop is analysed in the z domain. The measurements are
+``theta_sensor``/``theta_dot_sensor`` when the model has them (sensor effect: bending slope at
+the sensor station) and ``theta``/``theta_dot`` otherwise; the same in yaw with ``psi``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.linalg import block_diag, expm
+
+from .autopilot import AutopilotPoint, AxisAutopilot, DiscreteFilter
+from .linear_model import LinearModel
+from .plane import NAMES
+
+StateSpace = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
+
+
+@dataclass(frozen=True, eq=False)
+class LoopSystem:
+    """A state-space system with its sample time (``dt`` None: continuous)."""
+
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    D: np.ndarray
+    dt: float | None
+
+    def poles(self) -> np.ndarray:
+        ev = np.linalg.eigvals(self.A) if self.A.size else np.zeros(0, complex)
+        return ev[np.lexsort((ev.imag, ev.real))]
+
+    def to_control(self):
+        import control as ct
+
+        return ct.ss(self.A, self.B, self.C, self.D, dt=0 if self.dt is None else self.dt)
+
+
+def _tf_ss(num, den) -> StateSpace:
+    """Controllable canonical form of a proper SISO transfer function."""
+    num = np.trim_zeros(np.asarray(num, dtype=float), "f")
+    den = np.asarray(den, dtype=float)
+    num, den = (num if num.size else np.zeros(1)) / den[0], den / den[0]
+    n = den.size - 1
+    if n == 0:
+        return np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), np.array([[num[-1]]])
+    num = np.r_[np.zeros(n + 1 - num.size), num]
+    d = num[0]
+    A = np.zeros((n, n))
+    A[0, :] = -den[1:]
+    A[1:, :-1] = np.eye(n - 1)
+    B = np.zeros((n, 1))
+    B[0, 0] = 1.0
+    C = (num[1:] - d * den[1:]).reshape(1, n)
+    return A, B, C, np.array([[d]])
+
+
+def _series(first: StateSpace, second: StateSpace) -> StateSpace:
+    a1, b1, c1, d1 = first
+    a2, b2, c2, d2 = second
+    n1, n2 = a1.shape[0], a2.shape[0]
+    A = np.block([[a1, np.zeros((n1, n2))], [b2 @ c1, a2]])
+    return A, np.vstack([b1, b2 @ d1]), np.hstack([d2 @ c1, c2]), d2 @ d1
+
+
+def controller(axis: AxisAutopilot, dt: float, delay_samples: int = 0) -> StateSpace:
+    """Discrete controller of one axis: inputs (theta_m, omega_m), output delta_cmd."""
+    g = axis.gains
+    if g.ki != 0.0:
+        att = _tf_ss([g.kp + g.ki * dt, -g.kp], [1.0, -1.0])
+    else:
+        att = _tf_ss([g.kp], [1.0])
+    rate_f = axis.rate_filter or DiscreteFilter((1.0,), (1.0,))
+    rate = _series(_tf_ss(rate_f.num, rate_f.den), _tf_ss([g.kd], [1.0]))
+    na, nr = att[0].shape[0], rate[0].shape[0]
+    summed = (block_diag(att[0], rate[0]).reshape(na + nr, na + nr),
+              block_diag(att[1], rate[1]).reshape(na + nr, 2),
+              np.hstack([att[2], rate[2]]), np.hstack([att[3], rate[3]]))
+    if axis.bending_filter is not None:
+        summed = _series(summed, _tf_ss(axis.bending_filter.num, axis.bending_filter.den))
+    if delay_samples:
+        summed = _series(summed, _tf_ss([1.0], np.r_[1.0, np.zeros(delay_samples)]))
+    return summed
+
+
+def measured_plant(model: LinearModel, axes: tuple[str, ...]) -> tuple[StateSpace, list[int]]:
+    """The continuous plant from the control inputs to (attitude, rate) per axis."""
+    if any(s.group == "twd" for s in model.inputs):
+        raise ValueError("model: tail-wags-dog without actuator has a delta'' input; "
+                         "closed-loop analysis needs the actuator effect")
+    u_idx, y_idx = [], []
+    for axis in axes:
+        ctrl = [i for i, s in enumerate(model.inputs) if s.group == "control" and s.axis == axis]
+        if not ctrl:
+            raise ValueError(f"model: no control input for axis {axis!r}")
+        u_idx.append(ctrl[0])
+        theta = NAMES[axis]["theta"]
+        names = model.output_names
+        for meas in (theta, theta + "_dot"):
+            name = meas + "_sensor" if meas + "_sensor" in names else meas
+            y_idx.append(model.index("output", name))
+    D = model.D[np.ix_(y_idx, u_idx)]
+    if np.any(D != 0.0):
+        raise ValueError("model: the measurements have a direct feedthrough from the deflection")
+    return (model.A, model.B[:, u_idx], model.C[y_idx, :], D), u_idx
+
+
+def discretize(sys: StateSpace, dt: float) -> StateSpace:
+    """Zero-order-hold discretization."""
+    a, b, c, d = sys
+    n, m = b.shape
+    big = np.zeros((n + m, n + m))
+    big[:n, :n], big[:n, n:] = a * dt, b * dt
+    e = expm(big)
+    return e[:n, :n], e[:n, n:], c, d
+
+
+def _axes(model: LinearModel) -> tuple[str, ...]:
+    present = {s.axis for s in model.inputs if s.group == "control"}
+    return tuple(a for a in ("pitch", "yaw") if a in present)
+
+
+def _assemble(model: LinearModel, autopilot: AutopilotPoint, open_axis: int | None) -> LoopSystem:
+    autopilot.validate()
+    axes, dt = _axes(model), autopilot.sample_time_s
+    plant, _ = measured_plant(model, axes)
+    ap, bp, cp, _ = discretize(plant, dt)
+    ks = [controller(autopilot.axis(a), dt, autopilot.delay_samples) for a in axes]
+    ak = block_diag(*[k[0] for k in ks]) if any(k[0].size for k in ks) else np.zeros((0, 0))
+    nk = sum(k[0].shape[0] for k in ks)
+    ak = ak.reshape(nk, nk)
+    bk = block_diag(*[k[1] for k in ks]).reshape(nk, 2 * len(axes))
+    ck = block_diag(*[k[2] for k in ks]).reshape(len(axes), nk)
+    dk = block_diag(*[k[3] for k in ks]).reshape(len(axes), 2 * len(axes))
+    z = np.eye(len(axes))
+    if open_axis is not None:
+        z[open_axis, open_axis] = 0.0
+    A = np.block([[ap + bp @ z @ dk @ cp, bp @ z @ ck], [bk @ cp, ak]])
+    n = A.shape[0]
+    if open_axis is None:
+        return LoopSystem(A, np.zeros((n, 0)), np.zeros((0, n)), np.zeros((0, 0)), dt)
+    B = np.vstack([bp[:, [open_axis]], np.zeros((nk, 1))])
+    C = -np.hstack([dk[[open_axis]] @ cp, ck[[open_axis]]])
+    return LoopSystem(A, B, C, np.zeros((1, 1)), dt)
+
+
+def closed_loop(model: LinearModel, autopilot: AutopilotPoint) -> LoopSystem:
+    """The discrete closed loop (plant states, then controller states); its poles are in z."""
+    return _assemble(model, autopilot, None)
+
+
+def open_loop(model: LinearModel, autopilot: AutopilotPoint, axis: str = "pitch") -> LoopSystem:
+    """Loop transfer L(z) broken at the ``axis`` deflection command, other axes closed.
+
+    Sign: negative-feedback convention, the closed loop is stable iff 1 + L has no
+    zeros outside the unit circle (``L = -K G``).
+    """
+    axes = _axes(model)
+    if axis not in axes:
+        raise ValueError(f"axis: {axis!r} not in the model's axes {axes}")
+    return _assemble(model, autopilot, axes.index(axis))
