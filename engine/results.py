@@ -32,26 +32,32 @@ class SimulationResult:
     status: str
     stats: dict[str, Any]
     summary: dict[str, Any] = field(default_factory=dict)
+    dof: int = 3
+    extra_channels: tuple[tuple[str, str, str], ...] = ()  # (name, unit, description) after NAMES
 
     @property
     def channels(self) -> tuple[str, ...]:
-        return NAMES
+        return NAMES + tuple(c[0] for c in self.extra_channels)
 
     @property
     def units(self) -> dict[str, str]:
-        return dict(UNITS)
+        return dict(UNITS) | {c[0]: c[1] for c in self.extra_channels}
+
+    @property
+    def descriptions(self) -> dict[str, str]:
+        return dict(DESCRIPTIONS) | {c[0]: c[2] for c in self.extra_channels}
 
     def channel(self, name: str) -> np.ndarray:
         if name == "time_s":
             return self.time_s
         if name == "phase_index":
             return self.phase_index
-        return self.outputs[:, NAMES.index(name)]
+        return self.outputs[:, self.channels.index(name)]
 
     def series(self) -> dict[str, np.ndarray]:
         """Channel name -> samples, including time_s and phase_index."""
         out = {"time_s": self.time_s, "phase_index": self.phase_index}
-        out.update({n: self.outputs[:, j] for j, n in enumerate(NAMES)})
+        out.update({n: self.outputs[:, j] for j, n in enumerate(self.channels)})
         return out
 
     def to_pandas(self):
@@ -69,7 +75,8 @@ class SimulationResult:
         d = Path(directory)
         d.mkdir(parents=True, exist_ok=True)
         paths = {
-            "parquet": write_parquet(self.series(), self.units, d / "trajectory.parquet"),
+            "parquet": write_parquet(self.series(), self.units, d / "trajectory.parquet",
+                                     self.descriptions),
             "csv": d / "trajectory.csv",
             "summary": d / "summary.json",
         }
@@ -78,15 +85,17 @@ class SimulationResult:
         return paths
 
 
-def write_parquet(series: dict[str, np.ndarray], units: dict[str, str], path: Path) -> Path:
+def write_parquet(series: dict[str, np.ndarray], units: dict[str, str], path: Path,
+                  descriptions: dict[str, str] | None = None) -> Path:
     """Parquet with each column's unit and description in its field metadata."""
+    descriptions = DESCRIPTIONS if descriptions is None else descriptions
     import pyarrow as pa
     import pyarrow.parquet as pq
 
     fields, arrays = [], []
     for name, values in series.items():
         arr = pa.array(np.asarray(values))
-        meta = {"unit": units.get(name, ""), "description": DESCRIPTIONS.get(name, "")}
+        meta = {"unit": units.get(name, ""), "description": descriptions.get(name, "")}
         fields.append(pa.field(name, arr.type, metadata=meta))
         arrays.append(arr)
     pq.write_table(pa.Table.from_arrays(arrays, schema=pa.schema(fields)), path)
@@ -139,7 +148,7 @@ def summarize(res: SimulationResult) -> dict[str, Any]:
         "scenario_hash": s.content_hash(),
         "engine_version": __version__,
         "status": res.status,
-        "dof": 3,
+        "dof": res.dof,
         "injection": injection,
         "final": _at(res, len(res.time_s) - 1),
         "max_q": _peak(res, "q_Pa", "value_Pa"),

@@ -11,6 +11,7 @@ from pydantic import Field, model_validator
 from .base import SpecModel, quantity, text
 from .dispersions import Dispersions, check_paths
 from .environment import Environment
+from .gnc import Gnc
 from .mission import Condition, EndCondition, Mission
 from .optimization import Optimization
 from .requirements import Requirement, check_unique
@@ -53,11 +54,13 @@ class Scenario(SpecModel):
         None, description="Monte Carlo campaign: dispersed fields, sampling, stopping rule")
     requirements: list[Requirement] = Field(
         default_factory=list, description="Requirements checked on runs and campaigns")
+    gnc: Gnc = Field(default_factory=Gnc, description="6-DoF guidance, navigation and control")
 
     @model_validator(mode="after")
     def _check_references(self) -> Scenario:
         _check_phases(self)
         _check_optimization(self)
+        _check_gnc(self)
         check_paths(self)
         check_unique(self.requirements)
         return self
@@ -141,3 +144,20 @@ def _check_optimization(s: Scenario) -> None:
             f"optimization.payload_element: no element named {opt.payload_element!r}")
     if not opt.terminal and s.mission.target_orbit is None:
         raise ValueError("optimization.terminal: give terminal targets or mission.target_orbit")
+
+
+def _check_gnc(s: Scenario) -> None:
+    g = s.gnc
+    phases = [ph.name for ph in s.mission.phases]
+    for j, pg in enumerate(g.guidance.phases):
+        if pg.phase not in phases:
+            raise ValueError(f"gnc.guidance.phases[{j}].phase: no phase named {pg.phase!r}")
+        if pg.mode == "peg" and s.mission.target_orbit is None:
+            raise ValueError(f"gnc.guidance.phases[{j}].mode: PEG needs mission.target_orbit")
+    sub = g.sixdof.dynamics_rate_hz / g.autopilot.rate_hz
+    if abs(sub - round(sub)) > 1e-9 or round(sub) < 1:
+        raise ValueError("gnc.sixdof.dynamics_rate_hz: must be a whole multiple of "
+                         "gnc.autopilot.rate_hz")
+    per = g.autopilot.rate_hz / g.guidance.rate_hz
+    if abs(per - round(per)) > 1e-9 or round(per) < 1:
+        raise ValueError("gnc.guidance.rate_hz: must divide gnc.autopilot.rate_hz")

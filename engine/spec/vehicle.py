@@ -7,6 +7,7 @@ from typing import Literal
 from pydantic import Field, model_validator
 
 from .base import SpecModel, quantity, require_increasing, text
+from .sixdof import AeroMoments, Flexibility, Gimbal, MassProperties
 
 
 class Engine(SpecModel):
@@ -21,6 +22,7 @@ class Engine(SpecModel):
     )
     throttle_min: float = quantity(1.0, unit="1", description="Lowest throttle setting", gt=0, le=1)
     throttle_max: float = quantity(1.0, unit="1", description="Highest throttle setting", gt=0, le=1.2)
+    gimbal: Gimbal | None = text(None, description="6-DoF: gimbal of these engines (TVC)")
 
     @model_validator(mode="after")
     def _check(self) -> Engine:
@@ -77,6 +79,10 @@ class Element(SpecModel):
     solid_motor: SolidMotor | None = text(None, description="Solid motor per unit, if any")
     length_m: float = quantity(0.0, unit="m", description="Length of the element", ge=0)
     diameter_m: float = quantity(0.0, unit="m", description="Diameter of the element", ge=0)
+    mass_properties: MassProperties | None = text(
+        None, description="6-DoF: CG and inertia of the element (required for 6-DoF)")
+    gimbal: Gimbal | None = text(
+        None, description="6-DoF: gimbal of a solid motor's nozzle (liquid engines carry theirs)")
 
     @model_validator(mode="after")
     def _check(self) -> Element:
@@ -157,6 +163,9 @@ class Aerodynamics(SpecModel):
     reference_length_m: float = quantity(1.0, unit="m", description="Reference length", gt=0)
     tables: AeroTables | None = text(None, description="C_A and C_N vs Mach and alpha")
     slope: AeroSlope | None = text(None, description="C_A, C_N_alpha and x_cp vs Mach")
+    moments: AeroMoments | None = text(
+        None, description="6-DoF: centre of pressure and damping derivatives (default: "
+        "slope.x_cp_m without damping)")
 
     @model_validator(mode="after")
     def _check(self) -> Aerodynamics:
@@ -188,6 +197,8 @@ class Vehicle(SpecModel):
     cn_scale: float = quantity(
         1.0, unit="1", description="Factor on the normal force coefficient of every aerodynamic "
         "model (dispersed by Monte Carlo)", gt=0)
+    flexibility: Flexibility = Field(
+        default_factory=Flexibility, description="6-DoF: slosh tanks and bending modes")
 
     @model_validator(mode="after")
     def _check(self) -> Vehicle:
@@ -204,6 +215,9 @@ class Vehicle(SpecModel):
                 raise ValueError(
                     f"configurations[{i}].aerodynamics: no aerodynamic model named {c.aerodynamics!r}"
                 )
+        for i, tank in enumerate(self.flexibility.slosh):
+            if tank.element not in names:
+                raise ValueError(f"flexibility.slosh[{i}].element: no element named {tank.element!r}")
         return self
 
     def element(self, name: str) -> Element:

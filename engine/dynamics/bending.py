@@ -1,0 +1,58 @@
+"""Lateral bending modes in modal coordinates, forced by thrust, aerodynamics and slosh.
+
+For mode j in the pitch plane (the same data serve the yaw plane):
+
+    M_j (eta'' + 2 zeta_j w_j eta' + w_j^2 eta) = F_z,hinge phi_j(x_e) + N_z phi_j(x_cp)
+
+with the lateral forces at the gimbal hinge (TVC side force and the engine inertia reaction)
+and the aerodynamic normal force at the centre of pressure (Bisplinghoff, Ashley & Halfman,
+"Aeroelasticity", 1955, ch. 9; reference 000 §3.4, linearized flexible dynamics). The engine
+turns with the structure (slope sigma_e at the hinge), and the rate sensor sees the section
+rotation sigma_s eta' on top of the rigid rate. Mode data are interpolated in flight time.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from engine.spec.sixdof import BendingMode
+
+_FIELDS = ("frequency_hz", "damping", "generalized_mass_kg", "shape_engine",
+           "slope_engine_rad", "shape_cp", "slope_sensor_rad")
+
+
+@dataclass
+class ModeData:
+    omega: ca.SX
+    zeta: ca.SX
+    mass: ca.SX
+    shape_engine: ca.SX
+    slope_engine: ca.SX
+    shape_cp: ca.SX
+    slope_sensor: ca.SX
+
+
+def mode_data(mode: BendingMode, t) -> ModeData:
+    grid = np.asarray(mode.time_s, dtype=float)
+    tc = ca.fmin(ca.fmax(t, grid[0]), grid[-1])
+    v = {name: ca.interpolant(f"bend_{name}", "linear", [grid],
+                              np.asarray(getattr(mode, name), dtype=float))(tc)
+         for name in _FIELDS}
+    return ModeData(2 * math.pi * v["frequency_hz"], v["damping"], v["generalized_mass_kg"],
+                    v["shape_engine"], v["slope_engine_rad"], v["shape_cp"],
+                    v["slope_sensor_rad"])
+
+
+def modal_accelerations(d: ModeData, state, hinge_force_B, aero_force_B):
+    """eta'' for (pitch, yaw) of one mode; state = (eta_p, eta_y, eta_p', eta_y').
+
+    Pitch-plane displacements are along +z, yaw-plane ones along +y.
+    """
+    eta, eta_dot = state[0:2], state[2:4]
+    gen = ca.vertcat(hinge_force_B[2] * d.shape_engine + aero_force_B[2] * d.shape_cp,
+                     hinge_force_B[1] * d.shape_engine + aero_force_B[1] * d.shape_cp)
+    return gen / d.mass - 2 * d.zeta * d.omega * eta_dot - d.omega**2 * eta

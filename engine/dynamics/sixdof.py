@@ -1,0 +1,182 @@
+"""6-DoF dynamics f(t, x, u, p) of one phase, composed of blocks (state: ``sixdof_layout``).
+
+Input u = TVC commands (pitch, yaw, roll; rad). Blocks:
+- translation: the 3-DoF block (``engine.dynamics.translation.forces``) with the body x axis as
+  the vehicle axis, plus the TVC side force and the engine inertia reaction;
+- rotation: quaternion kinematics and Euler's equations with time-varying inertia and jet
+  damping (``rotation``), moments from the TVC (``tvc``), the aerodynamic normal force at the
+  centre of pressure, aerodynamic damping, and slosh;
+- TVC actuator (``tvc``), slosh (``slosh``), bending (``bending``).
+Each optional block is switched by ``scenario.gnc.sixdof.blocks``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import casadi as ca
+import numpy as np
+
+from engine.dynamics.bending import modal_accelerations, mode_data
+from engine.dynamics.rotation import dcm_from_quat, euler_rates, quat_rate
+from engine.dynamics.sixdof_layout import SixDofLayout
+from engine.dynamics.slosh import slosh_block
+from engine.dynamics.translation import air_state, forces
+from engine.dynamics.tvc import actuator_rates, gimbal_loads, phase_tvc
+from engine.spec import Scenario
+from engine.vehicle.mass_properties import vehicle_mass_state
+from engine.vehicle.model import N_KINEMATIC, VehicleModel
+
+
+def sixdof_layout(scn: Scenario) -> SixDofLayout:
+    b, flex = scn.gnc.sixdof.blocks, scn.vehicle.flexibility
+    return SixDofLayout(len(scn.vehicle.elements), len(flex.slosh) if b.slosh else 0,
+                        len(flex.bending) if b.bending else 0)
+
+
+@dataclass
+class SixDofEval:
+    """One evaluation: the state derivative and what the outputs and the autopilot need."""
+
+    xdot: ca.SX
+    fr: object
+    c_bi: ca.SX
+    x_cg: ca.SX
+    inertia: ca.SX
+    v_air_B: ca.SX
+    a_ng_B: ca.SX
+    deflection: ca.SX
+    deflection_rate: ca.SX
+    sensor_slope: list = field(default_factory=list)
+    slosh_hz: list = field(default_factory=list)
+
+
+def _x_cp(scn: Scenario, aero, mach):
+    if aero.moments is not None:
+        grid, xcp = aero.moments.mach, aero.moments.x_cp_m
+    elif aero.slope is not None and aero.slope.x_cp_m is not None:
+        grid, xcp = aero.slope.mach, aero.slope.x_cp_m
+    else:
+        raise ValueError(f"vehicle.aerodynamics[{aero.name!r}].moments: the 6-DoF model needs "
+                         "the centre of pressure (moments.x_cp_m or slope.x_cp_m)")
+    m = ca.fmin(ca.fmax(mach, grid[0]), grid[-1])
+    return ca.interpolant("x_cp", "linear", [np.asarray(grid, float)], np.asarray(xcp, float))(m)
+
+
+def _damping(aero, mach, q, speed, omega):
+    mom = aero.moments
+    if mom is None or (mom.cmq_per_rad is None and mom.clp_per_rad is None):
+        return ca.DM.zeros(3)
+    grid = np.asarray(mom.mach, float)
+    m = ca.fmin(ca.fmax(mach, grid[0]), grid[-1])
+    look = {n: ca.interpolant(n, "linear", [grid], np.asarray(getattr(mom, n) or
+                                                              [0.0] * len(grid), float))(m)
+            for n in ("cmq_per_rad", "clp_per_rad")}
+    ell = aero.reference_length_m
+    k = q * aero.reference_area_m2 * ell * ell / (2 * ca.fmax(speed, 1.0))
+    return k * ca.vertcat(look["clp_per_rad"] * omega[0], look["cmq_per_rad"] * omega[1],
+                          look["cmq_per_rad"] * omega[2])
+
+
+def _aero_moment(scn, ph, fr, f_aero_B, x_cg, speed, omega):
+    if ph.aero is None:
+        return ca.DM.zeros(3)
+    r_cp = ca.vertcat(x_cg - _x_cp(scn, ph.aero, fr.mach), 0, 0)
+    return ca.cross(r_cp, f_aero_B) + _damping(ph.aero, fr.mach, fr.q, speed, omega)
+
+
+def sixdof_eval(scn: Scenario, model: VehicleModel, lay: SixDofLayout, i: int, t, x, u,
+                p) -> SixDofEval:
+    """Evaluate the 6-DoF right-hand side of phase i."""
+    blocks, ph = scn.gnc.sixdof.blocks, model.phase(i)
+    tvc = phase_tvc(model, ph)
+    x3, q, omega = x[0:lay.n3], x[lay.q], x[lay.omega]
+    c_bi = dcm_from_quat(q)
+    b_I = c_bi[0, :].T
+    air = air_state(scn, model, t, x3, p)
+    fr = forces(scn, model, ph, t, x3, ca.vertcat(b_I, p[model.layout.ph("throttle")]), p, air)
+    ms = vehicle_mass_state(model, ph, x3, p)
+    d_dot, d_dd, deflection, d_acc = actuator_rates(
+        scn.gnc.actuator, tvc, x[lay.delta], x[lay.delta_dot], u, blocks.actuator)
+    if tvc is None:  # nothing gimbals: the actuator states are held
+        d_dot, d_dd, d_acc = ca.DM.zeros(3), ca.DM.zeros(3), ca.DM.zeros(3)
+    modes = [mode_data(m, t) for m in scn.vehicle.flexibility.bending[:lay.n_modes]]
+    tilt = ca.vertcat(sum((md.slope_engine * x[lay.mode(j)][0] for j, md in enumerate(modes)),
+                          ca.SX(0)),
+                      sum((md.slope_engine * x[lay.mode(j)][1] for j, md in enumerate(modes)),
+                          ca.SX(0)))
+    f_tvc_B, m_tvc = gimbal_loads(tvc, fr.thrust, ms.x_cg, deflection, d_acc, tilt,
+                                  blocks.tail_wags_dog)
+    f_aero_I = fr.a_ng_I * fr.mass - fr.thrust * b_I
+    f_aero_B = c_bi @ f_aero_I
+    speed = ca.norm_2(air.v_air_I)
+    moment = (m_tvc + _aero_moment(scn, ph, fr, f_aero_B, ms.x_cg, speed, omega)
+              + _rcs(scn, tvc, u))
+    a_ng_I = fr.a_ng_I + c_bi.T @ f_tvc_B / fr.mass
+    a_ng_B = c_bi @ a_ng_I
+    inertia = ca.vertcat(ms.ixx, ms.iyy, ms.iyy)
+    mdot = -fr.xdot[N_KINEMATIC:]
+    i_rate = _inertia_rate(ms, x3, mdot) if blocks.inertia_rate else None
+    jet = None
+    if blocks.jet_damping and tvc is not None:
+        jet = ca.sum1(mdot) * (tvc.nozzle_exit_m - ms.x_cg) ** 2
+    sl_parts, sl_hz = _slosh(scn, model, lay, ph, x, x3, ms, a_ng_B, omega, inertia, moment,
+                             i_rate, jet)
+    moment = moment + sum((s.moment_B for s in sl_parts), ca.DM.zeros(3))
+    omega_dot = euler_rates(inertia, omega, moment, i_rate, jet)
+    g_I = fr.gravity_I
+    eps = 1e-6
+    xdot = [x3[3:6], a_ng_I + g_I, ca.sqrt(ca.dot(a_ng_I, a_ng_I) + eps**2) - eps,
+            fr.xdot[N_KINEMATIC:], quat_rate(q, omega), omega_dot, d_dot, d_dd]
+    xdot += [ca.vertcat(x[lay.slosh(s)][2:4], o.lambda_dd) for s, o in enumerate(sl_parts)]
+    xdot += [o.surface_dot for o in sl_parts]
+    for j, md in enumerate(modes):
+        st = x[lay.mode(j)]
+        if not ph.burning:  # coasting: the modes are held (no forcing; see coast_rate_hz)
+            xdot.append(ca.DM.zeros(4))
+            continue
+        xdot.append(ca.vertcat(st[2:4], modal_accelerations(md, st, f_tvc_B, f_aero_B)))
+    return SixDofEval(
+        xdot=ca.vertcat(*xdot), fr=fr, c_bi=c_bi, x_cg=ms.x_cg, inertia=inertia,
+        v_air_B=c_bi @ air.v_air_I, a_ng_B=a_ng_B, deflection=deflection,
+        deflection_rate=d_dot,
+        sensor_slope=[md.slope_sensor for md in modes], slosh_hz=sl_hz)
+
+
+def _rcs(scn: Scenario, tvc, u):
+    """Reaction-control torque (body) on the axes without TVC authority; u = (pitch, yaw, roll)
+    autopilot commands."""
+    rcs = scn.gnc.rcs
+    if rcs.torque_max_Nm <= 0:
+        return ca.DM.zeros(3)
+    axes = (1.0, 1.0, 1.0) if tvc is None else (0.0, 0.0, 1.0 if tvc.roll_arm_m <= 0 else 0.0)
+    k = rcs.torque_max_Nm / rcs.full_command_rad
+    tau = [axes[a] * ca.fmin(ca.fmax(k * u[a], -rcs.torque_max_Nm), rcs.torque_max_Nm)
+           for a in range(3)]
+    return ca.vertcat(tau[2], tau[0], tau[1])
+
+
+def _inertia_rate(ms, x3, mdot):
+    """I' = sum_k dI/dm_k m_k' (the propellant of each element burning)."""
+    props = x3[N_KINEMATIC:]
+    jac = ca.jacobian(ca.vertcat(ms.ixx, ms.iyy), props)
+    rate = jac @ (-mdot)
+    return ca.vertcat(rate[0], rate[1], rate[1])
+
+
+def _slosh(scn, model, lay, ph, x, x3, ms, a_ng_B, omega, inertia, moment, i_rate, jet):
+    """Slosh blocks; the rigid angular acceleration they feel excludes their own moment."""
+    if lay.n_slosh == 0:
+        return [], []
+    pre = euler_rates(inertia, omega, moment, i_rate, jet)
+    parts, hz = [], []
+    for s, tank in enumerate(scn.vehicle.flexibility.slosh[:lay.n_slosh]):
+        k = model.index(tank.element)
+        prop = ca.fmax(x3[N_KINEMATIC + k], 0) if k in ph.attached else ca.SX(0)
+        full = max(model.elements[k].propellant_mass_kg * model.elements[k].count, 1e-9)
+        o = slosh_block(tank, prop / full, prop, ms.x_cg, x[lay.slosh(s)], x[lay.surface(s)],
+                        a_ng_B, omega, pre)
+        parts.append(o)
+        hz.append(o.frequency_hz)
+    return parts, hz
+

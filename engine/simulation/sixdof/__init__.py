@@ -1,0 +1,1 @@
+"""6-DoF closed-loop simulation: fixed-step RK4, discrete autopilot and guidance, batched."""

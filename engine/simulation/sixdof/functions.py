@@ -1,0 +1,214 @@
+"""CasADi functions of one 6-DoF phase: controller, one control period, blocks of periods.
+
+A *period* is one autopilot step followed by ``n_sub`` RK4 steps of the dynamics with the
+commands held (zero-order hold). A *block* is ``K`` periods (one guidance period), built with
+``mapaccum`` so that one call of generated C advances a trajectory by K periods; ``map`` over
+the columns steps a batch of trajectories, each with its own p and guidance command.
+
+Accumulated vector a = [t (1) | x (sixdof_layout) | z (ControllerLayout)].
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import casadi as ca
+
+from engine.dynamics.sixdof import sixdof_eval, sixdof_layout
+from engine.dynamics.sixdof_layout import SixDofLayout
+from engine.dynamics.translation import launch_frame
+from engine.gnc.attitude_laws import attitude_law
+from engine.gnc.autopilot import (
+    N_GUIDANCE,
+    ControllerLayout,
+    autopilot_step,
+    reference_frame,
+    steering,
+)
+from engine.spec import Scenario
+from engine.vehicle.model import VehicleModel
+
+N_PERIOD_OUT = 9  # commands, deflections, deflection rates
+
+
+BURN_BLOCK_S, COAST_BLOCK_S = 1.0, 10.0  # open-loop phases: Python runs once per block
+
+
+@dataclass(frozen=True)
+class Rates:
+    """dt_ctrl: control period; n_sub: RK4 steps per period; per_guidance: periods per
+    guidance period."""
+
+    dt_ctrl: float
+    n_sub: int
+    per_guidance: int
+
+    @staticmethod
+    def of(scn: Scenario) -> Rates:
+        g = scn.gnc
+        n_sub = round(g.sixdof.dynamics_rate_hz / g.autopilot.rate_hz)
+        per = round(g.autopilot.rate_hz / g.guidance.rate_hz)
+        return Rates(1.0 / g.autopilot.rate_hz, n_sub, per)
+
+    def phase_step(self, scn: Scenario, i: int) -> tuple[float, int]:
+        """(control period, RK4 steps per period) of phase i."""
+        if scn.mission.phases[i].burning:
+            return self.dt_ctrl, self.n_sub
+        return 1.0 / scn.gnc.sixdof.coast_rate_hz, 1
+
+    def per_block(self, scn: Scenario, i: int) -> int:
+        """Periods per block of phase i: the guidance period in closed-loop phases, else 1 s
+        (powered) or 10 s (coast), rounded to whole guidance periods."""
+        name = scn.mission.phases[i].name
+        if any(pg.phase == name and pg.mode != "open_loop" for pg in scn.gnc.guidance.phases):
+            return self.per_guidance
+        if not scn.mission.phases[i].burning:
+            return max(1, round(COAST_BLOCK_S * scn.gnc.sixdof.coast_rate_hz))
+        return max(1, round(BURN_BLOCK_S / (self.dt_ctrl * self.per_guidance))) * self.per_guidance
+
+    def record_stride(self, scn: Scenario, i: int) -> int:
+        """Periods between recorded samples of phase i (the output steps)."""
+        step = scn.gnc.sixdof.output_step_s
+        if not scn.mission.phases[i].burning:
+            step = max(step, scn.simulation.coast_output_step_s)
+        return max(1, round(step / self.phase_step(scn, i)[0]))
+
+
+@dataclass(frozen=True)
+class Sizes:
+    lay: SixDofLayout
+    ctl: ControllerLayout
+    n_p: int
+
+    @staticmethod
+    def of(scn: Scenario, model: VehicleModel) -> Sizes:
+        return Sizes(sixdof_layout(scn), ControllerLayout.of(scn), model.layout.size)
+
+    @property
+    def n_acc(self) -> int:
+        return 1 + self.lay.size + self.ctl.size
+
+
+def _controller(scn, model, sz: Sizes, i, t, x, z, g, p):
+    """(z_next, commands, attitude error) from the state (ideal navigation)."""
+    lay = sz.lay
+    ev = sixdof_eval(scn, model, lay, i, t, x, ca.DM.zeros(3), p)
+    x3 = x[0:lay.n3]
+    c_il = launch_frame(scn, p, model)
+    u_law = attitude_law(scn, model, i, t, x3, p, c_il, ev.fr.v_air_I, ev.fr.alt)
+    b_ref = steering(g, t, u_law[0:3])
+    c_ri = reference_frame(b_ref, c_il, p[model.layout.g("launch_azimuth_rad")])
+    omega = x[lay.omega]
+    slope = ca.DM.zeros(3)
+    omega_meas = omega
+    for j, sig in enumerate(ev.sensor_slope):
+        st = x[lay.mode(j)]
+        slope = slope + ca.vertcat(0, sig * st[0], sig * st[1])
+        omega_meas = omega_meas + ca.vertcat(0, sig * st[2], sig * st[3])
+    dt = Rates.of(scn).phase_step(scn, i)[0]
+    return autopilot_step(scn, sz.ctl, t, z, ev.c_bi, c_ri, omega_meas, slope, ev.fr.q, b_ref,
+                          dt)
+
+
+def rhs_function(scn: Scenario, model: VehicleModel, i: int) -> ca.Function:
+    sz = Sizes.of(scn, model)
+    t, x = ca.SX.sym("t"), ca.SX.sym("x", sz.lay.size)
+    u, p = ca.SX.sym("u", 3), ca.SX.sym("p", sz.n_p)
+    ev = sixdof_eval(scn, model, sz.lay, i, t, x, u, p)
+    return ca.Function(f"rhs6_{i}", [t, x, u, p], [ca.cse(ev.xdot)], ["t", "x", "u", "p"],
+                       ["xdot"])
+
+
+def controller_function(scn: Scenario, model: VehicleModel, i: int) -> ca.Function:
+    sz = Sizes.of(scn, model)
+    t, x, z = ca.SX.sym("t"), ca.SX.sym("x", sz.lay.size), ca.SX.sym("z", sz.ctl.size)
+    g, p = ca.SX.sym("g", N_GUIDANCE), ca.SX.sym("p", sz.n_p)
+    z_next, cmd, phi = _controller(scn, model, sz, i, t, x, z, g, p)
+    return ca.Function(f"ctrl6_{i}", [t, x, z, g, p], [ca.cse(z_next), ca.cse(cmd), phi],
+                       ["t", "x", "z", "g", "p"], ["z_next", "u", "phi"])
+
+
+def _rk4(rhs: ca.Function, lay: SixDofLayout, t, x, u, p, h):
+    k1 = rhs(t, x, u, p)
+    k2 = rhs(t + h / 2, x + h / 2 * k1, u, p)
+    k3 = rhs(t + h / 2, x + h / 2 * k2, u, p)
+    k4 = rhs(t + h, x + h * k3, u, p)
+    xn = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    q = xn[lay.q]
+    return ca.vertcat(xn[0:lay.q.start], q / ca.norm_2(q), xn[lay.q.stop:])
+
+
+def step_function(rhs: ca.Function, lay: SixDofLayout, n_p: int, i: int) -> ca.Function:
+    """One RK4 step of size h with the commands held: (t, x, u, p, h) -> x_next."""
+    t, h = ca.MX.sym("t"), ca.MX.sym("h")
+    x, u, p = ca.MX.sym("x", lay.size), ca.MX.sym("u", 3), ca.MX.sym("p", n_p)
+    return ca.Function(f"rk6_{i}", [t, x, u, p, h], [_rk4(rhs, lay, t, x, u, p, h)],
+                       ["t", "x", "u", "p", "h"], ["x_next"])
+
+
+def period_function(scn: Scenario, model: VehicleModel, i: int, rhs: ca.Function,
+                    ctrl: ca.Function) -> ca.Function:
+    """(a, g, p) -> (a_next, [commands, deflections, rates]) over one control period."""
+    sz, rates = Sizes.of(scn, model), Rates.of(scn)
+    lay = sz.lay
+    a, g, p = ca.MX.sym("a", sz.n_acc), ca.MX.sym("g", N_GUIDANCE), ca.MX.sym("p", sz.n_p)
+    t, x, z = a[0], a[1:1 + lay.size], a[1 + lay.size:]
+    z_next, u, _ = ctrl(t, x, z, g, p)
+    dt, n_sub = rates.phase_step(scn, i)
+    h = dt / n_sub
+    for k in range(n_sub):
+        x = _rk4(rhs, lay, t + k * h, x, u, p, h)
+    rate = math.radians(scn.gnc.actuator.rate_limit_deg_s)
+    out = ca.vertcat(u, x[lay.delta], ca.fmin(ca.fmax(x[lay.delta_dot], -rate), rate))
+    return ca.Function(f"period6_{i}", [a, g, p], [ca.vertcat(t + dt, x, z_next), out],
+                       ["a", "g", "p"], ["a_next", "y"])
+
+
+def block_function(period: ca.Function, per_block: int, i: int) -> ca.Function:
+    """K periods: (a, g, p) -> (a after each period (n_acc x K), period outputs (9 x K))."""
+    acc = period.mapaccum(per_block)
+    a, g, p = (ca.MX.sym(n, period.size_in(j)) for j, n in enumerate(("a", "g", "p")))
+    a_all, y = acc(a, g, p)
+    return ca.Function(f"block6_{i}", [a, g, p], [a_all, y], ["a", "g", "p"], ["a_all", "y"])
+
+
+def outputs_function(scn: Scenario, model: VehicleModel, i: int) -> ca.Function:
+    """(t, x, z, g, p) -> every 3-DoF channel, then ``channels6.extra_channels``."""
+    from engine.gnc.attitude_laws import angles_from_axis
+    from engine.simulation.phase_functions import channels_function
+
+    from .channels6 import extra_values
+
+    sz = Sizes.of(scn, model)
+    lay = sz.lay
+    t, x, z = ca.SX.sym("t"), ca.SX.sym("x", lay.size), ca.SX.sym("z", sz.ctl.size)
+    g, p = ca.SX.sym("g", N_GUIDANCE), ca.SX.sym("p", sz.n_p)
+    _, u, phi = _controller(scn, model, sz, i, t, x, z, g, p)
+    ev = sixdof_eval(scn, model, lay, i, t, x, u, p)
+    c_il = launch_frame(scn, p, model)
+    pitch, yaw = angles_from_axis(c_il, ev.c_bi[0, :].T)
+    base = channels_function(scn, model, i, True)(t, x[0:lay.n3], ca.vertcat(pitch, yaw), p)
+    c_ai = launch_attitude_frame(c_il, p[model.layout.g("launch_azimuth_rad")])
+    values = ca.vertcat(base, *extra_values(ev, lay, x, u, phi, c_ai))
+    return ca.Function(f"out6_{i}", [t, x, z, g, p], [ca.cse(values)],
+                       ["t", "x", "z", "g", "p"], ["y"])
+
+
+def launch_attitude_frame(c_il, azimuth):
+    """C_AI of the lift-off reference attitude: x up, y right of the azimuth, z downrange."""
+    up = -c_il[:, 2]
+    return reference_frame(up, c_il, azimuth)
+
+
+def period_summary_function(scn: Scenario, model: VehicleModel, i: int) -> ca.Function:
+    """(t, x, p) -> [q (Pa), q alpha (Pa deg), axial load (g)] for the campaign scalars."""
+    from engine.vehicle.propulsion import G0
+
+    sz = Sizes.of(scn, model)
+    lay = sz.lay
+    t, x, p = ca.SX.sym("t"), ca.SX.sym("x", lay.size), ca.SX.sym("p", sz.n_p)
+    ev = sixdof_eval(scn, model, lay, i, t, x, ca.DM.zeros(3), p)
+    fr = ev.fr
+    vals = ca.vertcat(fr.q, fr.q * fr.alpha * 180 / 3.141592653589793, ev.a_ng_B[0] / G0)
+    return ca.Function(f"psum6_{i}", [t, x, p], [ca.cse(vals)], ["t", "x", "p"], ["y"])

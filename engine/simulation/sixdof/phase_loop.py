@@ -1,0 +1,173 @@
+"""One phase of a batch of 6-DoF trajectories: blocks of control periods until each ends.
+
+Every sample carries its own time, state, controller state, guidance command and parameters.
+After each block the end conditions of all samples are evaluated at every period boundary
+(vectorized); a sample whose condition fires in period k is stepped again from the start of
+that period by a partial RK4 step, its length found by Brent's method, as in 3-DoF.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import brentq
+
+from engine.simulation.conditions import flatten
+from engine.simulation.fastcall import FastCall
+
+from .batch import Mapped, columns, totals
+from .prepare import PhaseSet, Prepared6
+
+REASONS = ("condition", "backup", "impact", "guidance")
+EVENT_TOL_S = 1e-7
+
+
+@dataclass
+class PhaseOutcome:
+    t_end: float
+    reason: str
+
+
+@dataclass
+class BatchState:
+    """a: (n_acc, N) accumulated [t; x; z]; p: (n_p, N); g: (8, N) guidance commands."""
+
+    a: np.ndarray
+    p: np.ndarray
+    g: np.ndarray
+    finished: np.ndarray  # bool (N,)
+    peaks: dict[str, np.ndarray]
+    records: list[list[tuple]] | None = None  # per sample: (t, x, z, g, phase)
+    outcomes: list[list[PhaseOutcome]] = field(default_factory=list)
+
+
+Guidance = Callable[[int, np.ndarray, BatchState], np.ndarray]  # -> cutoff times (n,)
+
+
+class PhaseRunner:
+    def __init__(self, prep: Prepared6, i: int, tree, t_max: float, per_block: int,
+                 stride: int):
+        self.prep, self.i, self.tree, self.t_max = prep, i, tree, t_max
+        self.K, self.stride = per_block, stride
+        fs: PhaseSet = prep.phases[i]
+        self.block, self.cond, self.summ = Mapped(fs.block), Mapped(fs.cond), Mapped(fs.summ)
+        self.step, self.ctrl = FastCall(fs.step), FastCall(fs.ctrl)
+        self.n_leaves = len(flatten(tree))
+        self.lay = prep.sizes.lay
+
+    def _x(self, a):
+        return a[1:1 + self.lay.size]
+
+    def _g(self, a: np.ndarray, p: np.ndarray) -> np.ndarray:
+        """Leaf values (n_leaves + 2, M) at accumulated states a (n_acc, M)."""
+        m = a.shape[1]
+        res = self.cond(m, a[0:1], a[1:1 + self.lay.n3], p)
+        return columns(res[0], self.n_leaves + 2)
+
+    def run(self, st: BatchState, idx: np.ndarray, guidance: Guidance | None,
+            should_cancel: Callable[[], bool] | None, progress=None) -> None:
+        K = self.K
+        armed = self._g(st.a[:, idx], st.p[:, idx]) < 0
+        active = idx.copy()
+        blocks = 0
+        while active.size:
+            n = active.size
+            cutoff = guidance(self.i, active, st) if guidance else np.full(n, np.inf)
+            a0, p, g = st.a[:, active], st.p[:, active], st.g[:, active]
+            a_res, y_res = self.block(n, a0, g, p)
+            a_all = columns(a_res, a0.shape[0]).reshape(a0.shape[0], n, K)
+            y_all = columns(y_res, 9).reshape(9, n, K)
+            t_all = a_all[0]
+            gv = self._g(a_all.reshape(a0.shape[0], n * K), np.repeat(p, K, axis=1))
+            gv = gv.reshape(-1, n, K)
+            neg = np.cumsum(gv < 0, axis=2) > 0
+            arm_k = armed[:, :, None] | np.concatenate(
+                [np.zeros_like(neg[:, :, :1]), neg[:, :, :-1]], axis=2)
+            total, why = totals(self.tree, self.n_leaves, gv, arm_k)
+            guided = t_all >= cutoff[:, None] - 1e-12
+            fired = (total >= 0) | guided | (t_all >= self.t_max - 1e-9)
+            keep = np.ones(n, dtype=bool)
+            for j in np.nonzero(fired.any(axis=1))[0]:
+                k = int(np.argmax(fired[j]))
+                self._record_block(st, active[j:j + 1], a_all[:, j:j + 1, :k])
+                self._finish(st, active[j], a0[:, j], a_all[:, j], y_all[:, j], k, armed[:, j],
+                             cutoff[j], bool(total[j, k] >= 0), guided[j, k])
+                keep[j] = False
+            self._peaks(st, active, y_all, fired)
+            cont = np.nonzero(keep)[0]
+            st.a[:, active[cont]] = a_all[:, cont, K - 1]
+            armed = (armed | neg[:, :, K - 1])[:, keep]
+            self._record_block(st, active[cont], a_all[:, cont])
+            active = active[keep]
+            blocks += 1
+            if should_cancel is not None and blocks % 50 == 0 and should_cancel():
+                raise InterruptedError("cancelled")
+
+    def _peaks(self, st, active, y_all, fired):
+        valid = ~(np.cumsum(fired, axis=1) > 0)
+        for name, rows in (("tvc_deflection", slice(3, 6)), ("tvc_rate", slice(6, 9))):
+            v = np.abs(y_all[rows]).max(axis=0)
+            v = np.where(valid, v, 0).max(axis=1)
+            st.peaks[name][active] = np.maximum(st.peaks[name][active], v)
+
+    def _record_block(self, st, samples, a_cols):
+        """Record the periods of a block that fall on the output grid."""
+        if st.records is None:
+            return
+        dt = self.prep.rates.phase_step(self.prep.scenario, self.i)[0] * self.stride
+        t = a_cols[0] / dt
+        hits = np.abs(t - np.round(t)) < 1e-6 * max(1.0, 1 / dt)
+        for k in np.nonzero(hits.any(axis=0))[0]:
+            on = hits[:, k]
+            self._record(st, samples[on], a_cols[:, on, k])
+
+    def _record(self, st, samples, a_end):
+        if st.records is None:
+            return
+        lay = self.lay
+        for c, s in enumerate(samples):
+            a = a_end[:, c]
+            st.records[s].append((a[0], a[1:1 + lay.size].copy(), a[1 + lay.size:].copy(),
+                                  st.g[:, s].copy(), self.i))
+
+    def _finish(self, st, s, a_start, a_cols, y_cols, k, armed, cut, cond_fired, guided):
+        """Locate the event of sample s inside period k and store its state."""
+        prev = a_start if k == 0 else a_cols[:, k - 1]
+        t0, x0, z_after = prev[0], self._x(prev), a_cols[1 + self.lay.size:, k]
+        u = y_cols[0:3, k]
+        h_full = a_cols[0, k] - t0
+        p = st.p[:, s]
+        sa = self.step.args
+        sa[0][0], sa[1][:], sa[2][:], sa[3][:] = t0, x0, u, p
+
+        def state(tau: float) -> np.ndarray:
+            if tau <= 0:
+                return x0.copy()
+            sa[4][0] = tau
+            self.step()
+            return self.step.res[0].copy()
+
+        if guided and not np.isfinite(cut):
+            guided = False
+        if guided:
+            tau, reason = min(max(cut - t0, 0.0), h_full), "guidance"
+        elif not cond_fired:
+            tau, reason = min(max(self.t_max - t0, 0.0), h_full), "max_duration"
+        else:
+            def f(tau: float) -> float:
+                xa = np.concatenate([[t0 + tau], state(tau), z_after])[:, None]
+                gv = self._g(xa, p[:, None])
+                return float(totals(self.tree, self.n_leaves, gv, armed[:, None])[0][0])
+
+            tau = 0.0 if f(0.0) >= 0 else brentq(f, 0.0, h_full, xtol=EVENT_TOL_S)
+            xa = np.concatenate([[t0 + tau], state(tau), z_after])[:, None]
+            gv = self._g(xa, p[:, None])
+            reason = REASONS[int(totals(self.tree, self.n_leaves, gv, armed[:, None])[1][0])]
+        x_end = state(tau)
+        st.a[:, s] = np.concatenate([[t0 + tau], x_end, z_after])
+        st.outcomes[s].append(PhaseOutcome(t0 + tau, reason))
+        if reason in ("impact", "max_duration"):
+            st.finished[s] = True
+        self._record(st, [s], st.a[:, s:s + 1])

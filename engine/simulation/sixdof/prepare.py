@@ -1,0 +1,67 @@
+"""Build (and compile) the 6-DoF phase functions of a scenario once."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import casadi as ca
+
+from engine.simulation.compiled import compile_functions
+from engine.simulation.phase_functions import conditions_function
+from engine.spec import Scenario
+from engine.vehicle.model import VehicleModel
+
+from .functions import (
+    Rates,
+    Sizes,
+    block_function,
+    controller_function,
+    outputs_function,
+    period_function,
+    period_summary_function,
+    rhs_function,
+    step_function,
+)
+
+
+@dataclass
+class PhaseSet:
+    """The functions of one phase (compiled or interpreted)."""
+
+    block: ca.Function
+    step: ca.Function
+    ctrl: ca.Function
+    cond: ca.Function
+    out: ca.Function
+    summ: ca.Function
+
+
+@dataclass
+class Prepared6:
+    scenario: Scenario
+    phases: list[PhaseSet]
+    sizes: Sizes
+    rates: Rates
+    compiled: bool
+    build_s: float
+
+
+def build(scn: Scenario, compiled: bool) -> Prepared6:
+    t0 = time.perf_counter()
+    model = VehicleModel(scn)
+    sizes, rates = Sizes.of(scn, model), Rates.of(scn)
+    funcs: list[ca.Function] = []
+    for i in range(len(scn.mission.phases)):
+        rhs = rhs_function(scn, model, i)
+        ctrl = controller_function(scn, model, i)
+        period = period_function(scn, model, i, rhs, ctrl)
+        funcs += [block_function(period, rates.per_block(scn, i), i),
+                  step_function(rhs, sizes.lay, sizes.n_p, i), ctrl,
+                  conditions_function(scn, model, i), outputs_function(scn, model, i),
+                  period_summary_function(scn, model, i)]
+    by_name, ok = compile_functions(funcs) if compiled else ({f.name(): f for f in funcs}, False)
+    phases = [PhaseSet(by_name[f"block6_{i}"], by_name[f"rk6_{i}"], by_name[f"ctrl6_{i}"],
+                       by_name[f"cond_{i}"], by_name[f"out6_{i}"], by_name[f"psum6_{i}"])
+              for i in range(len(scn.mission.phases))]
+    return Prepared6(scn, phases, sizes, rates, ok, time.perf_counter() - t0)

@@ -1,0 +1,75 @@
+"""The time series, events and summary of one 6-DoF trajectory of a recorded batch."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from engine.results import SimulationResult, summarize
+from engine.simulation.conditions import describe
+from engine.simulation.fastcall import FastCall
+from engine.vehicle.propulsion import G0
+
+from .channels6 import extra_channels
+
+_WHY = {"backup": "back-up timer", "impact": "impact", "max_duration": "maximum mission duration",
+        "guidance": "guidance cutoff"}
+
+
+def _events(scn, outcomes):
+    events = [{"name": "lift-off", "time_s": 0.0, "phase": scn.mission.phases[0].name,
+               "kind": "liftoff", "reason": ""}]
+    for i, oc in enumerate(outcomes):
+        ph = scn.mission.phases[i]
+        events.append({"name": ph.event.name if ph.event else f"end of {ph.name}",
+                       "time_s": oc.t_end, "phase": ph.name, "kind": "phase_end",
+                       "reason": _WHY.get(oc.reason, describe(ph.end.condition)),
+                       "drop": list(ph.event.drop) if ph.event else []})
+    return events
+
+
+def guidance_margin_s(scn, res: SimulationResult) -> float | None:
+    """Burn time left at injection in the last powered phase (reference 001 §14): the
+    propellant left in its burning elements over their nominal flow."""
+    powered = [i for i, ph in enumerate(scn.mission.phases) if ph.burning]
+    if not powered:
+        return None
+    ph = scn.mission.phases[powered[-1]]
+    left = res.summary["propellant_remaining_kg"]
+    margin = 0.0
+    for name in ph.burning:
+        el = scn.vehicle.element(name)
+        flow = sum(e.thrust_vac_N * e.count / (e.isp_vac_s * G0) for e in el.engines) * el.count
+        if flow > 0:
+            margin = max(margin, left.get(name, 0.0) / (flow * ph.throttle))
+    return margin
+
+
+def assemble(sim, batch, s: int) -> SimulationResult:
+    prep, scn = sim.prepare(), sim.scenario
+    st = batch.state
+    rows = st.records[s]
+    p = st.p[:, s]
+    outs = [FastCall(fs.out) for fs in prep.phases]
+    n_ch = outs[0].res[0].size
+    y = np.empty((len(rows), n_ch))
+    for j, (t, x, z, g, i) in enumerate(rows):
+        o = outs[i]
+        o.args[0][0], o.args[1][:], o.args[2][:], o.args[3][:], o.args[4][:] = t, x, z, g, p
+        o()
+        y[j] = o.res[0]
+    lay = prep.sizes.lay
+    states = np.array([r[1][:lay.n3] for r in rows])
+    outcomes = st.outcomes[s]
+    last = outcomes[-1].reason if outcomes else "completed"
+    status = last if last in ("impact", "max_duration") else "completed"
+    res = SimulationResult(
+        time_s=np.array([r[0] for r in rows]), phase_index=np.array([r[4] for r in rows]),
+        states=states, outputs=y, events=_events(scn, outcomes), params=p.copy(), scenario=scn,
+        status=status, stats=dict(batch.stats), dof=6, extra_channels=extra_channels(scn, lay))
+    res.summary = summarize(res)
+    res.summary["guidance_margin_s"] = guidance_margin_s(scn, res)
+    res.summary["max_tvc_deflection_deg"] = math.degrees(float(st.peaks["tvc_deflection"][s]))
+    res.summary["max_tvc_rate_deg_s"] = math.degrees(float(st.peaks["tvc_rate"][s]))
+    return res

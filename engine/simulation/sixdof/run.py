@@ -1,0 +1,133 @@
+"""6-DoF closed-loop simulation: a batch of trajectories through the mission's phases.
+
+Fixed-step RK4 at the dynamics rate, the autopilot at its own rate, guidance at its own rate
+(Python between compiled blocks of periods, DESIGN.md "Speed by design"). The single run is a
+batch of one, so single, batched, compiled and interpreted runs share one code path.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from engine.dynamics.rotation import quat_from_dcm_np
+from engine.results import SimulationResult
+from engine.simulation.fastcall import FastCall
+from engine.simulation.run import Simulator as Simulator3
+from engine.spec import Scenario
+from engine.vehicle.model import VehicleModel
+
+from .channels6 import extra_channels
+from .phase_loop import BatchState, Guidance, PhaseRunner
+from .prepare import Prepared6, build
+from .start import initial_frames, set_phase_params
+
+Progress = Callable[[float, str], None]
+Cancel = Callable[[], bool]
+
+
+@dataclass
+class BatchRun:
+    """What a batch produced: final accumulated states, events and peaks per sample."""
+
+    state: BatchState
+    stats: dict
+
+
+@dataclass
+class Simulator6:
+    """Builds the 6-DoF phase functions once (compiled unless told otherwise) and runs them."""
+
+    scenario: Scenario
+    compiled: bool | None = None
+    _prep: Prepared6 | None = field(default=None, init=False, repr=False)
+
+    @property
+    def model(self) -> VehicleModel:
+        return VehicleModel(self.scenario)
+
+    def prepare(self) -> Prepared6:
+        if self._prep is None:
+            want = self.scenario.simulation.compiled if self.compiled is None else self.compiled
+            self._prep = build(self.scenario, want)
+        return self._prep
+
+    def initial_batch(self, params: np.ndarray, record: bool) -> BatchState:
+        """At rest on the pad in the lift-off attitude, tanks full; params (n_p, N)."""
+        prep, scn = self.prepare(), self.scenario
+        lay, n = prep.sizes.lay, params.shape[1]
+        a = np.zeros((prep.sizes.n_acc, n))
+        sim3 = Simulator3(scn)
+        for s in range(n):
+            x3 = sim3.initial_state(params[:, s])
+            c_ri = initial_frames(scn, params[:, s])
+            a[1:1 + lay.n3, s] = x3
+            a[1 + lay.q.start:1 + lay.q.stop, s] = quat_from_dcm_np(c_ri)
+        peaks = {"tvc_deflection": np.zeros(n), "tvc_rate": np.zeros(n)}
+        return BatchState(a=a, p=params.copy(), g=np.zeros((8, n)),
+                          finished=np.zeros(n, dtype=bool), peaks=peaks,
+                          records=[[] for _ in range(n)] if record else None,
+                          outcomes=[[] for _ in range(n)])
+
+    def run_batch(self, params: np.ndarray, *, record: bool = False,
+                  guidance: Guidance | None = None, progress: Progress | None = None,
+                  should_cancel: Cancel | None = None) -> BatchRun:
+        """Fly N trajectories, params (n_p, N) each laid out as ``engine.dynamics.params``."""
+        prep, scn = self.prepare(), self.scenario
+        model = self.model
+        st = self.initial_batch(np.asarray(params, dtype=float), record)
+        if record:
+            self._record_start(st)
+        t0 = time.perf_counter()
+        phases = scn.mission.phases
+        for i, ph in enumerate(phases):
+            idx = np.nonzero(~st.finished)[0]
+            if not idx.size:
+                break
+            for s in idx:
+                set_phase_params(scn, model, prep, st, int(s), i)
+            runner = PhaseRunner(prep, i, ph.end.condition, scn.mission.max_duration_s,
+                                 prep.rates.per_block(scn, i), prep.rates.record_stride(scn, i))
+            runner.run(st, idx, guidance, should_cancel)
+            if progress is not None:
+                progress((i + 1) / len(phases), f"phase {ph.name} done")
+        stats = {"integration_s": time.perf_counter() - t0, "compiled": prep.compiled,
+                 "build_s": prep.build_s, "samples": int(st.a.shape[1])}
+        return BatchRun(st, stats)
+
+    def _record_start(self, st: BatchState) -> None:
+        lay = self.prepare().sizes.lay
+        for s in range(st.a.shape[1]):
+            a = st.a[:, s]
+            st.records[s].append((0.0, a[1:1 + lay.size].copy(), a[1 + lay.size:].copy(),
+                                  st.g[:, s].copy(), 0))
+
+    def run(self, params: np.ndarray | None = None, *, guidance: Guidance | None = None,
+            progress: Progress | None = None,
+            should_cancel: Cancel | None = None) -> SimulationResult:
+        """One trajectory with its time series (a batch of one)."""
+        p = self.model.nominal_params() if params is None else np.asarray(params, dtype=float)
+        batch = self.run_batch(p[:, None], record=True, guidance=guidance, progress=progress,
+                               should_cancel=should_cancel)
+        return self.result(batch, 0)
+
+    def result(self, batch: BatchRun, s: int) -> SimulationResult:
+        """The time series of sample s of a recorded batch, with its summary."""
+        from .result6 import assemble
+
+        return assemble(self, batch, s)
+
+
+def simulate6(scenario: Scenario, *, progress: Progress | None = None,
+              should_cancel: Cancel | None = None, compiled: bool | None = None,
+              guidance: Guidance | None = None) -> SimulationResult:
+    """Simulate a scenario in 6-DoF closed loop from lift-off through its phases."""
+    sim = Simulator6(scenario, compiled=compiled)
+    return sim.run(guidance=guidance, progress=progress, should_cancel=should_cancel)
+
+
+__all__ = ["BatchRun", "Simulator6", "extra_channels", "math", "simulate6", "FastCall"]
