@@ -1,5 +1,6 @@
 """Pure Plotly figure builders shared by the web dashboards and the HTML report."""
 
+from app.figures.loads import loads_figures
 from app.figures.trajectory import (
     altitude_velocity_vs_time,
     altitude_vs_downrange,
@@ -14,6 +15,7 @@ from app.figures.trajectory import (
 )
 
 __all__ = [
+    "loads_figures",
     "altitude_velocity_vs_time",
     "altitude_vs_downrange",
     "attitude_vs_time",

@@ -52,7 +52,8 @@ def format_loc(loc: tuple[Any, ...]) -> str:
 
 def _is_union_tag(part: str) -> bool:
     return part in {"Condition", "AnyOf", "AllOf"} or part in {
-        "vertical", "kick", "gravity_turn", "table", "hold", "coast"
+        "vertical", "kick", "gravity_turn", "table", "hold", "coast", "liquid", "solid",
+        "nasa_discrete", "tuned_1cos", "von_karman", "amplitude",
     } or part in DISTRIBUTION_KINDS
 
 

@@ -15,6 +15,7 @@ from .gnc import Gnc
 from .mission import Condition, EndCondition, Mission
 from .optimization import Optimization
 from .requirements import Requirement, check_unique
+from .structure import Loads, check_loads
 from .vehicle import Vehicle
 
 SCHEMA_VERSION = 1
@@ -54,6 +55,9 @@ class Scenario(SpecModel):
         None, description="Monte Carlo campaign: dispersed fields, sampling, stopping rule")
     requirements: list[Requirement] = Field(
         default_factory=list, description="Requirements checked on runs and campaigns")
+    loads: Loads | None = text(
+        None, description="Ascent loads: stations, mass and aerodynamic distributions, "
+        "allowables, gust and other load cases")
     gnc: Gnc = Field(default_factory=Gnc, description="6-DoF guidance, navigation and control")
 
     @model_validator(mode="after")
@@ -63,6 +67,7 @@ class Scenario(SpecModel):
         _check_gnc(self)
         check_paths(self)
         check_unique(self.requirements)
+        check_loads(self)
         return self
 
     def content_hash(self) -> str:

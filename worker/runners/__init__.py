@@ -29,4 +29,8 @@ def runner_for(job_type: str) -> Runner:
         from worker.runners.optimize import run
 
         return run
+    if job_type == "loads":
+        from worker.runners.loads import run
+
+        return run
     raise LookupError(f"no runner for job type {job_type!r}")

@@ -41,6 +41,21 @@ def _channels(db: Session, settings: Settings, team_id: int, job_id: int) -> set
     return set(pq.read_schema(svc.artifact_path(settings, art)).names)
 
 
+def _result_figures(db: Session, settings: Settings, team_id: int, job_id: int, job_type: str,
+                    summary: dict[str, Any]) -> list:
+    """Figures particular to a job type, from its own files (loads: loads.parquet and
+    envelopes.parquet, as column lists)."""
+    import pyarrow.parquet as pq
+
+    from app.figures.web import RESULT_FIGURES
+
+    def table(name: str) -> dict[str, list]:
+        path = svc.artifact_path(settings, svc.artifact(db, team_id, job_id, name))
+        return pq.read_table(path).to_pydict()
+
+    return RESULT_FIGURES[job_type](table("loads.parquet"), table("envelopes.parquet"), summary)
+
+
 @router.get("/{job_id}/figures", response_model=list[FigureOut])
 def figures(job_id: Id, db: DB, c: CallerDep, settings: SettingsDep,
             t0: Annotated[float | None, Query(allow_inf_nan=False)] = None,
@@ -48,16 +63,21 @@ def figures(job_id: Id, db: DB, c: CallerDep, settings: SettingsDep,
             n: Annotated[int, Query(ge=3)] = 2000) -> JSONResponse:
     """``[{title, figure}]``: Plotly figures of the series between ``t0`` and ``t1`` (s),
     downsampled to about ``n`` points; time traces carry ``meta.channel`` and ``meta.scale``."""
-    from app.figures.web import FIGURE_CHANNELS, web_figures
+    from app.figures.sixdof import CHANNELS as SIXDOF_CHANNELS
+    from app.figures.web import FIGURE_CHANNELS, RESULT_FIGURES, web_figures
 
     if n > settings.max_samples:
         raise Problem(422, f"n = {n} exceeds the limit of {settings.max_samples} samples",
                       errors=[{"path": "n", "message": f"must be <= {settings.max_samples}"}])
     result, _ = svc.get(db, c.team_id, job_id)
     available = _channels(db, settings, c.team_id, job_id)
-    names = [ch for ch in FIGURE_CHANNELS if ch in available]
+    names = [ch for ch in FIGURE_CHANNELS + SIXDOF_CHANNELS if ch in available]
     data, units = svc.series(db, settings, c.team_id, job_id, names, t0, t1, n, "lttb")
     events = (result.summary or {}).get("events") or []
     built = web_figures(data, units, events, _limits(db, c.team_id, job_id))
+    job = jobs_svc.get(db, c.team_id, job_id)
+    if job.type in RESULT_FIGURES:
+        built = _result_figures(db, settings, c.team_id, job_id, job.type,
+                                result.summary or {}) + built
     # The figures are plain JSON already: answer them without re-validating every sample.
     return JSONResponse([{"title": title, "figure": fig} for title, fig in built])

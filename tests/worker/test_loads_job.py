@@ -1,0 +1,70 @@
+"""The loads job type: registered with its options, run in-process by the worker adapter, its
+files stored as artifacts and its load-indicator verdicts recorded with the result."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from sqlmodel import Session, select
+
+from app.models import Artifact, Job, Result, Scenario, ScenarioVersion
+from app.services.jobtypes import LoadsOptions, job_types
+from support.accounts import make_member
+from support.scenarios import small
+from worker.execute import execute_job
+
+
+def _job(engine, team_id, content, job_type="loads") -> int:
+    with Session(engine) as db:
+        scn = Scenario(team_id=team_id, name="t", latest_version=1)
+        db.add(scn)
+        db.flush()
+        ver = ScenarioVersion(scenario_id=scn.id, number=1, content=content, content_hash="h")
+        db.add(ver)
+        db.flush()
+        job = Job(team_id=team_id, type=job_type, scenario_version_id=ver.id)
+        db.add(job)
+        db.commit()
+        return job.id
+
+
+def test_loads_job_type_is_registered():
+    jt = job_types()["loads"]
+    assert jt.options is LoadsOptions and LoadsOptions().dof == 3
+    with pytest.raises(ValueError):
+        LoadsOptions.model_validate({"dof": 6})
+
+
+def test_loads_job_writes_files_and_verdicts(fs_settings, engine_of):
+    engine = engine_of(fs_settings)
+    m = make_member(engine)
+    job_id = _job(engine, m.team_id, small())
+    assert execute_job(engine, fs_settings, job_id) == "succeeded"
+    out = fs_settings.artifact_root / str(m.team_id) / str(job_id)
+    names = {p.name for p in out.iterdir()}
+    assert names >= {"loads.parquet", "envelopes.parquet", "stations.csv", "summary.json",
+                     "trajectory.parquet", "trajectory.mat"}
+    with Session(engine) as db:
+        result = db.exec(select(Result).where(Result.job_id == job_id)).one()
+        stored = {a.name for a in db.exec(select(Artifact).where(
+            Artifact.result_id == result.id)).all()}
+        assert db.get(Job, job_id).progress == 1.0
+    assert stored >= {"loads.parquet", "summary.json", "trajectory.parquet"}
+    summary = json.loads((out / "summary.json").read_text())
+    assert 0 < summary["max_indicator"] < 1
+    assert result.summary["max_indicator"] == pytest.approx(summary["max_indicator"])
+    assert result.summary["events"][0]["name"] == "lift-off"
+    assert [v["name"] for v in result.verdicts][0] == "load indicator"
+    assert all(v["passed"] for v in result.verdicts)
+
+
+def test_loads_job_without_a_loads_section_fails(fs_settings, engine_of):
+    engine = engine_of(fs_settings)
+    m = make_member(engine)
+    content = small()
+    content.pop("loads")
+    job_id = _job(engine, m.team_id, content)
+    assert execute_job(engine, fs_settings, job_id) == "failed"
+    with Session(engine) as db:
+        assert "no loads section" in db.get(Job, job_id).error

@@ -1,0 +1,37 @@
+"""The loads job: 3-DoF simulation, then station loads, gust cases, combination and load
+indicators. Writes loads.parquet (time x case x station), envelopes.parquet, stations.csv,
+summary.json, and the trajectory (trajectory.parquet, trajectory.mat) it ran on."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from engine.loads.run import compute_loads
+from engine.results import write_parquet
+from engine.simulation.run import simulate
+from engine.spec import scenario_from_dict
+from worker.runners import RunOutput
+from worker.runners.simulate import write_mat
+
+
+def run(content: dict[str, Any], options: dict[str, Any], out_dir: Path, *, progress,
+        should_cancel) -> RunOutput:
+    scn = scenario_from_dict(content)
+    if scn.loads is None:
+        raise ValueError("loads: the scenario has no loads section")
+    traj = simulate(scn, progress=lambda f, m: progress(0.8 * f, m),
+                    should_cancel=should_cancel)
+    res = compute_loads(scn, traj, progress=lambda f, m: progress(0.8 + 0.2 * f, m),
+                        should_cancel=should_cancel)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    series = write_parquet(traj.series(), traj.units, out_dir / "trajectory.parquet")
+    mat = write_mat(traj.series(), traj.units, out_dir / "trajectory.mat")
+    paths = res.save(out_dir)
+    summary = {**res.summary, "events": traj.summary.get("events", []),
+               "trajectory": {k: v for k, v in traj.summary.items() if k != "events"}}
+    files = [(paths["parquet"], "loads"), (paths["envelopes"], "loads"),
+             (paths["stations"], "loads"), (paths["summary"], "summary"),
+             (series, "timeseries"), (mat, "timeseries")]
+    return RunOutput(summary=summary, verdicts=list(res.summary.get("verdicts", [])),
+                     files=files)
