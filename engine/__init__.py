@@ -9,6 +9,11 @@ __version__ = "0.1.0"
 
 _LAZY = {
     "simulate": ("engine.simulation.run", "simulate"),
+    "simulate6": ("engine.simulation.sixdof.run", "simulate6"),
+    "Simulator6": ("engine.simulation.sixdof.run", "Simulator6"),
+    "optimize": ("engine.optimization.run", "optimize"),
+    "compute_loads": ("engine.loads.run", "compute_loads"),
+    "LoadsResult": ("engine.loads.result", "LoadsResult"),
     "SimulationResult": ("engine.results", "SimulationResult"),
     "load_scenario": ("engine.spec", "load_scenario"),
     "Scenario": ("engine.spec", "Scenario"),

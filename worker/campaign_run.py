@@ -47,7 +47,7 @@ def run_chunk(engine: Engine, settings: Settings, job_id: int, a: int, b: int,
     try:
         res = run_campaign(scenario_from_dict(parent.content), chunk=(a, b),
                            samples=int(opts["samples"]), seed=int(opts["seed"]),
-                           should_cancel=watch.should_cancel)
+                           should_cancel=watch.should_cancel, dof=int(opts.get("dof", 3)))
         files.save_part(res, files.chunk_dir(mc.job_dir(settings, parent, job_id), a, b))
     except InterruptedError:
         if watch.cancel_requested:

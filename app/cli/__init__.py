@@ -40,19 +40,17 @@ def cmd_schema(args: argparse.Namespace) -> int:
 
 def cmd_simulate(args: argparse.Namespace) -> int:
     scn = _load(args.file)
-    if args.dof != 3:
-        print("only --dof 3 is available in this version", file=sys.stderr)
-        return 2
-    return _simulate_to(scn, Path(args.out), quiet=args.quiet)
+    return _simulate_to(scn, Path(args.out), quiet=args.quiet, dof=args.dof)
 
 
-def _simulate_to(scn, out: Path, quiet: bool = False) -> int:
+def _simulate_to(scn, out: Path, quiet: bool = False, dof: int = 3) -> int:
     from app.report import write_report
     from engine.simulation.run import simulate
+    from engine.simulation.sixdof.run import simulate6
 
-    bar = TerminalProgress(f"simulate {scn.name}", enabled=not quiet)
+    bar = TerminalProgress(f"simulate {scn.name} ({dof}-DoF)", enabled=not quiet)
     try:
-        res = simulate(scn, progress=bar)
+        res = (simulate6 if dof == 6 else simulate)(scn, progress=bar)
     except (FloatingPointError, ValueError, InterruptedError) as err:
         bar.close()
         print(f"simulation of '{scn.name}' failed: {err}", file=sys.stderr)
@@ -60,12 +58,16 @@ def _simulate_to(scn, out: Path, quiet: bool = False) -> int:
     bar.close()
     paths = res.save(out)
     series = {k: v.tolist() for k, v in res.series().items()}
-    write_report(out / "report.html", f"{scn.name}: 3-DoF simulation", series, res.units,
+    write_report(out / "report.html", f"{scn.name}: {dof}-DoF simulation", series, res.units,
                  res.events, res.summary)
     inj = res.summary["injection"]
     print(f"status {res.status}; injection at {inj['time_s']:.1f} s: perigee "
           f"{inj['perigee_alt_m'] / 1e3:.1f} km, apogee {inj['apogee_alt_m'] / 1e3:.1f} km, "
           f"inclination {inj['inclination_deg']:.3f} deg")
+    if dof == 6:
+        print(f"max TVC deflection {res.summary['max_tvc_deflection_deg']:.2f} deg, rate "
+              f"{res.summary['max_tvc_rate_deg_s']:.1f} deg/s; guidance margin "
+              f"{res.summary['guidance_margin_s'] or 0:.1f} s")
     for key in ("parquet", "csv", "summary"):
         print(f"wrote {paths[key]}")
     print(f"wrote {out / 'report.html'}")
@@ -167,7 +169,7 @@ def cmd_montecarlo(args: argparse.Namespace) -> int:
     bar = TerminalProgress(f"montecarlo {scn.name}", enabled=not args.quiet)
     try:
         res = run_campaign(scn, samples=args.samples, seed=args.seed, progress=bar,
-                           workers=args.workers)
+                           workers=args.workers, dof=args.dof)
     except (ValueError, InterruptedError) as err:
         bar.close()
         print(f"campaign of '{scn.name}' failed: {err}", file=sys.stderr)
@@ -217,7 +219,7 @@ def _montecarlo_rerun(campaign_dir: Path, k: int | None, out: Path) -> int:
     scn = _load(str(campaign_dir / "scenario.json"))
     try:
         res = rerun_sample(scn, k, meta["seed"], samples=meta["n_strata"],
-                           compiled=meta["compiled"])
+                           compiled=meta["compiled"], dof=int(meta.get("dof", 3)))
     except (ValueError, FloatingPointError) as err:
         print(f"re-run of sample {k} failed: {err}", file=sys.stderr)
         return 1
@@ -242,6 +244,8 @@ def _add_montecarlo_command(sub) -> None:
     p.add_argument("--seed", type=int, default=None, help="default: dispersions.seed")
     p.add_argument("--sample", type=int, default=None, help="rerun: the sample to re-run")
     p.add_argument("--workers", type=int, default=1, help="processes (default 1)")
+    p.add_argument("--dof", type=int, default=3, choices=(3, 6),
+                   help="3-DoF, or 6-DoF closed loop (batched)")
     p.add_argument("--out", required=True, help="output directory")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_montecarlo)

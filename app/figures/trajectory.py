@@ -463,8 +463,10 @@ def dashboard_figures(
 
     Figures for which none of the channels are present are left out.
     """
+    from app.figures.sixdof import BUILDERS as SIXDOF
+
     figures: list[tuple[str, FigureDict]] = []
-    for title, builder in _BUILDERS:
+    for title, builder in _BUILDERS + SIXDOF:
         if builder is dynamic_pressure_vs_time:
             fig = builder(series, units, events, limits)
         else:

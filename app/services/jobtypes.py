@@ -10,7 +10,7 @@ from pydantic import BaseModel, ConfigDict, Field
 
 class SimulateOptions(BaseModel):
     model_config = ConfigDict(extra="forbid")
-    dof: Literal[3] = 3
+    dof: Literal[3, 6] = 3
 
 
 class OptimizeOptions(BaseModel):
@@ -25,6 +25,13 @@ class MonteCarloOptions(BaseModel):
     samples: int | None = Field(default=None, ge=1)
     seed: int | None = Field(default=None, ge=0, le=2**63 - 1)
     chunk_size: int = Field(default=50, ge=1, le=100_000)
+    dof: Literal[3, 6] = 3
+
+
+class LoadsOptions(BaseModel):
+    """Loads on the 3-DoF trajectory of the scenario (its ``loads`` section is required)."""
+
+    model_config = ConfigDict(extra="forbid")
     dof: Literal[3] = 3
 
 
@@ -36,11 +43,15 @@ class JobType:
 
 
 _TYPES: tuple[JobType, ...] = (
-    JobType("simulate", SimulateOptions, "3-DoF simulation of a scenario version"),
+    JobType("simulate", SimulateOptions,
+            "3-DoF or 6-DoF (closed-loop: autopilot, TVC, slosh, bending) simulation"),
     JobType("optimize", OptimizeOptions,
             "ascent optimization (IPOPT), then the optimal program re-simulated"),
     JobType("montecarlo", MonteCarloOptions,
-            "Monte Carlo campaign (3-DoF), fanned out in chunks of samples over the workers"),
+            "Monte Carlo campaign (3-DoF, or 6-DoF batched), fanned out in chunks over the workers"),
+    JobType("loads", LoadsOptions,
+            "ascent structural loads (station N, V, M, gusts, combination, load indicators) "
+            "on the 3-DoF trajectory"),
 )
 
 

@@ -28,8 +28,8 @@ RangeRunner = Callable[[int, int], Any]
 def run_campaign(scenario: Scenario, samples: int | None = None, seed: int | None = None,
                  progress: Progress | None = None, should_cancel: Cancel | None = None,
                  chunk: tuple[int, int] | None = None, *, workers: int = 1,
-                 compiled: bool | None = None) -> CampaignResult:
-    """Run the Monte Carlo campaign of ``scenario.dispersions`` (3-DoF).
+                 compiled: bool | None = None, dof: int = 3) -> CampaignResult:
+    """Run the Monte Carlo campaign of ``scenario.dispersions`` in 3-DoF or 6-DoF (``dof``).
 
     ``samples`` and ``seed`` override the section's. ``chunk=(a, b)`` runs samples [a, b) only
     (a service fans chunks out and merges them with ``merge``); otherwise the stopping rule
@@ -37,7 +37,7 @@ def run_campaign(scenario: Scenario, samples: int | None = None, seed: int | Non
     narrower than ``stopping.width``. ``workers > 1`` runs chunks on that many processes; the
     result is the same as with one. ``compiled`` overrides ``simulation.compiled``.
     """
-    runner = SampleRunner(scenario, samples, seed, compiled)
+    runner = SampleRunner(scenario, samples, seed, compiled, dof)
     if chunk is not None:
         return runner.run_range(int(chunk[0]), int(chunk[1]), progress, should_cancel)
     runner.grid  # noqa: B018 -- fixes the grid and builds the simulator once, before fan-out
@@ -100,9 +100,9 @@ def _range_runner(runner: SampleRunner, workers: int, progress: Progress | None,
 
 
 def _chunk_in_process(scenario_json: str, samples: int, seed: int, compiled: bool | None,
-                      a: int, b: int) -> CampaignResult:
+                      a: int, b: int, dof: int = 3) -> CampaignResult:
     scn = Scenario.model_validate_json(scenario_json)
-    return SampleRunner(scn, samples, seed, compiled).run_range(a, b)
+    return SampleRunner(scn, samples, seed, compiled, dof).run_range(a, b)
 
 
 def _forked_chunk(runner: SampleRunner, a: int, b: int, queue) -> None:
@@ -168,7 +168,7 @@ def _run_spawned(runner: SampleRunner, ranges: list[tuple[int, int]], workers: i
     done: list[CampaignResult] = []
     with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
         pending = {pool.submit(_chunk_in_process, blob, runner.n_strata, runner.campaign_seed,
-                               runner.compiled, a, b) for a, b in ranges}
+                               runner.compiled, a, b, runner.dof) for a, b in ranges}
         while pending:
             finished, pending = wait(pending, timeout=0.5, return_when=FIRST_COMPLETED)
             for f in finished:
@@ -184,14 +184,15 @@ def _run_spawned(runner: SampleRunner, ranges: list[tuple[int, int]], workers: i
 
 
 def rerun_sample(scenario: Scenario, k: int, seed: int | None = None, *,
-                 samples: int | None = None, compiled: bool | None = None) -> SimulationResult:
+                 samples: int | None = None, compiled: bool | None = None,
+                 dof: int = 3) -> SimulationResult:
     """Sample k of the campaign of ``scenario`` run alone; its scalars equal the campaign row.
 
     ``seed``, ``samples`` (the campaign size, which Latin hypercube strata depend on) and
     ``compiled`` must be those of the campaign (campaign.json records them). The summary gains
     ``montecarlo`` (sample, seed, field values) and ``requirements`` (verdicts).
     """
-    runner = SampleRunner(scenario, samples, seed, compiled)
+    runner = SampleRunner(scenario, samples, seed, compiled, dof)
     values, res, status, message = runner.simulate(int(k))
     if res is None:
         raise ValueError(f"sample {k} did not run ({status}): {message}")

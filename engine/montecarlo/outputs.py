@@ -64,11 +64,15 @@ EXTRACTORS: tuple[Callable[[Scenario], list[str]], ...] = (
 )
 
 
-def output_names(scn: Scenario) -> list[str]:
+SIXDOF_NAMES = ("guidance_margin_s", "max_tvc_deflection_deg", "max_tvc_rate_deg_s")
+
+
+def output_names(scn: Scenario, dof: int = 3) -> list[str]:
+    """Scalars collected per sample; 6-DoF adds guidance margin and TVC peaks."""
     out: list[str] = []
     for extract in EXTRACTORS:
         out += [n for n in extract(scn) if n not in out]
-    return out
+    return out + (list(SIXDOF_NAMES) if dof == 6 else [])
 
 
 def unit_of(name: str) -> str:

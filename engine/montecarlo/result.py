@@ -28,6 +28,7 @@ class CampaignInfo:
     sampling: str
     compiled: bool
     fast_path: bool
+    dof: int = 3
     seed_rule: str = "numpy Generator(PCG64(SeedSequence(seed, spawn_key=(sample,))))"
 
     def as_dict(self) -> dict[str, Any]:

@@ -1,4 +1,6 @@
-"""Run samples of a campaign: draw, apply, simulate (3-DoF), collect scalars and envelopes.
+"""Run samples of a campaign: draw, apply, simulate (3-DoF or 6-DoF), collect scalars and
+envelopes. In 6-DoF on the fast path a range of samples is one batched run (every sample
+steps together in the mapped, compiled block functions, ``engine.simulation.sixdof``).
 
 A ``SampleRunner`` serves one campaign. On the fast path (every dispersed field maps onto p,
 see ``parameters``) it builds one Simulator of the nominal scenario and runs every sample on it
@@ -62,6 +64,7 @@ class SampleRunner:
     samples: int | None = None
     seed: int | None = None
     compiled: bool | None = None
+    dof: int = 3
     _sim: Simulator | None = field(default=None, init=False, repr=False)
     _grid: np.ndarray | None = field(default=None, init=False, repr=False)
 
@@ -73,10 +76,12 @@ class SampleRunner:
             raise ValueError(f"samples: must be >= 1, got {self.n_strata}")
         if self.campaign_seed < 0:
             raise ValueError(f"seed: must be >= 0, got {self.campaign_seed}")
+        if self.dof not in (3, 6):
+            raise ValueError(f"dof: must be 3 or 6, got {self.dof}")
         self.targets = targets(self.scenario)
         self.fast = all(t.fast for t in self.targets)
         self.sampler = Sampler(self.targets, self.spec, self.campaign_seed, self.n_strata)
-        self.output_names = output_names(self.scenario)
+        self.output_names = output_names(self.scenario, self.dof)
         self._data = self.scenario.model_dump(mode="json")
         self._req_units: list[str] | None = None  # known after the first completed run
 
@@ -84,9 +89,16 @@ class SampleRunner:
     def simulator(self) -> Simulator:
         """The Simulator of the nominal scenario (prepared on first use)."""
         if self._sim is None:
-            self._sim = Simulator(self.scenario, compiled=self.compiled)
+            self._sim = self._simulator_class()(self.scenario, compiled=self.compiled)
             self._sim.prepare()
         return self._sim
+
+    def _simulator_class(self):
+        if self.dof == 6:
+            from engine.simulation.sixdof.run import Simulator6
+
+            return Simulator6
+        return Simulator
 
     @property
     def uses_compiled(self) -> bool:
@@ -101,7 +113,8 @@ class SampleRunner:
             env = self.spec.envelopes
             t_max = env.t_max_s
             if t_max is None:
-                sim = self.simulator if self.fast else Simulator(self.scenario, compiled=False)
+                sim = self.simulator if self.fast else self._simulator_class()(
+                    self.scenario, compiled=False)
                 t_max = float(sim.run().time_s[-1])
             self._grid = envelope_grid(t_max, env.step_s)
         return self._grid
@@ -110,7 +123,8 @@ class SampleRunner:
         from engine import __version__
 
         return CampaignInfo(self.scenario.content_hash(), __version__, self.campaign_seed,
-                            self.n_strata, self.spec.sampling, self.uses_compiled, self.fast)
+                            self.n_strata, self.spec.sampling, self.uses_compiled, self.fast,
+                            self.dof)
 
     def simulate(self, k: int, should_cancel: Cancel | None = None
                  ) -> tuple[np.ndarray, SimulationResult | None, str, str]:
@@ -127,7 +141,8 @@ class SampleRunner:
                 res = self.simulator.run(params=p, should_cancel=should_cancel)
             else:
                 slow = False if self.compiled is None else self.compiled
-                res = Simulator(modified, compiled=slow).run(should_cancel=should_cancel)
+                res = self._simulator_class()(modified, compiled=slow).run(
+                    should_cancel=should_cancel)
         except SIM_ERRORS as err:
             log.info("sample %d failed: %s", k, err)
             return values, None, "failed", str(err)
@@ -136,6 +151,10 @@ class SampleRunner:
     def run_sample(self, k: int, should_cancel: Cancel | None = None,
                    keep_result: bool = False) -> SampleOutcome:
         values, res, status, message = self.simulate(k, should_cancel)
+        return self._outcome(k, values, res, status, message, keep_result)
+
+    def _outcome(self, k: int, values, res, status: str, message: str,
+                 keep_result: bool = False) -> SampleOutcome:
         n_req = len(self.scenario.requirements)
         grid = self.grid
         channels = self.spec.envelopes.channels
@@ -159,6 +178,9 @@ class SampleRunner:
         if not 0 <= a <= b <= self.n_strata:
             raise ValueError(f"chunk: need 0 <= a <= b <= {self.n_strata}, got [{a}, {b})")
         t0 = time.perf_counter()
+        if self.dof == 6 and self.fast and b > a:
+            return self._collect(self._batch6(a, b, progress, should_cancel),
+                                 time.perf_counter() - t0)
         outcomes = []
         for k in range(a, b):
             if should_cancel is not None and should_cancel():
@@ -167,6 +189,32 @@ class SampleRunner:
             if progress is not None:
                 progress((k + 1 - a) / max(b - a, 1), f"sample {k + 1 - a} of {b - a}")
         return self._collect(outcomes, time.perf_counter() - t0)
+
+    def _batch6(self, a: int, b: int, progress: Progress | None,
+                should_cancel: Cancel | None) -> list[SampleOutcome]:
+        """Samples [a, b) as one batched 6-DoF run (their p differ, the functions are shared)."""
+        ks, vals, ps, bad = list(range(a, b)), [], [], {}
+        for k in ks:
+            values = self.sampler.values(k)
+            vals.append(values)
+            try:
+                modified = apply(self._data, self.targets, values.tolist()) if self.targets \
+                    else self.scenario
+                ps.append(VehicleModel(modified).nominal_params())
+            except ScenarioError as err:
+                bad[k] = "; ".join(str(p) for p in err.problems)
+                ps.append(VehicleModel(self.scenario).nominal_params())
+        sim = self.simulator
+        batch = sim.run_batch(np.column_stack(ps), record=True, progress=progress,
+                              should_cancel=should_cancel)
+        out = []
+        for j, k in enumerate(ks):
+            if k in bad:
+                out.append(self._outcome(k, vals[j], None, "invalid", bad[k]))
+                continue
+            res = sim.result(batch, j)
+            out.append(self._outcome(k, vals[j], res, res.status, ""))
+        return out
 
     def _collect(self, outcomes: list[SampleOutcome], wall_s: float) -> CampaignResult:
         n_in, n_req = len(self.targets), len(self.scenario.requirements)

@@ -1,4 +1,4 @@
-"""The simulate job: 3-DoF simulation, written as Parquet, CSV, MATLAB .mat and summary.json."""
+"""The simulate job: 3-DoF or 6-DoF simulation, written as Parquet, CSV, MATLAB .mat and summary.json."""
 
 from __future__ import annotations
 
@@ -30,7 +30,12 @@ def write_mat(series: dict[str, np.ndarray], units: dict[str, str], path: Path) 
 def run(content: dict[str, Any], options: dict[str, Any], out_dir: Path, *, progress,
         should_cancel) -> RunOutput:
     scn = scenario_from_dict(content)
-    res = simulate(scn, progress=progress, should_cancel=should_cancel)
+    if options.get("dof", 3) == 6:
+        from engine.simulation.sixdof.run import simulate6
+
+        res = simulate6(scn, progress=progress, should_cancel=should_cancel)
+    else:
+        res = simulate(scn, progress=progress, should_cancel=should_cancel)
     paths = res.save(out_dir)
     mat = write_mat(res.series(), res.units, out_dir / "trajectory.mat")
     summary = json.loads(paths["summary"].read_text())

@@ -9,15 +9,21 @@ export function runMenu(ctx, scenario, isDirty) {
   const menu = h("details", { class: "menu", id: "run-menu" },
     h("summary", { class: "button" }, "Run ▾"), list);
   const message = h("span", { class: "bad" });
+  // One entry per job type, and the simulate type twice: 3-DoF and 6-DoF.
+  const entries = (types) => Object.entries(types).flatMap(([type, description]) => (type === "simulate"
+    ? [["simulate", type, "3-DoF simulation", {}], ["simulate-6dof", type,
+      "6-DoF closed loop: autopilot, TVC, slosh, bending", { dof: 6 }]]
+    : [[type, type, description, {}]]));
   api("/jobs/types").then((types) => {
-    clear(list, Object.entries(types).map(([type, description]) => h("button", {
-      type: "button", role: "menuitem", class: "menu-item", dataset: { type },
+    clear(list, entries(types).map(([key, type, description, options]) => h("button", {
+      type: "button", role: "menuitem", class: "menu-item", dataset: { type: key },
       onclick: async () => {
         if (isDirty()) { message.textContent = "Save first: runs use a saved version."; menu.open = false; return; }
         const job = await api("/jobs", { method: "POST",
-          body: { type, scenario_version: scenario.version.id, options: {} } });
+          body: { type, scenario_version: scenario.version.id, options } });
         ctx.navigate(`/jobs/${job.id}`);
-      } }, h("strong", {}, type), h("span", { class: "muted small" }, description))));
+      } }, h("strong", {}, key === "simulate-6dof" ? "simulate 6-DoF" : type),
+      h("span", { class: "muted small" }, description))));
   });
   return h("span", { class: "run" }, menu, message);
 }
