@@ -8,8 +8,14 @@ vehicle keeps its lift-off roll attitude and pitches in the trajectory plane.
 Controller state z, per axis in the order pitch, yaw, roll:
     [ error integral (rad s) | rate-filter states | bending-filter states ]
 (filters in transposed direct form II), then the previous commanded axis b_ref (3, I), from
-which the reference rate is fed forward (rate error = reference rate - measured rate). Guidance command g = [lambda_I (3), lambda_dot_I (3,
-1/s), t_ref (s), active (0/1)]: the steering direction unit(lambda + lambda_dot (t - t_ref)).
+which the reference rate is fed forward (rate error = reference rate - measured rate).
+
+Guidance and navigation vector g (updated by Python at the guidance rate):
+    [ lambda_I (3) | lambda_dot_I (3, 1/s) | t_ref (s) | active (0/1)
+    | nav attitude error dpsi_B (3, rad) | nav position error dr_I (3, m)
+    | nav velocity error dv_I (3, m/s) ]
+The steering direction is unit(lambda + lambda_dot (t - t_ref)) while active. The autopilot
+senses the navigated attitude: phi_sensed = phi_true - dpsi_B.
 """
 
 from __future__ import annotations
@@ -24,7 +30,10 @@ from engine.spec import Scenario
 from engine.spec.gnc import AxisGains, DiscreteFilter
 
 AXES = (("pitch", 1), ("yaw", 2), ("roll", 0))  # autopilot axis -> body axis index
-N_GUIDANCE = 8
+N_GUIDANCE = 17
+NAV_ATTITUDE = slice(8, 11)
+NAV_POSITION = slice(11, 14)
+NAV_VELOCITY = slice(14, 17)
 
 
 def _order(f: DiscreteFilter | None) -> int:

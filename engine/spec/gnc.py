@@ -12,6 +12,8 @@ from typing import Literal
 from pydantic import Field, model_validator
 
 from .base import SpecModel, quantity, require_increasing, require_length, text
+from .mission import TargetOrbit
+from .sensors import Sensors
 
 
 class Actuator(SpecModel):
@@ -109,6 +111,9 @@ class PhaseGuidance(SpecModel):
         "time, altitude or non-gravitational velocity); peg: closed-loop to the target orbit")
     cutoff: Literal["perigee", "current_radius"] = text(
         "perigee", description="PEG: insert at the target perigee, or at the radius reached")
+    target: TargetOrbit | None = text(
+        None, description="PEG: the orbit of this burn (default mission.target_orbit), such "
+        "as a parking or transfer orbit")
 
 
 class Guidance(SpecModel):
@@ -116,6 +121,12 @@ class Guidance(SpecModel):
 
     rate_hz: float = quantity(10.0, unit="Hz", description="Guidance rate", gt=0, le=100)
     phases: list[PhaseGuidance] = Field(default_factory=list, description="Per-phase guidance")
+    open_loop: Literal["laws", "reference_tables"] = text(
+        "laws", description="laws: fly the phases' attitude laws as written; reference_tables: "
+        "fly vertical, kick and gravity-turn phases on pitch/yaw tables exported from the "
+        "3-DoF run of the scenario (reference 000 §3.3)")
+    table_node_s: float = quantity(
+        4.0, unit="s", description="reference_tables: spacing of the table nodes", gt=0)
 
 
 class Blocks(SpecModel):
@@ -152,3 +163,5 @@ class Gnc(SpecModel):
     autopilot: Autopilot = Field(default_factory=Autopilot, description="Autopilot")
     guidance: Guidance = Field(default_factory=Guidance, description="Guidance")
     sixdof: SixDof = Field(default_factory=SixDof, description="6-DoF simulation settings")
+    sensors: Sensors = Field(default_factory=Sensors,
+                             description="IMU, GNSS and navigation (ideal by default)")

@@ -21,6 +21,7 @@ from engine.dynamics.translation import launch_frame
 from engine.gnc.attitude_laws import attitude_law
 from engine.gnc.autopilot import (
     N_GUIDANCE,
+    NAV_ATTITUDE,
     ControllerLayout,
     autopilot_step,
     reference_frame,
@@ -58,11 +59,14 @@ class Rates:
         return 1.0 / scn.gnc.sixdof.coast_rate_hz, 1
 
     def per_block(self, scn: Scenario, i: int) -> int:
-        """Periods per block of phase i: the guidance period in closed-loop phases, else 1 s
-        (powered) or 10 s (coast), rounded to whole guidance periods."""
+        """Periods per block of phase i: the guidance period in closed-loop phases and with
+        navigation on, else 1 s (powered) or 10 s (coast), in whole guidance periods."""
         name = scn.mission.phases[i].name
-        if any(pg.phase == name and pg.mode != "open_loop" for pg in scn.gnc.guidance.phases):
-            return self.per_guidance
+        guided = any(pg.phase == name and pg.mode != "open_loop"
+                     for pg in scn.gnc.guidance.phases)
+        if guided or scn.gnc.sensors.navigation.mode != "ideal":
+            dt = self.phase_step(scn, i)[0]
+            return max(1, round(self.dt_ctrl * self.per_guidance / dt))
         if not scn.mission.phases[i].burning:
             return max(1, round(COAST_BLOCK_S * scn.gnc.sixdof.coast_rate_hz))
         return max(1, round(BURN_BLOCK_S / (self.dt_ctrl * self.per_guidance))) * self.per_guidance
@@ -100,7 +104,7 @@ def _controller(scn, model, sz: Sizes, i, t, x, z, g, p):
     b_ref = steering(g, t, u_law[0:3])
     c_ri = reference_frame(b_ref, c_il, p[model.layout.g("launch_azimuth_rad")])
     omega = x[lay.omega]
-    slope = ca.DM.zeros(3)
+    slope = g[NAV_ATTITUDE]
     omega_meas = omega
     for j, sig in enumerate(ev.sensor_slope):
         st = x[lay.mode(j)]

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Protocol
 
 import numpy as np
 from scipy.optimize import brentq
@@ -41,9 +42,16 @@ class BatchState:
     peaks: dict[str, np.ndarray]
     records: list[list[tuple]] | None = None  # per sample: (t, x, z, g, phase)
     outcomes: list[list[PhaseOutcome]] = field(default_factory=list)
+    phase_p: list[dict[int, np.ndarray]] = field(default_factory=list)  # p of each phase
 
 
-Guidance = Callable[[int, np.ndarray, BatchState], np.ndarray]  # -> cutoff times (n,)
+class Onboard(Protocol):
+    """Flight software between blocks (``onboard.Onboard``)."""
+
+    def before_block(self, i: int, active: np.ndarray, st: BatchState) -> np.ndarray: ...
+
+    def after_block(self, i: int, samples: np.ndarray, a_start: np.ndarray,
+                    a_cols: np.ndarray, periods: np.ndarray, st: BatchState) -> None: ...
 
 
 class PhaseRunner:
@@ -66,7 +74,7 @@ class PhaseRunner:
         res = self.cond(m, a[0:1], a[1:1 + self.lay.n3], p)
         return columns(res[0], self.n_leaves + 2)
 
-    def run(self, st: BatchState, idx: np.ndarray, guidance: Guidance | None,
+    def run(self, st: BatchState, idx: np.ndarray, onboard: Onboard | None,
             should_cancel: Callable[[], bool] | None, progress=None) -> None:
         K = self.K
         armed = self._g(st.a[:, idx], st.p[:, idx]) < 0
@@ -74,7 +82,7 @@ class PhaseRunner:
         blocks = 0
         while active.size:
             n = active.size
-            cutoff = guidance(self.i, active, st) if guidance else np.full(n, np.inf)
+            cutoff = onboard.before_block(self.i, active, st) if onboard else np.full(n, np.inf)
             a0, p, g = st.a[:, active], st.p[:, active], st.g[:, active]
             a_res, y_res = self.block(n, a0, g, p)
             a_all = columns(a_res, a0.shape[0]).reshape(a0.shape[0], n, K)
@@ -89,6 +97,9 @@ class PhaseRunner:
             guided = t_all >= cutoff[:, None] - 1e-12
             fired = (total >= 0) | guided | (t_all >= self.t_max - 1e-9)
             keep = np.ones(n, dtype=bool)
+            if onboard is not None:
+                periods = np.where(fired.any(axis=1), np.argmax(fired, axis=1), K)
+                onboard.after_block(self.i, active, a0, a_all, periods, st)
             for j in np.nonzero(fired.any(axis=1))[0]:
                 k = int(np.argmax(fired[j]))
                 self._record_block(st, active[j:j + 1], a_all[:, j:j + 1, :k])

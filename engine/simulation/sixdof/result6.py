@@ -9,6 +9,7 @@ import numpy as np
 from engine.results import SimulationResult, summarize
 from engine.simulation.conditions import describe
 from engine.simulation.fastcall import FastCall
+from engine.vehicle.model import N_KINEMATIC
 from engine.vehicle.propulsion import G0
 
 from .channels6 import extra_channels
@@ -30,24 +31,35 @@ def _events(scn, outcomes):
 
 
 def guidance_margin_s(scn, res: SimulationResult) -> float | None:
-    """Burn time left at injection in the last powered phase (reference 001 §14): the
-    propellant left in its burning elements over their nominal flow."""
-    powered = [i for i, ph in enumerate(scn.mission.phases) if ph.burning]
-    if not powered:
-        return None
-    ph = scn.mission.phases[powered[-1]]
-    left = res.summary["propellant_remaining_kg"]
+    """Burn time left at the last guidance cutoff (reference 001 §14), or at injection when no
+    phase is cut by guidance: the propellant left in the phase's burning elements over their
+    nominal flow."""
+    cut = [e for e in res.events if e.get("reason") == "guidance cutoff"]
+    if cut:
+        i = [ph.name for ph in scn.mission.phases].index(cut[-1]["phase"])
+        row = int(np.nonzero(np.isclose(res.time_s, cut[-1]["time_s"]))[0][-1])
+    else:
+        powered = [k for k, ph in enumerate(scn.mission.phases) if ph.burning]
+        if not powered:
+            return None
+        i = powered[-1]
+        rows = np.nonzero(res.phase_index == i)[0]
+        row = int(rows[-1]) if rows.size else len(res.time_s) - 1
+    ph = scn.mission.phases[i]
+    names = [e.name for e in scn.vehicle.elements]
     margin = 0.0
     for name in ph.burning:
         el = scn.vehicle.element(name)
         flow = sum(e.thrust_vac_N * e.count / (e.isp_vac_s * G0) for e in el.engines) * el.count
+        left = max(float(res.states[row, N_KINEMATIC + names.index(name)]), 0.0)
         if flow > 0:
-            margin = max(margin, left.get(name, 0.0) / (flow * ph.throttle))
+            margin = max(margin, left / (flow * ph.throttle))
     return margin
 
 
 def assemble(sim, batch, s: int) -> SimulationResult:
-    prep, scn = sim.prepare(), sim.scenario
+    prep = sim.prepare()
+    scn = prep.scenario
     st = batch.state
     rows = st.records[s]
     p = st.p[:, s]
@@ -56,7 +68,8 @@ def assemble(sim, batch, s: int) -> SimulationResult:
     y = np.empty((len(rows), n_ch))
     for j, (t, x, z, g, i) in enumerate(rows):
         o = outs[i]
-        o.args[0][0], o.args[1][:], o.args[2][:], o.args[3][:], o.args[4][:] = t, x, z, g, p
+        o.args[0][0], o.args[1][:], o.args[2][:], o.args[3][:] = t, x, z, g
+        o.args[4][:] = st.phase_p[s].get(i, p)
         o()
         y[j] = o.res[0]
     lay = prep.sizes.lay

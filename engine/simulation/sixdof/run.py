@@ -7,7 +7,6 @@ batch of one, so single, batched, compiled and interpreted runs share one code p
 
 from __future__ import annotations
 
-import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -15,14 +14,14 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from engine.dynamics.rotation import quat_from_dcm_np
+from engine.gnc.autopilot import N_GUIDANCE
 from engine.results import SimulationResult
-from engine.simulation.fastcall import FastCall
 from engine.simulation.run import Simulator as Simulator3
 from engine.spec import Scenario
 from engine.vehicle.model import VehicleModel
 
-from .channels6 import extra_channels
-from .phase_loop import BatchState, Guidance, PhaseRunner
+from .onboard import Onboard
+from .phase_loop import BatchState, PhaseRunner
 from .prepare import Prepared6, build
 from .start import initial_frames, set_phase_params
 
@@ -51,14 +50,27 @@ class Simulator6:
         return VehicleModel(self.scenario)
 
     def prepare(self) -> Prepared6:
+        """Build the phase functions of the scenario as flown (``flown_scenario``)."""
         if self._prep is None:
             want = self.scenario.simulation.compiled if self.compiled is None else self.compiled
-            self._prep = build(self.scenario, want)
+            self._prep = build(self.flown_scenario(want), want)
         return self._prep
+
+    def flown_scenario(self, compiled: bool) -> Scenario:
+        """The scenario, or with gnc.guidance.open_loop = "reference_tables" its vertical, kick
+        and gravity-turn phases replaced by tables from its 3-DoF run (``reference``)."""
+        g = self.scenario.gnc.guidance
+        if g.open_loop != "reference_tables":
+            return self.scenario
+        from .reference import steering_tables
+
+        ref = Simulator3(self.scenario, compiled=compiled).run()
+        return steering_tables(self.scenario, ref, g.table_node_s)
 
     def initial_batch(self, params: np.ndarray, record: bool) -> BatchState:
         """At rest on the pad in the lift-off attitude, tanks full; params (n_p, N)."""
-        prep, scn = self.prepare(), self.scenario
+        prep = self.prepare()
+        scn = prep.scenario
         lay, n = prep.sizes.lay, params.shape[1]
         a = np.zeros((prep.sizes.n_acc, n))
         sim3 = Simulator3(scn)
@@ -68,18 +80,24 @@ class Simulator6:
             a[1:1 + lay.n3, s] = x3
             a[1 + lay.q.start:1 + lay.q.stop, s] = quat_from_dcm_np(c_ri)
         peaks = {"tvc_deflection": np.zeros(n), "tvc_rate": np.zeros(n)}
-        return BatchState(a=a, p=params.copy(), g=np.zeros((8, n)),
+        return BatchState(a=a, p=params.copy(), g=np.zeros((N_GUIDANCE, n)),
                           finished=np.zeros(n, dtype=bool), peaks=peaks,
                           records=[[] for _ in range(n)] if record else None,
-                          outcomes=[[] for _ in range(n)])
+                          outcomes=[[] for _ in range(n)], phase_p=[{} for _ in range(n)])
 
-    def run_batch(self, params: np.ndarray, *, record: bool = False,
-                  guidance: Guidance | None = None, progress: Progress | None = None,
+    def run_batch(self, params: np.ndarray, *, record: bool = False, seed: int = 0,
+                  progress: Progress | None = None,
                   should_cancel: Cancel | None = None) -> BatchRun:
-        """Fly N trajectories, params (n_p, N) each laid out as ``engine.dynamics.params``."""
-        prep, scn = self.prepare(), self.scenario
-        model = self.model
+        """Fly N trajectories, params (n_p, N) each laid out as ``engine.dynamics.params``.
+
+        ``seed`` seeds the sensors of sample s by SeedSequence(seed, spawn_key=(s,)).
+        """
+        prep = self.prepare()
+        scn = prep.scenario
+        model = VehicleModel(scn)
         st = self.initial_batch(np.asarray(params, dtype=float), record)
+        onboard = Onboard(scn, prep, st, seed)
+        onboard = onboard if onboard.active else None
         if record:
             self._record_start(st)
         t0 = time.perf_counter()
@@ -90,9 +108,10 @@ class Simulator6:
                 break
             for s in idx:
                 set_phase_params(scn, model, prep, st, int(s), i)
+                st.phase_p[s][i] = st.p[:, s].copy()
             runner = PhaseRunner(prep, i, ph.end.condition, scn.mission.max_duration_s,
                                  prep.rates.per_block(scn, i), prep.rates.record_stride(scn, i))
-            runner.run(st, idx, guidance, should_cancel)
+            runner.run(st, idx, onboard, should_cancel)
             if progress is not None:
                 progress((i + 1) / len(phases), f"phase {ph.name} done")
         stats = {"integration_s": time.perf_counter() - t0, "compiled": prep.compiled,
@@ -106,12 +125,12 @@ class Simulator6:
             st.records[s].append((0.0, a[1:1 + lay.size].copy(), a[1 + lay.size:].copy(),
                                   st.g[:, s].copy(), 0))
 
-    def run(self, params: np.ndarray | None = None, *, guidance: Guidance | None = None,
+    def run(self, params: np.ndarray | None = None, *, seed: int = 0,
             progress: Progress | None = None,
             should_cancel: Cancel | None = None) -> SimulationResult:
         """One trajectory with its time series (a batch of one)."""
         p = self.model.nominal_params() if params is None else np.asarray(params, dtype=float)
-        batch = self.run_batch(p[:, None], record=True, guidance=guidance, progress=progress,
+        batch = self.run_batch(p[:, None], record=True, seed=seed, progress=progress,
                                should_cancel=should_cancel)
         return self.result(batch, 0)
 
@@ -124,10 +143,7 @@ class Simulator6:
 
 def simulate6(scenario: Scenario, *, progress: Progress | None = None,
               should_cancel: Cancel | None = None, compiled: bool | None = None,
-              guidance: Guidance | None = None) -> SimulationResult:
+              seed: int = 0) -> SimulationResult:
     """Simulate a scenario in 6-DoF closed loop from lift-off through its phases."""
     sim = Simulator6(scenario, compiled=compiled)
-    return sim.run(guidance=guidance, progress=progress, should_cancel=should_cancel)
-
-
-__all__ = ["BatchRun", "Simulator6", "extra_channels", "math", "simulate6", "FastCall"]
+    return sim.run(seed=seed, progress=progress, should_cancel=should_cancel)

@@ -1,0 +1,415 @@
+"""Powered Explicit Guidance (UPFG-style iterative linear-tangent steering), batched.
+
+Written from the equations of Brand, Brown and Higgins, "Space Shuttle GN&C Equation Document
+No. 24: Unified Powered Flight Guidance" (NASA JSC, 1973) and Jaggers, "An explicit solution
+to the exoatmospheric powered flight guidance and trajectory optimization problem for rocket
+propelled vehicles" (AIAA 77-1051, 1977). Each guidance update runs passes of:
+
+1. time to go T from |v_go| by the rocket equation over the remaining stages;
+2. thrust integrals L, J, H, S, Q over [0, T] (``peg_vehicle``);
+3. lambda = unit(v_go); r_go = r_d - (r + v T + r_grav) + r_bias, with its free components
+   (downrange; also radial in current_radius mode) set so that lambda . r_go = S; then
+   lambda_dot = (r_go - S lambda) / (Q - S J / L), the linear-tangent turning rate;
+4. thrust integrals of the normalised steering (exact quadrature, ``peg_predict``; UPFG
+   expands them to second order), r_bias = r_go - r_thrust;
+5. gravity integrals along the predicted powered path (``peg_predict``), the predicted cutoff
+   state r_p = r + v T + r_grav + r_thrust, v_p = v + v_grav + v_thrust;
+6. the desired cutoff state (``peg_target.desired_state``), v_miss = v_d - v_p and
+   v_go <- v_go + v_miss.
+
+A sample has converged when |v_miss| <= tolerance; each sample stops iterating on its own, so
+a batched update gives each sample what a one-sample update would. Between updates v_go loses
+the thrust velocity gained, (v - v_prev) minus the trapezoidal gravity impulse. Steering is
+frozen when T drops below ``freeze_time_s``, where the turning rate loses its meaning.
+
+Arrays: r_I, v_I (N, 3) [m, m/s] inertial (Earth-centred, axes fixed at lift-off), t_s (N,)
+mission time [s]. The steering command between updates is unit(lambda + lambda_dot (t - t_ref)).
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import numpy as np
+
+from engine.gnc.peg_anderson import anderson_step
+from engine.gnc.peg_predict import gravity_point_j2, make_grid, steering
+from engine.gnc.peg_target import PegTarget, desired_state
+from engine.gnc.peg_vehicle import (
+    GuidanceMargin,
+    PegVehicle,
+    guidance_margin,
+    stage_burn_times,
+    thrust_moments,
+)
+from engine.spec.environment import WGS84_J2, WGS84_MU, WGS84_RE
+
+log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class PegConfig:
+    """Planet and numerical settings of the guidance.
+
+    gravity: optional callable (M, 3) -> (M, 3) [m/s^2] replacing the central + J2 predictor
+    (e.g. uniform gravity for flat-Earth studies). nodes: Gauss nodes per stage of the
+    predictor's quadrature. tolerance_m_s, tolerance_rel: converged when
+    |v_miss| <= tolerance_m_s + tolerance_rel |v_go|. freeze_time_s: steering held below
+    this time to go. cutoff_v_go_m_s: cutoff also flagged when |v_go| falls below it.
+    anderson_depth (0 to disable), anderson_start_m_s: acceleration of the passes once the
+    velocity miss is below that (``peg_anderson``).
+    """
+
+    mu_m3_s2: float = WGS84_MU
+    equatorial_radius_m: float = WGS84_RE
+    j2: float = WGS84_J2
+    gravity: Callable[[np.ndarray], np.ndarray] | None = None
+    nodes: int = 6
+    segments: int = 2
+    max_iterations: int = 5
+    cold_start_iterations: int = 60
+    tolerance_m_s: float = 0.02
+    tolerance_rel: float = 1e-4
+    freeze_time_s: float = 4.0
+    cutoff_v_go_m_s: float = 0.0
+    anderson_depth: int = 2
+    anderson_start_m_s: float = 50.0
+
+    def __post_init__(self) -> None:
+        for name in ("mu_m3_s2", "equatorial_radius_m", "tolerance_m_s"):
+            if not (getattr(self, name) > 0):
+                raise ValueError(f"config.{name}: must be > 0")
+        if not (3 <= self.nodes <= 16):
+            raise ValueError("config.nodes: must be in [3, 16]")
+        if not (1 <= self.segments <= 16):
+            raise ValueError("config.segments: must be in [1, 16]")
+        for name in ("max_iterations", "cold_start_iterations"):
+            if not (getattr(self, name) >= 1):
+                raise ValueError(f"config.{name}: must be >= 1")
+        if not (self.tolerance_rel >= 0):
+            raise ValueError("config.tolerance_rel: must be >= 0")
+        if not (0 <= self.anderson_depth <= 5):
+            raise ValueError("config.anderson_depth: must be in [0, 5]")
+        if not (self.freeze_time_s >= 0 and self.cutoff_v_go_m_s >= 0):
+            raise ValueError("config.freeze_time_s: freeze_time_s and cutoff_v_go_m_s must be >= 0")
+
+    def accel(self, r: np.ndarray) -> np.ndarray:
+        """Predictor gravity [m/s^2] at r (3, ...) [m], components first."""
+        if self.gravity is not None:
+            flat = np.asarray(self.gravity(r.reshape(3, -1).T), float)
+            return flat.T.reshape(r.shape)
+        return gravity_point_j2(r, self.mu_m3_s2, self.equatorial_radius_m, self.j2)
+
+    def accel_rows(self, r: np.ndarray) -> np.ndarray:
+        """Predictor gravity (N, 3) at r (N, 3)."""
+        return self.accel(r.T).T
+
+
+@dataclass(frozen=True)
+class _Memory:
+    """What a pass carries to the next (all (N, ...) arrays)."""
+
+    v_go: np.ndarray  # velocity to be gained by thrust (N, 3) [m/s]
+    r_bias: np.ndarray  # r_go - r_thrust (N, 3) [m]
+    g_nodes: np.ndarray  # gravity at the path nodes (3, q, S * segments, N) [m/s^2]
+    r_d: np.ndarray  # desired cutoff position (N, 3) [m]
+    i_z: np.ndarray  # downrange unit vector at cutoff (N, 3)
+
+
+@dataclass(frozen=True)
+class PegSolution:
+    """Output of one guidance update, arrays over the batch N (frame I, SI units).
+
+    thrust_dir_I: commanded direction now; lambda_I, lambda_dot_I [1/s], t_ref_s: the steering
+    law unit(lambda + lambda_dot (t - t_ref)); t_go_s: time to go; v_go_I: velocity to be
+    gained; converged, iterations: per sample; cutoff: cut thrust at t_cutoff_s (within the
+    next guidance step); r_cutoff_I, v_cutoff_I: predicted cutoff state.
+    """
+
+    t_s: np.ndarray
+    thrust_dir_I: np.ndarray
+    lambda_I: np.ndarray
+    lambda_dot_I: np.ndarray
+    t_ref_s: np.ndarray
+    t_go_s: np.ndarray
+    v_go_I: np.ndarray
+    converged: np.ndarray
+    iterations: np.ndarray
+    cutoff: np.ndarray
+    t_cutoff_s: np.ndarray
+    r_cutoff_I: np.ndarray
+    v_cutoff_I: np.ndarray
+    r_I: np.ndarray = field(repr=False)
+    v_I: np.ndarray = field(repr=False)
+    memory: _Memory = field(repr=False)
+
+    def direction(self, t_s: Any) -> np.ndarray:
+        """Steering command (N, 3) at time t_s (scalar or (N,)): unit(lambda + lambda_dot dt)."""
+        return steering_direction(self.lambda_I, self.lambda_dot_I, self.t_ref_s, t_s)
+
+    def margin(self, vehicle: PegVehicle) -> GuidanceMargin:
+        """Guidance margin at the predicted cutoff for the vehicle of this update."""
+        return guidance_margin(vehicle, self.t_go_s)
+
+    def to_pandas(self):
+        """One row per sample, with units in ``df.attrs['units']``."""
+        import pandas as pd
+
+        cols = {"t_s": self.t_s, "t_go_s": self.t_go_s, "t_cutoff_s": self.t_cutoff_s,
+                "v_go_m_s": np.linalg.norm(self.v_go_I, axis=1), "converged": self.converged,
+                "iterations": self.iterations, "cutoff": self.cutoff}
+        for j, c in enumerate("xyz"):
+            cols[f"thrust_dir_{c}"] = self.thrust_dir_I[:, j]
+        df = pd.DataFrame(cols)
+        df.attrs["units"] = {"t_s": "s", "t_go_s": "s", "t_cutoff_s": "s", "v_go_m_s": "m/s"}
+        return df
+
+
+def steering_direction(lam: np.ndarray, lam_dot: np.ndarray, t_ref: np.ndarray,
+                       t_s: Any) -> np.ndarray:
+    """unit(lam + lam_dot (t - t_ref)) for (N, 3) lam, lam_dot and (N,) t_ref [s]."""
+    dt = np.asarray(t_s, float) - t_ref
+    u = lam + lam_dot * dt[:, None]
+    return u / _norm(u)[:, None]
+
+
+def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise dot product of (N, 3) arrays."""
+    return np.einsum("ij,ij->i", a, b)
+
+
+def _norm(a: np.ndarray) -> np.ndarray:
+    return np.sqrt(_dot(a, a))
+
+
+def _unit(x: np.ndarray) -> np.ndarray:
+    return x / _norm(x)[:, None]
+
+
+def _check_state(r_I: Any, v_I: Any, t_s: Any, vehicle: PegVehicle, target: PegTarget,
+                 cfg: PegConfig) -> tuple[np.ndarray, np.ndarray, np.ndarray, dict]:
+    r = np.asarray(r_I, float)
+    v = np.asarray(v_I, float)
+    if r.ndim != 2 or r.shape[1] != 3:
+        raise ValueError(f"r_I: must have shape (N, 3), got {r.shape}")
+    n = r.shape[0]
+    if v.shape != r.shape:
+        raise ValueError(f"v_I: must have shape {r.shape} like r_I, got {v.shape}")
+    if not (np.all(np.isfinite(r)) and np.all(np.isfinite(v))):
+        raise ValueError("r_I: r_I and v_I must be finite")
+    t = np.broadcast_to(np.asarray(t_s, float), (n,))
+    if not np.all(np.isfinite(t)):
+        raise ValueError("t_s: must be finite")
+    if vehicle.n != n:
+        raise ValueError(f"vehicle: batch size {vehicle.n} differs from r_I ({n})")
+    if np.any(np.linalg.norm(r, axis=1) <= cfg.equatorial_radius_m):
+        raise ValueError("r_I: must be above the planet (|r| > equatorial radius)")
+    tgt = target.arrays(n)
+    if target.cutoff == "fixed" and np.any(tgt["radius_m"] <= cfg.equatorial_radius_m):
+        raise ValueError(f"target.radius_m: must be > planet radius ({cfg.equatorial_radius_m} m)")
+    if target.cutoff == "current_radius" and np.any(
+            tgt["sma_m"] * (1 - tgt["eccentricity"]) <= cfg.equatorial_radius_m):
+        raise ValueError("target.sma_m: perigee must be above the planet radius")
+    return r, v, t, tgt
+
+
+def _cold_start(r, v, vehicle, tgt, cfg) -> _Memory:
+    """First guess: cutoff above the current position, gravity frozen at its current value."""
+    g0 = cfg.accel_rows(r)
+    r_d, v_d, _, i_z = desired_state(tgt, r, v, cfg.mu_m3_s2)
+    v_go = v_d - v
+    for _ in range(3):
+        t_go = stage_burn_times(vehicle, np.linalg.norm(v_go, axis=1)).sum(axis=1)
+        v_go = v_d - v - g0 * t_go[:, None]
+    shape = (3, cfg.nodes, vehicle.thrust_N.shape[1] * cfg.segments, r.shape[0])
+    g_nodes = np.broadcast_to(g0.T[:, None, None, :], shape).copy()
+    return _Memory(v_go, np.zeros_like(r), g_nodes, r_d, i_z)
+
+
+def _carry(prev: PegSolution, r, v, t, vehicle, cfg) -> _Memory:
+    """Warm start: remove the thrust velocity gained since the previous update from v_go.
+
+    The node gravities restart from the current gravity if the number of stages changed.
+    """
+    g_now = cfg.accel_rows(r)
+    dt = (t - prev.t_s)[:, None]
+    dv_thrust = (v - prev.v_I) - 0.5 * (g_now + cfg.accel_rows(prev.r_I)) * dt
+    mem = replace(prev.memory, v_go=prev.memory.v_go - dv_thrust)
+    shape = (3, cfg.nodes, vehicle.thrust_N.shape[1] * cfg.segments, r.shape[0])
+    if mem.g_nodes.shape != shape:
+        mem = replace(mem, g_nodes=np.broadcast_to(g_now.T[:, None, None, :], shape).copy())
+    return mem
+
+
+def _free_components(r_go, lam, s_int, i_z, n_hat, radius_free: bool) -> np.ndarray:
+    """Set the unconstrained components of r_go so that lam . r_go = S (UPFG)."""
+    if not radius_free:
+        lam_z = _dot(lam, i_z)
+        lam_z = np.where(np.abs(lam_z) < 0.05, np.copysign(0.05, lam_z), lam_z)
+        r_xy = r_go - _dot(i_z, r_go)[:, None] * i_z
+        return r_xy + ((s_int - _dot(lam, r_xy)) / lam_z)[:, None] * i_z
+    r_n, lam_n = _dot(r_go, n_hat), _dot(lam, n_hat)
+    c = (s_int - r_n * lam_n) / np.maximum(1.0 - lam_n * lam_n, 1e-6)
+    return c[:, None] * (lam - lam_n[:, None] * n_hat) + r_n[:, None] * n_hat
+
+
+def _steer(mem, r, v, t_go, integrals, r_grav, tgt, radius_free) -> tuple[np.ndarray, ...]:
+    """lambda, lambda_dot and r_go of step 3 of the module docstring."""
+    big_l, big_j, s_int, q_int = integrals
+    lam = _unit(mem.v_go)
+    r_go = mem.r_d - (r + v * t_go[:, None] + r_grav) + mem.r_bias
+    r_go = _free_components(r_go, lam, s_int, mem.i_z, tgt["normal_I"], radius_free)
+    denom = q_int - s_int * big_j / big_l
+    ok = np.abs(denom) > 1e-12 * np.maximum(np.abs(q_int), 1e-300)
+    lam_dot = (r_go - s_int[:, None] * lam) / np.where(ok, denom, 1.0)[:, None]
+    lam_dot = np.where(ok[:, None], lam_dot - _dot(lam_dot, lam)[:, None] * lam, 0.0)
+    return lam, lam_dot, r_go
+
+
+def _pass(mem: _Memory, r, v, t, vehicle, tgt, cfg, radius_free, frozen_ok) -> tuple:
+    """One PEG pass (module docstring): new memory, outputs and |v_miss| per sample."""
+    burn = stage_burn_times(vehicle, _norm(mem.v_go))
+    t_go = burn.sum(axis=1)
+    big_l, big_j, big_h = (m[:, 0] for m in thrust_moments(vehicle, burn, t_go[:, None]))
+    s_int, q_int = t_go * big_l - big_j, t_go * big_j - big_h
+    grid = make_grid(vehicle.exhaust_velocity_m_s, vehicle.tau_s, burn, cfg.nodes, cfg.segments)
+    dt_dnu = grid.dt_dnu
+    lever = t_go - grid.s  # T - t: int_0^T (T - t) f dt
+    g_old = mem.g_nodes * dt_dnu
+    lam, lam_dot, r_go = _steer(mem, r, v, t_go, (big_l, big_j, s_int, q_int),
+                                grid.total(g_old * lever), tgt, radius_free)
+    frozen = frozen_ok & (t_go < cfg.freeze_time_s)
+    t_lam = big_j / big_l
+    u = steering(grid, lam, np.where(frozen[:, None], 0.0, lam_dot), t_lam)
+    v_thrust, r_thrust = grid.total(u), grid.total(u * lever)
+    r_bias = np.where(frozen[:, None], mem.r_bias, r_go - r_thrust)
+    displacement = grid.cumulative(grid.cumulative(u + g_old) * dt_dnu)
+    g_nodes = cfg.accel(r.T[:, None, None, :] + v.T[:, None, None, :] * grid.s + displacement)
+    g_new = g_nodes * dt_dnu
+    r_p = r + v * t_go[:, None] + grid.total(g_new * lever) + r_thrust
+    v_p = v + grid.total(g_new) + v_thrust
+    r_d, v_d, _, i_z = desired_state(tgt, r_p, v_p, cfg.mu_m3_s2)
+    v_miss = v_d - v_p
+    new = _Memory(mem.v_go + v_miss, r_bias, g_nodes, r_d, i_z)
+    out = {"lam": lam, "lam_dot": lam_dot, "t_ref": t + t_lam, "t_go": t_go,
+           "r_p": r_p, "v_p": v_p, "frozen": frozen}
+    return new, out, _norm(v_miss)
+
+
+def _take(x: Any, keep: np.ndarray) -> Any:
+    """The samples ``keep`` (index or mask) of a batch object (the batch axis is the last one
+    of the node gravities, the first one elsewhere)."""
+    if isinstance(x, dict):
+        return {key: _take(value, keep) for key, value in x.items()}
+    if isinstance(x, _Memory):
+        fields = {f: getattr(x, f)[keep] for f in _Memory.__dataclass_fields__ if f != "g_nodes"}
+        return _Memory(g_nodes=x.g_nodes[..., keep], **fields)
+    if isinstance(x, PegVehicle):
+        return PegVehicle(x.thrust_N[keep], x.exhaust_velocity_m_s[keep], x.mass_kg[keep],
+                          x.burn_time_s[keep])
+    return x[keep]
+
+
+def _put(full: Any, idx: np.ndarray, part: Any) -> None:
+    """Write the samples idx of a batch object in place (fresh arrays of this update only)."""
+    if isinstance(full, dict):
+        for key in full:
+            full[key][idx] = part[key]
+        return
+    for f in _Memory.__dataclass_fields__:
+        if f == "g_nodes":
+            full.g_nodes[..., idx] = part.g_nodes
+        else:
+            getattr(full, f)[idx] = getattr(part, f)
+
+
+def _accelerate(xs, gs, mem: _Memory, new: _Memory, scale, miss, cfg) -> _Memory:
+    """Anderson step on (v_go, r_bias / scale) once |v_miss| is below anderson_start_m_s.
+
+    The slowest mode of the PEG iteration (v_go and r_bias coupled through the turning losses)
+    contracts by about 0.93 a pass in a strongly lofted ascent; Anderson mixing of depth 2
+    removes it (the residual then falls by orders of magnitude in ten passes).
+    """
+    xs.append(np.concatenate([mem.v_go, mem.r_bias / scale[:, None]], axis=1))
+    gs.append(np.concatenate([new.v_go, new.r_bias / scale[:, None]], axis=1))
+    del xs[:-3], gs[:-3]
+    if cfg.anderson_depth == 0 or len(xs) < 2:
+        return new
+    x = np.where((miss <= cfg.anderson_start_m_s)[:, None],
+                 anderson_step(xs, gs, cfg.anderson_depth), gs[-1])
+    return replace(new, v_go=x[:, :3], r_bias=x[:, 3:] * scale[:, None])
+
+
+def _iterate(mem, r, v, t, vehicle, tgt, cfg, radius_free, previous, max_iter):
+    """Passes until each sample converges; later passes run on the unconverged samples only
+    (elementwise arithmetic, so a sample's result does not depend on the rest of the batch)."""
+    n = r.shape[0]
+    converged = np.zeros(n, bool)
+    iterations = np.zeros(n, int)
+    idx = np.arange(n)
+    sub = (mem, r, v, t, vehicle, tgt)
+    full_mem = full_out = None
+    xs, gs, scale = [], [], None
+    for _ in range(max_iter):
+        new_mem, new_out, miss = _pass(*sub, cfg, radius_free, previous is not None)
+        scale = np.maximum(new_out["t_go"], 1.0) if scale is None else scale
+        new_mem = _accelerate(xs, gs, sub[0], new_mem, scale, miss, cfg)
+        if full_mem is None:
+            full_mem, full_out = new_mem, new_out
+        else:
+            _put(full_mem, idx, new_mem)
+            _put(full_out, idx, new_out)
+        iterations[idx] += 1
+        done = miss <= cfg.tolerance_m_s + cfg.tolerance_rel * _norm(new_mem.v_go)
+        converged[idx[done]] = True
+        if done.all():
+            break
+        keep = np.flatnonzero(~done)
+        idx, scale = idx[keep], scale[keep]
+        xs, gs = [x[keep] for x in xs], [g[keep] for g in gs]
+        sub = (_take(new_mem, keep), *(_take(a, keep) for a in sub[1:]))
+    return full_mem, full_out, converged, iterations
+
+
+def peg_update(r_I: Any, v_I: Any, t_s: Any, vehicle: PegVehicle, target: PegTarget,
+               config: PegConfig | None = None, dt_s: float = 1.0,
+               previous: PegSolution | None = None) -> PegSolution:
+    """One guidance update for a batch: steering law, time to go, cutoff.
+
+    r_I, v_I (N, 3) [m, m/s] in I, t_s mission time (scalar or (N,)) [s]; vehicle: remaining
+    burns now; target; dt_s: time to the next update (cutoff is flagged when the time to go is
+    shorter); previous: the last solution (None for a cold start, which iterates up to
+    ``cold_start_iterations`` passes).
+    """
+    cfg = config or PegConfig()
+    if not (dt_s > 0):
+        raise ValueError("dt_s: must be > 0")
+    r, v, t, tgt = _check_state(r_I, v_I, t_s, vehicle, target, cfg)
+    radius_free = target.cutoff == "current_radius"
+    if previous is None:
+        mem, max_iter = _cold_start(r, v, vehicle, tgt, cfg), cfg.cold_start_iterations
+    else:
+        if previous.t_s.shape[0] != r.shape[0]:
+            raise ValueError("previous: batch size differs from r_I")
+        mem, max_iter = _carry(previous, r, v, t, vehicle, cfg), cfg.max_iterations
+    mem, out, converged, iterations = _iterate(mem, r, v, t, vehicle, tgt, cfg, radius_free,
+                                               previous, max_iter)
+    lam, lam_dot, t_ref = out["lam"], out["lam_dot"], out["t_ref"]
+    if previous is not None:
+        hold = out["frozen"]
+        lam = np.where(hold[:, None], previous.lambda_I, lam)
+        lam_dot = np.where(hold[:, None], previous.lambda_dot_I, lam_dot)
+        t_ref = np.where(hold, previous.t_ref_s, t_ref)
+    if not converged.all():
+        log.debug("PEG: %d of %d samples not converged", int((~converged).sum()), len(t))
+    t_go = out["t_go"]
+    v_go_norm = _norm(mem.v_go)
+    cutoff = (t_go <= dt_s) | (v_go_norm <= cfg.cutoff_v_go_m_s)
+    return PegSolution(
+        t_s=t.copy(), thrust_dir_I=steering_direction(lam, lam_dot, t_ref, t), lambda_I=lam,
+        lambda_dot_I=lam_dot, t_ref_s=t_ref, t_go_s=t_go, v_go_I=mem.v_go, converged=converged,
+        iterations=iterations, cutoff=cutoff, t_cutoff_s=t + t_go, r_cutoff_I=out["r_p"],
+        v_cutoff_I=out["v_p"], r_I=r, v_I=v, memory=mem)

@@ -1,0 +1,196 @@
+"""Flight software between compiled blocks: navigation and closed-loop guidance (PEG).
+
+Runs in Python at the guidance rate, for the whole batch (DESIGN.md: Python between blocks):
+- before a block, PEG (``engine.gnc.peg``) updates the steering law of the samples in a PEG
+  phase from the navigated state and writes it into their guidance vector g; a predicted
+  cutoff inside the next block ends the phase at that time ("guidance cutoff");
+- after a block, the navigator of each sample (``engine.gnc.navigation``) takes the IMU
+  increments of every control period of the block (the rotation vector between the period's
+  attitudes, and the velocity change less the trapezoidal gravity impulse, in mid-period body
+  axes), and its errors (navigated minus true) go into g, where the autopilot senses the
+  navigated attitude and the output channels report them.
+With ideal navigation and no PEG phase there is nothing to do.
+"""
+
+from __future__ import annotations
+
+import logging
+
+import numpy as np
+
+from engine.environment.gravity import gravity_accel_np
+from engine.gnc.autopilot import NAV_ATTITUDE, NAV_POSITION, NAV_VELOCITY
+from engine.spec import Scenario
+from engine.vehicle.model import N_KINEMATIC, VehicleModel
+from engine.vehicle.propulsion import G0
+
+from .phase_loop import BatchState
+from .prepare import Prepared6
+
+log = logging.getLogger(__name__)
+
+
+def _quat_mul(a, b):
+    w1, v1, w2, v2 = a[0], a[1:], b[0], b[1:]
+    return np.concatenate([[w1 * w2 - v1 @ v2], w1 * v2 + w2 * v1 + np.cross(v1, v2)])
+
+
+def _conj(q):
+    return np.array([q[0], -q[1], -q[2], -q[3]])
+
+
+def _rotvec(q):
+    """Rotation vector of a unit quaternion."""
+    q = q if q[0] >= 0 else -q
+    s = np.linalg.norm(q[1:])
+    return q[1:] * (2 * np.arctan2(s, q[0]) / s if s > 1e-12 else 2.0)
+
+
+def _dcm(q):
+    w, x, y, z = q
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+
+
+class Onboard:
+    """Guidance and navigation of one batch (state per sample; nothing global)."""
+
+    def __init__(self, scn: Scenario, prep: Prepared6, st: BatchState, seed: int = 0):
+        self.scn, self.prep, self.model = scn, prep, VehicleModel(scn)
+        self.lay = prep.sizes.lay
+        self.peg = {scn.mission.phases.index(ph): pg for pg in scn.gnc.guidance.phases
+                    for ph in scn.mission.phases if ph.name == pg.phase and pg.mode == "peg"}
+        self._solutions: dict[int, object] = {}
+        self._targets: dict[int, object] = {}
+        self._members: dict[int, np.ndarray] = {}
+        self.margins: dict[int, dict[str, np.ndarray]] = {}
+        self.navigators = self._navigators(st, seed)
+
+    @property
+    def active(self) -> bool:
+        return bool(self.peg) or self.navigators is not None
+
+    # ------------------------------------------------------------------ navigation
+    def _navigators(self, st: BatchState, seed: int):
+        from engine.gnc.navigation.navigator import create_navigator
+        from engine.gnc.navigation.strapdown import NavState
+
+        sensors = self.scn.gnc.sensors
+        if sensors.navigation.mode == "ideal":
+            return None
+        out = []
+        for s in range(st.a.shape[1]):
+            x = st.a[1:1 + self.lay.size, s]
+            true = NavState(x[0:3].copy(), x[3:6].copy(), x[self.lay.q].copy())
+            rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(s,)))
+            out.append(create_navigator(sensors, true, rng,
+                                        gravity_model=self.scn.environment.gravity.model))
+        return out
+
+    def _gravity(self, r):
+        pl = self.scn.environment.planet
+        return gravity_accel_np(r, pl.mu_m3_s2, pl.equatorial_radius_m, pl.j2, pl.j3, pl.j4,
+                                self.scn.environment.gravity.model)
+
+    def after_block(self, i: int, samples: np.ndarray, a_start: np.ndarray,
+                    a_cols: np.ndarray, periods: np.ndarray, st: BatchState) -> None:
+        """Feed each sample's navigator the periods [0, periods[j]) of its block."""
+        if self.navigators is None:
+            return
+        from engine.gnc.navigation.gnss import antenna_truth
+        from engine.gnc.navigation.rotations import attitude_error_I
+
+        lay = self.lay
+        for j, s in enumerate(samples):
+            nav = self.navigators[s]
+            prev = a_start[:, j]
+            for k in range(int(periods[j])):
+                cur = a_cols[:, j, k]
+                self._feed(nav, prev, cur, antenna_truth)
+                prev = cur
+            x = prev[1:1 + lay.size]
+            q_true = x[lay.q]
+            ins = nav.ins
+            st.g[NAV_POSITION, s] = ins.r_I - x[0:3]
+            st.g[NAV_VELOCITY, s] = ins.v_I - x[3:6]
+            st.g[NAV_ATTITUDE, s] = _dcm(q_true) @ attitude_error_I(ins.q_BI, q_true)
+
+    def _feed(self, nav, prev, cur, antenna_truth) -> None:
+        lay = self.lay
+        dt = cur[0] - prev[0]
+        if dt <= 0:
+            return
+        x0, x1 = prev[1:1 + lay.size], cur[1:1 + lay.size]
+        q0, q1 = x0[lay.q], x1[lay.q]
+        # q_BI: the body turns by C_B1B0; its rotation vector in body axes is the increment
+        dq = _quat_mul(q1, _conj(q0))
+        dtheta = -_rotvec(dq)
+        g = 0.5 * (self._gravity(x0[0:3]) + self._gravity(x1[0:3]))
+        dv_I = x1[3:6] - x0[3:6] - g * dt
+        q_mid = q0 + q1
+        dv_B = _dcm(q_mid / np.linalg.norm(q_mid)) @ dv_I
+        fix = None
+        if nav.gnss_due(cur[0]):
+            fix = antenna_truth(x1[0:3], x1[3:6], q1, x1[lay.omega], nav.antenna_lever_B(None))
+        nav.update(dtheta, dv_B, dt, fix)
+
+    # ------------------------------------------------------------------ guidance
+    def before_block(self, i: int, active: np.ndarray, st: BatchState) -> np.ndarray:
+        """Update PEG for the samples in phase i; their cutoff times (inf if none)."""
+        cut = np.full(active.size, np.inf)
+        pg = self.peg.get(i)
+        if pg is None:
+            return cut
+        from engine.gnc.peg import PegConfig, peg_update
+
+        members = self._members.setdefault(i, active.copy())
+        r, v, t, vehicle = self._peg_inputs(i, members, st)
+        tgt = self._target(i, pg, r, v)
+        pl = self.scn.environment.planet
+        cfg = PegConfig(mu_m3_s2=pl.mu_m3_s2, equatorial_radius_m=pl.equatorial_radius_m,
+                        j2=pl.j2)
+        dt = self.prep.rates.dt_ctrl * self.prep.rates.per_block(self.scn, i)
+        sol = peg_update(r, v, t, vehicle, tgt, cfg, dt, self._solutions.get(i))
+        self._solutions[i] = sol
+        where = {s: j for j, s in enumerate(members)}
+        for c, s in enumerate(active):
+            j = where[s]
+            st.g[0:3, s], st.g[3:6, s] = sol.lambda_I[j], sol.lambda_dot_I[j]
+            st.g[6, s], st.g[7, s] = sol.t_ref_s[j], 1.0
+            if sol.cutoff[j] and sol.converged[j]:
+                cut[c] = sol.t_cutoff_s[j]
+        return cut
+
+    def _target(self, i, pg, r, v):
+        if i not in self._targets:
+            from engine.gnc.peg_target import target_from_orbit
+
+            orbit = pg.target or self.scn.mission.target_orbit
+            pl = self.scn.environment.planet
+            self._targets[i] = target_from_orbit(
+                orbit.perigee_alt_m, orbit.apogee_alt_m, orbit.inclination_deg, pl.mu_m3_s2,
+                pl.equatorial_radius_m, r, v, orbit.raan_deg, pg.cutoff)
+        return self._targets[i]
+
+    def _peg_inputs(self, i: int, members: np.ndarray, st: BatchState):
+        """Navigated (or true) r, v; time; the burning stage as PEG sees it."""
+        from engine.gnc.peg_vehicle import PegStage, PegVehicle
+
+        lay, model, L = self.lay, self.model, self.model.layout
+        ph = model.phase(i)
+        x = st.a[1:1 + lay.n3, members]
+        r, v = x[0:3].T.copy(), x[3:6].T.copy()
+        if self.navigators is not None:
+            for j, s in enumerate(members):
+                r[j], v[j] = self.navigators[s].ins.r_I, self.navigators[s].ins.v_I
+        p = st.p[:, members]
+        mass = sum(p[L.e(k, "dry_mass_kg")] + np.maximum(x[N_KINEMATIC + k], 0)
+                   for k in ph.attached)
+        stages = []
+        for k in ph.burning:
+            thrust = p[L.e(k, "thrust_mult")] * p[L.ph("throttle")]
+            isp = p[L.e(k, "isp_vac_s")]
+            prop = np.maximum(x[N_KINEMATIC + k], 1e-6)
+            stages.append(PegStage(thrust, isp * G0, mass, prop * isp * G0 / thrust))
+        return r, v, st.a[0, members], PegVehicle.from_stages(stages[:1], n=len(members))

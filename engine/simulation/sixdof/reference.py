@@ -1,0 +1,47 @@
+"""Open-loop guidance tables from a 3-DoF reference trajectory (reference 000 §3.3).
+
+ASTOS flies the atmospheric ascent of a 6-DoF simulation on look-up tables exported from the
+3-DoF scenario. Here every powered phase whose attitude law is not already a table (vertical
+rise, pitch kick, gravity turn) gets a pitch and yaw table vs mission time, sampled from the
+3-DoF run of the same scenario every ``node_s`` seconds. A 3-DoF law can jump at a phase
+boundary (a gravity turn snaps the axis onto the air-relative velocity the instant the kick
+ends), which no vehicle that must rotate can fly; so each table starts from the attitude the
+previous phase ended with, and the jump is spread over the first node interval.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from engine.results import SimulationResult
+from engine.spec import Scenario, scenario_from_dict
+
+CONVERTED = ("vertical", "kick", "gravity_turn")
+
+
+def _phase_rows(res: SimulationResult, i: int) -> np.ndarray:
+    return np.nonzero(res.phase_index == i)[0]
+
+
+def steering_tables(scn: Scenario, res: SimulationResult, node_s: float = 4.0) -> Scenario:
+    """The scenario with its vertical, kick and gravity-turn phases flown as time tables."""
+    data = scn.model_dump(mode="json")
+    pitch, yaw, t = res.channel("pitch_deg"), res.channel("yaw_deg"), res.time_s
+    previous_end: tuple[float, float] | None = None
+    for i, ph in enumerate(scn.mission.phases):
+        rows = _phase_rows(res, i)
+        if not rows.size:
+            break
+        t0, t1 = float(t[rows[0]]), float(t[rows[-1]])
+        end = (float(pitch[rows[-1]]), float(yaw[rows[-1]]))
+        if ph.attitude.law in CONVERTED and ph.burning and t1 > t0:
+            nodes = np.unique(np.append(np.arange(t0, t1, node_s), t1))
+            p_tab = np.interp(nodes, t[rows], pitch[rows])
+            y_tab = np.unwrap(np.radians(np.interp(nodes, t[rows], yaw[rows])))
+            if previous_end is not None:
+                p_tab[0], y_tab[0] = previous_end[0], np.radians(previous_end[1])
+            data["mission"]["phases"][i]["attitude"] = {
+                "law": "table", "schedule": "time", "x": nodes.tolist(),
+                "pitch_deg": p_tab.tolist(), "yaw_deg": np.degrees(y_tab).tolist()}
+        previous_end = end
+    return scenario_from_dict(data)
