@@ -13,6 +13,7 @@ import math
 import casadi as ca
 
 from engine.dynamics.sixdof import SixDofEval
+from engine.gnc.autopilot import NAV_ATTITUDE, NAV_POSITION, NAV_VELOCITY
 from engine.dynamics.sixdof_layout import SixDofLayout
 from engine.spec import Scenario
 
@@ -42,6 +43,11 @@ _BASE: tuple[tuple[str, str, str], ...] = (
     ("x_cg_m", "m", "Centre-of-gravity station from the nose"),
     ("ixx_kg_m2", "kg*m^2", "Roll inertia"),
     ("iyy_kg_m2", "kg*m^2", "Pitch and yaw inertia"),
+    ("nav_err_pos_m", "m", "Navigation position error |navigated - true| (0: ideal navigation)"),
+    ("nav_err_vel_m_s", "m/s", "Navigation velocity error |navigated - true|"),
+    ("nav_err_att_x_deg", "deg", "Navigation attitude error about body x (navigated - true)"),
+    ("nav_err_att_y_deg", "deg", "Navigation attitude error about body y"),
+    ("nav_err_att_z_deg", "deg", "Navigation attitude error about body z"),
 )
 
 
@@ -67,7 +73,7 @@ def attitude_angles(c_bi, c_ai):
     return pitch, yaw, roll
 
 
-def extra_values(ev: SixDofEval, lay: SixDofLayout, x, u, phi, c_ai):
+def extra_values(ev: SixDofEval, lay: SixDofLayout, x, u, phi, c_ai, g):
     pitch, yaw, roll = attitude_angles(ev.c_bi, c_ai)
     w = x[lay.omega]
     va = ev.v_air_B
@@ -79,6 +85,8 @@ def extra_values(ev: SixDofEval, lay: SixDofLayout, x, u, phi, c_ai):
     values += [ev.deflection_rate[k] * RAD for k in range(3)]
     values += [phi[1] * RAD, phi[2] * RAD, phi[0] * RAD]
     values += [ev.x_cg, ev.inertia[0], ev.inertia[1]]
+    values += [ca.norm_2(g[NAV_POSITION]), ca.norm_2(g[NAV_VELOCITY])]
+    values += [g[NAV_ATTITUDE][k] * RAD for k in range(3)]
     for s in range(lay.n_slosh):
         st = x[lay.slosh(s)]
         values += [ca.sqrt(st[0] ** 2 + st[1] ** 2), ev.slosh_hz[s]]

@@ -194,7 +194,7 @@ def outputs_function(scn: Scenario, model: VehicleModel, i: int) -> ca.Function:
     pitch, yaw = angles_from_axis(c_il, ev.c_bi[0, :].T)
     base = channels_function(scn, model, i, True)(t, x[0:lay.n3], ca.vertcat(pitch, yaw), p)
     c_ai = launch_attitude_frame(c_il, p[model.layout.g("launch_azimuth_rad")])
-    values = ca.vertcat(base, *extra_values(ev, lay, x, u, phi, c_ai))
+    values = ca.vertcat(base, *extra_values(ev, lay, x, u, phi, c_ai, g))
     return ca.Function(f"out6_{i}", [t, x, z, g, p], [ca.cse(values)],
                        ["t", "x", "z", "g", "p"], ["y"])
 

@@ -18,7 +18,6 @@ import logging
 
 import numpy as np
 
-from engine.environment.gravity import gravity_accel_np
 from engine.gnc.autopilot import NAV_ATTITUDE, NAV_POSITION, NAV_VELOCITY
 from engine.spec import Scenario
 from engine.vehicle.model import N_KINEMATIC, VehicleModel
@@ -65,6 +64,7 @@ class Onboard:
         self._targets: dict[int, object] = {}
         self._members: dict[int, np.ndarray] = {}
         self.margins: dict[int, dict[str, np.ndarray]] = {}
+        self._g_fn = None
         self.navigators = self._navigators(st, seed)
 
     @property
@@ -84,14 +84,17 @@ class Onboard:
             x = st.a[1:1 + self.lay.size, s]
             true = NavState(x[0:3].copy(), x[3:6].copy(), x[self.lay.q].copy())
             rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(s,)))
-            out.append(create_navigator(sensors, true, rng,
+            out.append(create_navigator(sensors, true, rng, planet=self.scn.environment.planet,
                                         gravity_model=self.scn.environment.gravity.model))
         return out
 
     def _gravity(self, r):
-        pl = self.scn.environment.planet
-        return gravity_accel_np(r, pl.mu_m3_s2, pl.equatorial_radius_m, pl.j2, pl.j3, pl.j4,
-                                self.scn.environment.gravity.model)
+        if self._g_fn is None:
+            from engine.gnc.navigation.strapdown import gravity_function
+
+            env = self.scn.environment
+            self._g_fn = gravity_function(env.planet, env.gravity.model)
+        return self._g_fn(r)
 
     def after_block(self, i: int, samples: np.ndarray, a_start: np.ndarray,
                     a_cols: np.ndarray, periods: np.ndarray, st: BatchState) -> None:

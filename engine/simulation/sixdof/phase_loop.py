@@ -105,6 +105,11 @@ class PhaseRunner:
                 self._record_block(st, active[j:j + 1], a_all[:, j:j + 1, :k])
                 self._finish(st, active[j], a0[:, j], a_all[:, j], y_all[:, j], k, armed[:, j],
                              cutoff[j], bool(total[j, k] >= 0), guided[j, k])
+                if onboard is not None:  # the partial period up to the event
+                    prev = a0[:, j] if k == 0 else a_all[:, j, k - 1]
+                    s = active[j]
+                    onboard.after_block(self.i, active[j:j + 1], prev[:, None],
+                                        st.a[:, s][:, None, None], np.array([1]), st)
                 keep[j] = False
             self._peaks(st, active, y_all, fired)
             cont = np.nonzero(keep)[0]
