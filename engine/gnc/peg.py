@@ -35,17 +35,20 @@ from typing import Any
 
 import numpy as np
 
-from engine.gnc.peg_anderson import anderson_step
-from engine.gnc.peg_predict import gravity_point_j2, make_grid, steering
-from engine.gnc.peg_target import PegTarget, desired_state
+from engine.gnc.peg_pass import Memory, iterate, norm3
+from engine.gnc.peg_predict import gravity_point_j2
+from engine.gnc.peg_target import PegTarget, desired_state, target_from_orbit
 from engine.gnc.peg_vehicle import (
     GuidanceMargin,
+    PegStage,
     PegVehicle,
     guidance_margin,
     stage_burn_times,
-    thrust_moments,
 )
 from engine.spec.environment import WGS84_J2, WGS84_MU, WGS84_RE
+
+__all__ = ["GuidanceMargin", "PegConfig", "PegSolution", "PegStage", "PegTarget", "PegVehicle",
+           "guidance_margin", "peg_update", "steering_direction", "target_from_orbit"]
 
 log = logging.getLogger(__name__)
 
@@ -55,8 +58,10 @@ class PegConfig:
     """Planet and numerical settings of the guidance.
 
     gravity: optional callable (M, 3) -> (M, 3) [m/s^2] replacing the central + J2 predictor
-    (e.g. uniform gravity for flat-Earth studies). nodes: Gauss nodes per stage of the
-    predictor's quadrature. tolerance_m_s, tolerance_rel: converged when
+    (e.g. uniform gravity for flat-Earth studies). nodes, segments: the predictor's composite
+    Gauss quadrature, ``segments`` pieces of ``nodes`` nodes per stage (6 x 2 is accurate to
+    about 0.1 km and 1 m/s at ignition of a strongly turning 370 s burn, better when the
+    turning is moderate; 6 x 1 is the fast choice). tolerance_m_s, tolerance_rel: converged when
     |v_miss| <= tolerance_m_s + tolerance_rel |v_go|. freeze_time_s: steering held below
     this time to go. cutoff_v_go_m_s: cutoff also flagged when |v_go| falls below it.
     anderson_depth (0 to disable), anderson_start_m_s: acceleration of the passes once the
@@ -93,8 +98,9 @@ class PegConfig:
             raise ValueError("config.tolerance_rel: must be >= 0")
         if not (0 <= self.anderson_depth <= 5):
             raise ValueError("config.anderson_depth: must be in [0, 5]")
-        if not (self.freeze_time_s >= 0 and self.cutoff_v_go_m_s >= 0):
-            raise ValueError("config.freeze_time_s: freeze_time_s and cutoff_v_go_m_s must be >= 0")
+        for name in ("freeze_time_s", "cutoff_v_go_m_s", "anderson_start_m_s"):
+            if not (getattr(self, name) >= 0):
+                raise ValueError(f"config.{name}: must be >= 0")
 
     def accel(self, r: np.ndarray) -> np.ndarray:
         """Predictor gravity [m/s^2] at r (3, ...) [m], components first."""
@@ -106,17 +112,6 @@ class PegConfig:
     def accel_rows(self, r: np.ndarray) -> np.ndarray:
         """Predictor gravity (N, 3) at r (N, 3)."""
         return self.accel(r.T).T
-
-
-@dataclass(frozen=True)
-class _Memory:
-    """What a pass carries to the next (all (N, ...) arrays)."""
-
-    v_go: np.ndarray  # velocity to be gained by thrust (N, 3) [m/s]
-    r_bias: np.ndarray  # r_go - r_thrust (N, 3) [m]
-    g_nodes: np.ndarray  # gravity at the path nodes (3, q, S * segments, N) [m/s^2]
-    r_d: np.ndarray  # desired cutoff position (N, 3) [m]
-    i_z: np.ndarray  # downrange unit vector at cutoff (N, 3)
 
 
 @dataclass(frozen=True)
@@ -144,11 +139,21 @@ class PegSolution:
     v_cutoff_I: np.ndarray
     r_I: np.ndarray = field(repr=False)
     v_I: np.ndarray = field(repr=False)
-    memory: _Memory = field(repr=False)
+    memory: Memory = field(repr=False)
 
     def direction(self, t_s: Any) -> np.ndarray:
         """Steering command (N, 3) at time t_s (scalar or (N,)): unit(lambda + lambda_dot dt)."""
         return steering_direction(self.lambda_I, self.lambda_dot_I, self.t_ref_s, t_s)
+
+    def direction_rate(self, t_s: Any) -> np.ndarray:
+        """Time derivative of ``direction`` (N, 3) [1/s]: (I - u u^T) lambda_dot / |w|,
+        w = lambda + lambda_dot (t - t_ref), u = w / |w| (feed-forward for attitude control)."""
+        dt = np.asarray(t_s, float) - self.t_ref_s
+        w = self.lambda_I + self.lambda_dot_I * dt[:, None]
+        size = norm3(w)
+        u = w / size[:, None]
+        along = np.einsum("ij,ij->i", u, self.lambda_dot_I)
+        return (self.lambda_dot_I - along[:, None] * u) / size[:, None]
 
     def margin(self, vehicle: PegVehicle) -> GuidanceMargin:
         """Guidance margin at the predicted cutoff for the vehicle of this update."""
@@ -173,20 +178,7 @@ def steering_direction(lam: np.ndarray, lam_dot: np.ndarray, t_ref: np.ndarray,
     """unit(lam + lam_dot (t - t_ref)) for (N, 3) lam, lam_dot and (N,) t_ref [s]."""
     dt = np.asarray(t_s, float) - t_ref
     u = lam + lam_dot * dt[:, None]
-    return u / _norm(u)[:, None]
-
-
-def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Row-wise dot product of (N, 3) arrays."""
-    return np.einsum("ij,ij->i", a, b)
-
-
-def _norm(a: np.ndarray) -> np.ndarray:
-    return np.sqrt(_dot(a, a))
-
-
-def _unit(x: np.ndarray) -> np.ndarray:
-    return x / _norm(x)[:, None]
+    return u / norm3(u)[:, None]
 
 
 def _check_state(r_I: Any, v_I: Any, t_s: Any, vehicle: PegVehicle, target: PegTarget,
@@ -198,8 +190,9 @@ def _check_state(r_I: Any, v_I: Any, t_s: Any, vehicle: PegVehicle, target: PegT
     n = r.shape[0]
     if v.shape != r.shape:
         raise ValueError(f"v_I: must have shape {r.shape} like r_I, got {v.shape}")
-    if not (np.all(np.isfinite(r)) and np.all(np.isfinite(v))):
-        raise ValueError("r_I: r_I and v_I must be finite")
+    for name, arr in (("r_I", r), ("v_I", v)):
+        if not np.all(np.isfinite(arr)):
+            raise ValueError(f"{name}: must be finite")
     t = np.broadcast_to(np.asarray(t_s, float), (n,))
     if not np.all(np.isfinite(t)):
         raise ValueError("t_s: must be finite")
@@ -216,7 +209,7 @@ def _check_state(r_I: Any, v_I: Any, t_s: Any, vehicle: PegVehicle, target: PegT
     return r, v, t, tgt
 
 
-def _cold_start(r, v, vehicle, tgt, cfg) -> _Memory:
+def _cold_start(r, v, vehicle, tgt, cfg) -> Memory:
     """First guess: cutoff above the current position, gravity frozen at its current value."""
     g0 = cfg.accel_rows(r)
     r_d, v_d, _, i_z = desired_state(tgt, r, v, cfg.mu_m3_s2)
@@ -226,10 +219,10 @@ def _cold_start(r, v, vehicle, tgt, cfg) -> _Memory:
         v_go = v_d - v - g0 * t_go[:, None]
     shape = (3, cfg.nodes, vehicle.thrust_N.shape[1] * cfg.segments, r.shape[0])
     g_nodes = np.broadcast_to(g0.T[:, None, None, :], shape).copy()
-    return _Memory(v_go, np.zeros_like(r), g_nodes, r_d, i_z)
+    return Memory(v_go, np.zeros_like(r), g_nodes, r_d, i_z)
 
 
-def _carry(prev: PegSolution, r, v, t, vehicle, cfg) -> _Memory:
+def _carry(prev: PegSolution, r, v, t, vehicle, cfg) -> Memory:
     """Warm start: remove the thrust velocity gained since the previous update from v_go.
 
     The node gravities restart from the current gravity if the number of stages changed.
@@ -242,136 +235,6 @@ def _carry(prev: PegSolution, r, v, t, vehicle, cfg) -> _Memory:
     if mem.g_nodes.shape != shape:
         mem = replace(mem, g_nodes=np.broadcast_to(g_now.T[:, None, None, :], shape).copy())
     return mem
-
-
-def _free_components(r_go, lam, s_int, i_z, n_hat, radius_free: bool) -> np.ndarray:
-    """Set the unconstrained components of r_go so that lam . r_go = S (UPFG)."""
-    if not radius_free:
-        lam_z = _dot(lam, i_z)
-        lam_z = np.where(np.abs(lam_z) < 0.05, np.copysign(0.05, lam_z), lam_z)
-        r_xy = r_go - _dot(i_z, r_go)[:, None] * i_z
-        return r_xy + ((s_int - _dot(lam, r_xy)) / lam_z)[:, None] * i_z
-    r_n, lam_n = _dot(r_go, n_hat), _dot(lam, n_hat)
-    c = (s_int - r_n * lam_n) / np.maximum(1.0 - lam_n * lam_n, 1e-6)
-    return c[:, None] * (lam - lam_n[:, None] * n_hat) + r_n[:, None] * n_hat
-
-
-def _steer(mem, r, v, t_go, integrals, r_grav, tgt, radius_free) -> tuple[np.ndarray, ...]:
-    """lambda, lambda_dot and r_go of step 3 of the module docstring."""
-    big_l, big_j, s_int, q_int = integrals
-    lam = _unit(mem.v_go)
-    r_go = mem.r_d - (r + v * t_go[:, None] + r_grav) + mem.r_bias
-    r_go = _free_components(r_go, lam, s_int, mem.i_z, tgt["normal_I"], radius_free)
-    denom = q_int - s_int * big_j / big_l
-    ok = np.abs(denom) > 1e-12 * np.maximum(np.abs(q_int), 1e-300)
-    lam_dot = (r_go - s_int[:, None] * lam) / np.where(ok, denom, 1.0)[:, None]
-    lam_dot = np.where(ok[:, None], lam_dot - _dot(lam_dot, lam)[:, None] * lam, 0.0)
-    return lam, lam_dot, r_go
-
-
-def _pass(mem: _Memory, r, v, t, vehicle, tgt, cfg, radius_free, frozen_ok) -> tuple:
-    """One PEG pass (module docstring): new memory, outputs and |v_miss| per sample."""
-    burn = stage_burn_times(vehicle, _norm(mem.v_go))
-    t_go = burn.sum(axis=1)
-    big_l, big_j, big_h = (m[:, 0] for m in thrust_moments(vehicle, burn, t_go[:, None]))
-    s_int, q_int = t_go * big_l - big_j, t_go * big_j - big_h
-    grid = make_grid(vehicle.exhaust_velocity_m_s, vehicle.tau_s, burn, cfg.nodes, cfg.segments)
-    dt_dnu = grid.dt_dnu
-    lever = t_go - grid.s  # T - t: int_0^T (T - t) f dt
-    g_old = mem.g_nodes * dt_dnu
-    lam, lam_dot, r_go = _steer(mem, r, v, t_go, (big_l, big_j, s_int, q_int),
-                                grid.total(g_old * lever), tgt, radius_free)
-    frozen = frozen_ok & (t_go < cfg.freeze_time_s)
-    t_lam = big_j / big_l
-    u = steering(grid, lam, np.where(frozen[:, None], 0.0, lam_dot), t_lam)
-    v_thrust, r_thrust = grid.total(u), grid.total(u * lever)
-    r_bias = np.where(frozen[:, None], mem.r_bias, r_go - r_thrust)
-    displacement = grid.cumulative(grid.cumulative(u + g_old) * dt_dnu)
-    g_nodes = cfg.accel(r.T[:, None, None, :] + v.T[:, None, None, :] * grid.s + displacement)
-    g_new = g_nodes * dt_dnu
-    r_p = r + v * t_go[:, None] + grid.total(g_new * lever) + r_thrust
-    v_p = v + grid.total(g_new) + v_thrust
-    r_d, v_d, _, i_z = desired_state(tgt, r_p, v_p, cfg.mu_m3_s2)
-    v_miss = v_d - v_p
-    new = _Memory(mem.v_go + v_miss, r_bias, g_nodes, r_d, i_z)
-    out = {"lam": lam, "lam_dot": lam_dot, "t_ref": t + t_lam, "t_go": t_go,
-           "r_p": r_p, "v_p": v_p, "frozen": frozen}
-    return new, out, _norm(v_miss)
-
-
-def _take(x: Any, keep: np.ndarray) -> Any:
-    """The samples ``keep`` (index or mask) of a batch object (the batch axis is the last one
-    of the node gravities, the first one elsewhere)."""
-    if isinstance(x, dict):
-        return {key: _take(value, keep) for key, value in x.items()}
-    if isinstance(x, _Memory):
-        fields = {f: getattr(x, f)[keep] for f in _Memory.__dataclass_fields__ if f != "g_nodes"}
-        return _Memory(g_nodes=x.g_nodes[..., keep], **fields)
-    if isinstance(x, PegVehicle):
-        return PegVehicle(x.thrust_N[keep], x.exhaust_velocity_m_s[keep], x.mass_kg[keep],
-                          x.burn_time_s[keep])
-    return x[keep]
-
-
-def _put(full: Any, idx: np.ndarray, part: Any) -> None:
-    """Write the samples idx of a batch object in place (fresh arrays of this update only)."""
-    if isinstance(full, dict):
-        for key in full:
-            full[key][idx] = part[key]
-        return
-    for f in _Memory.__dataclass_fields__:
-        if f == "g_nodes":
-            full.g_nodes[..., idx] = part.g_nodes
-        else:
-            getattr(full, f)[idx] = getattr(part, f)
-
-
-def _accelerate(xs, gs, mem: _Memory, new: _Memory, scale, miss, cfg) -> _Memory:
-    """Anderson step on (v_go, r_bias / scale) once |v_miss| is below anderson_start_m_s.
-
-    The slowest mode of the PEG iteration (v_go and r_bias coupled through the turning losses)
-    contracts by about 0.93 a pass in a strongly lofted ascent; Anderson mixing of depth 2
-    removes it (the residual then falls by orders of magnitude in ten passes).
-    """
-    xs.append(np.concatenate([mem.v_go, mem.r_bias / scale[:, None]], axis=1))
-    gs.append(np.concatenate([new.v_go, new.r_bias / scale[:, None]], axis=1))
-    del xs[:-3], gs[:-3]
-    if cfg.anderson_depth == 0 or len(xs) < 2:
-        return new
-    x = np.where((miss <= cfg.anderson_start_m_s)[:, None],
-                 anderson_step(xs, gs, cfg.anderson_depth), gs[-1])
-    return replace(new, v_go=x[:, :3], r_bias=x[:, 3:] * scale[:, None])
-
-
-def _iterate(mem, r, v, t, vehicle, tgt, cfg, radius_free, previous, max_iter):
-    """Passes until each sample converges; later passes run on the unconverged samples only
-    (elementwise arithmetic, so a sample's result does not depend on the rest of the batch)."""
-    n = r.shape[0]
-    converged = np.zeros(n, bool)
-    iterations = np.zeros(n, int)
-    idx = np.arange(n)
-    sub = (mem, r, v, t, vehicle, tgt)
-    full_mem = full_out = None
-    xs, gs, scale = [], [], None
-    for _ in range(max_iter):
-        new_mem, new_out, miss = _pass(*sub, cfg, radius_free, previous is not None)
-        scale = np.maximum(new_out["t_go"], 1.0) if scale is None else scale
-        new_mem = _accelerate(xs, gs, sub[0], new_mem, scale, miss, cfg)
-        if full_mem is None:
-            full_mem, full_out = new_mem, new_out
-        else:
-            _put(full_mem, idx, new_mem)
-            _put(full_out, idx, new_out)
-        iterations[idx] += 1
-        done = miss <= cfg.tolerance_m_s + cfg.tolerance_rel * _norm(new_mem.v_go)
-        converged[idx[done]] = True
-        if done.all():
-            break
-        keep = np.flatnonzero(~done)
-        idx, scale = idx[keep], scale[keep]
-        xs, gs = [x[keep] for x in xs], [g[keep] for g in gs]
-        sub = (_take(new_mem, keep), *(_take(a, keep) for a in sub[1:]))
-    return full_mem, full_out, converged, iterations
 
 
 def peg_update(r_I: Any, v_I: Any, t_s: Any, vehicle: PegVehicle, target: PegTarget,
@@ -395,7 +258,7 @@ def peg_update(r_I: Any, v_I: Any, t_s: Any, vehicle: PegVehicle, target: PegTar
         if previous.t_s.shape[0] != r.shape[0]:
             raise ValueError("previous: batch size differs from r_I")
         mem, max_iter = _carry(previous, r, v, t, vehicle, cfg), cfg.max_iterations
-    mem, out, converged, iterations = _iterate(mem, r, v, t, vehicle, tgt, cfg, radius_free,
+    mem, out, converged, iterations = iterate(mem, r, v, t, vehicle, tgt, cfg, radius_free,
                                                previous, max_iter)
     lam, lam_dot, t_ref = out["lam"], out["lam_dot"], out["t_ref"]
     if previous is not None:
@@ -406,7 +269,7 @@ def peg_update(r_I: Any, v_I: Any, t_s: Any, vehicle: PegVehicle, target: PegTar
     if not converged.all():
         log.debug("PEG: %d of %d samples not converged", int((~converged).sum()), len(t))
     t_go = out["t_go"]
-    v_go_norm = _norm(mem.v_go)
+    v_go_norm = norm3(mem.v_go)
     cutoff = (t_go <= dt_s) | (v_go_norm <= cfg.cutoff_v_go_m_s)
     return PegSolution(
         t_s=t.copy(), thrust_dir_I=steering_direction(lam, lam_dot, t_ref, t), lambda_I=lam,

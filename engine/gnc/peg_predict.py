@@ -7,11 +7,13 @@ u(t) = unit(lambda + lambda_dot (t - t_lambda)) and the gravity g(r(t)):
     v_grav   = int_0^T g dt,     r_grav   = int_0^T (T - t) g dt.
 
 UPFG (Jaggers, AIAA 77-1051, 1977) expands the normalisation of u to second order in the
-turning angle; we integrate it exactly instead, by Gauss-Legendre quadrature in the ideal
-velocity nu = -ve ln(1 - t / tau) of each stage (a dt = d nu), in which every integrand is an
-entire function of nu (no 1/(tau - t) growth near burnout), so q nodes per stage are accurate
-to about 1e-9 for the turning of an ascent. The double integrals use the spectral cumulative
-integration matrix of the same nodes (Lagrange interpolant), stage after stage.
+turning angle; in a lofted ascent (a 370 s burn turning 130 deg) that made the iteration
+diverge, lambda_dot growing without bound. We integrate u instead, by composite
+Gauss-Legendre quadrature in the ideal velocity nu = -ve ln(1 - t / tau) of each stage
+(a dt = d nu), in which the thrust-acceleration growth near burnout disappears and only the
+turning of u limits the accuracy (same case, cutoff state against an RK4 flight of the law:
+6 nodes 9 km / 65 m/s, 6 x 2 nodes 0.1 km / 0.8 m/s, 6 x 3 nodes 1.5 m, 8 x 4 nodes 6 mm). The double integrals use the spectral cumulative integration
+matrix of the same nodes (Lagrange interpolant), piece after piece.
 
 Gravity (our choice of predictor): a central body plus J2 (``gravity_point_j2``) or any
 callable, evaluated at the same nodes on the predicted path
