@@ -2,8 +2,13 @@
 
 Target (issue 7): 100 points of the analytic model <= 0.5 s. Prints the median over a few
 repeats for the rigid model of equations (1)-(9), for every effect of Table 1 on both axes,
-and the cost of the control analysis (closed-loop poles + margins) per point. The Jacobian
-linearization of the nonlinear model is measured separately once it exists.
+and the cost of the control analysis (closed-loop poles + margins) per point.
+
+The nonlinear part (``jacobian_figures``, on 40 s of the two-stage example in 6-DoF):
+100 Jacobian linearizations (target <= 2 s; CasADi ``df/dx, df/du`` of the 6-DoF rhs plus
+the projection onto the analytic coordinates) with the ratio against 100 analytic models of
+the same points in the same process, and the whole ``linearize`` pipeline (6-DoF flight,
+points, models, margins, verification) split by stage.
 """
 
 from __future__ import annotations
@@ -84,5 +89,48 @@ def main() -> None:
               "delay_margin_s"]].iloc[::20].to_string(index=False))
 
 
+def jacobian_figures() -> None:
+    import json
+    from pathlib import Path
+
+    from engine.linearization.from_trajectory import PointBuilder, effects_for
+    from engine.linearization.jacobian import JacobianLinearizer
+    from engine.linearization.pipeline import linearize
+    from engine.linearization.trajectory import fly
+    from engine.spec import scenario_from_dict
+
+    data = json.loads((Path(__file__).resolve().parents[1] / "examples"
+                       / "small_launcher_2stage.json").read_text())
+    data["mission"]["max_duration_s"] = 40.0
+    data["simulation"] = {"compiled": False}
+    scn = scenario_from_dict(data)
+    t0 = time.perf_counter()
+    traj = fly(scn)
+    t_fly = time.perf_counter() - t0
+    ks = np.linspace(20, len(traj.time_s) - 1, 100).astype(int)
+    pb, jl, eff = PointBuilder(traj), JacobianLinearizer(traj), effects_for(scn)
+    t0 = time.perf_counter()
+    pts = [pb.point(int(k)) for k in ks]
+    t_points = time.perf_counter() - t0
+    from engine.linearization import build_linear_model
+
+    analytic = median_time(lambda: [build_linear_model(p, eff, ("pitch", "yaw")) for p in pts], 3)
+    models = [build_linear_model(p, eff, ("pitch", "yaw")) for p in pts]
+    jl.function(int(traj.phase[ks[0]]))  # build the CasADi Jacobian once
+    jac = median_time(lambda: [jl.model(int(k), m, [s.mass_kg for s in p.slosh], p.mass_kg)
+                               for k, m, p in zip(ks, models, pts, strict=True)], 3)
+    print(f"6-DoF flight, 40 s interpreted:                     {t_fly * 1e3:7.1f} ms")
+    print(f"100 PlantPoints from the trajectory:               {t_points * 1e3:7.1f} ms")
+    print(f"100 analytic models (all 6-DoF effects, both axes): {analytic * 1e3:7.1f} ms")
+    print(f"100 Jacobian models (same points and signals):      {jac * 1e3:7.1f} ms   "
+          f"(target <= 2000 ms; ratio to analytic {jac / analytic:.1f}x)")
+    t0 = time.perf_counter()
+    res = linearize(scn, trajectory=traj)
+    t_pipe = time.perf_counter() - t0
+    print(f"linearize pipeline on the recorded flight ({len(res.analytic)} points, margins, "
+          f"frozen-point and LTV checks): {t_pipe * 1e3:7.1f} ms")
+
+
 if __name__ == "__main__":
     main()
+    jacobian_figures()

@@ -13,6 +13,8 @@ _LAZY = {
     "Simulator6": ("engine.simulation.sixdof.run", "Simulator6"),
     "optimize": ("engine.optimization.run", "optimize"),
     "compute_loads": ("engine.loads.run", "compute_loads"),
+    "linearize": ("engine.linearization.pipeline", "linearize"),
+    "LinearizationResult": ("engine.linearization.pipeline", "LinearizationResult"),
     "LoadsResult": ("engine.loads.result", "LoadsResult"),
     "SimulationResult": ("engine.results", "SimulationResult"),
     "load_scenario": ("engine.spec", "load_scenario"),

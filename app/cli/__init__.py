@@ -292,6 +292,9 @@ def build_parser() -> argparse.ArgumentParser:
     from app.cli.optimize import add_optimize_command
 
     add_optimize_command(sub)
+    from app.cli.linearize import add_linearize_command
+
+    add_linearize_command(sub)
     return ap
 
 

@@ -1,5 +1,6 @@
 """Pure Plotly figure builders shared by the web dashboards and the HTML report."""
 
+from app.figures.linearization import linearization_figures
 from app.figures.loads import loads_figures
 from app.figures.trajectory import (
     altitude_velocity_vs_time,
@@ -15,6 +16,7 @@ from app.figures.trajectory import (
 )
 
 __all__ = [
+    "linearization_figures",
     "loads_figures",
     "altitude_velocity_vs_time",
     "altitude_vs_downrange",

@@ -14,6 +14,7 @@ from typing import Any
 
 import numpy as np
 
+from app.figures.linearization import linearization_figures
 from app.figures.loads import loads_figures
 from app.figures.trajectory import dashboard_figures
 
@@ -30,6 +31,9 @@ FIGURE_CHANNELS = (
 # ``loads_figures(table, envelopes, summary)`` from loads.parquet, envelopes.parquet and
 # summary.json); every result with a trajectory also gets the time figures below.
 RESULT_FIGURES = {"loads": loads_figures}
+# Dashboards built from a result's summary.json alone (linearize: margins vs time, pole map,
+# Bode/Nichols at the middle point, frozen-point error vs dt).
+SUMMARY_FIGURES = {"linearize": linearization_figures}
 
 
 def _floats(values: Any) -> np.ndarray:

@@ -35,6 +35,18 @@ class LoadsOptions(BaseModel):
     dof: Literal[3] = 3
 
 
+class LinearizeOptions(BaseModel):
+    """Linearization along the 6-DoF closed-loop trajectory (points every ``step_s``, or at
+    ``times_s``), with margins and the frozen-point and LTV verification."""
+
+    model_config = ConfigDict(extra="forbid")
+    step_s: float = Field(default=5.0, gt=0, le=1000)
+    times_s: list[float] | None = Field(default=None, max_length=1000)
+    events: bool = False
+    verify: bool = True
+    dof: Literal[6] = 6
+
+
 @dataclass(frozen=True)
 class JobType:
     name: str
@@ -49,6 +61,9 @@ _TYPES: tuple[JobType, ...] = (
             "ascent optimization (IPOPT), then the optimal program re-simulated"),
     JobType("montecarlo", MonteCarloOptions,
             "Monte Carlo campaign (3-DoF, or 6-DoF batched), fanned out in chunks over the workers"),
+    JobType("linearize", LinearizeOptions,
+            "linear models (analytic and Jacobian) along the 6-DoF trajectory, stability "
+            "margins with the autopilot, frozen-point and LTV verification"),
     JobType("loads", LoadsOptions,
             "ascent structural loads (station N, V, M, gusts, combination, load indicators) "
             "on the 3-DoF trajectory"),

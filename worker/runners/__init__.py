@@ -29,6 +29,10 @@ def runner_for(job_type: str) -> Runner:
         from worker.runners.optimize import run
 
         return run
+    if job_type == "linearize":
+        from worker.runners.linearize import run
+
+        return run
     if job_type == "loads":
         from worker.runners.loads import run
 
