@@ -42,6 +42,8 @@ class Membership(SQLModel, table=True):
     user_id: int = Field(foreign_key="users.id", index=True)
     team_id: int = Field(foreign_key="teams.id", index=True)
     role: str = Field(default=Role.viewer.value, max_length=20)
+    # None for memberships made before migration 0003 (the date was not recorded then)
+    created_at: datetime | None = Field(default_factory=utcnow)
 
 
 class ApiKey(SQLModel, table=True):

@@ -8,6 +8,7 @@ import { diffPage } from "./pages/diff.js";
 import { jobList, jobPage } from "./pages/jobs.js";
 import { resultPage } from "./pages/results.js";
 import { comparePage } from "./pages/compare.js";
+import { teamPage } from "./pages/team.js";
 
 const ROUTES = [
   [/^\/scenarios$/, scenarioList],
@@ -18,6 +19,7 @@ const ROUTES = [
   [/^\/jobs\/(\d+)$/, jobPage],
   [/^\/results\/(\d+)$/, resultPage],
   [/^\/compare$/, comparePage],
+  [/^\/team$/, teamPage],
 ];
 
 function parseHash() {
@@ -59,7 +61,8 @@ function renderChrome(ctx, rerender) {
   const here = parseHash().path;
   const link = (href, text) => h("a", { href: `#${href}`,
     class: here.startsWith(href) ? "active" : "" }, text);
-  clear(nav, link("/scenarios", "Scenarios"), link("/jobs", "Jobs"), link("/compare", "Compare"));
+  clear(nav, link("/scenarios", "Scenarios"), link("/jobs", "Jobs"), link("/compare", "Compare"),
+    link("/team", "Team"));
   const select = h("select", { id: "team-switcher", "aria-label": "Team",
     onchange: (e) => {
       setTeam(e.target.value);
@@ -91,6 +94,7 @@ async function loadSession(ctx) {
 function start() {
   const root = document.getElementById("page");
   const ctx = { me: undefined, team: null, canEdit: false, navigate };
+  ctx.reload = () => render(true);  // after a change to the caller's own memberships
   let cleanup = null;
   let generation = 0;
 

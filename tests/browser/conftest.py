@@ -88,6 +88,14 @@ def editor(db_engine_ui):
 
 
 @pytest.fixture(scope="module")
+def admin(db_engine_ui):
+    """The admin of a team of their own (no other member)."""
+    from support.accounts import make_member
+
+    return make_member(db_engine_ui, "admin")
+
+
+@pytest.fixture(scope="module")
 def viewer(db_engine_ui, editor):
     from support.accounts import make_member
 

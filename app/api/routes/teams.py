@@ -37,7 +37,8 @@ def _own_team(c, team_id: int) -> None:
 def _members(db, team_id: int) -> list[MemberOut]:
     rows = db.exec(select(Membership, User).join(User, User.id == Membership.user_id)
                    .where(Membership.team_id == team_id).order_by(User.id)).all()
-    return [MemberOut(user_id=u.id, username=u.username, role=m.role) for m, u in rows]
+    return [MemberOut(user_id=u.id, username=u.username, role=m.role, since=m.created_at)
+            for m, u in rows]
 
 
 @router.get("/{team_id}/members")
@@ -54,9 +55,9 @@ def add_member(team_id: Id, body: MemberAdd, db: DB, c: AdminDep) -> MemberOut:
         if body.password is None:
             raise Problem(404, f"no user {body.username!r}; give a password to create them")
         user = accounts.create_user(db, body.username, body.password)
-    accounts.set_membership(db, user.id, team_id, body.role)
+    m = accounts.set_membership(db, user.id, team_id, body.role)
     db.commit()
-    return MemberOut(user_id=user.id, username=user.username, role=body.role.value)
+    return MemberOut(user_id=user.id, username=user.username, role=m.role, since=m.created_at)
 
 
 def _membership(db, team_id: int, user_id: int) -> Membership:
@@ -83,7 +84,8 @@ def change_role(team_id: Id, user_id: Id, body: MemberUpdate, db: DB, c: AdminDe
     m.role = body.role.value
     db.add(m)
     db.commit()
-    return MemberOut(user_id=user_id, username=db.get(User, user_id).username, role=m.role)
+    return MemberOut(user_id=user_id, username=db.get(User, user_id).username, role=m.role,
+                     since=m.created_at)
 
 
 @router.delete("/{team_id}/members/{user_id}", status_code=204)

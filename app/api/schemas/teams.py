@@ -1,5 +1,7 @@
 from __future__ import annotations
 
+from datetime import datetime
+
 from pydantic import BaseModel, ConfigDict, Field
 
 from app.models.auth import Role
@@ -33,3 +35,4 @@ class MemberOut(BaseModel):
     user_id: int
     username: str
     role: str
+    since: datetime | None = Field(default=None, description="when they joined the team")
