@@ -9,6 +9,10 @@ and the aerodynamic normal force at the centre of pressure (Bisplinghoff, Ashley
 "Aeroelasticity", 1955, ch. 9; reference 000 §3.4, linearized flexible dynamics). The engine
 turns with the structure (slope sigma_e at the hinge), and the rate sensor sees the section
 rotation sigma_s eta' on top of the rigid rate. Mode data are interpolated in flight time.
+
+The yaw-plane mode is the pitch-plane mode turned +90 deg about the body x axis, with its
+displacement taken along +y: its section rotation about +z is then -sigma per unit eta_yaw
+(the tilt of the engine and the sensed rotation use that sign).
 """
 
 from __future__ import annotations

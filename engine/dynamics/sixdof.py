@@ -103,7 +103,7 @@ def sixdof_eval(scn: Scenario, model: VehicleModel, lay: SixDofLayout, i: int, t
     modes = [mode_data(m, t) for m in scn.vehicle.flexibility.bending[:lay.n_modes]]
     tilt = ca.vertcat(sum((md.slope_engine * x[lay.mode(j)][0] for j, md in enumerate(modes)),
                           ca.SX(0)),
-                      sum((md.slope_engine * x[lay.mode(j)][1] for j, md in enumerate(modes)),
+                      sum((-md.slope_engine * x[lay.mode(j)][1] for j, md in enumerate(modes)),
                           ca.SX(0)))
     f_tvc_B, m_tvc = gimbal_loads(tvc, fr.thrust, ms.x_cg, deflection, d_acc, tilt,
                                   blocks.tail_wags_dog)
@@ -132,7 +132,7 @@ def sixdof_eval(scn: Scenario, model: VehicleModel, lay: SixDofLayout, i: int, t
     xdot += [o.surface_dot for o in sl_parts]
     for j, md in enumerate(modes):
         st = x[lay.mode(j)]
-        if not ph.burning:  # coasting: the modes are held (no forcing; see coast_rate_hz)
+        if tvc is None:  # no gimballed thrust: the modes are held (see coast_rate_hz)
             xdot.append(ca.DM.zeros(4))
             continue
         xdot.append(ca.vertcat(st[2:4], modal_accelerations(md, st, f_tvc_B, f_aero_B)))

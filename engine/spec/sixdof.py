@@ -157,8 +157,9 @@ class SloshTank(SpecModel):
 class BendingMode(SpecModel):
     """One lateral bending mode, the same in pitch and yaw, tabulated vs flight time.
 
-    Shapes are lateral displacements per unit modal coordinate; slopes are section rotations
-    about the body axis of the plane (+y in pitch, +z in yaw) per unit modal coordinate.
+    Shapes are lateral displacements per unit modal coordinate, slopes section rotations per
+    unit modal coordinate, both given for the pitch plane (displacement along +z, rotation
+    about +y); the yaw plane uses the same mode turned +90 deg about the body axis.
     """
 
     name: str = text("mode 1", description="Mode name")

@@ -69,7 +69,7 @@ def test_unknown_job_type_and_options(client, member):
                                    headers=m.headers), 422)
     assert "simulate" in body["detail"] and body["errors"][0]["path"] == "type"
     body = _is_problem(client.post("/api/v1/jobs", json={"type": "simulate", "scenario_version": vid,
-                                                         "options": {"dof": 6}},
+                                                         "options": {"dof": 4}},
                                    headers=m.headers), 422)
     assert body["errors"][0]["path"] == "options.dof"
 

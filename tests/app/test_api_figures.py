@@ -57,9 +57,11 @@ def test_tag_channels_skips_gaps_and_foreign_traces():
     assert "meta" not in fig["data"][1] and "meta" not in fig["data"][2]
 
 
-def _simulated_job(engine, settings, team_id: int) -> int:
-    content = small()
-    content.setdefault("optimization", {})["path"] = {"max_q_Pa": 45000.0}
+def _simulated_job(engine, settings, team_id: int, job_type: str = "simulate",
+                   options: dict | None = None, content: dict | None = None) -> int:
+    if content is None:
+        content = small()
+        content.setdefault("optimization", {})["path"] = {"max_q_Pa": 45000.0}
     with Session(engine) as db:
         scn = Scenario(team_id=team_id, name="figures", latest_version=1)
         db.add(scn)
@@ -67,7 +69,8 @@ def _simulated_job(engine, settings, team_id: int) -> int:
         ver = ScenarioVersion(scenario_id=scn.id, number=1, content=content, content_hash="h")
         db.add(ver)
         db.flush()
-        job = Job(team_id=team_id, type="simulate", scenario_version_id=ver.id)
+        job = Job(team_id=team_id, type=job_type, scenario_version_id=ver.id,
+                  options=options or {})
         db.add(job)
         db.commit()
         job_id = job.id
@@ -96,6 +99,24 @@ def test_figures_endpoint(client, settings, db_engine, member):
     too_many = client.get(f"/api/v1/results/{job_id}/figures", params={"n": 10**7},
                           headers=m.headers)
     assert too_many.status_code == 422 and too_many.json()["errors"][0]["path"] == "n"
+
+
+def test_sixdof_and_loads_results_get_their_own_figures(client, settings, db_engine, member):
+    """A 6-DoF result adds its attitude, TVC, slosh and bending figures to the time figures;
+    a loads result leads with its envelopes and load indicators (built from its own files)."""
+    m = member()
+    short = small()
+    short["mission"]["max_duration_s"] = 40.0
+    six = _simulated_job(db_engine, settings, m.team_id, options={"dof": 6}, content=short)
+    titles = [f["title"] for f in client.get(f"/api/v1/results/{six}/figures",
+                                             headers=m.headers).json()]
+    for title in ("TVC", "Slosh", "Bending", "Body rates and attitude errors"):
+        assert title in titles, titles
+    loads = _simulated_job(db_engine, settings, m.team_id, job_type="loads", content=small())
+    r = client.get(f"/api/v1/results/{loads}/figures", headers=m.headers)
+    assert r.status_code == 200, r.text
+    titles = [f["title"] for f in r.json()]
+    assert any("envelope" in t for t in titles) and "Altitude and velocity" in titles
 
 
 def test_examples_need_sign_in(client, member):

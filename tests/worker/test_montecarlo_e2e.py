@@ -135,7 +135,7 @@ def test_montecarlo_options_are_bounded(fs_settings, engine_of):
         for options, path in (({"samples": s.max_samples + 1}, "options.samples"),
                               ({"samples": 0}, "options.samples"),
                               ({"chunk_size": 0}, "options.chunk_size"),
-                              ({"dof": 6}, "options.dof"), ({"bogus": 1}, "options.bogus")):
+                              ({"dof": 4}, "options.dof"), ({"bogus": 1}, "options.bogus")):
             r = _submit(http, m, version, options)
             assert r.status_code == 422, (options, r.text)
             assert r.headers["content-type"].startswith("application/problem+json")

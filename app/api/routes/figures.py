@@ -56,6 +56,17 @@ def _result_figures(db: Session, settings: Settings, team_id: int, job_id: int, 
     return RESULT_FIGURES[job_type](table("loads.parquet"), table("envelopes.parquet"), summary)
 
 
+def _summary_figures(db: Session, settings: Settings, team_id: int, job_id: int,
+                     job_type: str) -> list:
+    """Figures built from a result's full summary.json (linearize: margins, poles, Bode)."""
+    import json
+
+    from app.figures.web import SUMMARY_FIGURES
+
+    path = svc.artifact_path(settings, svc.artifact(db, team_id, job_id, "summary.json"))
+    return SUMMARY_FIGURES[job_type](json.loads(path.read_text()))
+
+
 @router.get("/{job_id}/figures", response_model=list[FigureOut])
 def figures(job_id: Id, db: DB, c: CallerDep, settings: SettingsDep,
             t0: Annotated[float | None, Query(allow_inf_nan=False)] = None,
@@ -64,7 +75,7 @@ def figures(job_id: Id, db: DB, c: CallerDep, settings: SettingsDep,
     """``[{title, figure}]``: Plotly figures of the series between ``t0`` and ``t1`` (s),
     downsampled to about ``n`` points; time traces carry ``meta.channel`` and ``meta.scale``."""
     from app.figures.sixdof import CHANNELS as SIXDOF_CHANNELS
-    from app.figures.web import FIGURE_CHANNELS, RESULT_FIGURES, web_figures
+    from app.figures.web import FIGURE_CHANNELS, RESULT_FIGURES, SUMMARY_FIGURES, web_figures
 
     if n > settings.max_samples:
         raise Problem(422, f"n = {n} exceeds the limit of {settings.max_samples} samples",
@@ -79,5 +90,7 @@ def figures(job_id: Id, db: DB, c: CallerDep, settings: SettingsDep,
     if job.type in RESULT_FIGURES:
         built = _result_figures(db, settings, c.team_id, job_id, job.type,
                                 result.summary or {}) + built
+    elif job.type in SUMMARY_FIGURES:
+        built = _summary_figures(db, settings, c.team_id, job_id, job.type) + built
     # The figures are plain JSON already: answer them without re-validating every sample.
     return JSONResponse([{"title": title, "figure": fig} for title, fig in built])

@@ -13,8 +13,8 @@ import math
 import casadi as ca
 
 from engine.dynamics.sixdof import SixDofEval
-from engine.gnc.autopilot import NAV_ATTITUDE, NAV_POSITION, NAV_VELOCITY
 from engine.dynamics.sixdof_layout import SixDofLayout
+from engine.gnc.autopilot import NAV_ATTITUDE, NAV_POSITION, NAV_VELOCITY
 from engine.spec import Scenario
 
 RAD = 180.0 / math.pi

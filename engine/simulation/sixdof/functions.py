@@ -36,6 +36,14 @@ N_PERIOD_OUT = 9  # commands, deflections, deflection rates
 BURN_BLOCK_S, COAST_BLOCK_S = 1.0, 10.0  # open-loop phases: Python runs once per block
 
 
+def has_tvc(scn: Scenario, i: int) -> bool:
+    """Whether a gimballed engine burns in phase i."""
+    from engine.dynamics.tvc import phase_tvc
+
+    model = VehicleModel(scn)
+    return phase_tvc(model, model.phase(i)) is not None
+
+
 @dataclass(frozen=True)
 class Rates:
     """dt_ctrl: control period; n_sub: RK4 steps per period; per_guidance: periods per
@@ -53,8 +61,10 @@ class Rates:
         return Rates(1.0 / g.autopilot.rate_hz, n_sub, per)
 
     def phase_step(self, scn: Scenario, i: int) -> tuple[float, int]:
-        """(control period, RK4 steps per period) of phase i."""
-        if scn.mission.phases[i].burning:
+        """(control period, RK4 steps per period) of phase i: the coast rate where no engine
+        gimbals (coasts, reaction-controlled burns), whose actuator and bending states are
+        held (``engine.dynamics.sixdof``)."""
+        if has_tvc(scn, i):
             return self.dt_ctrl, self.n_sub
         return 1.0 / scn.gnc.sixdof.coast_rate_hz, 1
 
@@ -67,7 +77,7 @@ class Rates:
         if guided or scn.gnc.sensors.navigation.mode != "ideal":
             dt = self.phase_step(scn, i)[0]
             return max(1, round(self.dt_ctrl * self.per_guidance / dt))
-        if not scn.mission.phases[i].burning:
+        if not has_tvc(scn, i):
             return max(1, round(COAST_BLOCK_S * scn.gnc.sixdof.coast_rate_hz))
         return max(1, round(BURN_BLOCK_S / (self.dt_ctrl * self.per_guidance))) * self.per_guidance
 
@@ -108,8 +118,10 @@ def _controller(scn, model, sz: Sizes, i, t, x, z, g, p):
     omega_meas = omega
     for j, sig in enumerate(ev.sensor_slope):
         st = x[lay.mode(j)]
-        slope = slope + ca.vertcat(0, sig * st[0], sig * st[1])
-        omega_meas = omega_meas + ca.vertcat(0, sig * st[2], sig * st[3])
+        # the yaw-plane mode is the pitch-plane one turned +90 deg about x: its section rotation
+        # about +z per unit displacement along +y is -sigma (``engine.dynamics.bending``)
+        slope = slope + ca.vertcat(0, sig * st[0], -sig * st[1])
+        omega_meas = omega_meas + ca.vertcat(0, sig * st[2], -sig * st[3])
     dt = Rates.of(scn).phase_step(scn, i)[0]
     return autopilot_step(scn, sz.ctl, t, z, ev.c_bi, c_ri, omega_meas, slope, ev.fr.q, b_ref,
                           dt)

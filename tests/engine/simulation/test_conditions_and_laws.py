@@ -22,6 +22,7 @@ def _example() -> dict:
 def _truncate(d: dict, n_phases: int) -> dict:
     d["mission"]["phases"] = d["mission"]["phases"][:n_phases]
     d["mission"]["phases"][-1].pop("event", None)
+    d.pop("gnc", None)  # its guidance names phases cut here (3-DoF ignores it anyway)
     return d
 
 
