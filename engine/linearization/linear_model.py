@@ -142,6 +142,19 @@ class LinearModel:
         return _write(Path(directory), stem, self.arrays())
 
 
+def grid_json(models: Sequence[LinearModel]) -> list[dict]:
+    """Per point: time, A, B, C, D as nested lists, and the named signals (with groups)."""
+    out = []
+    for m in models:
+        signals = {kind: [{"name": s.name, "group": s.group, "axis": s.axis, "unit": s.unit}
+                          for s in sig]
+                   for kind, sig in (("states", m.states), ("inputs", m.inputs),
+                                     ("outputs", m.outputs))}
+        out.append({"time_s": float(m.time_s), **signals,
+                    **{k: np.asarray(getattr(m, k), float).tolist() for k in "ABCD"}})
+    return out
+
+
 def save_grid(models: Sequence[LinearModel], directory: str | Path,
               stem: str = "linear_models") -> dict[str, Path]:
     """The whole LTV grid in one npz and one .mat: ``A[k]`` at ``time_s[k]``.

@@ -29,7 +29,7 @@ from .builder import build_linear_model
 from .effects import Effects
 from .from_trajectory import PointBuilder, autopilot_point, effects_for, poi_indices
 from .jacobian import JacobianLinearizer, coordinate_map
-from .linear_model import LinearModel, save_grid
+from .linear_model import LinearModel, grid_json, save_grid
 from .trajectory import Trajectory6, fly
 from .verify import FrozenPointResult, LtvResult, frozen_point, ltv_closed_loop, ltv_window
 
@@ -112,6 +112,8 @@ class LinearizationResult:
                                 ("jacobian_models", self.jacobian)):
                 p = save_grid(models, out, key)
                 paths[f"{key}_npz"], paths[f"{key}_mat"] = p["npz"], p["mat"]
+                paths[f"{key}_json"] = out / f"{key}.json"
+                paths[f"{key}_json"].write_text(json.dumps(grid_json(models)))
         paths["summary"] = out / "summary.json"
         paths["summary"].write_text(json.dumps(self.summary(), indent=2))
         return paths

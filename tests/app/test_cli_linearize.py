@@ -33,6 +33,10 @@ def test_linearize_writes_models_summary_and_report(tmp_path, capsys):
     mat = scipy.io.loadmat(out / "linear_models.mat")
     assert mat["A"].shape[0] == 3 and mat["A"].shape[1] == mat["A"].shape[2]
     assert np.allclose(mat["time_s"].ravel(), [10.0, 20.0, 30.0])
+    per_point = json.loads((out / "linear_models.json").read_text())
+    assert np.allclose([p["time_s"] for p in per_point], [10.0, 20.0, 30.0])
+    assert np.allclose(per_point[1]["A"], mat["A"][1])  # the JSON holds the same matrices
+    assert per_point[0]["states"][0].keys() >= {"name", "group"}
     summary = json.loads((out / "summary.json").read_text())
     for p in summary["points"]:
         assert set(p) >= {"time_s", "poles", "gain_margin_db", "phase_margin_deg"}
