@@ -34,6 +34,7 @@ class SimulationResult:
     summary: dict[str, Any] = field(default_factory=dict)
     dof: int = 3
     extra_channels: tuple[tuple[str, str, str], ...] = ()  # (name, unit, description) after NAMES
+    full_states: dict[str, np.ndarray] | None = None  # 6-DoF: x, z, g per sample, p per phase
 
     @property
     def channels(self) -> tuple[str, ...]:
@@ -81,6 +82,9 @@ class SimulationResult:
             "summary": d / "summary.json",
         }
         self.to_pandas().to_csv(paths["csv"], index=False)
+        if self.full_states is not None:  # what a linearization of this run needs
+            paths["states6"] = d / "states6.npz"
+            np.savez(paths["states6"], **self.full_states)
         paths["summary"].write_text(json.dumps(self.summary, indent=2, default=_json_default))
         return paths
 

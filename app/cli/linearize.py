@@ -42,8 +42,13 @@ def cmd_linearize(args: argparse.Namespace) -> int:
     times = [float(v) for v in args.times.split(",")] if args.times else None
     bar = TerminalProgress(f"linearize {scn.name}", enabled=not args.quiet)
     try:
+        traj = None
+        if args.trajectory:
+            from engine.linearization.trajectory import load_trajectory
+
+            traj = load_trajectory(scn, args.trajectory)
         res = linearize(scn, times=times, step_s=args.step, events=args.events,
-                        verify=not args.no_verify, progress=bar)
+                        verify=not args.no_verify, progress=bar, trajectory=traj)
     except (ValueError, FloatingPointError, InterruptedError) as err:
         bar.close()
         print(f"linearization of '{scn.name}' failed: {err}", file=sys.stderr)
@@ -81,5 +86,8 @@ def add_linearize_command(sub) -> None:
     p.add_argument("--times", default=None, help="comma-separated times instead (s)")
     p.add_argument("--events", action="store_true", help="add the event times")
     p.add_argument("--no-verify", action="store_true", help="skip the verification")
+    p.add_argument("--trajectory", default=None,
+                   help="the output directory of an 'ascent simulate FILE --dof 6' run to "
+                   "linearize along (default: fly the 6-DoF first)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_linearize)

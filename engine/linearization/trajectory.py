@@ -76,6 +76,33 @@ def fly(scenario: Scenario, *, compiled: bool | None = None, progress: Progress 
     )
 
 
+def load_trajectory(scenario: Scenario, directory) -> Trajectory6:
+    """A recorded 6-DoF run from its files (``states6.npz`` and ``summary.json`` that
+    ``ascent simulate --dof 6`` writes), for the scenario it flew."""
+    import json
+    from pathlib import Path
+
+    from engine.simulation.sixdof.run import Simulator6
+
+    d = Path(directory)
+    path = d / "states6.npz"
+    if not path.is_file():
+        raise ValueError(f"trajectory: {d} holds no states6.npz (run ascent simulate --dof 6)")
+    data = np.load(path)
+    sim = Simulator6(scenario)
+    n_x = sim.prepare().sizes.lay.size
+    if data["x"].shape[1] != n_x:
+        raise ValueError(f"trajectory: its states have {data['x'].shape[1]} entries, the "
+                         f"scenario's 6-DoF model {n_x}: not a run of this scenario")
+    summary = d / "summary.json"
+    events = json.loads(summary.read_text()).get("events", []) if summary.is_file() else []
+    params = {int(i): data["phase_params"][j].copy()
+              for j, i in enumerate(data["phase_params_index"])}
+    return Trajectory6(scenario=scenario, time_s=data["time_s"], phase=data["phase"].astype(int),
+                       x=data["x"], z=data["z"], g=data["g"], params=params, events=events,
+                       result=None, simulator=sim)
+
+
 def reference_command(traj: Trajectory6, k: int) -> np.ndarray:
     """The autopilot's TVC command (pitch, yaw, roll; rad, 6-DoF sign) at sample k."""
     prep = traj.simulator.prepare()

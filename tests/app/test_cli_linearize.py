@@ -58,3 +58,26 @@ def test_margin_figure_draws_the_requirement_lines():
         [list(tr["y"]) for tr in fig["data"][:2]] == [[-20.0, -20.0], [12.0, 12.0]]
     ys = sorted(s["y0"] for s in fig["layout"]["shapes"])
     assert ys == [-6.0, 6.0, 30]
+
+
+def test_linearize_along_a_recorded_6dof_run(tmp_path, capsys):
+    """``ascent simulate --dof 6`` writes states6.npz; ``linearize --trajectory`` reads it back
+    and gives the models of the same trajectory as flying it again."""
+    data = json.loads((EXAMPLES / "small_launcher_2stage.json").read_text())
+    data["mission"]["max_duration_s"] = 32.0
+    data["simulation"] = {"compiled": False}
+    f = tmp_path / "short.json"
+    f.write_text(json.dumps(data))
+    run = tmp_path / "six"
+    assert main(["simulate", str(f), "--dof", "6", "--out", str(run), "--quiet"]) in (0, 1)
+    assert (run / "states6.npz").is_file()
+    a, b = tmp_path / "flown", tmp_path / "recorded"
+    assert main(["linearize", str(f), "--out", str(a), "--step", "10", "--no-verify",
+                 "--quiet"]) == 0
+    assert main(["linearize", str(f), "--out", str(b), "--step", "10", "--no-verify",
+                 "--quiet", "--trajectory", str(run)]) == 0
+    ma, mb = scipy.io.loadmat(a / "linear_models.mat"), scipy.io.loadmat(b / "linear_models.mat")
+    assert np.allclose(ma["A"], mb["A"], rtol=1e-9, atol=1e-12)
+    assert main(["linearize", str(f), "--out", str(b), "--quiet",
+                 "--trajectory", str(tmp_path)]) == 1
+    assert "states6.npz" in capsys.readouterr().err

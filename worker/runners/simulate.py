@@ -41,4 +41,6 @@ def run(content: dict[str, Any], options: dict[str, Any], out_dir: Path, *, prog
     summary = json.loads(paths["summary"].read_text())
     files = [(paths["parquet"], "timeseries"), (paths["csv"], "timeseries"), (mat, "timeseries"),
              (paths["summary"], "summary")]
+    if "states6" in paths:  # the full 6-DoF states, for a linearization along this run
+        files.append((paths["states6"], "timeseries"))
     return RunOutput(summary=summary, verdicts=[], files=files)

@@ -57,6 +57,17 @@ def guidance_margin_s(scn, res: SimulationResult) -> float | None:
     return margin
 
 
+def _full_states(rows, phase_p: dict, p) -> dict[str, np.ndarray]:
+    """Every recorded sample's full 6-DoF state x, controller state z and guidance vector g,
+    and the p of each phase (rows of ``phase_params``, phase ``phase_params_index``)."""
+    phases = sorted(phase_p)
+    return {"time_s": np.array([r[0] for r in rows]), "phase": np.array([r[4] for r in rows]),
+            "x": np.array([r[1] for r in rows]), "z": np.array([r[2] for r in rows]),
+            "g": np.array([r[3] for r in rows]),
+            "phase_params_index": np.array(phases, dtype=int),
+            "phase_params": np.array([phase_p[i] for i in phases]) if phases else p[None, :]}
+
+
 def assemble(sim, batch, s: int) -> SimulationResult:
     prep = sim.prepare()
     scn = prep.scenario
@@ -81,6 +92,7 @@ def assemble(sim, batch, s: int) -> SimulationResult:
         time_s=np.array([r[0] for r in rows]), phase_index=np.array([r[4] for r in rows]),
         states=states, outputs=y, events=_events(scn, outcomes), params=p.copy(), scenario=scn,
         status=status, stats=dict(batch.stats), dof=6, extra_channels=extra_channels(scn, lay))
+    res.full_states = _full_states(rows, st.phase_p[s], p)
     res.summary = summarize(res)
     res.summary["guidance_margin_s"] = guidance_margin_s(scn, res)
     res.summary["max_tvc_deflection_deg"] = math.degrees(float(st.peaks["tvc_deflection"][s]))
