@@ -13,6 +13,9 @@ report and the web dashboards draw the same plots. Inputs:
     The campaign ``summary.json`` (``requirements``, ``tornado``, ``outputs``, ...).
 ``envelopes``
     Mapping ``time_s`` and ``<channel>.p<q>`` -> sequence (``envelopes.parquet``).
+
+With loads, ``summary["loads"]`` holds ``station_m`` and ``indicator`` (``p<q>`` and ``max`` ->
+one value per station: the percentiles over the samples of each sample's peak load indicator).
 """
 
 from __future__ import annotations
@@ -80,20 +83,33 @@ def histograms(table: Mapping[str, Any], units: Mapping[str, str],
 
 def scatter_matrix(table: Mapping[str, Any], units: Mapping[str, str],
                    names: Sequence[str]) -> FigureDict:
-    """Scatter matrix of the chosen outputs (completed samples), hover shows the sample."""
+    """Lower-triangle scatter matrix of the chosen outputs (completed samples), as SVG
+    scatter traces (no WebGL needed); hover shows the sample."""
+    from plotly.subplots import make_subplots
+
     ok = _ok(table)
     dims = []
     for name in names:
         v, unit = _column(table, name, units)
         if v is not None:
-            dims.append({"label": _label(name.split(".")[-1], unit),
-                         "values": _style.plain_list(v[ok])})
-    samples = np.asarray(table["sample"])[ok].tolist()
-    fig = go.Figure(go.Splom(dimensions=dims, text=[f"sample {k}" for k in samples],
-                             marker={"size": 4, "color": _style.color(0), "opacity": 0.6},
-                             diagonal={"visible": False}, showupperhalf=False))
+            dims.append((_label(name.split(".")[-1], unit), _style.plain_list(v[ok])))
+    text = [f"sample {k}" for k in np.asarray(table["sample"])[ok].tolist()]
+    n = len(dims)
+    fig = make_subplots(rows=max(n - 1, 1), cols=max(n - 1, 1), horizontal_spacing=0.04,
+                        vertical_spacing=0.04)
+    for i in range(1, n):
+        for j in range(i):
+            fig.add_trace(go.Scatter(x=dims[j][1], y=dims[i][1], mode="markers", text=text,
+                                     marker={"size": 4, "color": _style.color(0),
+                                             "opacity": 0.6}, showlegend=False,
+                                     hovertemplate="%{text}<extra></extra>"),
+                          row=i, col=j + 1)
+            if i == n - 1:
+                fig.update_xaxes(title_text=dims[j][0], row=i, col=j + 1)
+            if j == 0:
+                fig.update_yaxes(title_text=dims[i][0], row=i, col=j + 1)
     fig.update_layout(template=_style.TEMPLATE, font=_style.FONT, title={
-        "text": "Scatter matrix of outputs", "x": 0.0}, height=max(450, 180 * len(dims)))
+        "text": "Scatter matrix of outputs", "x": 0.0}, height=max(450, 180 * n))
     return fig.to_dict()
 
 
@@ -167,6 +183,41 @@ def envelope(envelopes: Mapping[str, Any], channel: str, unit: str) -> FigureDic
     return fig.to_dict()
 
 
+TITLE_LOADS = "Load indicator percentiles vs station"
+
+
+def loads_indicator_envelope(summary: Mapping[str, Any]) -> FigureDict:
+    """Percentiles over the samples of the peak load indicator per station: a band between
+    the outer percentiles, each percentile, the worst sample, and the 1.0 line."""
+    loads = summary.get("loads") or {}
+    x = _style.plain_list(np.asarray(loads.get("station_m", []), dtype=float))
+    ind = loads.get("indicator") or {}
+    keys = sorted((k for k in ind if k.startswith("p")), key=lambda k: float(k[1:]))
+    fig = go.Figure()
+
+    def arr(k: str) -> list:
+        return _style.plain_list(np.array([np.nan if v is None else v for v in ind[k]], float))
+
+    if keys and x:
+        fig.add_trace(go.Scatter(x=x, y=arr(keys[-1]), mode="lines", line={"width": 0},
+                                 showlegend=False, name=keys[-1]))
+        fig.add_trace(go.Scatter(x=x, y=arr(keys[0]), mode="lines", line={"width": 0},
+                                 fill="tonexty", fillcolor="rgba(0, 114, 178, 0.2)",
+                                 name=f"{keys[0]}-{keys[-1]}"))
+        for i, k in enumerate(keys):
+            fig.add_trace(go.Scatter(x=x, y=arr(k), mode="lines", name=k, line={
+                "color": _style.color(i), "dash": "solid" if k == "p50" else "dot"}))
+        if "max" in ind:
+            fig.add_trace(go.Scatter(x=x, y=arr("max"), mode="markers", name="worst sample",
+                                     marker={"color": _style.color(len(keys)), "size": 4}))
+        _style.add_limit_line(fig, 1.0, "y", "limit load (1.0)")
+    else:
+        _style.annotate_no_data(fig, "No load indicators in this campaign")
+    fig.update_layout(**_style.base_layout(TITLE_LOADS, "Station from the nose [m]",
+                                           "Combined load / allowable [-]", "closest"))
+    return fig.to_dict()
+
+
 def requirements_table(summary: Mapping[str, Any]) -> FigureDict:
     """Requirement, required and estimated probability, 95 % interval, verdict, worst case."""
     reqs = list(summary.get("requirements") or [])
@@ -213,7 +264,11 @@ def montecarlo_figures(table: Mapping[str, Any], units: Mapping[str, str],
     """``(title, figure)`` of the campaign dashboard, in report order."""
     chosen = [n for n in (outputs or DEFAULT_OUTPUTS) if n in table]
     figs: list[tuple[str, FigureDict]] = [("Requirements", requirements_table(summary))]
-    figs.append(("Histograms", histograms(table, units, chosen)))
+    if summary.get("loads"):
+        figs.append((TITLE_LOADS, loads_indicator_envelope(summary)))
+    shown = chosen + [n for n in ("loads.max_indicator",) if n in table and n not in chosen
+                      and summary.get("loads")]
+    figs.append(("Histograms", histograms(table, units, shown)))
     if len(chosen) >= 2:
         figs.append(("Scatter matrix", scatter_matrix(table, units, chosen)))
     figs.append(("Injection dispersion", injection_ellipses(table, units)))

@@ -25,7 +25,8 @@ def check_options(job_type: str, options: dict[str, Any]) -> dict[str, Any]:
                       title="Unknown job type",
                       errors=[{"path": "type", "message": f"must be one of: {supported}"}])
     try:
-        return types[job_type].options.model_validate(options).model_dump(mode="json")
+        model = types[job_type].options.model_validate(options)
+        return model.model_dump(mode="json", exclude_none=True)
     except ValidationError as err:
         raise Problem(422, "invalid job options", errors=[
             {"path": loc_path(("options", *e["loc"])), "message": e["msg"]}
@@ -60,9 +61,10 @@ def submit(db: Session, settings: Settings, team_id: int, user_id: int, job_type
            ) -> dict[str, Any]:
     """Check and insert a queued job; its row. The version's content is read and validated
     only the first time this process sees its content hash (``validated``); the insert is one
-    Core statement (the ORM unit of work costs more than the rest of the request)."""
+    Core statement (the ORM unit of work costs more than the rest of the request). The row
+    comes back with the version's ``scenario_id`` and number (``scenario_version``)."""
     opts = check_options(job_type, options)
-    vid, content_hash = scenarios.version_ref(db, team_id, version_id)
+    vid, content_hash, scenario_id, number = scenarios.version_ref(db, team_id, version_id)
     check_samples(validated.sample_bound(
         content_hash, lambda: sample_bound(db.get(ScenarioVersion, vid), settings)), settings)
     if job_type == "montecarlo":
@@ -70,7 +72,7 @@ def submit(db: Session, settings: Settings, team_id: int, user_id: int, job_type
     row = new_job(team_id, user_id, job_type, vid, opts)
     row["id"] = db.connection().execute(insert(Job), row).inserted_primary_key[0]
     db.commit()
-    return row
+    return {**row, "scenario_id": scenario_id, "scenario_version": number}
 
 
 def get(db: Session, team_id: int, job_id: int) -> Job:

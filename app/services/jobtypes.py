@@ -5,12 +5,27 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 
 class SimulateOptions(BaseModel):
+    """``sample``, ``seed`` and ``samples`` together re-run sample k of a Monte Carlo campaign
+    of the scenario (its scalars equal the campaign's row k)."""
+
     model_config = ConfigDict(extra="forbid")
     dof: Literal[3, 6] = 3
+    sample: int | None = Field(default=None, ge=0)
+    seed: int | None = Field(default=None, ge=0, le=2**63 - 1)
+    samples: int | None = Field(default=None, ge=1)
+
+    @model_validator(mode="after")
+    def _campaign(self) -> SimulateOptions:
+        given = [v is not None for v in (self.sample, self.seed, self.samples)]
+        if any(given) and not all(given):
+            raise ValueError("sample, seed and samples: give all three to re-run a sample")
+        if self.sample is not None and self.sample >= self.samples:
+            raise ValueError("sample: must be < samples")
+        return self
 
 
 class OptimizeOptions(BaseModel):

@@ -72,6 +72,10 @@ def test_unknown_job_type_and_options(client, member):
                                                          "options": {"dof": 4}},
                                    headers=m.headers), 422)
     assert body["errors"][0]["path"] == "options.dof"
+    body = _is_problem(client.post("/api/v1/jobs", json={"type": "simulate", "scenario_version": vid,
+                                                         "options": {"sample": 3}},
+                                   headers=m.headers), 422)
+    assert "give all three" in body["errors"][0]["message"]
 
 
 def test_huge_sample_counts(client, member):

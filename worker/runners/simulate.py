@@ -30,7 +30,12 @@ def write_mat(series: dict[str, np.ndarray], units: dict[str, str], path: Path) 
 def run(content: dict[str, Any], options: dict[str, Any], out_dir: Path, *, progress,
         should_cancel) -> RunOutput:
     scn = scenario_from_dict(content)
-    if options.get("dof", 3) == 6:
+    if options.get("sample") is not None:
+        from engine.montecarlo import rerun_sample
+
+        res = rerun_sample(scn, int(options["sample"]), int(options["seed"]),
+                           samples=int(options["samples"]), dof=int(options.get("dof", 3)))
+    elif options.get("dof", 3) == 6:
         from engine.simulation.sixdof.run import simulate6
 
         res = simulate6(scn, progress=progress, should_cancel=should_cancel)

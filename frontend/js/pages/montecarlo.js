@@ -1,7 +1,9 @@
 // Monte Carlo result view: campaign facts, output statistics and requirement probabilities
-// from the merged summary; the histograms and envelopes are in the campaign's report.html.
-import { artifactUrl } from "../api.js";
-import { card, clear, fmtNumber, h, table } from "../dom.js";
+// from the merged summary; histograms, scatter matrix, injection ellipses, envelopes and
+// tornado charts from /jobs/{id}/montecarlo/figures; re-run of one sample as a simulate job.
+import { api, artifactUrl } from "../api.js";
+import { card, clear, fmtNumber, h, notice, table } from "../dom.js";
+import { drawFigure } from "../plots.js";
 
 const VERDICT_CLASS = { met: "state-succeeded", "not met": "state-failed" };
 const num = (v, digits = 6) => h("span", { class: "num" }, fmtNumber(v, digits));
@@ -27,10 +29,41 @@ export function isCampaign(summary) {
   return Boolean(summary && summary.status_counts && summary.outputs);
 }
 
-export function montecarloView(root, id, result, downloads) {
+async function drawCampaignFigures(box, id) {
+  const figures = await api(`/jobs/${id}/montecarlo/figures`);
+  clear(box, figures.map(({ title }) => h("div", { class: "plot", "aria-label": title })));
+  const divs = [...box.children];
+  for (let i = 0; i < figures.length; i += 1) await drawFigure(divs[i], figures[i].figure);
+  box.dataset.ready = "1";
+}
+
+function rerunForm(ctx, id) {
+  const input = h("input", { type: "number", min: 0, step: 1, value: 0, id: "rerun-sample",
+    "aria-label": "sample index" });
+  const message = h("span", { class: "bad" });
+  const submit = async (e) => {
+    e.preventDefault();
+    message.textContent = "";
+    try {
+      const job = await api(`/jobs/${id}`);
+      const o = job.options;
+      const rerun = await api("/jobs", { method: "POST", body: { type: "simulate",
+        scenario_version: job.scenario_version_id,
+        options: { dof: o.dof || 3, sample: Number(input.value), seed: o.seed, samples: o.samples } } });
+      ctx.navigate(`/jobs/${rerun.id}`);
+    } catch (err) { message.textContent = err.message || String(err); }
+  };
+  return h("form", { class: "toolbar", id: "rerun-form", onsubmit: submit },
+    h("label", {}, "Sample ", input),
+    h("button", { type: "submit", id: "rerun-button" }, "Re-run with time histories"), message);
+}
+
+export function montecarloView(root, id, result, downloads, ctx) {
   const s = result.summary;
   const report = (result.artifacts || []).find((a) => a.name === "report.html");
   const counts = Object.entries(s.status_counts || {}).map(([k, v]) => `${k}: ${v}`).join(", ");
+  const plots = h("div", { id: "mc-plots" }, h("span", { class: "muted" }, "drawing…"));
+  drawCampaignFigures(plots, id).catch((err) => clear(plots, notice(err.message || String(err), "error")));
   clear(root,
     h("div", { class: "editor-head" }, h("h1", {}, `Monte Carlo campaign of job #${id}`),
       h("span", { class: "badge" }, s.scenario || ""),
@@ -44,6 +77,8 @@ export function montecarloView(root, id, result, downloads) {
         ["Compiled", String(s.compiled)]])),
       card("Downloads", downloads(result.artifacts))),
     card("Requirement probabilities", requirementsTable(s.requirements)),
+    ctx && ctx.canEdit ? card("Re-run one sample", rerunForm(ctx, id)) : null,
+    card("Campaign plots", plots),
     card("Output statistics", statsTable(s.outputs)),
     h("p", { class: "muted small" }, `Scenario hash ${s.scenario_hash || "–"} · engine ${s.engine_version || "–"}`));
 }

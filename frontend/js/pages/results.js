@@ -79,7 +79,7 @@ export async function resultPage(root, { params, ctx, isCurrent, show }) {
   const fetched = performance.now();
   const s = result.summary;
   if (isCampaign(s)) {
-    montecarloView(root, id, result, downloads);
+    montecarloView(root, id, result, downloads, ctx);
     show();
     return;
   }
@@ -91,7 +91,7 @@ export async function resultPage(root, { params, ctx, isCurrent, show }) {
       h("span", { class: "badge" }, s.scenario || ""), h("span", { class: "badge" }, `${s.dof || 3}-DoF`),
       h("span", { class: `badge ${s.status === "completed" ? "state-succeeded" : "state-failed"}` }, s.status || ""),
       h("a", { class: "button", href: `#/compare?jobs=${id}` }, "Compare with…"),
-      h("a", { class: "button", href: `#/jobs/${id}` }, "Job")),
+      h("a", { class: "button", id: "result-job", href: `#/jobs/${id}` }, "Job")),
     h("div", { class: "cards" },
       card("Orbit at injection", orbitTable(s.injection)),
       card("Peaks", peaks(s)),
