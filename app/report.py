@@ -194,17 +194,20 @@ def render_report(
     events: Sequence[Mapping[str, Any]] | None,
     summary: Mapping[str, Any],
     extra_sections: list[tuple[str, str]] | None = None,
+    extra_figures: Sequence[tuple[str, dict[str, Any]]] | None = None,
 ) -> str:
     """One self-contained HTML page: header, summary, events, every dashboard figure.
 
     ``events=None`` falls back to ``summary["events"]``; ``summary["limits"]``
     (``max_q_Pa``, ``max_qalpha_Pa_deg``) is drawn on the dynamic-pressure plot.
     ``extra_sections`` are ``(heading, text)`` pairs; the text is escaped and
-    shown preformatted, never interpreted as HTML.
+    shown preformatted, never interpreted as HTML. ``extra_figures`` (``(title, figure
+    dict)`` pairs, such as the loads figures) come before the trajectory figures.
     """
     summary = summary or {}
     events = list((summary.get("events") or []) if events is None else events)
-    figures = dashboard_figures(series, units, events, summary.get("limits"))
+    figures = [*(extra_figures or ()),
+               *dashboard_figures(series, units, events, summary.get("limits"))]
     summary_table = _table(("Quantity", "Value"), _summary_rows(summary), {1})
     events_table = _table(("Event", "Time [s]"), _event_rows(events), {1})
     body = "\n".join(
@@ -242,10 +245,12 @@ def write_report(
     events: Sequence[Mapping[str, Any]] | None,
     summary: Mapping[str, Any],
     extra_sections: list[tuple[str, str]] | None = None,
+    extra_figures: Sequence[tuple[str, dict[str, Any]]] | None = None,
 ) -> Path:
     """Render the report and write it to ``path`` as UTF-8; returns the path."""
     target = Path(path)
     target.write_text(
-        render_report(title, series, units, events, summary, extra_sections), encoding="utf-8"
+        render_report(title, series, units, events, summary, extra_sections, extra_figures),
+        encoding="utf-8",
     )
     return target

@@ -1,5 +1,5 @@
 """The ``ascent`` command line: validate, schema, simulate, demo, montecarlo, serve, api, worker,
-reaper."""
+reaper; optimize, linearize and loads live in their own modules."""
 
 from __future__ import annotations
 
@@ -169,7 +169,8 @@ def cmd_montecarlo(args: argparse.Namespace) -> int:
     bar = TerminalProgress(f"montecarlo {scn.name}", enabled=not args.quiet)
     try:
         res = run_campaign(scn, samples=args.samples, seed=args.seed, progress=bar,
-                           workers=args.workers, dof=args.dof)
+                           workers=args.workers, dof=args.dof,
+                           loads=False if args.no_loads else None)
     except (ValueError, InterruptedError) as err:
         bar.close()
         print(f"campaign of '{scn.name}' failed: {err}", file=sys.stderr)
@@ -184,10 +185,24 @@ def cmd_montecarlo(args: argparse.Namespace) -> int:
         low, high = r["interval_95"]
         print(f"  {r['name']}: P = {r['probability']:.4f} [{low:.4f}, {high:.4f}] "
               f"(required {r['required']}) {r['verdict']}")
-    for key in ("samples", "envelopes", "summary", "campaign", "scenario"):
-        print(f"wrote {paths[key]}")
+    _print_loads(summary)
+    for key in ("samples", "envelopes", "summary", "campaign", "scenario", "loads_envelope"):
+        if key in paths:
+            print(f"wrote {paths[key]}")
     print(f"wrote {out / 'report.html'}")
     return 0
+
+
+def _print_loads(summary: dict) -> None:
+    """The campaign's peak load indicator: its percentiles and the critical station."""
+    s = (summary.get("outputs") or {}).get("loads.max_indicator")
+    if not s or s.get("max") is None:
+        return
+    pct = s.get("percentiles") or {}
+    crit = (summary.get("loads") or {}).get("critical_p99") or {}
+    where = f"; p99 peaks at {crit['station_m']:.2f} m" if crit else ""
+    print(f"  max load indicator: p50 {pct.get('p50') or 0:.4f}, p99 {pct.get('p99') or 0:.4f},"
+          f" max {s['max']:.4f} (sample {s.get('max_sample')}){where}")
 
 
 def _montecarlo_report(out: Path, scn) -> None:
@@ -219,7 +234,8 @@ def _montecarlo_rerun(campaign_dir: Path, k: int | None, out: Path) -> int:
     scn = _load(str(campaign_dir / "scenario.json"))
     try:
         res = rerun_sample(scn, k, meta["seed"], samples=meta["n_strata"],
-                           compiled=meta["compiled"], dof=int(meta.get("dof", 3)))
+                           compiled=meta["compiled"], dof=int(meta.get("dof", 3)),
+                           loads=meta.get("with_loads"))
     except (ValueError, FloatingPointError) as err:
         print(f"re-run of sample {k} failed: {err}", file=sys.stderr)
         return 1
@@ -246,6 +262,8 @@ def _add_montecarlo_command(sub) -> None:
     p.add_argument("--workers", type=int, default=1, help="processes (default 1)")
     p.add_argument("--dof", type=int, default=3, choices=(3, 6),
                    help="3-DoF, or 6-DoF closed loop (batched)")
+    p.add_argument("--no-loads", action="store_true",
+                   help="skip the samples' loads (default: computed with a loads section)")
     p.add_argument("--out", required=True, help="output directory")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_montecarlo)
@@ -295,6 +313,9 @@ def build_parser() -> argparse.ArgumentParser:
     from app.cli.linearize import add_linearize_command
 
     add_linearize_command(sub)
+    from app.cli.loads import add_loads_command
+
+    add_loads_command(sub)
     return ap
 
 

@@ -28,16 +28,19 @@ RangeRunner = Callable[[int, int], Any]
 def run_campaign(scenario: Scenario, samples: int | None = None, seed: int | None = None,
                  progress: Progress | None = None, should_cancel: Cancel | None = None,
                  chunk: tuple[int, int] | None = None, *, workers: int = 1,
-                 compiled: bool | None = None, dof: int = 3) -> CampaignResult:
+                 compiled: bool | None = None, dof: int = 3,
+                 loads: bool | None = None) -> CampaignResult:
     """Run the Monte Carlo campaign of ``scenario.dispersions`` in 3-DoF or 6-DoF (``dof``).
 
     ``samples`` and ``seed`` override the section's. ``chunk=(a, b)`` runs samples [a, b) only
     (a service fans chunks out and merges them with ``merge``); otherwise the stopping rule
     applies: every sample, or batches until every requirement's 95 % Wilson interval is
     narrower than ``stopping.width``. ``workers > 1`` runs chunks on that many processes; the
-    result is the same as with one. ``compiled`` overrides ``simulation.compiled``.
+    result is the same as with one. ``compiled`` overrides ``simulation.compiled``. ``loads``
+    (default: when the scenario has a ``loads`` section) computes every sample's loads and the
+    per-station percentile envelope of its peak load indicator (``engine.montecarlo.loads``).
     """
-    runner = SampleRunner(scenario, samples, seed, compiled, dof)
+    runner = SampleRunner(scenario, samples, seed, compiled, dof, loads)
     if chunk is not None:
         return runner.run_range(int(chunk[0]), int(chunk[1]), progress, should_cancel)
     runner.grid  # noqa: B018 -- fixes the grid and builds the simulator once, before fan-out
@@ -100,9 +103,10 @@ def _range_runner(runner: SampleRunner, workers: int, progress: Progress | None,
 
 
 def _chunk_in_process(scenario_json: str, samples: int, seed: int, compiled: bool | None,
-                      a: int, b: int, dof: int = 3) -> CampaignResult:
+                      a: int, b: int, dof: int = 3, loads: bool | None = None
+                      ) -> CampaignResult:
     scn = Scenario.model_validate_json(scenario_json)
-    return SampleRunner(scn, samples, seed, compiled, dof).run_range(a, b)
+    return SampleRunner(scn, samples, seed, compiled, dof, loads).run_range(a, b)
 
 
 def _forked_chunk(runner: SampleRunner, a: int, b: int, queue) -> None:
@@ -168,7 +172,8 @@ def _run_spawned(runner: SampleRunner, ranges: list[tuple[int, int]], workers: i
     done: list[CampaignResult] = []
     with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
         pending = {pool.submit(_chunk_in_process, blob, runner.n_strata, runner.campaign_seed,
-                               runner.compiled, a, b, runner.dof) for a, b in ranges}
+                               runner.compiled, a, b, runner.dof, runner.with_loads)
+                   for a, b in ranges}
         while pending:
             finished, pending = wait(pending, timeout=0.5, return_when=FIRST_COMPLETED)
             for f in finished:
@@ -185,14 +190,15 @@ def _run_spawned(runner: SampleRunner, ranges: list[tuple[int, int]], workers: i
 
 def rerun_sample(scenario: Scenario, k: int, seed: int | None = None, *,
                  samples: int | None = None, compiled: bool | None = None,
-                 dof: int = 3) -> SimulationResult:
+                 dof: int = 3, loads: bool | None = None) -> SimulationResult:
     """Sample k of the campaign of ``scenario`` run alone; its scalars equal the campaign row.
 
     ``seed``, ``samples`` (the campaign size, which Latin hypercube strata depend on) and
-    ``compiled`` must be those of the campaign (campaign.json records them). The summary gains
-    ``montecarlo`` (sample, seed, field values) and ``requirements`` (verdicts).
+    ``compiled`` must be those of the campaign (campaign.json records them), and so should
+    ``loads``. The summary gains ``montecarlo`` (sample, seed, field values), ``requirements``
+    (verdicts) and, with loads, ``loads`` (as in the campaign, ``engine.montecarlo.loads``).
     """
-    runner = SampleRunner(scenario, samples, seed, compiled, dof)
+    runner = SampleRunner(scenario, samples, seed, compiled, dof, loads)
     values, res, status, message = runner.simulate(int(k))
     if res is None:
         raise ValueError(f"sample {k} did not run ({status}): {message}")

@@ -7,7 +7,7 @@ campaign row key by key. The list of names is fixed by the scenario's structure,
 sample happened to produce; a quantity a sample lacks (an event it never reached) is NaN.
 
 Extension point: the 6-DoF and closed-loop simulators will add summary keys (guidance margin,
-TVC deflection peaks, slosh amplitudes, load indicators). Add a function to ``EXTRACTORS`` that
+TVC deflection peaks, slosh amplitudes). Add a function to ``EXTRACTORS`` that
 lists their names, and they become campaign columns, statistics and tornado rows.
 """
 
@@ -67,12 +67,18 @@ EXTRACTORS: tuple[Callable[[Scenario], list[str]], ...] = (
 SIXDOF_NAMES = ("guidance_margin_s", "max_tvc_deflection_deg", "max_tvc_rate_deg_s")
 
 
-def output_names(scn: Scenario, dof: int = 3) -> list[str]:
-    """Scalars collected per sample; 6-DoF adds guidance margin and TVC peaks."""
+def output_names(scn: Scenario, dof: int = 3, loads: bool | None = None) -> list[str]:
+    """Scalars collected per sample; 6-DoF adds guidance margin and TVC peaks, loads (by
+    default when the scenario has a ``loads`` section) the load indicators
+    (``engine.montecarlo.loads``)."""
+    from .loads import LOADS_NAMES
+
     out: list[str] = []
     for extract in EXTRACTORS:
         out += [n for n in extract(scn) if n not in out]
-    return out + (list(SIXDOF_NAMES) if dof == 6 else [])
+    with_loads = scn.loads is not None if loads is None else loads
+    return out + (list(SIXDOF_NAMES) if dof == 6 else []) + (
+        list(LOADS_NAMES) if with_loads else [])
 
 
 def unit_of(name: str) -> str:

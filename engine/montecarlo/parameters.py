@@ -6,6 +6,8 @@ p named alongside, see ``engine.dynamics.params``), so a sample that disperses o
 runs on the one prepared (compiled) Simulator of the nominal scenario with its own p. Any other
 field (a table value, a propellant load, an engine count, ...) changes the generated functions:
 its samples rebuild the scenario and a new Simulator (the slow path, correct but slower).
+Fields of the ``loads`` section never enter the dynamics (``NO_DYNAMICS``): they are fast with
+no entry of p, and reach each sample's loads through its scenario (``engine.montecarlo.loads``).
 
 Every sample applies its values the same way: a path update on the scenario's dict, then full
 validation, so a draw outside a field's bounds (a negative mass) is reported per sample. On the
@@ -44,9 +46,16 @@ P_FIELDS: tuple[tuple[str, tuple[str, ...]], ...] = (
 )
 
 
+# Fields that never enter the dynamics (the loads model, computed after each run): fast, with
+# no p entry.
+NO_DYNAMICS = (r"loads\..+",)
+
+
 def p_entries(path: str) -> tuple[str, ...] | None:
     """Names of the p entries (``ParamLayout.names()``) a field sets, or None (slow path)."""
     canonical = format_path(parse_path(path))
+    if any(re.fullmatch(pattern, canonical) for pattern in NO_DYNAMICS):
+        return ()
     for pattern, entries in P_FIELDS:
         m = re.fullmatch(pattern, canonical)
         if m is not None:

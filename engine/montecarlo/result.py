@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import warnings
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -29,6 +30,7 @@ class CampaignInfo:
     compiled: bool
     fast_path: bool
     dof: int = 3
+    with_loads: bool = False
     seed_rule: str = "numpy Generator(PCG64(SeedSequence(seed, spawn_key=(sample,))))"
 
     def as_dict(self) -> dict[str, Any]:
@@ -42,7 +44,8 @@ class CampaignResult:
     ``inputs[i, j]`` is the value of dispersed field ``input_names[j]`` in sample
     ``sample[i]``; ``outputs[i, m]`` the scalar ``output_names[m]``; ``passed``/``margins``
     the outcome of ``requirements[r]``; ``envelopes[c][i, g]`` channel ``envelope_channels[c]``
-    at ``grid_s[g]``.
+    at ``grid_s[g]``. With loads, ``station_indicator[i, s]`` is the peak load indicator of
+    sample ``sample[i]`` at station ``station_m[s]`` (``engine.montecarlo.loads``).
     """
 
     scenario: Scenario
@@ -62,6 +65,8 @@ class CampaignResult:
     envelopes: list[np.ndarray]
     stop_reason: str = "fixed"
     stats: dict[str, Any] = field(default_factory=dict)
+    station_m: np.ndarray | None = None
+    station_indicator: np.ndarray | None = None
 
     @property
     def n(self) -> int:
@@ -96,6 +101,34 @@ class CampaignResult:
         return {c: envelope_percentiles(self.envelopes[i], qs)
                 for i, c in enumerate(self.envelope_channels)}
 
+    def loads_envelope(self) -> dict[str, np.ndarray] | None:
+        """Per station, over the completed samples: percentiles (1, 50, 99 and the campaign's
+        envelope percentiles) and the maximum of each sample's peak load indicator; None
+        without loads."""
+        if self.station_indicator is None or self.station_m is None:
+            return None
+        ok = np.array([s == "completed" for s in self.status], dtype=bool)
+        data = self.station_indicator[ok]
+        pct = envelope_percentiles(data, self._percentiles())
+        with np.errstate(all="ignore"), warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)  # stations without allowables
+            top = np.nanmax(data, axis=0) if data.shape[0] else np.full(data.shape[1], np.nan)
+        return {"station_m": np.asarray(self.station_m, dtype=float),
+                **{f"indicator.{q}": v for q, v in pct.items()}, "indicator.max": top}
+
+    def _loads_summary(self) -> dict[str, Any] | None:
+        env = self.loads_envelope()
+        if env is None:
+            return None
+        out: dict[str, Any] = {"station_m": env["station_m"].tolist(), "indicator": {
+            k.split(".", 1)[1]: v.tolist() for k, v in env.items() if k != "station_m"}}
+        p99 = env["indicator.p99"]
+        if np.any(np.isfinite(p99)):
+            s = int(np.nanargmax(p99))
+            out["critical_p99"] = {"station_m": float(env["station_m"][s]),
+                                   "indicator": float(p99[s])}
+        return out
+
     def _percentiles(self) -> list[float]:
         disp = self.scenario.dispersions
         qs = list(disp.envelopes.percentiles) if disp else [1.0, 50.0, 99.0]
@@ -127,6 +160,9 @@ class CampaignResult:
             "tornado": tornado(rho, self.input_names, self.output_names),
             "stats": {k: v for k, v in self.stats.items() if k != "requirement_units"},
         }
+        loads = self._loads_summary()
+        if loads is not None:
+            out["loads"] = loads
         return _clean(out)
 
     # --- tables and files -----------------------------------------------------------------
@@ -156,7 +192,8 @@ class CampaignResult:
         return units
 
     def save(self, directory: str | Path) -> dict[str, Path]:
-        """samples.parquet, envelopes.parquet, summary.json, campaign.json, scenario.json."""
+        """samples.parquet, envelopes.parquet, summary.json, campaign.json, scenario.json and,
+        with loads, loads_envelope.parquet (``loads_envelope``: one row per station)."""
         import pyarrow as pa
         import pyarrow.parquet as pq
 
@@ -176,6 +213,14 @@ class CampaignResult:
         paths["campaign"].write_text(json.dumps(self.info.as_dict() | {
             "samples_run": self.n, "stop_reason": self.stop_reason}, indent=2))
         paths["scenario"].write_text(self.scenario.model_dump_json(indent=1))
+        env = self.loads_envelope()
+        if env is not None:
+            paths["loads_envelope"] = d / "loads_envelope.parquet"
+            fields = [pa.field(k, pa.float64(), metadata={"unit": "m" if k == "station_m" else "1"})
+                      for k in env]
+            arrays = [pa.array(np.asarray(v, dtype=float), from_pandas=True) for v in env.values()]
+            pq.write_table(pa.Table.from_arrays(arrays, schema=pa.schema(fields)),
+                           paths["loads_envelope"])
         return paths
 
     def _envelope_table(self, pa):
@@ -212,6 +257,8 @@ def merge(parts: list[CampaignResult], stop_reason: str | None = None) -> Campai
     stats["requirement_units"] = next((p.stats["requirement_units"] for p in parts
                                        if p.stats.get("requirement_units") is not None), None)
     stats["wall_s"] = float(sum(p.stats.get("wall_s", 0.0) for p in parts))
+    if "loads_s" in first.stats:
+        stats["loads_s"] = float(sum(p.stats.get("loads_s", 0.0) for p in parts))
     return replace(
         first, sample=sample[order], inputs=cat(lambda p: p.inputs),
         outputs=cat(lambda p: p.outputs), passed=cat(lambda p: p.passed),
@@ -220,6 +267,8 @@ def merge(parts: list[CampaignResult], stop_reason: str | None = None) -> Campai
         envelopes=[np.concatenate([p.envelopes[c] for p in parts])[order]
                    for c in range(len(first.envelope_channels))],
         stop_reason=stop_reason or first.stop_reason, stats=stats,
+        station_indicator=None if first.station_indicator is None
+        else cat(lambda p: p.station_indicator),
     )
 
 

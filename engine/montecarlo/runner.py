@@ -26,6 +26,7 @@ from engine.spec import Scenario, ScenarioError
 from engine.spec.dispersions import Dispersions
 from engine.vehicle.model import VehicleModel
 
+from .loads import sample_loads, station_grid_m, station_row
 from .outputs import envelope_grid, output_names, resample, scalar_row
 from .parameters import apply, targets
 from .result import CampaignInfo, CampaignResult
@@ -51,13 +52,16 @@ class SampleOutcome:
     margins: np.ndarray
     curves: list[np.ndarray]
     result: SimulationResult | None = None
+    stations: np.ndarray | None = None  # peak load indicator per station (with loads)
 
 
 @dataclass
 class SampleRunner:
     """Runs the samples of the campaign of ``scenario`` (its ``dispersions`` section).
 
-    ``samples`` and ``seed`` override the section's values. The constructor computes nothing.
+    ``samples`` and ``seed`` override the section's values. ``loads`` (default: when the
+    scenario has a ``loads`` section) computes each sample's loads (``engine.montecarlo.loads``).
+    The constructor computes nothing.
     """
 
     scenario: Scenario
@@ -65,8 +69,10 @@ class SampleRunner:
     seed: int | None = None
     compiled: bool | None = None
     dof: int = 3
+    loads: bool | None = None
     _sim: Simulator | None = field(default=None, init=False, repr=False)
     _grid: np.ndarray | None = field(default=None, init=False, repr=False)
+    _stations: np.ndarray | None = field(default=None, init=False, repr=False)
 
     def __post_init__(self) -> None:
         self.spec = self.scenario.dispersions or Dispersions()
@@ -78,12 +84,17 @@ class SampleRunner:
             raise ValueError(f"seed: must be >= 0, got {self.campaign_seed}")
         if self.dof not in (3, 6):
             raise ValueError(f"dof: must be 3 or 6, got {self.dof}")
+        if self.loads and self.scenario.loads is None:
+            raise ValueError("loads: the scenario has no loads section")
+        self.with_loads = self.scenario.loads is not None if self.loads is None \
+            else bool(self.loads)
         self.targets = targets(self.scenario)
         self.fast = all(t.fast for t in self.targets)
         self.sampler = Sampler(self.targets, self.spec, self.campaign_seed, self.n_strata)
-        self.output_names = output_names(self.scenario, self.dof)
+        self.output_names = output_names(self.scenario, self.dof, self.with_loads)
         self._data = self.scenario.model_dump(mode="json")
         self._req_units: list[str] | None = None  # known after the first completed run
+        self._loads_s = 0.0  # time spent in the samples' loads
 
     @property
     def simulator(self) -> Simulator:
@@ -92,6 +103,13 @@ class SampleRunner:
             self._sim = self._simulator_class()(self.scenario, compiled=self.compiled)
             self._sim.prepare()
         return self._sim
+
+    @property
+    def station_m(self) -> np.ndarray | None:
+        """With loads: the station grid of the nominal loads model (every sample's rows)."""
+        if self.with_loads and self._stations is None:
+            self._stations = station_grid_m(self.scenario)
+        return self._stations
 
     def _simulator_class(self):
         if self.dof == 6:
@@ -124,7 +142,7 @@ class SampleRunner:
 
         return CampaignInfo(self.scenario.content_hash(), __version__, self.campaign_seed,
                             self.n_strata, self.spec.sampling, self.uses_compiled, self.fast,
-                            self.dof)
+                            self.dof, self.with_loads)
 
     def simulate(self, k: int, should_cancel: Cancel | None = None
                  ) -> tuple[np.ndarray, SimulationResult | None, str, str]:
@@ -146,7 +164,16 @@ class SampleRunner:
         except SIM_ERRORS as err:
             log.info("sample %d failed: %s", k, err)
             return values, None, "failed", str(err)
+        self._add_loads(modified, res)
         return values, res, res.status, ""
+
+    def _add_loads(self, modified: Scenario, res: SimulationResult) -> None:
+        """With loads: the sample's loads into ``res.summary['loads']`` (before its
+        requirements are evaluated, so they may name ``loads.max_indicator``)."""
+        if self.with_loads:
+            t0 = time.perf_counter()
+            res.summary["loads"] = sample_loads(modified, res, self.station_m)
+            self._loads_s += time.perf_counter() - t0
 
     def run_sample(self, k: int, should_cancel: Cancel | None = None,
                    keep_result: bool = False) -> SampleOutcome:
@@ -158,11 +185,13 @@ class SampleRunner:
         n_req = len(self.scenario.requirements)
         grid = self.grid
         channels = self.spec.envelopes.channels
+        n_st = 0 if self.station_m is None else self.station_m.size
         if res is None:
             nan = np.full(len(self.output_names), math.nan)
             return SampleOutcome(k, values, nan, status, message, np.zeros(n_req, bool),
                                  np.full(n_req, math.nan),
-                                 [np.full(grid.size, np.nan, np.float32) for _ in channels])
+                                 [np.full(grid.size, np.nan, np.float32) for _ in channels],
+                                 stations=np.full(n_st, math.nan))
         verdicts = evaluate_all(self.scenario.requirements, namespace_from_result(res))
         self._req_units = [v.unit for v in verdicts]
         curves = [resample(res.time_s, res.channel(c), grid).astype(np.float32) for c in channels]
@@ -170,7 +199,7 @@ class SampleRunner:
             k, values, scalar_row(res.summary, self.output_names), status, message,
             np.array([v.passed for v in verdicts], dtype=bool),
             np.array([v.margin for v in verdicts], dtype=float), curves,
-            res if keep_result else None)
+            res if keep_result else None, station_row(res.summary, n_st))
 
     def run_range(self, a: int, b: int, progress: Progress | None = None,
                   should_cancel: Cancel | None = None) -> CampaignResult:
@@ -193,7 +222,7 @@ class SampleRunner:
     def _batch6(self, a: int, b: int, progress: Progress | None,
                 should_cancel: Cancel | None) -> list[SampleOutcome]:
         """Samples [a, b) as one batched 6-DoF run (their p differ, the functions are shared)."""
-        ks, vals, ps, bad = list(range(a, b)), [], [], {}
+        ks, vals, ps, mods, bad = list(range(a, b)), [], [], [], {}
         for k in ks:
             values = self.sampler.values(k)
             vals.append(values)
@@ -203,7 +232,9 @@ class SampleRunner:
                 ps.append(VehicleModel(modified).nominal_params())
             except ScenarioError as err:
                 bad[k] = "; ".join(str(p) for p in err.problems)
+                modified = self.scenario
                 ps.append(VehicleModel(self.scenario).nominal_params())
+            mods.append(modified)
         sim = self.simulator
         batch = sim.run_batch(np.column_stack(ps), record=True, progress=progress,
                               should_cancel=should_cancel)
@@ -213,6 +244,7 @@ class SampleRunner:
                 out.append(self._outcome(k, vals[j], None, "invalid", bad[k]))
                 continue
             res = sim.result(batch, j)
+            self._add_loads(mods[j], res)
             out.append(self._outcome(k, vals[j], res, res.status, ""))
         return out
 
@@ -222,7 +254,11 @@ class SampleRunner:
         channels = list(self.spec.envelopes.channels)
 
         def stack(get, shape, dtype=float) -> np.ndarray:
-            return np.array([get(o) for o in outcomes], dtype=dtype).reshape((-1, *shape))
+            return np.array([get(o) for o in outcomes], dtype=dtype).reshape((len(outcomes), *shape))
+
+        loads_s, self._loads_s = self._loads_s, 0.0
+        stations = None if self.station_m is None else stack(lambda o: o.stations,
+                                                             (self.station_m.size,))
 
         return CampaignResult(
             scenario=self.scenario, info=self.info(),
@@ -236,8 +272,10 @@ class SampleRunner:
             margins=stack(lambda o: o.margins, (n_req,)),
             grid_s=grid, envelope_channels=channels,
             envelopes=[np.array([o.curves[c] for o in outcomes], dtype=np.float32).reshape(
-                (-1, grid.size)) for c in range(len(channels))],
-            stats={"wall_s": wall_s, "requirement_units": self._req_units},
+                (len(outcomes), grid.size)) for c in range(len(channels))],
+            stats={"wall_s": wall_s, "requirement_units": self._req_units}
+            | ({"loads_s": loads_s} if self.with_loads else {}),
+            station_m=self.station_m, station_indicator=stations,
         )
 
 

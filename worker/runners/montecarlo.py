@@ -28,6 +28,9 @@ def save_part(res: CampaignResult, directory: Path) -> Path:
     res.save(directory)
     arrays = {k: np.asarray(getattr(res, k)) for k in _ARRAYS}
     arrays |= {f"env_{i}": np.asarray(e) for i, e in enumerate(res.envelopes)}
+    if res.station_indicator is not None:  # a campaign with loads
+        arrays |= {"station_m": np.asarray(res.station_m),
+                   "station_indicator": np.asarray(res.station_indicator)}
     tmp = directory / "part.tmp.npz"
     with tmp.open("wb") as f:
         np.savez(f, **arrays)
@@ -52,7 +55,8 @@ def load_part(directory: Path, scenario: Scenario) -> CampaignResult:
         messages=meta["messages"], passed=arr["passed"], margins=arr["margins"],
         grid_s=arr["grid_s"], envelope_channels=meta["envelope_channels"],
         envelopes=[arr[f"env_{i}"] for i in range(len(meta["envelope_channels"]))],
-        stop_reason=meta["stop_reason"], stats=meta["stats"])
+        stop_reason=meta["stop_reason"], stats=meta["stats"], station_m=arr.get("station_m"),
+        station_indicator=arr.get("station_indicator"))
 
 
 def partial_stats(res: CampaignResult) -> dict[str, dict[str, Any]]:
@@ -78,6 +82,8 @@ def write_campaign(res: CampaignResult, out_dir: Path) -> RunOutput:
     files = [(paths["samples"], "table"), (csv, "table"), (paths["envelopes"], "envelopes"),
              (paths["summary"], "summary"), (paths["campaign"], "campaign"),
              (paths["scenario"], "scenario"), (report, "report")]
+    if "loads_envelope" in paths:
+        files.append((paths["loads_envelope"], "envelopes"))
     return RunOutput(summary=json.loads(paths["summary"].read_text()), files=files)
 
 
