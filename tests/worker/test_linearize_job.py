@@ -9,25 +9,16 @@ import numpy as np
 import pytest
 from sqlmodel import Session, select
 
-from app.models import Artifact, Job, Result, Scenario, ScenarioVersion
+from app.models import Artifact, Job, Result
 from app.services.jobtypes import LinearizeOptions, job_types
 from support.accounts import make_member
+from support.jobs import make_job
 from support.scenarios import small
 from worker.execute import execute_job
 
 
 def _job(engine, team_id, content, options) -> int:
-    with Session(engine) as db:
-        scn = Scenario(team_id=team_id, name="t", latest_version=1)
-        db.add(scn)
-        db.flush()
-        ver = ScenarioVersion(scenario_id=scn.id, number=1, content=content, content_hash="h")
-        db.add(ver)
-        db.flush()
-        job = Job(team_id=team_id, type="linearize", scenario_version_id=ver.id, options=options)
-        db.add(job)
-        db.commit()
-        return job.id
+    return make_job(engine, team_id, content, "linearize", options)
 
 
 def test_linearize_job_type_is_registered():

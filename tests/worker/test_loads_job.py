@@ -8,25 +8,16 @@ import json
 import pytest
 from sqlmodel import Session, select
 
-from app.models import Artifact, Job, Result, Scenario, ScenarioVersion
+from app.models import Artifact, Job, Result
 from app.services.jobtypes import LoadsOptions, job_types
 from support.accounts import make_member
+from support.jobs import make_job
 from support.scenarios import small
 from worker.execute import execute_job
 
 
 def _job(engine, team_id, content, job_type="loads") -> int:
-    with Session(engine) as db:
-        scn = Scenario(team_id=team_id, name="t", latest_version=1)
-        db.add(scn)
-        db.flush()
-        ver = ScenarioVersion(scenario_id=scn.id, number=1, content=content, content_hash="h")
-        db.add(ver)
-        db.flush()
-        job = Job(team_id=team_id, type=job_type, scenario_version_id=ver.id)
-        db.add(job)
-        db.commit()
-        return job.id
+    return make_job(engine, team_id, content, job_type)
 
 
 def test_loads_job_type_is_registered():

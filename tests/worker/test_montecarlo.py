@@ -10,9 +10,10 @@ import pytest
 from sqlmodel import Session, select
 
 from app.migrate import upgrade
-from app.models import Artifact, Job, McCampaign, McChunk, Result, Scenario, ScenarioVersion
+from app.models import Artifact, Job, McCampaign, McChunk, Result
 from app.models.montecarlo import pooled
 from support.accounts import make_member
+from support.jobs import make_job
 from support.montecarlo import assert_same_table
 from support.scenarios import montecarlo_small
 from worker.campaign import chunk_ranges, count_done, start
@@ -34,18 +35,7 @@ def db_settings(request, fs_settings, tmp_path):
 
 
 def _job(engine, team_id, content, options) -> int:
-    with Session(engine) as db:
-        scn = Scenario(team_id=team_id, name="mc", latest_version=1)
-        db.add(scn)
-        db.flush()
-        ver = ScenarioVersion(scenario_id=scn.id, number=1, content=content, content_hash="h")
-        db.add(ver)
-        db.flush()
-        job = Job(team_id=team_id, type="montecarlo", scenario_version_id=ver.id,
-                  options=options)
-        db.add(job)
-        db.commit()
-        return job.id
+    return make_job(engine, team_id, content, "montecarlo", options, name="mc")
 
 
 def test_fan_out_counts_once_and_aggregates(db_settings, engine_of):

@@ -1,0 +1,24 @@
+"""Job rows for the service tests: a scenario, its first version and a queued job."""
+
+from __future__ import annotations
+
+from sqlmodel import Session
+
+from app.models import Job, Scenario, ScenarioVersion
+
+
+def make_job(engine, team_id: int, content: dict, job_type: str = "simulate",
+             options: dict | None = None, name: str = "t") -> int:
+    """Insert a scenario with one version and a queued job of ``job_type`` on it; its id."""
+    with Session(engine) as db:
+        scn = Scenario(team_id=team_id, name=name, latest_version=1)
+        db.add(scn)
+        db.flush()
+        ver = ScenarioVersion(scenario_id=scn.id, number=1, content=content, content_hash="h")
+        db.add(ver)
+        db.flush()
+        job = Job(team_id=team_id, type=job_type, scenario_version_id=ver.id,
+                  options=options or {})
+        db.add(job)
+        db.commit()
+        return job.id
