@@ -11,6 +11,7 @@ from app.api.routes import api_router
 from app.db import WriteGate, make_engine
 from app.limits import BodyLimit
 from app.services.dispatch import Dispatcher
+from app.services.figcache import BytesCache
 from app.services.validated import ValidatedVersions
 from app.settings import Settings, get_settings
 
@@ -23,6 +24,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
 
     @asynccontextmanager
     async def lifespan(_app: FastAPI):
+        web.warm_up()  # once per process, in a background thread
         yield
         engine.dispose()
 
@@ -34,6 +36,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.dispatcher = Dispatcher(settings)
     app.state.validated = ValidatedVersions()
     app.state.write_gate = WriteGate(engine)
+    app.state.figures = BytesCache()  # built dashboard figures (app/api/routes/figures.py)
     problems.install(app)
     app.include_router(api_router())
     web.install(app)

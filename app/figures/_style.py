@@ -94,11 +94,18 @@ def secondary_yaxis(title: str) -> dict[str, Any]:
     }
 
 
+def float_array(values: Any) -> np.ndarray:
+    """Samples for a trace of a figure exported by ``trajectory._as_dict``: a float array
+    (NaN for gaps), which Plotly takes without walking every element; the export turns it
+    into a plain list (NaN -> ``None``)."""
+    return np.asarray(values, dtype=float)
+
+
 def line_trace(x: Any, y: Any, name: str, unit: str, index: int, yaxis: str = "y") -> go.Scatter:
-    """A line trace with a compact unit-aware hover label."""
+    """A line trace with a compact unit-aware hover label (samples as ``float_array``s)."""
     return go.Scatter(
-        x=plain_list(x),
-        y=plain_list(y),
+        x=float_array(x),
+        y=float_array(y),
         name=name,
         mode="lines",
         yaxis=yaxis,
@@ -133,7 +140,8 @@ def mark_events(
     tolerance = 1e-6 * span
     last_t = -math.inf
     side = "left"
-    drawn = 0
+    shapes: list[dict[str, Any]] = []
+    annotations: list[dict[str, Any]] = []
     for name, t in clean_events(events):
         if not t_min - tolerance <= t <= t_max + tolerance:
             continue
@@ -141,32 +149,35 @@ def mark_events(
         side = ("right" if side == "left" else "left") if crowded else "left"
         last_t = t
         label = html.escape(name)
-        fig.add_shape(
-            type="line",
-            xref="x",
-            yref="paper",
-            x0=t,
-            x1=t,
-            y0=0.0,
-            y1=1.0,
-            layer="below",
-            line={"color": EVENT_COLOR, "width": 1, "dash": "dot"},
-            name=f"event: {name}",
-        )
-        fig.add_annotation(
-            x=t,
-            xref="x",
-            y=1.0,
-            yref="paper",
-            text=label,
-            textangle=-90,
-            showarrow=False,
-            xanchor=side,
-            yanchor="top",
-            font={"size": 10, "color": EVENT_COLOR},
-            hovertext=f"{label}<br>t = {t:.2f} s",
-        )
-        drawn += 1
+        shapes.append({
+            "type": "line",
+            "xref": "x",
+            "yref": "paper",
+            "x0": t,
+            "x1": t,
+            "y0": 0.0,
+            "y1": 1.0,
+            "layer": "below",
+            "line": {"color": EVENT_COLOR, "width": 1, "dash": "dot"},
+            "name": f"event: {name}",
+        })
+        annotations.append({
+            "x": t,
+            "xref": "x",
+            "y": 1.0,
+            "yref": "paper",
+            "text": label,
+            "textangle": -90,
+            "showarrow": False,
+            "xanchor": side,
+            "yanchor": "top",
+            "font": {"size": 10, "color": EVENT_COLOR},
+            "hovertext": f"{label}<br>t = {t:.2f} s",
+        })
+    if shapes:  # one update: adding them one by one re-validates the whole list each time
+        fig.update_layout(shapes=[*fig.layout.shapes, *shapes],
+                          annotations=[*fig.layout.annotations, *annotations])
+    drawn = len(shapes)
     return drawn
 
 

@@ -23,6 +23,8 @@ works): arrays are plain lists and non-finite samples are ``None`` (line gaps).
 
 from __future__ import annotations
 
+import copy
+import functools
 import math
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any
@@ -170,8 +172,42 @@ def _event_points(
     return xs, ys, names, hover
 
 
+def _export(value: Any) -> Any:
+    """A JSON-ready copy: numpy arrays as plain lists (non-finite -> ``None``)."""
+    if isinstance(value, dict):
+        return {k: _export(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_export(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return _style.plain_list(value) if value.dtype.kind in "fiu" else value.tolist()
+    return value
+
+
+@functools.cache
+def _template(name: str) -> FigureDict:
+    """The layout template ``name`` as exported by ``to_dict``, built once per process."""
+    import plotly.io as pio
+
+    return _export(pio.templates[name].to_plotly_json())
+
+
+def _new_figure() -> go.Figure:
+    """An empty figure without Plotly's default template: validating and copying a template
+    into every figure took most of the build time. ``_as_dict`` puts the template back."""
+    return go.Figure(layout={"template": {}})
+
+
+def _untemplated(layout: dict[str, Any]) -> dict[str, Any]:
+    return {k: v for k, v in layout.items() if k != "template"}
+
+
 def _as_dict(fig: go.Figure) -> FigureDict:
-    return fig.to_dict()
+    """``fig.to_dict()`` of a figure from ``_new_figure``, with the ``_style.TEMPLATE`` layout
+    template and plain lists, without a deep copy of every sample: the traces carry their
+    samples as numpy arrays (``_style.float_array``), exported once here."""
+    layout = _export(fig._layout)
+    layout["template"] = copy.deepcopy(_template(_style.TEMPLATE))
+    return {"data": [_export(trace) for trace in fig._data], "layout": layout}
 
 
 # --------------------------------------------------------------------------- generic builders
@@ -195,7 +231,7 @@ def _time_figure(
     right_items = _collect(series, units, right_channels, t.size)
     if not left_items:
         left_label, left_items, right_items = right_label, right_items, []
-    fig = go.Figure()
+    fig = _new_figure()
     for index, (name, y, unit) in enumerate(left_items):
         fig.add_trace(_style.line_trace(t, y, name, unit, index))
     for index, (name, y, unit) in enumerate(right_items, start=len(left_items)):
@@ -210,7 +246,7 @@ def _time_figure(
         layout["yaxis2"] = _style.secondary_yaxis(
             _style.axis_title(right_label, _units_text(right_items))
         )
-    fig.update_layout(layout)
+    fig.update_layout(_untemplated(layout))
     if not fig.data:
         _style.annotate_no_data(fig)
     _style.mark_events(fig, events, *_time_span(t))
@@ -229,17 +265,18 @@ def _path_figure(
 
     ``customdata`` rows must start with the time; it defaults to ``t`` alone.
     """
-    fig = go.Figure()
-    fig.update_layout(_style.base_layout(title, *axis_titles, hovermode=_style.HOVERMODE_SPATIAL))
+    fig = _new_figure()
+    fig.update_layout(_untemplated(
+        _style.base_layout(title, *axis_titles, hovermode=_style.HOVERMODE_SPATIAL)))
     if xy is None:
         _style.annotate_no_data(fig)
         return fig
     x, y = xy
     fig.add_trace(
         go.Scatter(
-            x=_style.plain_list(x),
-            y=_style.plain_list(y),
-            customdata=_style.plain_list(t[:, np.newaxis] if customdata is None else customdata),
+            x=_style.float_array(x),
+            y=_style.float_array(y),
+            customdata=_style.float_array(t[:, np.newaxis] if customdata is None else customdata),
             name="Trajectory",
             mode="lines",
             line={"color": _style.color(0), "width": 2},

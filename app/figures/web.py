@@ -44,10 +44,14 @@ def _match(y: np.ndarray, series: Mapping[str, np.ndarray]) -> tuple[str, float]
     finite = np.isfinite(y)
     if not finite.any():
         return None
+    k = int(np.argmax(finite))  # a first finite sample: a cheap test before the full one
     for key, values in series.items():
         if key == "time_s" or values.shape != y.shape:
             continue
         for scale in _SCALES:
+            probe = values[k] * scale
+            if not (math.isfinite(probe) and abs(probe - y[k]) <= 1e-9 * abs(probe)):
+                continue
             scaled = values * scale
             if np.array_equal(np.isfinite(scaled), finite) and np.allclose(
                     y[finite], scaled[finite], rtol=1e-9, atol=0.0):

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import time
 from pathlib import Path
 
 import numpy as np
@@ -74,9 +75,15 @@ def _read(path: Path, names: list[str] | None) -> tuple[dict[str, np.ndarray], d
 
 
 def series(db: Session, settings: Settings, team_id: int, job_id: int, names: list[str] | None,
-           t0: float | None, t1: float | None, n: int, method: str):
+           t0: float | None, t1: float | None, n: int, method: str,
+           timings: dict[str, float] | None = None):
+    """Channels ``names`` (all when ``None``) between ``t0`` and ``t1``, downsampled to about
+    ``n`` samples, as lists (``None`` for non-finite), and their units. ``timings`` gets the
+    seconds spent reading (``read``) and downsampling (``downsample``)."""
+    started = time.perf_counter()
     art = artifact(db, team_id, job_id, SERIES_FILE)
     data, units = _read(artifact_path(settings, art), names)
+    read = time.perf_counter()
     t = data["time_s"]
     mask = np.ones(len(t), dtype=bool)
     if t0 is not None:
@@ -85,4 +92,7 @@ def series(db: Session, settings: Settings, team_id: int, job_id: int, names: li
         mask &= t <= t1
     data = downsample({k: np.asarray(v, dtype=float)[mask] for k, v in data.items()}, n, method)
     clean = {k: [x if math.isfinite(x) else None for x in v.tolist()] for k, v in data.items()}
+    if timings is not None:
+        timings["read"] = read - started
+        timings["downsample"] = time.perf_counter() - read
     return clean, units

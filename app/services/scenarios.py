@@ -91,19 +91,21 @@ def get_with_version(db: Session, team_id: int, scenario_id: int,
 
 @cache
 def _version_ref_stmt() -> Select:
-    return (select(ScenarioVersion.id, ScenarioVersion.content_hash)
+    return (select(ScenarioVersion.id, ScenarioVersion.content_hash, ScenarioVersion.scenario_id,
+                   ScenarioVersion.number)
             .join(Scenario, Scenario.id == ScenarioVersion.scenario_id)
             .where(ScenarioVersion.id == bindparam("version_id"),
                    Scenario.team_id == bindparam("team_id"), Scenario.deleted_at.is_(None)))
 
 
-def version_ref(db: Session, team_id: int, version_id: int) -> tuple[int, str]:
-    """``(id, content_hash)`` of a version of a live scenario of the team (content not read)."""
+def version_ref(db: Session, team_id: int, version_id: int) -> tuple[int, str, int, int]:
+    """``(id, content_hash, scenario_id, number)`` of a version of a live scenario of the team
+    (content not read)."""
     row = db.connection().execute(_version_ref_stmt(),
                                   {"version_id": version_id, "team_id": team_id}).first()
     if row is None:
         raise Problem(404, f"no scenario version {version_id} in this team")
-    return row[0], row[1]
+    return row[0], row[1], row[2], row[3]
 
 
 def search(db: Session, team_id: int, q: str | None, limit: int, offset: int):

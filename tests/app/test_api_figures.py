@@ -136,3 +136,34 @@ def test_ui_is_served_with_plotly_from_the_package(client):
     assert js.status_code == 200 and js.headers["content-type"].startswith("text/javascript")
     assert len(js.content) == Path(plotly_js()).stat().st_size
     assert client.get("/ui/js/nothing.js").status_code == 404
+
+
+def test_figures_are_cached_gzipped_and_revalidated(client, settings, db_engine, member):
+    """A result's figures are built once per window: the next request is a cache hit, sent
+    gzipped when accepted, and a revalidation with the ETag answers 304."""
+    m = member()
+    job_id = _simulated_job(db_engine, settings, m.team_id)
+    url = f"/api/v1/results/{job_id}/figures"
+    first = client.get(url, params={"n": 500}, headers=m.headers)
+    assert first.status_code == 200 and first.headers["content-encoding"] == "gzip"
+    assert "build;dur=" in first.headers["server-timing"]
+    again = client.get(url, params={"n": 500}, headers=m.headers)
+    assert again.json() == first.json() and "cache;dur=" in again.headers["server-timing"]
+    plain = client.get(url, params={"n": 500}, headers={**m.headers, "Accept-Encoding": "identity"})
+    assert "content-encoding" not in plain.headers and plain.json() == first.json()
+    etag = first.headers["etag"]
+    assert client.get(url, params={"n": 500},
+                      headers={**m.headers, "If-None-Match": etag}).status_code == 304
+    other = client.get(url, params={"n": 400}, headers=m.headers)  # another window: another tag
+    assert other.headers["etag"] != etag
+    stranger = member()  # the cache never answers another team
+    assert client.get(url, params={"n": 500}, headers={**stranger.headers,
+                                                       "If-None-Match": etag}).status_code == 404
+
+
+def test_plotly_is_sent_gzipped_with_an_etag(client):
+    js = client.get("/ui/vendor/plotly.min.js")
+    assert js.headers["content-encoding"] == "gzip" and js.headers["etag"]
+    assert "max-age" in js.headers["cache-control"]
+    again = client.get("/ui/vendor/plotly.min.js", headers={"If-None-Match": js.headers["etag"]})
+    assert again.status_code == 304 and not again.content

@@ -38,3 +38,22 @@ def test_scenario_versions_read_by_number(client, member):
     r = client.get(url, params={"version": 3}, headers=m.headers)
     assert r.status_code == 404 and "no version 3" in r.json()["detail"]
     assert client.get("/api/v1/scenarios/999999", headers=m.headers).status_code == 404
+
+
+def test_jobs_name_their_scenario_and_version_number(client, member):
+    """The job page links to the scenario version a job ran: its scenario id and number."""
+    m = member()
+    s = client.post("/api/v1/scenarios", json={"content": small()}, headers=m.headers).json()
+    v2 = client.put(f"/api/v1/scenarios/{s['id']}", json={"content": small(output_step_s=2.0)},
+                    headers=m.headers).json()
+    job = client.post("/api/v1/jobs", json={"type": "simulate", "options": {"dof": 6},
+                                            "scenario_version": v2["version"]["id"]},
+                      headers=m.headers)
+    assert job.status_code == 201, job.text
+    body = job.json()
+    assert (body["scenario_id"], body["scenario_version"]) == (s["id"], 2)
+    assert body["options"] == {"dof": 6}
+    read = client.get(f"/api/v1/jobs/{body['id']}", headers=m.headers).json()
+    assert (read["scenario_id"], read["scenario_version"]) == (s["id"], 2)
+    listed = client.get("/api/v1/jobs", headers=m.headers).json()["items"]
+    assert [(j["scenario_id"], j["scenario_version"]) for j in listed] == [(s["id"], 2)]

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 import os
-import time
+import re
 
 import pytest
 
@@ -17,7 +17,15 @@ except ImportError:  # a laptop without the test extras; CI has them and must no
         raise
     pytest.skip("playwright is not installed (pip install -e '.[test]')", allow_module_level=True)
 
-from ui_steps import field, login, open_groups, plot_points, run_simulation, set_field  # noqa: E402
+from ui_steps import (  # noqa: E402
+    field,
+    login,
+    open_dashboard,
+    open_groups,
+    plot_points,
+    run_simulation,
+    set_field,
+)
 
 ISP = "vehicle.elements[1].engines[0].isp_vac_s"
 
@@ -82,22 +90,10 @@ def _history_and_diff(page, shots):
     shots(page, "06-diff")
 
 
-def _open_dashboard(page) -> str:
-    """Click "Open the result" on a job page; the time until every plot is drawn."""
-    started = time.perf_counter()
-    page.click("#open-result")
-    expect(page.locator('#plots[data-ready="1"]')).to_be_attached(timeout=60_000)
-    elapsed = time.perf_counter() - started
-    plots = page.locator("#plots")
-    in_page, fetch = plots.get_attribute("data-render-ms"), plots.get_attribute("data-fetch-ms")
-    return (f"{elapsed * 1000:.0f} ms (in page: {in_page} ms, of which {fetch} ms fetching "
-            "figures and plotly.js)")
-
-
 def _dashboard(page, base, shots, job_id, capsys):
-    first = _open_dashboard(page)
+    first = open_dashboard(page)
     page.goto(f"{base}/ui/#/jobs/{job_id}")
-    second = _open_dashboard(page)
+    second = open_dashboard(page)
     with capsys.disabled():  # reported, never asserted
         print(f"\ndashboard open, click to all plots drawn: first {first}; "  # noqa: T201
               f"again {second}")
@@ -125,6 +121,31 @@ def _zoom(page):
     assert min(xs) >= 100 and max(xs) <= 200 and len(xs) > before, (before, len(xs))
 
 
+def _choose_channels(page, shots):
+    """The channel chooser: the defaults are checked; a choice goes in the URL and redraws."""
+    chooser = page.locator("#compare-channels")
+    expect(chooser.locator('input[value="alt_m"]')).to_be_checked()
+    expect(chooser.locator('input[value="mach"]')).not_to_be_checked()
+    assert page.locator("#plots .js-plotly-plot").count() == 8
+    for channel in ("speed_I_m_s", "mass_kg", "pitch_deg", "n_axial_g", "downrange_m",
+                    "flight_path_angle_deg"):  # down to altitude and q
+        chooser.locator(f'input[value="{channel}"]').uncheck()
+        expect(page.locator(f'#plots .plot[aria-label="{channel}"]')).to_have_count(0)
+    chooser.locator('input[value="mach"]').check()
+    expect(page).to_have_url(re.compile(r"channels=alt_m(,|%2C)q_Pa(,|%2C)mach"))
+    expect(page.locator('#plots[data-ready="1"]')).to_be_attached(timeout=60_000)
+    expect(page.locator("#plots .js-plotly-plot")).to_have_count(3)
+    assert all(len(p) == 2 and min(p) > 10 for p in plot_points(page))
+    shots(page, "09b-compare-channels")
+    url = page.url
+    page.goto("about:blank")
+    page.goto(url)  # the link is shareable: the same three channels
+    expect(page.locator('#plots[data-ready="1"]')).to_be_attached(timeout=60_000)
+    labels = page.evaluate("""() => [...document.querySelectorAll('#plots .plot')].map(
+        (d) => d.getAttribute('aria-label'))""")
+    assert labels == ["alt_m", "q_Pa", "mach"], labels
+
+
 def test_end_to_end(page, server, editor, shots, capsys):
     page.goto(f"{server}/ui/")
     expect(page.locator("#login-form")).to_be_visible()
@@ -149,6 +170,7 @@ def test_end_to_end(page, server, editor, shots, capsys):
     mass_row = page.locator("#summary-diff tr", has_text="Mass at injection")
     expect(mass_row.locator(".changed")).to_have_count(1)
     shots(page, "09-compare")
+    _choose_channels(page, shots)
     page.goto(f"{server}/ui/#/scenarios")
     expect(page.locator("#scenario-table")).to_contain_text(editor.username)
     shots(page, "10-scenarios")

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import time
+
 from playwright.sync_api import Page, expect
 
 from support.accounts import Member
@@ -47,3 +49,18 @@ def plot_points(page: Page) -> list[list[int]]:
     """Points per trace of every Plotly plot on the page."""
     return page.evaluate("""() => [...document.querySelectorAll('.js-plotly-plot')].map(
         (d) => d.data.map((t) => (t.x || []).filter((v) => v !== null).length))""")
+
+
+def open_dashboard(page: Page) -> str:
+    """Click "Open the result" on a job page; the time until every plot is drawn."""
+    started = time.perf_counter()
+    page.click("#open-result")
+    expect(page.locator('#plots[data-ready="1"]')).to_be_attached(timeout=60_000)
+    elapsed = time.perf_counter() - started
+    plots = page.locator("#plots")
+    in_page, fetch = plots.get_attribute("data-render-ms"), plots.get_attribute("data-fetch-ms")
+    server = plots.get_attribute("data-server-timing") or "?"
+    wire, body = plots.get_attribute("data-wire-bytes"), plots.get_attribute("data-json-bytes")
+    return (f"{elapsed * 1000:.0f} ms (in page: {in_page} ms, of which {fetch} ms fetching "
+            f"figures and plotly.js; figures server ms: {server}; {wire} B on the wire, "
+            f"{body} B of JSON)")

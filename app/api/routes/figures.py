@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import hashlib
+import time
 from typing import Annotated, Any
 
-from fastapi import APIRouter, Query
-from fastapi.responses import JSONResponse
+from fastapi import APIRouter, Query, Request
+from fastapi.responses import JSONResponse, Response
 from pydantic import BaseModel
 from sqlmodel import Session
 
@@ -14,10 +16,21 @@ from app.models import ScenarioVersion
 from app.problems import Problem
 from app.services import jobs as jobs_svc
 from app.services import results as svc
+from app.services.figcache import GZIP_MIN_BYTES, BytesCache, Entry, accepts_gzip
 from app.settings import Settings
 
 router = APIRouter(prefix="/results", tags=["results"])
 _LIMIT_KEYS = ("max_q_Pa", "max_qalpha_Pa_deg")
+
+
+def _cache(request: Request) -> BytesCache:
+    """The app's cache of built figures by (job, type, scenario version, series sha256, t0, t1,
+    n): a result and a scenario version never change, so an entry stays right until evicted.
+    One per app (ids are per database)."""
+    state = request.app.state
+    if getattr(state, "figures", None) is None:
+        state.figures = BytesCache()
+    return state.figures
 
 
 class FigureOut(BaseModel):
@@ -67,30 +80,73 @@ def _summary_figures(db: Session, settings: Settings, team_id: int, job_id: int,
     return SUMMARY_FIGURES[job_type](json.loads(path.read_text()))
 
 
-@router.get("/{job_id}/figures", response_model=list[FigureOut])
-def figures(job_id: Id, db: DB, c: CallerDep, settings: SettingsDep,
-            t0: Annotated[float | None, Query(allow_inf_nan=False)] = None,
-            t1: Annotated[float | None, Query(allow_inf_nan=False)] = None,
-            n: Annotated[int, Query(ge=3)] = 2000) -> JSONResponse:
-    """``[{title, figure}]``: Plotly figures of the series between ``t0`` and ``t1`` (s),
-    downsampled to about ``n`` points; time traces carry ``meta.channel`` and ``meta.scale``."""
+def _build(db: Session, settings: Settings, team_id: int, job_id: int, result, job,
+           t0: float | None, t1: float | None, n: int, timings: dict[str, float]) -> bytes:
+    """The figures as JSON bytes; ``timings`` gets read, downsample, build and json (s)."""
     from app.figures.sixdof import CHANNELS as SIXDOF_CHANNELS
     from app.figures.web import FIGURE_CHANNELS, RESULT_FIGURES, SUMMARY_FIGURES, web_figures
 
+    available = _channels(db, settings, team_id, job_id)
+    names = [ch for ch in FIGURE_CHANNELS + SIXDOF_CHANNELS if ch in available]
+    data, units = svc.series(db, settings, team_id, job_id, names, t0, t1, n, "lttb", timings)
+    started = time.perf_counter()
+    events = (result.summary or {}).get("events") or []
+    built = web_figures(data, units, events, _limits(db, team_id, job_id))
+    if job.type in RESULT_FIGURES:
+        built = _result_figures(db, settings, team_id, job_id, job.type,
+                                result.summary or {}) + built
+    elif job.type in SUMMARY_FIGURES:
+        built = _summary_figures(db, settings, team_id, job_id, job.type) + built
+    encoded = time.perf_counter()
+    timings["build"] = encoded - started
+    # The figures are plain JSON already: encode them once, without re-validating every sample.
+    body = JSONResponse([{"title": title, "figure": fig} for title, fig in built]).body
+    timings["json"] = time.perf_counter() - encoded
+    return body
+
+
+def _server_timing(timings: dict[str, float]) -> str:
+    return ", ".join(f"{k};dur={v * 1000:.1f}" for k, v in timings.items())
+
+
+@router.get("/{job_id}/figures", response_model=list[FigureOut])
+def figures(job_id: Id, request: Request, db: DB, c: CallerDep, settings: SettingsDep,
+            t0: Annotated[float | None, Query(allow_inf_nan=False)] = None,
+            t1: Annotated[float | None, Query(allow_inf_nan=False)] = None,
+            n: Annotated[int, Query(ge=3)] = 2000) -> Response:
+    """``[{title, figure}]``: Plotly figures of the series between ``t0`` and ``t1`` (s),
+    downsampled to about ``n`` points; time traces carry ``meta.channel`` and ``meta.scale``.
+
+    A result never changes: its figures are built once per window and kept in memory, sent
+    gzipped when the client accepts it, with an ETag (a revalidation answers 304). The
+    ``Server-Timing`` header splits the time: read, downsample, build and json on a miss,
+    ``cache`` on a hit."""
     if n > settings.max_samples:
         raise Problem(422, f"n = {n} exceeds the limit of {settings.max_samples} samples",
                       errors=[{"path": "n", "message": f"must be <= {settings.max_samples}"}])
-    result, _ = svc.get(db, c.team_id, job_id)
-    available = _channels(db, settings, c.team_id, job_id)
-    names = [ch for ch in FIGURE_CHANNELS + SIXDOF_CHANNELS if ch in available]
-    data, units = svc.series(db, settings, c.team_id, job_id, names, t0, t1, n, "lttb")
-    events = (result.summary or {}).get("events") or []
-    built = web_figures(data, units, events, _limits(db, c.team_id, job_id))
+    started = time.perf_counter()
+    result, rows = svc.get(db, c.team_id, job_id)  # 404 outside the caller's team
     job = jobs_svc.get(db, c.team_id, job_id)
-    if job.type in RESULT_FIGURES:
-        built = _result_figures(db, settings, c.team_id, job_id, job.type,
-                                result.summary or {}) + built
-    elif job.type in SUMMARY_FIGURES:
-        built = _summary_figures(db, settings, c.team_id, job_id, job.type) + built
-    # The figures are plain JSON already: answer them without re-validating every sample.
-    return JSONResponse([{"title": title, "figure": fig} for title, fig in built])
+    series_sha = next((a.sha256 for a in rows if a.name == svc.SERIES_FILE), None)
+    key = (job_id, job.type, job.scenario_version_id, series_sha, t0, t1, n)
+    cache = _cache(request)
+    entry = cache.get(key)
+    timings: dict[str, float] = {}
+    if entry is None:
+        body = _build(db, settings, c.team_id, job_id, result, job, t0, t1, n, timings)
+        etag = f'"fig-{hashlib.sha256(repr(key).encode()).hexdigest()[:24]}"'
+        entry = cache.put(key, Entry(body=body, etag=etag))
+    else:
+        timings["cache"] = time.perf_counter() - started
+    headers = {"ETag": entry.etag, "Cache-Control": "private, no-cache",
+               "Vary": "Accept-Encoding", "Server-Timing": _server_timing(timings)}
+    if request.headers.get("if-none-match") == entry.etag:
+        return Response(status_code=304, headers=headers)
+    if len(entry.body) >= GZIP_MIN_BYTES and accepts_gzip(request.headers.get("accept-encoding")):
+        gz_started = time.perf_counter()
+        body = entry.gzipped()
+        timings["gzip"] = time.perf_counter() - gz_started
+        headers["Server-Timing"] = _server_timing(timings)
+        return Response(body, media_type="application/json",
+                        headers={**headers, "Content-Encoding": "gzip"})
+    return Response(entry.body, media_type="application/json", headers=headers)

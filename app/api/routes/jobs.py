@@ -6,13 +6,13 @@ from typing import Annotated, Any
 
 from fastapi import APIRouter, Query, Request
 from fastapi.responses import StreamingResponse
-from sqlmodel import Session
+from sqlmodel import Session, select
 from starlette.concurrency import run_in_threadpool
 
 from app.api.deps import DB, MAX_ID, Caller, CallerDep, EditorDep, Id, Limit, Offset
 from app.api.schemas.jobs import JobIn, JobOut, JobPage
 from app.api.sse import job_events
-from app.models import JobState
+from app.models import Job, JobState, ScenarioVersion
 from app.services import jobs as svc
 from app.services.jobtypes import job_types
 
@@ -33,6 +33,19 @@ def _submit(state, c: Caller, body: JobIn) -> dict[str, Any]:
     return job
 
 
+def _out(db: Session, rows: list[Job]) -> list[JobOut]:
+    """The jobs with the scenario id and version number of the versions they ran."""
+    ids = {r.scenario_version_id for r in rows}
+    refs = {vid: (sid, number) for vid, sid, number in db.exec(
+        select(ScenarioVersion.id, ScenarioVersion.scenario_id, ScenarioVersion.number)
+        .where(ScenarioVersion.id.in_(ids)))} if ids else {}
+    out = []
+    for r in rows:
+        scenario_id, number = refs.get(r.scenario_version_id, (None, None))
+        out.append(JobOut(**r.model_dump(), scenario_id=scenario_id, scenario_version=number))
+    return out
+
+
 @router.post("", status_code=201)
 async def submit(body: JobIn, request: Request, c: EditorDep) -> JobOut:
     """Validate and enqueue. A hot route: one threadpool hop for the SQL and the broker (a
@@ -49,12 +62,12 @@ def list_jobs(db: DB, c: CallerDep,
     total, rows = svc.search(db, c.team_id, job_type=type, state=state.value if state else None,
                              scenario=scenario, limit=limit, offset=offset)
     return JobPage(total=total, limit=limit, offset=offset,
-                   items=[JobOut(**r.model_dump()) for r in rows])
+                   items=_out(db, rows))
 
 
 @router.get("/{job_id}")
 def read(job_id: Id, db: DB, c: CallerDep) -> JobOut:
-    return JobOut(**svc.get(db, c.team_id, job_id).model_dump())
+    return _out(db, [svc.get(db, c.team_id, job_id)])[0]
 
 
 @router.post("/{job_id}/cancel", status_code=202)
@@ -62,7 +75,7 @@ def cancel(job_id: Id, db: DB, c: EditorDep) -> JobOut:
     job = svc.get(db, c.team_id, job_id)
     if job.state in (JobState.queued.value, JobState.running.value):
         job = svc.request_cancel(db, job)
-    return JobOut(**job.model_dump())
+    return _out(db, [job])[0]
 
 
 @router.get("/{job_id}/events", response_class=StreamingResponse,

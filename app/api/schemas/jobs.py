@@ -26,6 +26,11 @@ class JobOut(BaseModel):
     error: str | None
     options: dict[str, Any]
     scenario_version_id: int
+    scenario_id: int | None = Field(
+        default=None, description="the scenario of the version the job ran")
+    scenario_version: int | None = Field(
+        default=None, description="that version's number: the UI links to "
+        "#/scenarios/{scenario_id}?v={scenario_version}")
     team_id: int
     created_by: int | None
     created_at: datetime

@@ -10,6 +10,12 @@ const CHANNELS = [
   ["pitch_deg", "Pitch", "deg", 1], ["n_axial_g", "Axial load factor", "g", 1],
   ["downrange_m", "Downrange", "km", 1e-3], ["flight_path_angle_deg", "Flight-path angle", "deg", 1],
 ];
+// Further channels with a display unit (offered when every run has them, not drawn by default).
+const MORE = [
+  ["mach", "Mach number", "–", 1], ["qalpha_Pa_deg", "Qα", "kPa·deg", 1e-3],
+  ["alpha_deg", "Angle of attack", "deg", 1], ["thrust_N", "Thrust", "kN", 1e-3],
+  ["drag_N", "Drag", "kN", 1e-3], ["speed_E_m_s", "Earth-relative speed", "km/s", 1e-3],
+];
 const METRICS = [
   ["Perigee altitude [km]", (s) => s.injection?.perigee_alt_m, 1e-3],
   ["Apogee altitude [km]", (s) => s.injection?.apogee_alt_m, 1e-3],
@@ -59,23 +65,57 @@ async function picker(root, ctx) {
     page.items.length ? [jobRows(page.items, { pick }), go] : notice("No succeeded runs yet.")));
 }
 
+// Label, unit and scale of a channel: the known ones in display units, others as stored.
+function describe(channel, units) {
+  const known = [...CHANNELS, ...MORE].find((c) => c[0] === channel);
+  return known ? known.slice(1) : [channel, units[channel] || "–", 1];
+}
+
+// Checkboxes of the channels every result has; a change goes in the URL (&channels=a,b).
+function chooser(common, chosen, units, onChange) {
+  const boxes = common.map((ch) => h("label", { class: "channel-choice" },
+    h("input", { type: "checkbox", name: "channel", value: ch, checked: chosen.includes(ch),
+      onchange: () => onChange(boxes.filter((b) => b.querySelector("input").checked)
+        .map((b) => b.querySelector("input").value)) }),
+    ` ${describe(ch, units)[0]} `, h("code", { class: "muted small" }, ch)));
+  return h("div", { id: "compare-channels", class: "channel-chooser" }, boxes);
+}
+
 export async function comparePage(root, { query, ctx, isCurrent, show }) {
   const jobs = (query.jobs || "").split(",").map(Number).filter((n) => n > 0);
   if (jobs.length < 2) return picker(root, ctx);
-  const channels = CHANNELS.map((c) => c[0]).join(",");
-  const [results, series] = await Promise.all([
+  // Three samples of every channel: their names and units, to offer the ones all runs have.
+  const [results, probes] = await Promise.all([
     Promise.all(jobs.map((j) => api(`/results/${j}`))),
-    Promise.all(jobs.map((j) => api(`/results/${j}/series`, { query: { channels, n: 1500 } })))]);
+    Promise.all(jobs.map((j) => api(`/results/${j}/series`, { query: { n: 3 } })))]);
+  const units = Object.assign({}, ...probes.map((p) => p.units || {}));
+  const common = Object.keys(probes[0].series).filter((ch) => ch !== "time_s"
+    && probes.every((p) => ch in p.series)).sort((a, b) => {
+    const ia = [...CHANNELS, ...MORE].findIndex((c) => c[0] === a);
+    const ib = [...CHANNELS, ...MORE].findIndex((c) => c[0] === b);
+    return (ia < 0 ? 1e9 : ia) - (ib < 0 ? 1e9 : ib) || a.localeCompare(b);
+  });
+  const asked = (query.channels || "").split(",").filter((ch) => common.includes(ch));
+  const chosen = query.channels !== undefined ? asked
+    : CHANNELS.map((c) => c[0]).filter((ch) => common.includes(ch));
+  const series = chosen.length ? await Promise.all(jobs.map((j) => api(`/results/${j}/series`,
+    { query: { channels: chosen.join(","), n: 1500 } }))) : [];
+  const relink = (picked) => ctx.navigate(`/compare?jobs=${jobs.join(",")}`
+    + `&channels=${picked.join(",")}`
+    + (query.team ? `&team=${query.team}` : ""));
   const grid = h("div", { class: "plots", id: "plots" });
   const names = h("ul", {}, jobs.map((j, i) => h("li", {}, h("a", { href: `#/results/${j}` }, `#${j}`),
     ` ${results[i].summary.scenario || ""} (scenario ${results[i].summary.scenario_hash?.slice(0, 10) || "?"}…)`)));
   clear(root, h("h1", {}, `Compare ${jobs.map((j) => `#${j}`).join(", ")}`),
     h("div", { class: "cards" }, card("Runs", names), card("Summary differences", differences(jobs, results))),
+    card(`Channels (${chosen.length} of the ${common.length} all runs have)`,
+      chooser(common, chosen, units, relink)),
     grid);
-  const divs = CHANNELS.map(() => h("div", { class: "plot" }));
-  clear(grid, divs);
+  const divs = chosen.map((ch) => h("div", { class: "plot", "aria-label": ch }));
+  clear(grid, divs.length ? divs : notice("Pick at least one channel."));
   show(); // plotly measures its box: draw into the page
-  await Promise.all(CHANNELS.map(async ([ch, label, unit, scale], i) => {
+  await Promise.all(chosen.map(async (ch, i) => {
+    const [label, unit, scale] = describe(ch, units);
     await drawFigure(divs[i], overlay(ch, label, unit, scale, jobs, series));
     attachZoom(divs[i], jobs[0]);
   }));

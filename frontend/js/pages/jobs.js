@@ -1,6 +1,7 @@
 // Jobs: the list (pick runs to compare) and one job's live progress over Server-Sent Events.
 import { api, eventsUrl } from "../api.js";
 import { card, clear, fmtDate, h, notice, table } from "../dom.js";
+import { plotly } from "../plots.js";
 
 const ACTIVE = new Set(["queued", "running"]);
 
@@ -41,6 +42,20 @@ export async function jobList(root, { query, ctx }) {
     h("p", { class: "muted" }, `${page.total} job${page.total === 1 ? "" : "s"}`));
 }
 
+// The version a job ran, as a link to the scenario editor at that version.
+function scenarioLink(place, versionId) {
+  if (!place) return `version id ${versionId ?? "?"}`;
+  return h("a", { id: "job-scenario", href: `#/scenarios/${place.id}?v=${place.version}` },
+    `scenario #${place.id}, version ${place.version}`);
+}
+
+// Options in words: {"dof": 6} reads "6-DoF"; the rest as key = value.
+export function optionsText(options) {
+  const parts = Object.entries(options || {}).map(([k, v]) => (k === "dof" ? `${v}-DoF`
+    : `${k} = ${typeof v === "object" ? JSON.stringify(v) : v}`));
+  return h("span", { id: "job-options" }, parts.length ? parts.join(", ") : "defaults");
+}
+
 function render(view, job, ctx) {
   view.bar.value = job.progress || 0;
   view.pct.textContent = pct(job.progress);
@@ -53,9 +68,12 @@ function render(view, job, ctx) {
   view.error.textContent = job.error || "";
   view.cancel.hidden = !ctx.canEdit || !ACTIVE.has(job.state) || job.cancel_requested;
   view.cancelNote.hidden = !job.cancel_requested || !ACTIVE.has(job.state);
+  if (job.scenario_id) view.place = { id: job.scenario_id, version: job.scenario_version };
   clear(view.details, table(["Submitted", "Started", "Finished", "Attempts", "Scenario version", "Options"],
     [[fmtDate(job.created_at), fmtDate(job.started_at), fmtDate(job.finished_at), job.attempts ?? "–",
-      `#${job.scenario_version_id ?? "?"}`, h("code", {}, JSON.stringify(job.options ?? {}))]]));
+      scenarioLink(view.place, job.scenario_version_id), optionsText(job.options)]]));
+  // The result is the likely next page: load plotly.js while the user reads this one.
+  if (job.state === "succeeded") plotly().catch(() => {});
   clear(view.result, job.state === "succeeded"
     ? h("a", { class: "button primary", id: "open-result", href: `#/results/${job.id}` }, "Open the result")
     : null);

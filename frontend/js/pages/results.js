@@ -6,6 +6,8 @@ import { attachZoom, drawFigure, plotly } from "../plots.js";
 import { isCampaign, montecarloView } from "./montecarlo.js";
 
 const KM = 1e-3;
+// Samples per trace of the first draw: enough for the whole flight; a zoom re-queries the window.
+const FIRST_POINTS = 1000;
 
 function orbitTable(inj) {
   if (!inj) return notice("No injection: the vehicle did not reach orbit.");
@@ -68,13 +70,25 @@ async function drawAll(grid, figures, jobId) {
   }));
 }
 
+// The Server-Timing of the last figures request (read, downsample, build, json; cache on a
+// hit), its size on the wire and decoded: the dashboard test reports them.
+function figuresTiming(jobId) {
+  const entries = performance.getEntriesByType("resource")
+    .filter((e) => e.name.includes(`/results/${jobId}/figures`));
+  const last = entries[entries.length - 1];
+  if (!last) return {};
+  return { serverTiming: (last.serverTiming || []).map((t) => `${t.name} ${Math.round(t.duration)}`).join(", "),
+    wireBytes: String(last.encodedBodySize), jsonBytes: String(last.decodedBodySize) };
+}
+
 export async function resultPage(root, { params, ctx, isCurrent, show }) {
   const id = Number(params[0]);
   const started = performance.now();
   // plotly.js loads while the server builds the figures.
   // A Monte Carlo result has no trajectory series: its figures answer 404.
   const [result, figures] = await Promise.all([api(`/results/${id}`),
-    api(`/results/${id}/figures`).catch((err) => (err.status === 404 ? null : Promise.reject(err))),
+    api(`/results/${id}/figures`, { query: { n: FIRST_POINTS } })
+      .catch((err) => (err.status === 404 ? null : Promise.reject(err))),
     plotly()]);
   const fetched = performance.now();
   const s = result.summary;
@@ -103,6 +117,7 @@ export async function resultPage(root, { params, ctx, isCurrent, show }) {
   show(); // plotly measures its box: draw into the page, not a detached box
   await drawAll(grid, figures, id);
   if (!isCurrent()) return;
+  Object.assign(grid.dataset, figuresTiming(id));
   grid.dataset.fetchMs = String(Math.round(fetched - started));
   grid.dataset.renderMs = String(Math.round(performance.now() - started));
   grid.dataset.ready = "1";

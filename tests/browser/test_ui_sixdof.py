@@ -1,0 +1,83 @@
+"""The dashboard of a 6-DoF result: its extra figures hold data, and it opens quickly.
+
+The open times (click on "Open the result" to every plot drawn, first and warm) are printed,
+never asserted: they depend on the machine.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import time
+
+import pytest
+
+from support.scenarios import small
+
+try:
+    from playwright.sync_api import expect
+except ImportError:  # a laptop without the test extras; CI has them and must not skip
+    if os.environ.get("CI", "").lower() == "true":
+        raise
+    pytest.skip("playwright is not installed (pip install -e '.[test]')", allow_module_level=True)
+
+from ui_steps import login, open_dashboard  # noqa: E402
+
+SIXDOF_FIGURES = ("TVC", "Body rates and attitude errors", "Slosh", "Bending")
+
+
+def _sixdof_job(http, member) -> tuple[int, int]:
+    content = small()
+    content["mission"]["max_duration_s"] = 60
+    s = http.post("/api/v1/scenarios", json={"content": content, "name": "six dof"},
+                  headers=member.headers)
+    assert s.status_code == 201, s.text
+    job = http.post("/api/v1/jobs", json={"type": "simulate", "options": {"dof": 6},
+                                          "scenario_version": s.json()["version"]["id"]},
+                    headers=member.headers)
+    assert job.status_code == 201, job.text
+    job_id = job.json()["id"]
+    deadline = time.monotonic() + 120
+    while True:
+        state = http.get(f"/api/v1/jobs/{job_id}", headers=member.headers).json()["state"]
+        if state not in ("queued", "running") or time.monotonic() > deadline:
+            break
+        time.sleep(0.2)
+    assert state == "succeeded", state
+    return s.json()["id"], job_id
+
+
+def _points(page, title: str) -> list[int]:
+    return page.evaluate("""(title) => {
+        const d = document.querySelector(`#plots .plot[aria-label="${title}"]`);
+        return d && d.data ? d.data.map((t) => (t.x || []).filter((v) => v !== null).length) : [];
+    }""", title)
+
+
+def test_sixdof_dashboard(page, server, http, editor, shots, capsys):
+    scenario_id, job_id = _sixdof_job(http, editor)
+    login(page, server, editor)
+    page.goto(f"{server}/ui/#/jobs/{job_id}")
+    expect(page.locator("#job-state [data-state]")).to_have_text("succeeded")
+    expect(page.locator("#job-options")).to_contain_text("6-DoF")
+    link = page.locator("#job-scenario")
+    expect(link).to_have_attribute("href", f"#/scenarios/{scenario_id}?v=1")
+    shots(page, "29-job-6dof")
+    first = open_dashboard(page)
+    page.goto(f"{server}/ui/#/jobs/{job_id}")
+    expect(page.locator("#open-result")).to_be_visible()
+    warm = open_dashboard(page)
+    with capsys.disabled():  # reported, never asserted
+        print(f"\n6-DoF dashboard open, click to all plots drawn: first {first}; "  # noqa: T201
+              f"warm {warm}")
+    expect(page.locator(".editor-head")).to_contain_text("6-DoF")
+    for title in SIXDOF_FIGURES:
+        points = _points(page, title)
+        assert points and all(p > 10 for p in points), (title, points)
+    count = page.locator("#plots .js-plotly-plot").count()
+    assert count >= 14, count
+    shots(page, "30-dashboard-6dof")
+    page.click("#result-job")  # the dashboard links to the job, the job to its scenario
+    page.click("#job-scenario")
+    expect(page).to_have_url(re.compile(rf"#/scenarios/{scenario_id}\?v=1"))
+    expect(page.locator("#version-badge")).to_have_text("version 1")
