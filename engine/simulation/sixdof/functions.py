@@ -36,12 +36,13 @@ N_PERIOD_OUT = 9  # commands, deflections, deflection rates
 BURN_BLOCK_S, COAST_BLOCK_S = 1.0, 10.0  # open-loop phases: Python runs once per block
 
 
-def has_tvc(scn: Scenario, i: int) -> bool:
-    """Whether a gimballed engine burns in phase i."""
+def gimballed_phases(scn: Scenario) -> tuple[bool, ...]:
+    """Per phase: whether a gimballed engine burns in it."""
     from engine.dynamics.tvc import phase_tvc
 
     model = VehicleModel(scn)
-    return phase_tvc(model, model.phase(i)) is not None
+    return tuple(phase_tvc(model, model.phase(i)) is not None
+                 for i in range(len(scn.mission.phases)))
 
 
 @dataclass(frozen=True)
@@ -52,19 +53,20 @@ class Rates:
     dt_ctrl: float
     n_sub: int
     per_guidance: int
+    gimballed: tuple[bool, ...]
 
     @staticmethod
     def of(scn: Scenario) -> Rates:
         g = scn.gnc
         n_sub = round(g.sixdof.dynamics_rate_hz / g.autopilot.rate_hz)
         per = round(g.autopilot.rate_hz / g.guidance.rate_hz)
-        return Rates(1.0 / g.autopilot.rate_hz, n_sub, per)
+        return Rates(1.0 / g.autopilot.rate_hz, n_sub, per, gimballed_phases(scn))
 
     def phase_step(self, scn: Scenario, i: int) -> tuple[float, int]:
         """(control period, RK4 steps per period) of phase i: the coast rate where no engine
         gimbals (coasts, reaction-controlled burns), whose actuator and bending states are
         held (``engine.dynamics.sixdof``)."""
-        if has_tvc(scn, i):
+        if self.gimballed[i]:
             return self.dt_ctrl, self.n_sub
         return 1.0 / scn.gnc.sixdof.coast_rate_hz, 1
 
@@ -77,7 +79,7 @@ class Rates:
         if guided or scn.gnc.sensors.navigation.mode != "ideal":
             dt = self.phase_step(scn, i)[0]
             return max(1, round(self.dt_ctrl * self.per_guidance / dt))
-        if not has_tvc(scn, i):
+        if not self.gimballed[i]:
             return max(1, round(COAST_BLOCK_S * scn.gnc.sixdof.coast_rate_hz))
         return max(1, round(BURN_BLOCK_S / (self.dt_ctrl * self.per_guidance))) * self.per_guidance
 
