@@ -61,6 +61,10 @@ class LoadsResult:
     residual_shear: np.ndarray  # [T]: |V| at the free ends / peak |V|
     residual_moment: np.ndarray
     summary: dict[str, Any] = field(default_factory=dict)
+    # static aeroelastic correction (loads.stel_aeroelastic), [T]; NaN when it is off
+    stel_eta_m: np.ndarray | None = None  # modal displacement of the first bending mode
+    stel_amplification: np.ndarray | None = None  # eta / eta_rigid = 1 / (1 - q / q_div)
+    stel_divergence_margin: np.ndarray | None = None  # 1 - q / q_div
 
     def cases(self) -> list[tuple[str, np.ndarray, np.ndarray, np.ndarray]]:
         """(case name, axial, shear, moment) of every case, [T, S] each."""

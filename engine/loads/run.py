@@ -67,10 +67,41 @@ def compute_loads(scenario, trajectory, *, tvc_force_N: np.ndarray | None = None
         x_cg_m=rigid_body(model.grid, model.mass).x_cg_m, qalpha_Pa_deg=flight.qalpha_Pa_deg,
         residual_shear=_relative(lat.tail_shear_N, lat.shear_N),
         residual_moment=_relative(lat.tail_moment_Nm, lat.moment_Nm),
+        **_stel_fields(steady.aeroelastic, flight.n),
     )
     res = _with_summary(res, scn, trajectory, gusts)
     _step(progress, should_cancel, 1.0, "loads done")
     return res
+
+
+def _stel_fields(corr, n: int) -> dict[str, np.ndarray]:
+    if corr is None:
+        nan = np.full(n, np.nan)
+        return {"stel_eta_m": nan, "stel_amplification": nan.copy(),
+                "stel_divergence_margin": nan.copy()}
+    return {"stel_eta_m": corr.eta_m, "stel_amplification": corr.amplification,
+            "stel_divergence_margin": corr.divergence_margin}
+
+
+def _stel_summary(res: LoadsResult, on: bool) -> dict:
+    """The static aeroelastic correction per analysis time (summary.json ``stel_aeroelastic``)."""
+    if not on:
+        return {"enabled": False}
+    amp, margin = res.stel_amplification, res.stel_divergence_margin
+    applied = np.isfinite(margin)
+
+    def listed(a: np.ndarray) -> list:
+        return [_finite(v) for v in a]
+
+    out = {"enabled": True, "note": "null: not applied (the stack is not the lift-off stack)",
+           "time_s": res.time_s.tolist(), "eta_m": listed(res.stel_eta_m),
+           "amplification": listed(amp), "divergence_margin": listed(margin),
+           "max_amplification": None, "min_divergence_margin": None, "min_margin_time_s": None}
+    if applied.any():
+        j = int(np.nanargmin(margin))
+        out.update(max_amplification=float(np.nanmax(amp)),
+                   min_divergence_margin=float(margin[j]), min_margin_time_s=float(res.time_s[j]))
+    return out
 
 
 def _step(progress, should_cancel, fraction: float, message: str) -> None:
@@ -178,6 +209,7 @@ def _with_summary(res: LoadsResult, scn, traj, gusts) -> LoadsResult:
                         "max_bending_Nm": float(np.max(c.moment_Nm)),
                         "max_dlf": _finite(np.nanmax(c.dlf)) if np.any(np.isfinite(c.dlf))
                         else None} for c in gusts],
+        "stel_aeroelastic": _stel_summary(res, loads.stel_aeroelastic),
         "stations": rows,
     }
     summary["verdicts"] = verdicts(summary)

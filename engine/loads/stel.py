@@ -1,9 +1,9 @@
 """Steady (STEL) loads at the analysis times: N(x) from thrust, drag and axial inertia; V(x) and
 M(x) from the aerodynamic normal load, the TVC trim force and the lateral and angular relief.
 
-Rigid formulation. The aeroelastic (STEL) correction through the bending modes is not applied
-yet: the 6-DoF bending data (mode shapes and slopes per time) will enter as an increment of the
-normal-load distribution, ``Model.normal_cell_N``, before the lateral solve.
+Rigid formulation, with the optional static aeroelastic correction through the first bending
+mode (``loads.stel_aeroelastic``, ``aeroelastic``): an increment of the normal-load
+distribution, ``Model.normal_cell_N``, before the lateral solve.
 
 3-DoF assumption: the trajectory has no attitude dynamics and no TVC; the vehicle is taken as
 trimmed (zero angular acceleration) by a side force at the gimbaled thrust points of the burning
@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .aeroelastic import Correction, stel_correction
 from .distribution import (
     MassDistribution,
     StationGrid,
@@ -124,6 +125,7 @@ def drag_nodes(scn, grid: StationGrid, attached: np.ndarray, axial_aero_N: np.nd
 class Steady:
     axial: Axial
     lateral: Lateral
+    aeroelastic: Correction | None = None  # with loads.stel_aeroelastic
 
 
 def steady_loads(scn, model: Model, flight: Flight,
@@ -134,10 +136,14 @@ def steady_loads(scn, model: Model, flight: Flight,
     axial = axial_loads(model.grid, model.mass, axial_f)
     zero_nodes = np.zeros((flight.n, model.grid.x_m.size))
     trimmed = scn.loads.trim == "tvc" or tvc_force_N is not None
-    lateral = lateral_loads(model.grid, model.mass, model.normal_cell_N, zero_nodes,
-                            gimbal_weights=model.gimbal_weights if trimmed else None,
+    weights = model.gimbal_weights if trimmed else None
+    cells, correction = model.normal_cell_N, None
+    if scn.loads.stel_aeroelastic:
+        correction = stel_correction(scn, model, flight, weights, tvc_force_N)
+        cells = cells + correction.increment_cell_N
+    lateral = lateral_loads(model.grid, model.mass, cells, zero_nodes, gimbal_weights=weights,
                             tvc_force_N=tvc_force_N)
-    return Steady(axial=axial, lateral=lateral)
+    return Steady(axial=axial, lateral=lateral, aeroelastic=correction)
 
 
 def unit_alpha_loads(model: Model, flight: Flight) -> Lateral:

@@ -110,7 +110,9 @@ GustCase = Annotated[NasaDiscreteGust | TunedCosineGust | VonKarmanTurbulence,
 
 class Bending(SpecModel):
     """First free-free bending mode, used as a single-degree-of-freedom dynamic amplification
-    of the gust and buffet loads (a hook: the 6-DoF bending data will replace it)."""
+    of the gust and buffet loads (a hook: the 6-DoF bending data will replace it) and, with its
+    shape, for the static aeroelastic correction of the STEL loads (``loads.stel_aeroelastic``,
+    ``engine.loads.aeroelastic``). The shape is the lift-off stack's."""
 
     frequency_hz: float = quantity(
         3.0, unit="Hz", description="First bending frequency (3 Hz: a generic launcher)", gt=0)
@@ -121,9 +123,28 @@ class Bending(SpecModel):
         "frequency_hz; linear, held beyond the ends)")
     damping_ratio: float = quantity(0.01, unit="1", description="Modal damping ratio", gt=0,
                                     lt=1)
+    shape_x_m: list[float] | None = quantity(
+        None, unit="m", description="Stations of the mode shape (x from the nose, aft "
+        "positive), increasing, spanning 0 to length_m; for the static aeroelastic correction")
+    shape: list[float] | None = quantity(
+        None, unit="1", description="Free-free mode shape: lateral displacement (positive along "
+        "the normal force) per unit modal displacement at each of shape_x_m (linear between; "
+        "slopes by differentiation)")
+    generalized_mass_kg: float | None = quantity(
+        None, unit="kg", description="Generalized mass of the mode; none: sum of m(x) phi(x)^2 "
+        "over the loads mass distribution at each time", gt=0)
 
     @model_validator(mode="after")
     def _check(self) -> Bending:
+        if (self.shape_x_m is None) != (self.shape is None):
+            raise ValueError("shape_x_m: give it together with shape")
+        if self.shape_x_m is not None:
+            if len(self.shape_x_m) < 3:
+                raise ValueError("shape_x_m: needs at least 3 stations")
+            require_increasing(self.shape_x_m, "shape_x_m")
+            require_length(self.shape, len(self.shape_x_m), "shape", "shape_x_m")
+            if not any(abs(v) > 0 for v in self.shape):
+                raise ValueError("shape: must not be all zero")
         if (self.time_s is None) != (self.frequency_vs_time_hz is None):
             raise ValueError("time_s: give it together with frequency_vs_time_hz")
         if self.time_s is not None:

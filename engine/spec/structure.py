@@ -216,6 +216,9 @@ class Loads(SpecModel):
         "Table 1)")
     gusts: list[GustCase] = Field(default_factory=_default_gusts, description="Gust cases")
     bending: Bending = Field(default_factory=Bending, description="First bending mode")
+    stel_aeroelastic: bool = text(
+        False, description="Static aeroelastic correction of the STEL loads through the first "
+        "bending mode (needs bending.shape_x_m and bending.shape)")
     buffet: list[Buffet] = Field(default_factory=list, description="Buffet loads")
     thrust_oscillation: list[ThrustOscillation] = Field(
         default_factory=list, description="Thrust oscillation of burning elements")
@@ -235,11 +238,24 @@ class Loads(SpecModel):
                 for k in keys:
                     if getattr(item, k) > L + 1e-9:
                         raise ValueError(f"{where}[{i}].{k}: beyond length_m ({L} m)")
+        self._check_mode_shape()
         names = [g.name for g in self.gusts]
         for i, n in enumerate(names):
             if n in names[:i]:
                 raise ValueError(f"gusts[{i}].name: duplicate name {n!r}")
         return self
+
+    def _check_mode_shape(self) -> None:
+        xs = self.bending.shape_x_m
+        if xs is None:
+            if self.stel_aeroelastic:
+                raise ValueError("stel_aeroelastic: needs a mode shape (bending.shape_x_m and "
+                                 "bending.shape)")
+            return
+        tol = 1e-6 * self.length_m
+        if xs[0] > tol or xs[-1] < self.length_m - tol:
+            raise ValueError(f"bending.shape_x_m: must span the stations 0 to length_m "
+                             f"({self.length_m} m)")
 
 
 def check_loads(scenario) -> None:
