@@ -6,7 +6,9 @@ rise, pitch kick, gravity turn) gets a pitch and yaw table vs mission time, samp
 3-DoF run of the same scenario every ``node_s`` seconds. A 3-DoF law can jump at a phase
 boundary (a gravity turn snaps the axis onto the air-relative velocity the instant the kick
 ends), which no vehicle that must rotate can fly; so each table starts from the attitude the
-previous phase ended with, and the jump is spread over the first node interval.
+previous phase ended with, and the jump is spread over the first node interval. A coast that
+precedes such a burn turns the vehicle instead to the attitude the burn starts with (the
+vehicle is oriented before ignition, as a flight would be, rather than after it).
 """
 
 from __future__ import annotations
@@ -44,4 +46,27 @@ def steering_tables(scn: Scenario, res: SimulationResult, node_s: float = 4.0) -
                 "law": "table", "schedule": "time", "x": nodes.tolist(),
                 "pitch_deg": p_tab.tolist(), "yaw_deg": np.degrees(y_tab).tolist()}
         previous_end = end
+    _preorient_coasts(scn, res, data)
     return scenario_from_dict(data)
+
+
+def _preorient_coasts(scn: Scenario, res: SimulationResult, data: dict) -> None:
+    """A coast before a converted burn holds the burn's first attitude (a 2-node table)."""
+    pitch, yaw, t = res.channel("pitch_deg"), res.channel("yaw_deg"), res.time_s
+    phases = scn.mission.phases
+    for i in range(len(phases) - 1):
+        nxt = phases[i + 1]
+        if phases[i].burning or phases[i].attitude.law not in ("coast", "hold"):
+            continue
+        if nxt.attitude.law not in CONVERTED or not nxt.burning:
+            continue
+        rows, later = _phase_rows(res, i), _phase_rows(res, i + 1)
+        if not rows.size or not later.size:
+            continue
+        t0, t1 = float(t[rows[0]]), float(t[rows[-1]])
+        k = int(later[min(1, later.size - 1)])
+        data["mission"]["phases"][i]["attitude"] = {
+            "law": "table", "schedule": "time", "x": [t0, max(t1, t0 + 1.0)],
+            "pitch_deg": [float(pitch[k])] * 2, "yaw_deg": [float(yaw[k])] * 2}
+        data["mission"]["phases"][i + 1]["attitude"]["pitch_deg"][0] = float(pitch[k])
+        data["mission"]["phases"][i + 1]["attitude"]["yaw_deg"][0] = float(yaw[k])
