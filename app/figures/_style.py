@@ -95,7 +95,7 @@ def secondary_yaxis(title: str) -> dict[str, Any]:
 
 
 def float_array(values: Any) -> np.ndarray:
-    """Samples for a trace of a figure exported by ``trajectory._as_dict``: a float array
+    """Samples for a trace of a figure exported by ``timeseries._as_dict``: a float array
     (NaN for gaps), which Plotly takes without walking every element; the export turns it
     into a plain list (NaN -> ``None``)."""
     return np.asarray(values, dtype=float)

@@ -12,7 +12,7 @@ import plotly.io as pio
 import pytest
 
 from app import figures
-from app.figures import trajectory
+from app.figures import timeseries, trajectory
 
 G0 = 9.80665
 
@@ -78,7 +78,7 @@ def make_series(n: int = 200, duration: float = 500.0) -> tuple[dict, dict, list
         "apogee_alt_m": alt + 60e3 * x,
         "inc_deg": 5.24 + 0.8 * x,
     }
-    units = {key: trajectory._source_unit(key, None) for key in series}
+    units = {key: timeseries._source_unit(key, None) for key in series}
     units["mach"] = "-"
     units["phase_index"] = ""
     return series, units, ascent_events(float(t[np.argmax(q)]))
