@@ -38,27 +38,6 @@ def dcm_from_quat(q):
     )
 
 
-def quat_from_dcm_np(c_bi):
-    """q_BI (numpy) of a direction cosine matrix C_BI (Shepperd's method)."""
-    import numpy as np
-
-    c = np.asarray(c_bi, dtype=float)
-    tr = np.trace(c)
-    cands = [1 + tr, 1 + 2 * c[0, 0] - tr, 1 + 2 * c[1, 1] - tr, 1 + 2 * c[2, 2] - tr]
-    i = int(np.argmax(cands))
-    s = np.sqrt(cands[i]) * 2
-    if i == 0:
-        q = [s / 4, (c[2, 1] - c[1, 2]) / s, (c[0, 2] - c[2, 0]) / s, (c[1, 0] - c[0, 1]) / s]
-    elif i == 1:
-        q = [(c[2, 1] - c[1, 2]) / s, s / 4, (c[0, 1] + c[1, 0]) / s, (c[0, 2] + c[2, 0]) / s]
-    elif i == 2:
-        q = [(c[0, 2] - c[2, 0]) / s, (c[0, 1] + c[1, 0]) / s, s / 4, (c[1, 2] + c[2, 1]) / s]
-    else:
-        q = [(c[1, 0] - c[0, 1]) / s, (c[0, 2] + c[2, 0]) / s, (c[1, 2] + c[2, 1]) / s, s / 4]
-    q = np.array(q)
-    return q / np.linalg.norm(q) * (1 if q[0] >= 0 else -1)
-
-
 def quat_rate(q_bi, omega_b):
     """q_BI' from the body rates."""
     return -0.5 * quat_mul(ca.vertcat(0, omega_b), q_bi)

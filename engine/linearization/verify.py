@@ -27,6 +27,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import expm
 
+from engine.gnc.navigation.rotations import quat_to_dcm
+
 from .jacobian import CoordinateMap
 from .linear_model import LinearModel
 from .trajectory import Trajectory6, reference_command
@@ -34,19 +36,12 @@ from .trajectory import Trajectory6, reference_command
 RIGID = {"pitch": ("z", "z_dot", "theta", "theta_dot"), "yaw": ("y", "y_dot", "psi", "psi_dot")}
 
 
-def _dcm(q: np.ndarray) -> np.ndarray:
-    w, x, y, z = q / np.linalg.norm(q)
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
-
-
 def deviation(model: LinearModel, cmap: CoordinateMap, qslice: slice, x_p: np.ndarray,
               x_r: np.ndarray) -> np.ndarray:
     """Analytic coordinates of the perturbed state x_p relative to x_r (module docstring)."""
     xi = cmap.T @ (x_p - x_r)
-    m = _dcm(x_p[qslice]) @ _dcm(x_r[qslice]).T
+    qp, qr = x_p[qslice], x_r[qslice]
+    m = quat_to_dcm(qp / np.linalg.norm(qp)) @ quat_to_dcm(qr / np.linalg.norm(qr)).T
     phi = -0.5 * np.array([m[2, 1] - m[1, 2], m[0, 2] - m[2, 0], m[1, 0] - m[0, 1]])
     for name, axis in (("theta", 1), ("psi", 2)):
         if name in model.state_names:

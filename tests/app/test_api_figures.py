@@ -6,12 +6,11 @@ import json
 from pathlib import Path
 
 import numpy as np
-from sqlmodel import Session
 
 from app.figures import dashboard_figures
 from app.figures.web import FIGURE_CHANNELS, tag_channels, web_figures
-from app.models import Job, Scenario, ScenarioVersion
 from app.web import plotly_js
+from support.jobs import make_job
 from support.scenarios import small
 from worker.execute import execute_job
 
@@ -62,18 +61,7 @@ def _simulated_job(engine, settings, team_id: int, job_type: str = "simulate",
     if content is None:
         content = small()
         content.setdefault("optimization", {})["path"] = {"max_q_Pa": 45000.0}
-    with Session(engine) as db:
-        scn = Scenario(team_id=team_id, name="figures", latest_version=1)
-        db.add(scn)
-        db.flush()
-        ver = ScenarioVersion(scenario_id=scn.id, number=1, content=content, content_hash="h")
-        db.add(ver)
-        db.flush()
-        job = Job(team_id=team_id, type=job_type, scenario_version_id=ver.id,
-                  options=options or {})
-        db.add(job)
-        db.commit()
-        job_id = job.id
+    job_id = make_job(engine, team_id, content, job_type, options, name="figures")
     assert execute_job(engine, settings, job_id) == "succeeded"
     return job_id
 

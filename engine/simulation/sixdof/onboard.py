@@ -19,6 +19,7 @@ import logging
 import numpy as np
 
 from engine.gnc.autopilot import NAV_ATTITUDE, NAV_POSITION, NAV_VELOCITY
+from engine.gnc.navigation.rotations import quat_conj, quat_mul, quat_to_dcm, rotvec_from_quat
 from engine.spec import Scenario
 from engine.vehicle.model import N_KINEMATIC, VehicleModel
 from engine.vehicle.propulsion import G0
@@ -27,29 +28,6 @@ from .phase_loop import BatchState
 from .prepare import Prepared6
 
 log = logging.getLogger(__name__)
-
-
-def _quat_mul(a, b):
-    w1, v1, w2, v2 = a[0], a[1:], b[0], b[1:]
-    return np.concatenate([[w1 * w2 - v1 @ v2], w1 * v2 + w2 * v1 + np.cross(v1, v2)])
-
-
-def _conj(q):
-    return np.array([q[0], -q[1], -q[2], -q[3]])
-
-
-def _rotvec(q):
-    """Rotation vector of a unit quaternion."""
-    q = q if q[0] >= 0 else -q
-    s = np.linalg.norm(q[1:])
-    return q[1:] * (2 * np.arctan2(s, q[0]) / s if s > 1e-12 else 2.0)
-
-
-def _dcm(q):
-    w, x, y, z = q
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
 
 
 class Onboard:
@@ -117,7 +95,7 @@ class Onboard:
             ins = nav.ins
             st.g[NAV_POSITION, s] = ins.r_I - x[0:3]
             st.g[NAV_VELOCITY, s] = ins.v_I - x[3:6]
-            st.g[NAV_ATTITUDE, s] = _dcm(q_true) @ attitude_error_I(ins.q_BI, q_true)
+            st.g[NAV_ATTITUDE, s] = quat_to_dcm(q_true) @ attitude_error_I(ins.q_BI, q_true)
 
     def _feed(self, nav, prev, cur, antenna_truth) -> None:
         lay = self.lay
@@ -127,12 +105,11 @@ class Onboard:
         x0, x1 = prev[1:1 + lay.size], cur[1:1 + lay.size]
         q0, q1 = x0[lay.q], x1[lay.q]
         # q_BI: the body turns by C_B1B0; its rotation vector in body axes is the increment
-        dq = _quat_mul(q1, _conj(q0))
-        dtheta = -_rotvec(dq)
+        dtheta = -rotvec_from_quat(quat_mul(q1, quat_conj(q0)))
         g = 0.5 * (self._gravity(x0[0:3]) + self._gravity(x1[0:3]))
         dv_I = x1[3:6] - x0[3:6] - g * dt
         q_mid = q0 + q1
-        dv_B = _dcm(q_mid / np.linalg.norm(q_mid)) @ dv_I
+        dv_B = quat_to_dcm(q_mid / np.linalg.norm(q_mid)) @ dv_I
         fix = None
         if nav.gnss_due(cur[0]):
             fix = antenna_truth(x1[0:3], x1[3:6], q1, x1[lay.omega], nav.antenna_lever_B(None))

@@ -13,8 +13,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from engine.dynamics.rotation import quat_from_dcm_np
 from engine.gnc.autopilot import N_GUIDANCE
+from engine.gnc.navigation.rotations import dcm_to_quat
 from engine.results import SimulationResult
 from engine.simulation.run import Simulator as Simulator3
 from engine.spec import Scenario
@@ -78,7 +78,7 @@ class Simulator6:
             x3 = sim3.initial_state(params[:, s])
             c_ri = initial_frames(scn, params[:, s])
             a[1:1 + lay.n3, s] = x3
-            a[1 + lay.q.start:1 + lay.q.stop, s] = quat_from_dcm_np(c_ri)
+            a[1 + lay.q.start:1 + lay.q.stop, s] = dcm_to_quat(c_ri)
         peaks = {"tvc_deflection": np.zeros(n), "tvc_rate": np.zeros(n)}
         return BatchState(a=a, p=params.copy(), g=np.zeros((N_GUIDANCE, n)),
                           finished=np.zeros(n, dtype=bool), peaks=peaks,

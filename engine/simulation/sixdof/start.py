@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from engine.dynamics.rotation import dcm_from_quat
 from engine.environment.frames import ned_rotation
+from engine.gnc.navigation.rotations import quat_to_dcm
 from engine.spec import Scenario
 from engine.vehicle.model import VehicleModel
 
@@ -33,13 +33,7 @@ def initial_frames(scn: Scenario, p: np.ndarray) -> np.ndarray:
 def body_axis(prep: Prepared6, a: np.ndarray) -> np.ndarray:
     lay = prep.sizes.lay
     q = a[1 + lay.q.start:1 + lay.q.stop]
-    return np.array(_dcm(q))[0]
-
-
-def _dcm(q):
-    import casadi as ca
-
-    return ca.DM(dcm_from_quat(ca.DM(q))).full()
+    return quat_to_dcm(q / np.linalg.norm(q))[0]
 
 
 def set_phase_params(scn: Scenario, model: VehicleModel, prep: Prepared6, st: BatchState,

@@ -6,7 +6,8 @@ import casadi as ca
 import numpy as np
 from sixdof_builders import rk4
 
-from engine.dynamics.rotation import dcm_from_quat, euler_rates, quat_from_dcm_np, quat_rate
+from engine.dynamics.rotation import dcm_from_quat, euler_rates, quat_rate
+from engine.gnc.navigation.rotations import dcm_to_quat
 
 
 def _torque_free(inertia):
@@ -45,4 +46,4 @@ def test_quaternion_convention():
     q = np.array([np.cos(a / 2), 0, 0, -np.sin(a / 2)])  # q_BI = conj(q_IB)
     c = np.array(ca.DM(dcm_from_quat(ca.DM(q))))
     assert np.allclose(c.T @ [1, 0, 0], [np.cos(a), np.sin(a), 0], atol=1e-15)
-    assert np.allclose(quat_from_dcm_np(c), q, atol=1e-15)
+    assert np.allclose(dcm_to_quat(c), q, atol=1e-15)
