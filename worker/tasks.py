@@ -40,13 +40,13 @@ def register(app: Celery, settings: Settings) -> None:
     stops = []
 
     def _start(**_kw) -> None:
-        from worker.reaper import start_reaper_thread
+        from worker.reaper import queue_depth, start_reaper_thread
 
         def enqueue(job_id: int) -> None:
             app.send_task(RUN_JOB, args=[job_id], queue=settings.queue)
 
         stops.append(start_reaper_thread(_engine(settings.database_url, os.getpid()), settings,
-                                         enqueue))
+                                         enqueue, lambda: queue_depth(app, settings.queue)))
 
     def _stop(**_kw) -> None:
         for stop in stops:

@@ -137,16 +137,17 @@ def cmd_reaper(args: argparse.Namespace) -> int:
     from app.db import make_engine
     from app.services.dispatch import Dispatcher
     from app.settings import get_settings
-    from worker.reaper import reap_once, reaper_loop
+    from worker.reaper import queue_depth, reap_once, reaper_loop
 
     settings = get_settings()
     engine = make_engine(settings.database_url)
     dispatcher = Dispatcher(settings)
+    depth = lambda: queue_depth(dispatcher.celery, settings.queue)  # noqa: E731
     if args.once:
-        print(f"reaped jobs: {reap_once(engine, settings, dispatcher.enqueue)}")
+        print(f"reaped jobs: {reap_once(engine, settings, dispatcher.enqueue, depth)}")
         return 0
     try:
-        reaper_loop(engine, settings, dispatcher.enqueue, threading.Event())
+        reaper_loop(engine, settings, dispatcher.enqueue, threading.Event(), depth)
     except KeyboardInterrupt:
         pass
     return 0
