@@ -56,11 +56,28 @@ def _closed_loop(scn: Scenario, model: VehicleModel, i: int, t, x, p, angles=Non
     return forces(scn, model, ph, t, x, u, p, air, smooth=smooth), u, c_il
 
 
-def rhs_function(scn: Scenario, model: VehicleModel, i: int) -> ca.Function:
-    """xdot = f(t, x, p) of phase i with its attitude law closed."""
-    t, x, p = _symbols(model)
-    fr, _, _ = _closed_loop(scn, model, i, t, x, p)
+def rhs_function(scn: Scenario, model: VehicleModel, i: int, loop=None) -> ca.Function:
+    """xdot = f(t, x, p) of phase i with its attitude law closed. ``loop`` is a
+    ``ClosedLoop`` of the phase already built (its symbols and model), to share."""
+    t, x, p, (fr, _, _) = loop or ClosedLoop.build(scn, model, i)
     return ca.Function(f"rhs_{i}", [t, x, p], [ca.cse(fr.xdot)], ["t", "x", "p"], ["xdot"])
+
+
+class ClosedLoop(tuple):
+    """(t, x, p, (forces, u, c_il)): the symbols of phase i and its closed-loop model, built
+    once and shared by the phase's right-hand side, end conditions and outputs."""
+
+    @classmethod
+    def build(cls, scn: Scenario, model: VehicleModel, i: int) -> ClosedLoop:
+        t, x, p = _symbols(model)
+        return cls((t, x, p, _closed_loop(scn, model, i, t, x, p)))
+
+
+def phase_functions(scn: Scenario, model: VehicleModel, i: int) -> tuple[ca.Function, ...]:
+    """(rhs, conditions, outputs) of phase i from one build of its closed-loop model."""
+    loop = ClosedLoop.build(scn, model, i)
+    return (rhs_function(scn, model, i, loop), conditions_function(scn, model, i, loop),
+            outputs_function(scn, model, i, loop))
 
 
 def controlled_rhs_function(scn: Scenario, model: VehicleModel, i: int,
@@ -149,10 +166,9 @@ def _apsides(r, v, mu):
     return semi_latus / (1 + e), ra
 
 
-def conditions_function(scn: Scenario, model: VehicleModel, i: int) -> ca.Function:
+def conditions_function(scn: Scenario, model: VehicleModel, i: int, loop=None) -> ca.Function:
     """Leaf values g(t, x, p) of phase i's end condition, then its back-up timer and impact."""
-    t, x, p = _symbols(model)
-    fr, _, _ = _closed_loop(scn, model, i, t, x, p)
+    t, x, p, (fr, _, _) = loop or ClosedLoop.build(scn, model, i)
     end = scn.mission.phases[i].end
     t_start = p[model.layout.ph("t_start_s")]
     leaves = [_leaf(scn, model, c, t, x, p, fr, t_start) for c in flatten(end.condition)]
@@ -162,16 +178,16 @@ def conditions_function(scn: Scenario, model: VehicleModel, i: int) -> ca.Functi
     return ca.Function(f"cond_{i}", [t, x, p], [ca.cse(g)], ["t", "x", "p"], ["g"])
 
 
-def outputs_function(scn: Scenario, model: VehicleModel, i: int) -> ca.Function:
+def outputs_function(scn: Scenario, model: VehicleModel, i: int, loop=None) -> ca.Function:
     """All output channels (``channels.NAMES`` order) of phase i at (t, x, p)."""
-    t, x, p = _symbols(model)
-    values = _channel_values(scn, model, i, t, x, p, None)
+    t, x, p, built = loop or ClosedLoop.build(scn, model, i)
+    values = _channel_values(scn, model, i, t, x, p, None, built=built)
     return ca.Function(f"out_{i}", [t, x, p], [ca.cse(values)], ["t", "x", "p"], ["y"])
 
 
 def _channel_values(scn: Scenario, model: VehicleModel, i: int, t, x, p, angles,
-                    smooth: bool = False):
-    fr, u, c_il = _closed_loop(scn, model, i, t, x, p, angles, smooth)
+                    smooth: bool = False, built=None):
+    fr, u, c_il = built or _closed_loop(scn, model, i, t, x, p, angles, smooth)
     pl, L = scn.environment.planet, model.layout
     r, v, b = x[0:3], x[3:6], u[0:3]
     el = orbital_elements(r, v, pl.mu_m3_s2)

@@ -19,7 +19,7 @@ from .compiled import compile_functions
 from .conditions import describe, flatten
 from .fastcall import FastCall
 from .integrate import PhaseFunctions, PhaseIntegrator, Tolerances
-from .phase_functions import conditions_function, outputs_function, rhs_function, step_function
+from .phase_functions import phase_functions, step_function
 
 log = logging.getLogger(__name__)
 
@@ -62,9 +62,8 @@ class Simulator:
         n, n_p = model.n_states, model.layout.size
         funcs: list = []
         for i in range(len(scn.mission.phases)):
-            rhs = rhs_function(scn, model, i)
-            funcs += [step_function(rhs, n, n_p, i), conditions_function(scn, model, i),
-                      outputs_function(scn, model, i)]
+            rhs, cond, out = phase_functions(scn, model, i)
+            funcs += [step_function(rhs, n, n_p, i), cond, out]
         want = scn.simulation.compiled if self.compiled is None else self.compiled
         by_name, ok = compile_functions(funcs) if want else ({f.name(): f for f in funcs}, False)
         k = len(scn.mission.phases)

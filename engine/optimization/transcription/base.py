@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import casadi as ca
 import numpy as np
 
-from ..ocp import OCP, Endpoint
+from ..ocp import OCP, Endpoint, Phase
 
 
 @dataclass
@@ -118,7 +118,8 @@ class Transcription:
                 T, _ = nlp.var(f"{ph.name}.duration", 1, lo, hi, guess_T, ocp.t_scale)
             starts.append(t0)
             p_i = ocp.params(i, p, starts)
-            end, read = self.phase(nlp, ocp, i, t0, T, p_i)
+            ph_r, pv = specialize(ph, p_i, ca.vertcat(*nlp.w))
+            end, read = self.phase(nlp, ocp, ph_r, t0, T, p_i, pv)
             if i == 0 and ocp.x_initial is not None:
                 nlp.con(f"{ph.name}.initial_state", end.x0 - ocp.x_initial, 0, 0, ocp.x_scale)
             if i > 0:
@@ -134,8 +135,37 @@ class Transcription:
         return Built(nlp, readers, ca.Function("p_of_w", [w], [p]),
                      ca.Function("times_of_w", [w], [ca.vertcat(*times)]))
 
-    def phase(self, nlp: NLP, ocp: OCP, i: int, t0, T, p) -> tuple[Endpoint, callable]:
+    def phase(self, nlp: NLP, ocp: OCP, ph: Phase, t0, T, p, pv) -> tuple[Endpoint, callable]:
+        """Transcribe phase ``ph`` (its functions take ``pv``, see ``specialize``); ``p`` is the
+        full parameter vector, for the end points."""
         raise NotImplementedError
+
+
+def _bind(fn: ca.Function, p_const: np.ndarray, var: np.ndarray) -> ca.Function:
+    """fn(t, x, u, p) as fn(t, x, u, pv): p's constant entries folded into the expression
+    graph, the others (indices ``var``) taken from pv."""
+    t, x, u = (ca.SX.sym(n, fn.size1_in(k)) for k, n in enumerate("txu"))
+    pv = ca.SX.sym("pv", len(var))
+    p = ca.SX(ca.DM(p_const))
+    for j, k in enumerate(var):
+        p[int(k)] = pv[j]
+    return ca.Function(fn.name() + "_bound", [t, x, u, pv], fn.call([t, x, u, p]))
+
+
+def specialize(ph: Phase, p: ca.MX, w: ca.MX) -> tuple[Phase, ca.MX]:
+    """The phase with its functions bound to p (Mayne-style partial evaluation): most of a
+    launcher's parameters are constants in an optimization, and folding them into the
+    functions shrinks both the functions and the mapped inputs their derivatives carry. Returns
+    the phase and the entries of p that depend on the decision variables."""
+    dep = np.asarray(ca.DM(ca.jacobian_sparsity(p, w), 1)).any(axis=1) if w.numel() else \
+        np.zeros(p.numel(), dtype=bool)
+    var = np.nonzero(dep)[0]
+    p_const = np.array(ca.Function("p_const", [w], [p])(np.zeros(w.numel()))).ravel()
+    p_const[var] = 0.0
+    bound = replace(ph, dynamics=_bind(ph.dynamics, p_const, var),
+                    path=[replace(pc, fn=_bind(pc.fn, p_const, var)) for pc in ph.path])
+    pv = ca.vertcat(*[p[int(k)] for k in var]) if len(var) else ca.MX(0, 1)
+    return bound, pv
 
 
 def path_constraints(nlp: NLP, ph, t, X, U, p) -> None:

@@ -7,7 +7,7 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from ..ocp import OCP, Endpoint
+from ..ocp import OCP, Endpoint, Phase
 from .base import NLP, PhaseSolution, Transcription, path_constraints, rate_constraints
 
 
@@ -35,8 +35,17 @@ class RadauCollocation(Transcription):
         self.degree = degree
         self.tau, self.C = radau_matrices(degree)
 
-    def phase(self, nlp: NLP, ocp: OCP, i: int, t0, T, p) -> tuple[Endpoint, callable]:
-        ph, d, N = ocp.phases[i], self.degree, ocp.phases[i].n_intervals
+    def _differentiation(self, N: int) -> np.ndarray:
+        """D with X @ D = the derivative-times-h of every interval's polynomial at its Radau
+        points: block k maps nodes k*d..(k+1)*d onto collocation points k*d..(k+1)*d-1."""
+        d = self.degree
+        D = np.zeros((N * d + 1, N * d))
+        for k in range(N):
+            D[k * d:(k + 1) * d + 1, k * d:(k + 1) * d] = self.C[:, 1:]
+        return D
+
+    def phase(self, nlp: NLP, ocp: OCP, ph: Phase, t0, T, p, pv) -> tuple[Endpoint, callable]:
+        d, N = self.degree, ph.n_intervals
         frac = np.concatenate([[0.0]] + [(k + self.tau[1:]) / N for k in range(N)])
         t_guess = ph.guess.t[0] + frac * (ph.guess.t[-1] - ph.guess.t[0])
         xg, ug = ph.guess.at(t_guess)
@@ -49,14 +58,11 @@ class RadauCollocation(Transcription):
         U = ca.reshape(U, ph.nu, n_u)
         t = t0 + T * ca.DM(frac).T
         tc = t[1:]
-        F = ph.dynamics.map(n_u)(tc, X[:, 1:], U, ca.repmat(p, 1, n_u))
         h = T / N
-        C = ca.DM(self.C)
-        for k in range(N):
-            Xk = X[:, k * d:(k + 1) * d + 1]
-            defect = Xk @ C[:, 1:] - h * F[:, k * d:(k + 1) * d]
-            nlp.con(f"{ph.name}.collocation", defect, 0, 0, np.tile(ocp.x_scale, d))
-        path_constraints(nlp, ph, tc, X[:, 1:], U, p)
+        D = ca.sparsify(ca.DM(self._differentiation(N)))
+        F = ph.dynamics.map(n_u)(tc, X[:, 1:], U, ca.repmat(pv, 1, n_u))
+        nlp.con(f"{ph.name}.collocation", X @ D - h * F, 0, 0, np.tile(ocp.x_scale, n_u))
+        path_constraints(nlp, ph, tc, X[:, 1:], U, pv)
         rate_constraints(nlp, ph, tc, U)
         end = Endpoint(t0=t0, tf=t0 + T, x0=X[:, 0], xf=X[:, -1], uf=U[:, -1], p=p)
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from ..ocp import OCP, Endpoint
+from ..ocp import OCP, Endpoint, Phase
 from .base import NLP, PhaseSolution, Transcription, path_constraints, rate_constraints
 
 
@@ -36,8 +36,8 @@ class MultipleShooting(Transcription):
     def __init__(self, steps: int = 4):
         self.steps = steps
 
-    def phase(self, nlp: NLP, ocp: OCP, i: int, t0, T, p) -> tuple[Endpoint, callable]:
-        ph, N = ocp.phases[i], ocp.phases[i].n_intervals
+    def phase(self, nlp: NLP, ocp: OCP, ph: Phase, t0, T, p, pv) -> tuple[Endpoint, callable]:
+        N = ph.n_intervals
         frac = np.arange(N + 1) / N
         t_guess = ph.guess.t[0] + frac * (ph.guess.t[-1] - ph.guess.t[0])
         xg, ug = ph.guess.at(t_guess)
@@ -50,10 +50,10 @@ class MultipleShooting(Transcription):
         t = t0 + T * ca.DM(frac).T
         h = T / N
         phi = rk4_interval(ph.dynamics, self.steps).map(N)
-        X_next = phi(t[:-1], X[:, :-1], U, ca.repmat(h, 1, N), ca.repmat(p, 1, N))
+        X_next = phi(t[:-1], X[:, :-1], U, ca.repmat(h, 1, N), ca.repmat(pv, 1, N))
         nlp.con(f"{ph.name}.continuity", X[:, 1:] - X_next, 0, 0, np.tile(ocp.x_scale, N))
         U_nodes = ca.horzcat(U, U[:, -1])
-        path_constraints(nlp, ph, t, X, U_nodes, p)
+        path_constraints(nlp, ph, t, X, U_nodes, pv)
         rate_constraints(nlp, ph, t[:-1], U)
         end = Endpoint(t0=t0, tf=t0 + T, x0=X[:, 0], xf=X[:, -1], uf=U[:, -1], p=p)
 
