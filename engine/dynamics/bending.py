@@ -21,9 +21,9 @@ import math
 from dataclasses import dataclass
 
 import casadi as ca
-import numpy as np
 
 from engine.spec.sixdof import BendingMode
+from engine.tables import lookup
 
 _FIELDS = ("frequency_hz", "damping", "generalized_mass_kg", "shape_engine",
            "slope_engine_rad", "shape_cp", "slope_sensor_rad")
@@ -41,11 +41,8 @@ class ModeData:
 
 
 def mode_data(mode: BendingMode, t) -> ModeData:
-    grid = np.asarray(mode.time_s, dtype=float)
-    tc = ca.fmin(ca.fmax(t, grid[0]), grid[-1])
-    v = {name: ca.interpolant(f"bend_{name}", "linear", [grid],
-                              np.asarray(getattr(mode, name), dtype=float))(tc)
-         for name in _FIELDS}
+    v = dict(zip(_FIELDS, lookup("bend_mode", mode.time_s,
+                                 [getattr(mode, name) for name in _FIELDS], t), strict=True))
     return ModeData(2 * math.pi * v["frequency_hz"], v["damping"], v["generalized_mass_kg"],
                     v["shape_engine"], v["slope_engine_rad"], v["shape_cp"],
                     v["slope_sensor_rad"])

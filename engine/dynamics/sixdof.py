@@ -24,6 +24,7 @@ from engine.dynamics.slosh import slosh_block
 from engine.dynamics.translation import air_state, forces
 from engine.dynamics.tvc import actuator_rates, gimbal_loads, phase_tvc
 from engine.spec import Scenario
+from engine.tables import lookup
 from engine.vehicle.mass_properties import vehicle_mass_state
 from engine.vehicle.model import N_KINEMATIC, VehicleModel
 
@@ -67,11 +68,9 @@ def _damping(aero, mach, q, speed, omega):
     mom = aero.moments
     if mom is None or (mom.cmq_per_rad is None and mom.clp_per_rad is None):
         return ca.DM.zeros(3)
-    grid = np.asarray(mom.mach, float)
-    m = ca.fmin(ca.fmax(mach, grid[0]), grid[-1])
-    look = {n: ca.interpolant(n, "linear", [grid], np.asarray(getattr(mom, n) or
-                                                              [0.0] * len(grid), float))(m)
-            for n in ("cmq_per_rad", "clp_per_rad")}
+    names = ("cmq_per_rad", "clp_per_rad")
+    look = dict(zip(names, lookup("aero_damping", mom.mach, [
+        getattr(mom, n) or [0.0] * len(mom.mach) for n in names], mach), strict=True))
     ell = aero.reference_length_m
     k = q * aero.reference_area_m2 * ell * ell / (2 * ca.fmax(speed, 1.0))
     return k * ca.vertcat(look["clp_per_rad"] * omega[0], look["cmq_per_rad"] * omega[1],

@@ -27,6 +27,7 @@ import casadi as ca
 import numpy as np
 
 from engine.spec.sixdof import SloshTank
+from engine.tables import lookup
 from engine.vehicle.propulsion import G0
 
 
@@ -47,10 +48,20 @@ def _look(tank: SloshTank, name: str, fill):
     return ca.interpolant(f"slosh_{name}", "linear", [grid], table)(f)
 
 
-def slosh_frequency(tank: SloshTank, fill, accel):
+_DATA = ("frequency_1g_hz", "mass_fraction", "station_m", "damping")
+
+
+def tank_data(tank: SloshTank, fill) -> dict:
+    """The tank's tables vs fill level at ``fill``, by one lookup."""
+    return dict(zip(_DATA, lookup("slosh_tank", tank.fill,
+                                  [getattr(tank, n) for n in _DATA], fill), strict=True))
+
+
+def slosh_frequency(tank: SloshTank, fill, accel, data: dict | None = None):
     """Slosh frequency (Hz) at a fill fraction and a sensed acceleration (m/s^2) normal to the
     free surface: the 1 g value scaled by sqrt(accel / g0), 0 for accel <= 0."""
-    return _look(tank, "frequency_1g_hz", fill) * ca.sqrt(ca.fmax(accel, 0) / G0)
+    f_1g = data["frequency_1g_hz"] if data is not None else _look(tank, "frequency_1g_hz", fill)
+    return f_1g * ca.sqrt(ca.fmax(accel, 0) / G0)
 
 
 def slosh_block(tank: SloshTank, fill, prop_mass, x_cg, state, surface, a_cg_B, omega,
@@ -60,10 +71,11 @@ def slosh_block(tank: SloshTank, fill, prop_mass, x_cg, state, surface, a_cg_B, 
     ``state`` = (lambda_y, lambda_z, lambda_y', lambda_z'); ``a_cg_B`` the sensed
     acceleration at the CG; ``omega_dot`` the body angular acceleration of the rigid body.
     """
-    m_s = _look(tank, "mass_fraction", fill) * prop_mass
-    r_k = ca.vertcat(x_cg - _look(tank, "station_m", fill), 0, 0)
+    data = tank_data(tank, fill)
+    m_s = data["mass_fraction"] * prop_mass
+    r_k = ca.vertcat(x_cg - data["station_m"], 0, 0)
     a_k = a_cg_B + ca.cross(omega_dot, r_k) + ca.cross(omega, ca.cross(omega, r_k))
-    zeta = _look(tank, "damping", fill)
+    zeta = data["damping"]
     lam, lam_dot = state[0:2], state[2:4]
     if tank.model == "vertical":
         normal = a_k[0]
@@ -73,7 +85,7 @@ def slosh_block(tank: SloshTank, fill, prop_mass, x_cg, state, surface, a_cg_B, 
         normal = ca.norm_2(surface)
         drive = a_k[1:3] - surface[1:3]
         surface_dot = (a_k - surface) / tank.surface_time_constant_s
-    f_hz = slosh_frequency(tank, fill, normal)
+    f_hz = slosh_frequency(tank, fill, normal, data)
     w = 2 * math.pi * f_hz
     lam_dd = -drive - 2 * zeta * w * lam_dot - w**2 * lam
     spring = m_s * (w**2 * lam + 2 * zeta * w * lam_dot)

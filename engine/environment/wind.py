@@ -22,25 +22,21 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from engine.tables import lookup
+
 
 @lru_cache(maxsize=64)
-def _component_interpolants(
+def _components(
     alt_m: tuple[float, ...], speed_m_s: tuple[float, ...], direction_deg: tuple[float, ...]
-) -> tuple[ca.Function, ca.Function]:
-    """Linear interpolants (north, east) [m/s] of one wind table, built once per table."""
+) -> tuple[list[float], list[float]]:
+    """The (north, east) [m/s] columns of one wind table, checked once per table."""
     if not (len(alt_m) == len(speed_m_s) == len(direction_deg)) or len(alt_m) < 2:
         raise ValueError("wind table: altitude, speed and direction need the same length >= 2")
     if any(b <= a for a, b in zip(alt_m, alt_m[1:], strict=False)):
         raise ValueError("wind table: altitudes must be strictly increasing")
     direction = np.radians(np.asarray(direction_deg, float))
     speed = np.asarray(speed_m_s, float)
-    north = (-speed * np.cos(direction)).tolist()
-    east = (-speed * np.sin(direction)).tolist()
-    grid = [list(alt_m)]
-    return (
-        ca.interpolant("wind_north", "linear", grid, north),
-        ca.interpolant("wind_east", "linear", grid, east),
-    )
+    return (-speed * np.cos(direction)).tolist(), (-speed * np.sin(direction)).tolist()
 
 
 def wind_ned(
@@ -57,11 +53,11 @@ def wind_ned(
     speed (may be a casadi symbol). Constant beyond the ends of the table.
     """
     alt = tuple(float(v) for v in alt_m)
-    north_fn, east_fn = _component_interpolants(
+    north_col, east_col = _components(
         alt, tuple(float(v) for v in speed_m_s), tuple(float(v) for v in direction_deg)
     )
-    h_clamped = ca.fmin(ca.fmax(h, alt[0]), alt[-1])
-    return ca.vertcat(scale * north_fn(h_clamped), scale * east_fn(h_clamped), 0.0 * h)
+    north, east = lookup("wind", alt, [north_col, east_col], h)
+    return ca.vertcat(scale * north, scale * east, 0.0 * h)
 
 
 def wind_from_spec(h: Any, wind_spec: Any, scale: Any = None) -> Any:
@@ -84,12 +80,12 @@ def wind_ned_np(
 ) -> np.ndarray:
     """numpy wrapper of wind_ned: altitudes (N,) [m] -> wind velocities N x 3 [m/s] in N."""
     hv = np.atleast_1d(np.asarray(h, float))
-    north_fn, east_fn = _component_interpolants(
+    north_col, east_col = _components(
         tuple(float(v) for v in alt_m),
         tuple(float(v) for v in speed_m_s),
         tuple(float(v) for v in direction_deg),
     )
     hc = np.clip(hv, alt_m[0], alt_m[-1])
-    north = np.asarray(north_fn(hc[None, :])).ravel()
-    east = np.asarray(east_fn(hc[None, :])).ravel()
+    north = np.interp(hc, alt_m, north_col)
+    east = np.interp(hc, alt_m, east_col)
     return scale * np.column_stack([north, east, np.zeros_like(hv)])

@@ -18,6 +18,7 @@ import casadi as ca
 import numpy as np
 
 from engine.spec.vehicle import Aerodynamics
+from engine.tables import lookup
 
 
 def _clamp(v, lo: float, hi: float):
@@ -42,11 +43,8 @@ def coefficients(model: Aerodynamics, mach, s2, cos_a, alpha):
     g = alpha_over_sin(s2, cos_a, alpha)
     if model.slope is not None:
         s = model.slope
-        mg = np.asarray(s.mach, dtype=float)
-        m = _clamp(mach, mg[0], mg[-1])
-        ca_t = ca.interpolant(f"ca_{tag}", "linear", [mg], np.asarray(s.ca, dtype=float))
-        cna = ca.interpolant(f"cna_{tag}", "linear", [mg], np.asarray(s.cn_alpha_per_rad, dtype=float))
-        return ca_t(m), cna(m) * g
+        ca_m, cna_m = lookup(f"aero_{tag}", s.mach, [s.ca, s.cn_alpha_per_rad], mach)
+        return ca_m, cna_m * g
     t = model.tables
     mg = np.asarray(t.mach, dtype=float)
     ag = np.radians(np.asarray(t.alpha_deg, dtype=float))
