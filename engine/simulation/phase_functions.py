@@ -56,26 +56,23 @@ def _closed_loop(scn: Scenario, model: VehicleModel, i: int, t, x, p, angles=Non
     return forces(scn, model, ph, t, x, u, p, air, smooth=smooth), u, c_il
 
 
-def rhs_function(scn: Scenario, model: VehicleModel, i: int, loop=None) -> ca.Function:
-    """xdot = f(t, x, p) of phase i with its attitude law closed. ``loop`` is a
-    ``ClosedLoop`` of the phase already built (its symbols and model), to share."""
-    t, x, p, (fr, _, _) = loop or ClosedLoop.build(scn, model, i)
-    return ca.Function(f"rhs_{i}", [t, x, p], [ca.cse(fr.xdot)], ["t", "x", "p"], ["xdot"])
-
-
-class ClosedLoop(tuple):
+def _phase_loop(scn: Scenario, model: VehicleModel, i: int) -> tuple:
     """(t, x, p, (forces, u, c_il)): the symbols of phase i and its closed-loop model, built
     once and shared by the phase's right-hand side, end conditions and outputs."""
+    t, x, p = _symbols(model)
+    return t, x, p, _closed_loop(scn, model, i, t, x, p)
 
-    @classmethod
-    def build(cls, scn: Scenario, model: VehicleModel, i: int) -> ClosedLoop:
-        t, x, p = _symbols(model)
-        return cls((t, x, p, _closed_loop(scn, model, i, t, x, p)))
+
+def rhs_function(scn: Scenario, model: VehicleModel, i: int, loop=None) -> ca.Function:
+    """xdot = f(t, x, p) of phase i with its attitude law closed. ``loop`` is the phase's
+    ``_phase_loop`` already built, to share."""
+    t, x, p, (fr, _, _) = loop or _phase_loop(scn, model, i)
+    return ca.Function(f"rhs_{i}", [t, x, p], [ca.cse(fr.xdot)], ["t", "x", "p"], ["xdot"])
 
 
 def phase_functions(scn: Scenario, model: VehicleModel, i: int) -> tuple[ca.Function, ...]:
     """(rhs, conditions, outputs) of phase i from one build of its closed-loop model."""
-    loop = ClosedLoop.build(scn, model, i)
+    loop = _phase_loop(scn, model, i)
     return (rhs_function(scn, model, i, loop), conditions_function(scn, model, i, loop),
             outputs_function(scn, model, i, loop))
 
@@ -168,7 +165,7 @@ def _apsides(r, v, mu):
 
 def conditions_function(scn: Scenario, model: VehicleModel, i: int, loop=None) -> ca.Function:
     """Leaf values g(t, x, p) of phase i's end condition, then its back-up timer and impact."""
-    t, x, p, (fr, _, _) = loop or ClosedLoop.build(scn, model, i)
+    t, x, p, (fr, _, _) = loop or _phase_loop(scn, model, i)
     end = scn.mission.phases[i].end
     t_start = p[model.layout.ph("t_start_s")]
     leaves = [_leaf(scn, model, c, t, x, p, fr, t_start) for c in flatten(end.condition)]
@@ -180,7 +177,7 @@ def conditions_function(scn: Scenario, model: VehicleModel, i: int, loop=None) -
 
 def outputs_function(scn: Scenario, model: VehicleModel, i: int, loop=None) -> ca.Function:
     """All output channels (``channels.NAMES`` order) of phase i at (t, x, p)."""
-    t, x, p, built = loop or ClosedLoop.build(scn, model, i)
+    t, x, p, built = loop or _phase_loop(scn, model, i)
     values = _channel_values(scn, model, i, t, x, p, None, built=built)
     return ca.Function(f"out_{i}", [t, x, p], [ca.cse(values)], ["t", "x", "p"], ["y"])
 
