@@ -153,7 +153,7 @@ def _bind(fn: ca.Function, p_const: np.ndarray, var: np.ndarray) -> ca.Function:
 
 
 def specialize(ph: Phase, p: ca.MX, w: ca.MX) -> tuple[Phase, ca.MX]:
-    """The phase with its functions bound to p (Mayne-style partial evaluation): most of a
+    """The phase with its functions bound to p (partial evaluation): most of a
     launcher's parameters are constants in an optimization, and folding them into the
     functions shrinks both the functions and the mapped inputs their derivatives carry. Returns
     the phase and the entries of p that depend on the decision variables."""
