@@ -19,6 +19,11 @@ TEMPLATE = "plotly_white"
 HOVERMODE_TIME = "x unified"
 HOVERMODE_SPATIAL = "closest"
 FIGURE_HEIGHT = 430
+# Margins wide enough for the usual tick labels, axis titles and a two-row legend: the
+# template's automargin then rarely has to push them, and each push costs the browser a
+# second layout of the whole plot. A right-hand axis gets ``MARGIN_RIGHT_SECONDARY``.
+MARGIN = {"l": 85, "r": 70, "t": 85, "b": 55}
+MARGIN_RIGHT_SECONDARY = 85
 
 # Okabe-Ito palette: distinguishable for the common forms of colour blindness.
 PALETTE = (
@@ -32,6 +37,10 @@ PALETTE = (
 )
 EVENT_COLOR = "rgba(80, 80, 80, 0.75)"
 LIMIT_COLOR = "#C0392B"
+# Tick labels are never hidden for overflowing the plot's box: Plotly's default ("hide past
+# div") measures every label in the browser, each measure forcing a layout of the page, for
+# labels that the margins above keep inside anyway.
+TICKLABEL_OVERFLOW = "allow"
 FONT = {"family": "Inter, 'Segoe UI', Helvetica, Arial, sans-serif", "size": 12}
 
 # Two event labels closer than this fraction of the time span are put on
@@ -68,7 +77,7 @@ def base_layout(
         "title": {"text": html.escape(title), "x": 0.0, "xanchor": "left"},
         "font": FONT,
         "height": FIGURE_HEIGHT,
-        "margin": {"l": 70, "r": 70, "t": 80, "b": 55},
+        "margin": dict(MARGIN),
         "hovermode": hovermode,
         "legend": {
             "orientation": "h",
@@ -77,8 +86,10 @@ def base_layout(
             "y": 1.02,
             "yanchor": "bottom",
         },
-        "xaxis": {"title": {"text": x_title}, "showline": True, "zeroline": False},
-        "yaxis": {"title": {"text": y_title}, "showline": True, "zeroline": False},
+        "xaxis": {"title": {"text": x_title}, "showline": True, "zeroline": False,
+                  "ticklabeloverflow": TICKLABEL_OVERFLOW},
+        "yaxis": {"title": {"text": y_title}, "showline": True, "zeroline": False,
+                  "ticklabeloverflow": TICKLABEL_OVERFLOW},
     }
 
 
@@ -91,6 +102,7 @@ def secondary_yaxis(title: str) -> dict[str, Any]:
         "showgrid": False,
         "showline": True,
         "zeroline": False,
+        "ticklabeloverflow": TICKLABEL_OVERFLOW,
     }
 
 

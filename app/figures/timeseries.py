@@ -218,6 +218,7 @@ def _time_figure(
         layout["yaxis2"] = _style.secondary_yaxis(
             _style.axis_title(right_label, _units_text(right_items))
         )
+        layout["margin"]["r"] = _style.MARGIN_RIGHT_SECONDARY
     fig.update_layout(_untemplated(layout))
     if not fig.data:
         _style.annotate_no_data(fig)

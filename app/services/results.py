@@ -17,7 +17,8 @@ from app.services.downsample import downsample
 from app.settings import Settings
 
 _MEDIA = {".parquet": "application/vnd.apache.parquet", ".csv": "text/csv",
-          ".mat": "application/x-matlab-data", ".json": "application/json"}
+          ".mat": "application/x-matlab-data", ".json": "application/json",
+          ".gz": "application/gzip"}
 SERIES_FILE = "trajectory.parquet"
 
 
@@ -77,12 +78,19 @@ def _read(path: Path, names: list[str] | None) -> tuple[dict[str, np.ndarray], d
 def series(db: Session, settings: Settings, team_id: int, job_id: int, names: list[str] | None,
            t0: float | None, t1: float | None, n: int, method: str,
            timings: dict[str, float] | None = None):
-    """Channels ``names`` (all when ``None``) between ``t0`` and ``t1``, downsampled to about
-    ``n`` samples, as lists (``None`` for non-finite), and their units. ``timings`` gets the
-    seconds spent reading (``read``) and downsampling (``downsample``)."""
-    started = time.perf_counter()
+    """Channels ``names`` (all when ``None``) of a job's trajectory, as ``read_series``."""
     art = artifact(db, team_id, job_id, SERIES_FILE)
-    data, units = _read(artifact_path(settings, art), names)
+    return read_series(artifact_path(settings, art), names, t0, t1, n, method, timings)
+
+
+def read_series(path: Path, names: list[str] | None, t0: float | None, t1: float | None, n: int,
+                method: str, timings: dict[str, float] | None = None):
+    """Channels ``names`` (all when ``None``) of the Parquet file ``path`` between ``t0`` and
+    ``t1``, downsampled to about ``n`` samples, as lists (``None`` for non-finite), and their
+    units. ``timings`` gets the seconds spent reading (``read``) and downsampling
+    (``downsample``)."""
+    started = time.perf_counter()
+    data, units = _read(path, names)
     read = time.perf_counter()
     t = data["time_s"]
     mask = np.ones(len(t), dtype=bool)

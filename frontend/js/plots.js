@@ -19,6 +19,14 @@ export async function drawFigure(div, figure) {
   return div;
 }
 
+// Release the plots of a page being left: a responsive plot keeps a window "resize" listener,
+// which holds the plot (and its data) in memory until purged.
+export function purgeAll(divs) {
+  const Plotly = window.Plotly;
+  if (!Plotly) return;
+  for (const div of divs) Plotly.purge(div);
+}
+
 function zoomWindow(ev) {
   if (ev["xaxis.autorange"]) return { t0: null, t1: null };
   const range = ev["xaxis.range"] || (ev["xaxis.range[0]"] !== undefined

@@ -122,7 +122,8 @@ def test_worker_loss_requeues_and_stores_once(broker_settings, engine_of, tmp_pa
             results = db.exec(select(Result).where(Result.job_id == job["id"])).all()
             assert len(results) == 1
             arts = db.exec(select(Artifact).where(Artifact.result_id == results[0].id)).all()
-            assert len(arts) == len({a.name for a in arts}) == 4
+            # parquet, csv, mat, summary and the dashboard's stored figures
+            assert len(arts) == len({a.name for a in arts}) == 5
     finally:
         kill_worker(first)
         if second is not None:

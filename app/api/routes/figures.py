@@ -2,31 +2,36 @@
 
 from __future__ import annotations
 
+import gzip
 import hashlib
+import logging
 import time
+import zlib
 from typing import Annotated, Any
 
 from fastapi import APIRouter, Query, Request
-from fastapi.responses import JSONResponse, Response
+from fastapi.responses import Response
 from pydantic import BaseModel
 from sqlmodel import Session
 
 from app.api.deps import DB, CallerDep, Id, SettingsDep
-from app.models import ScenarioVersion
+from app.models import Artifact, ScenarioVersion
 from app.problems import Problem
+from app.services import dashboard
 from app.services import jobs as jobs_svc
 from app.services import results as svc
+from app.services.artifacts import ArtifactStore
 from app.services.figcache import GZIP_MIN_BYTES, BytesCache, Entry, accepts_gzip
 from app.settings import Settings
 
 router = APIRouter(prefix="/results", tags=["results"])
-_LIMIT_KEYS = ("max_q_Pa", "max_qalpha_Pa_deg")
+log = logging.getLogger(__name__)
 
 
 def _cache(request: Request) -> BytesCache:
     """The app's cache of built figures by (job, type, scenario version, series sha256, t0, t1,
-    n): a result and a scenario version never change, so an entry stays right until evicted.
-    One per app (ids are per database)."""
+    n, figures version): a result and a scenario version never change, so an entry stays right
+    until evicted. One per app (ids are per database)."""
     state = request.app.state
     if getattr(state, "figures", None) is None:
         state.figures = BytesCache()
@@ -42,16 +47,7 @@ def _limits(db: Session, team_id: int, job_id: int) -> dict[str, float]:
     """Path limits of the scenario's optimization problem, drawn on the q and Qα plot."""
     job = jobs_svc.get(db, team_id, job_id)
     version = db.get(ScenarioVersion, job.scenario_version_id)
-    optimization = (version.content if version else {}).get("optimization") or {}
-    path = optimization.get("path") or {}
-    return {k: float(path[k]) for k in _LIMIT_KEYS if isinstance(path.get(k), int | float)}
-
-
-def _channels(db: Session, settings: Settings, team_id: int, job_id: int) -> set[str]:
-    import pyarrow.parquet as pq
-
-    art = svc.artifact(db, team_id, job_id, svc.SERIES_FILE)
-    return set(pq.read_schema(svc.artifact_path(settings, art)).names)
+    return dashboard.path_limits(version.content if version else {})
 
 
 def _result_figures(db: Session, settings: Settings, team_id: int, job_id: int, job_type: str,
@@ -83,26 +79,42 @@ def _summary_figures(db: Session, settings: Settings, team_id: int, job_id: int,
 def _build(db: Session, settings: Settings, team_id: int, job_id: int, result, job,
            t0: float | None, t1: float | None, n: int, timings: dict[str, float]) -> bytes:
     """The figures as JSON bytes; ``timings`` gets read, downsample, build and json (s)."""
-    from app.figures.sixdof import CHANNELS as SIXDOF_CHANNELS
-    from app.figures.web import FIGURE_CHANNELS, RESULT_FIGURES, SUMMARY_FIGURES, web_figures
+    from app.figures.web import RESULT_FIGURES, SUMMARY_FIGURES
 
-    available = _channels(db, settings, team_id, job_id)
-    names = [ch for ch in FIGURE_CHANNELS + SIXDOF_CHANNELS if ch in available]
-    data, units = svc.series(db, settings, team_id, job_id, names, t0, t1, n, "lttb", timings)
-    started = time.perf_counter()
+    series_path = svc.artifact_path(settings, svc.artifact(db, team_id, job_id, svc.SERIES_FILE))
     events = (result.summary or {}).get("events") or []
-    built = web_figures(data, units, events, _limits(db, team_id, job_id))
+    built = dashboard.time_figures(series_path, events, _limits(db, team_id, job_id), t0, t1, n,
+                                   timings)
+    started = time.perf_counter()
     if job.type in RESULT_FIGURES:
         built = _result_figures(db, settings, team_id, job_id, job.type,
                                 result.summary or {}) + built
     elif job.type in SUMMARY_FIGURES:
         built = _summary_figures(db, settings, team_id, job_id, job.type) + built
     encoded = time.perf_counter()
-    timings["build"] = encoded - started
-    # The figures are plain JSON already: encode them once, without re-validating every sample.
-    body = JSONResponse([{"title": title, "figure": fig} for title, fig in built]).body
+    timings["build"] += encoded - started
+    body = dashboard.encode(built)
     timings["json"] = time.perf_counter() - encoded
     return body
+
+
+def _stored(settings: Settings, rows: list[Artifact], n: int, etag: str,
+            timings: dict[str, float]) -> Entry | None:
+    """The figures of the whole run at ``n`` samples that the job stored when it finished
+    (``dashboard.write_figures``), if any; ``timings`` gets ``stored`` (s)."""
+    started = time.perf_counter()
+    art = next((a for a in rows if a.name == dashboard.artifact_name(n)), None)
+    if art is None:
+        return None
+    path = ArtifactStore(settings.artifact_root).resolve(art.path)
+    try:
+        gzipped = path.read_bytes()
+        body = gzip.decompress(gzipped)
+    except (OSError, EOFError, zlib.error):
+        log.warning("stored figures %s unreadable; building them", path, exc_info=True)
+        return None
+    timings["stored"] = time.perf_counter() - started
+    return Entry(body=body, etag=etag, _gzipped=gzipped)
 
 
 def _server_timing(timings: dict[str, float]) -> str:
@@ -118,9 +130,10 @@ def figures(job_id: Id, request: Request, db: DB, c: CallerDep, settings: Settin
     downsampled to about ``n`` points; time traces carry ``meta.channel`` and ``meta.scale``.
 
     A result never changes: its figures are built once per window and kept in memory, sent
-    gzipped when the client accepts it, with an ETag (a revalidation answers 304). The
-    ``Server-Timing`` header splits the time: read, downsample, build and json on a miss,
-    ``cache`` on a hit."""
+    gzipped when the client accepts it, with an ETag (a revalidation answers 304). The figures
+    of the whole run that the job stored when it finished (``dashboard.write_figures``) are
+    read, not built. The ``Server-Timing`` header splits the time: read, downsample, build and
+    json on a miss, ``stored`` for stored figures, ``cache`` on a hit."""
     if n > settings.max_samples:
         raise Problem(422, f"n = {n} exceeds the limit of {settings.max_samples} samples",
                       errors=[{"path": "n", "message": f"must be <= {settings.max_samples}"}])
@@ -128,14 +141,18 @@ def figures(job_id: Id, request: Request, db: DB, c: CallerDep, settings: Settin
     result, rows = svc.get(db, c.team_id, job_id)  # 404 outside the caller's team
     job = jobs_svc.get(db, c.team_id, job_id)
     series_sha = next((a.sha256 for a in rows if a.name == svc.SERIES_FILE), None)
-    key = (job_id, job.type, job.scenario_version_id, series_sha, t0, t1, n)
+    key = (job_id, job.type, job.scenario_version_id, series_sha, t0, t1, n,
+           dashboard.FIGURES_VERSION)
     cache = _cache(request)
     entry = cache.get(key)
     timings: dict[str, float] = {}
     if entry is None:
-        body = _build(db, settings, c.team_id, job_id, result, job, t0, t1, n, timings)
         etag = f'"fig-{hashlib.sha256(repr(key).encode()).hexdigest()[:24]}"'
-        entry = cache.put(key, Entry(body=body, etag=etag))
+        entry = _stored(settings, rows, n, etag, timings) if t0 is None and t1 is None else None
+        if entry is None:
+            entry = Entry(body=_build(db, settings, c.team_id, job_id, result, job, t0, t1, n,
+                                      timings), etag=etag)
+        entry = cache.put(key, entry)
     else:
         timings["cache"] = time.perf_counter() - started
     headers = {"ETag": entry.etag, "Cache-Control": "private, no-cache",

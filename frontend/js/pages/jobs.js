@@ -72,8 +72,9 @@ function render(view, job, ctx) {
   clear(view.details, table(["Submitted", "Started", "Finished", "Attempts", "Scenario version", "Options"],
     [[fmtDate(job.created_at), fmtDate(job.started_at), fmtDate(job.finished_at), job.attempts ?? "–",
       scenarioLink(view.place, job.scenario_version_id), optionsText(job.options)]]));
-  // The result is the likely next page: load plotly.js while the user reads this one.
-  if (job.state === "succeeded") plotly().catch(() => {});
+  // The result is the likely next page: load plotly.js while the user reads this one, or
+  // while the job runs (evaluating it takes about a second on a slow machine).
+  if (job.state === "succeeded" || ACTIVE.has(job.state)) plotly().catch(() => {});
   clear(view.result, job.state === "succeeded"
     ? h("a", { class: "button primary", id: "open-result", href: `#/results/${job.id}` }, "Open the result")
     : null);

@@ -2,11 +2,13 @@
 // checks, downloads. Zooming a time axis re-queries the series for the window.
 import { api, artifactUrl } from "../api.js";
 import { card, clear, fmtBytes, fmtNumber, h, notice, table } from "../dom.js";
-import { attachZoom, drawFigure, plotly } from "../plots.js";
+import { attachZoom, drawFigure, plotly, purgeAll } from "../plots.js";
 import { isCampaign, montecarloView } from "./montecarlo.js";
 
 const KM = 1e-3;
 // Samples per trace of the first draw: enough for the whole flight; a zoom re-queries the window.
+// A simulate job stores its figures for this count when it finishes (FIRST_POINTS of
+// app/services/dashboard.py), so the first visit reads them rather than builds them.
 const FIRST_POINTS = 1000;
 
 function orbitTable(inj) {
@@ -68,6 +70,7 @@ async function drawAll(grid, figures, jobId) {
     await drawFigure(divs[i], figure);
     attachZoom(divs[i], jobId);
   }));
+  return divs;
 }
 
 // The Server-Timing of the last figures request (read, downsample, build, json; cache on a
@@ -115,11 +118,13 @@ export async function resultPage(root, { params, ctx, isCurrent, show }) {
     h("p", { class: "muted small" }, `Scenario hash ${s.scenario_hash || "–"} · engine ${s.engine_version || "–"}`),
     grid);
   show(); // plotly measures its box: draw into the page, not a detached box
-  await drawAll(grid, figures, id);
-  if (!isCurrent()) return;
+  const divs = await drawAll(grid, figures, id);
+  const release = () => purgeAll(divs);
+  if (!isCurrent()) return release;
   Object.assign(grid.dataset, figuresTiming(id));
   grid.dataset.fetchMs = String(Math.round(fetched - started));
   grid.dataset.renderMs = String(Math.round(performance.now() - started));
   grid.dataset.ready = "1";
   ctx.lastDashboardMs = Number(grid.dataset.renderMs);
+  return release;
 }
