@@ -40,43 +40,55 @@ def test_consumer_never_sees_a_half_written_message(fs_settings, monkeypatch):
     assert len(list(queue_dir.glob(f"*.{fs_settings.queue}.msg"))) == 2
 
 
+def _drain(options: dict, out, done) -> None:
+    """A consumer process (a worker's shape): takes messages until told the producer is done
+    and the queue is empty, then reports what it got."""
+    from kombu import Connection
+
+    got = []
+    with Connection("filesystem://", transport="worker.fs_transport:Transport",
+                    transport_options=options) as conn:
+        q = conn.SimpleQueue("once")
+        while not (done.is_set() and q.qsize() == 0):
+            try:
+                msg = q.get(timeout=0.05)
+            except q.Empty:
+                continue
+            msg.ack()
+            got.append(msg.payload)
+        q.close()
+    out.put(got)
+
+
 def test_messages_are_consumed_once_each(fs_settings):
-    """Two consumers draining one folder while a producer writes: every message exactly once."""
-    import threading
+    """Two consumer processes starting and draining one folder while a producer writes: every
+    message exactly once. (Processes, as workers are: two kombu connections in threads of one
+    process share kombu's in-process state and are not what a deployment runs.)"""
+    import multiprocessing
 
     from kombu import Connection
 
     from worker.celery_app import broker_options
 
     sent = 300
-    received: list[int] = []
-    lock = threading.Lock()
-    done = threading.Event()
-
-    def consume():
+    options = broker_options(fs_settings)
+    ctx = multiprocessing.get_context("fork")
+    out, done = ctx.Queue(), ctx.Event()
+    consumers = [ctx.Process(target=_drain, args=(options, out, done)) for _ in range(2)]
+    for c in consumers:
+        c.start()
+    try:
         with Connection("filesystem://", transport="worker.fs_transport:Transport",
-                        transport_options=broker_options(fs_settings)) as conn:
+                        transport_options=options) as conn:
             q = conn.SimpleQueue("once")
-            while not (done.is_set() and q.qsize() == 0):
-                try:
-                    msg = q.get(timeout=0.05)
-                except q.Empty:
-                    continue
-                msg.ack()
-                with lock:
-                    received.append(msg.payload)
+            for i in range(sent):
+                q.put(i)
             q.close()
-
-    consumers = [threading.Thread(target=consume) for _ in range(2)]
-    for t in consumers:
-        t.start()
-    with Connection("filesystem://", transport="worker.fs_transport:Transport",
-                    transport_options=broker_options(fs_settings)) as conn:
-        q = conn.SimpleQueue("once")
-        for i in range(sent):
-            q.put(i)
-        q.close()
-    done.set()
-    for t in consumers:
-        t.join(30)
+        done.set()
+        received = out.get(timeout=60) + out.get(timeout=60)
+    finally:
+        for c in consumers:
+            c.join(10)
+            if c.is_alive():
+                c.kill()
     assert sorted(received) == list(range(sent))
