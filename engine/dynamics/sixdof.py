@@ -15,7 +15,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import casadi as ca
-import numpy as np
 
 from engine.dynamics.bending import modal_accelerations, mode_data
 from engine.dynamics.rotation import dcm_from_quat, euler_rates, quat_rate
@@ -60,8 +59,7 @@ def _x_cp(scn: Scenario, aero, mach):
     else:
         raise ValueError(f"vehicle.aerodynamics[{aero.name!r}].moments: the 6-DoF model needs "
                          "the centre of pressure (moments.x_cp_m or slope.x_cp_m)")
-    m = ca.fmin(ca.fmax(mach, grid[0]), grid[-1])
-    return ca.interpolant("x_cp", "linear", [np.asarray(grid, float)], np.asarray(xcp, float))(m)
+    return lookup("x_cp", grid, [xcp], mach)[0]
 
 
 def _damping(aero, mach, q, speed, omega):

@@ -24,7 +24,6 @@ import math
 from dataclasses import dataclass
 
 import casadi as ca
-import numpy as np
 
 from engine.spec.sixdof import SloshTank
 from engine.tables import lookup
@@ -41,13 +40,6 @@ class SloshOut:
     mass: ca.SX
 
 
-def _look(tank: SloshTank, name: str, fill):
-    table = np.asarray(getattr(tank, name), dtype=float)
-    grid = np.asarray(tank.fill, dtype=float)
-    f = ca.fmin(ca.fmax(fill, grid[0]), grid[-1])
-    return ca.interpolant(f"slosh_{name}", "linear", [grid], table)(f)
-
-
 _DATA = ("frequency_1g_hz", "mass_fraction", "station_m", "damping")
 
 
@@ -60,8 +52,8 @@ def tank_data(tank: SloshTank, fill) -> dict:
 def slosh_frequency(tank: SloshTank, fill, accel, data: dict | None = None):
     """Slosh frequency (Hz) at a fill fraction and a sensed acceleration (m/s^2) normal to the
     free surface: the 1 g value scaled by sqrt(accel / g0), 0 for accel <= 0."""
-    f_1g = data["frequency_1g_hz"] if data is not None else _look(tank, "frequency_1g_hz", fill)
-    return f_1g * ca.sqrt(ca.fmax(accel, 0) / G0)
+    data = data if data is not None else tank_data(tank, fill)
+    return data["frequency_1g_hz"] * ca.sqrt(ca.fmax(accel, 0) / G0)
 
 
 def slosh_block(tank: SloshTank, fill, prop_mass, x_cg, state, surface, a_cg_B, omega,

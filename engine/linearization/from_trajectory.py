@@ -58,7 +58,7 @@ def _plant_function(scn: Scenario, i: int) -> ca.Function:
     """(t, x, p) -> the rigid coefficients (``_RIGID``), then 4 per tank, 7 per mode."""
     from engine.dynamics.bending import mode_data
     from engine.dynamics.sixdof import _damping, _x_cp, sixdof_eval, sixdof_layout
-    from engine.dynamics.slosh import _look, slosh_frequency
+    from engine.dynamics.slosh import slosh_frequency, tank_data
     from engine.vehicle.aerodynamics import coefficients
     from engine.vehicle.mass_properties import vehicle_mass_state
     from engine.vehicle.model import N_KINEMATIC, VehicleModel
@@ -93,8 +93,9 @@ def _plant_function(scn: Scenario, i: int) -> ca.Function:
         full = max(model.elements[k].propellant_mass_kg * model.elements[k].count, 1e-9)
         fill = prop / full
         accel = ev.a_ng_B[0] if tank.model == "vertical" else ca.norm_2(x[lay.surface(s)])
-        vals += [_look(tank, "mass_fraction", fill) * prop, _look(tank, "station_m", fill),
-                 2 * math.pi * slosh_frequency(tank, fill, accel), _look(tank, "damping", fill)]
+        data = tank_data(tank, fill)
+        vals += [data["mass_fraction"] * prop, data["station_m"],
+                 2 * math.pi * slosh_frequency(tank, fill, accel, data), data["damping"]]
     for mode in scn.vehicle.flexibility.bending[:lay.n_modes]:
         md = mode_data(mode, t)
         vals += [md.omega, md.zeta, md.mass, md.shape_engine, md.slope_engine, md.shape_cp,

@@ -15,10 +15,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import casadi as ca
-import numpy as np
 
 from engine.spec.sixdof import LiquidTank, MassProperties, PropellantTable, SolidGrain
 from engine.spec.vehicle import Element
+from engine.tables import lookup
 from engine.vehicle.model import N_KINEMATIC, PhaseStructure, VehicleModel
 
 
@@ -56,10 +56,10 @@ def _propellant(mp: MassProperties, m, m_full: float):
 
 
 def _table(pr: PropellantTable, f):
-    fr = np.asarray(pr.fraction, dtype=float)
-    look = {name: ca.interpolant(f"mp_{name}", "linear", [fr], np.asarray(getattr(pr, name)))
-            for name in ("cg_m", "ixx_kg_m2", "iyy_kg_m2")}
-    return look["cg_m"](f), look["ixx_kg_m2"](f), look["iyy_kg_m2"](f)
+    """The tables vs fraction left (which runs from 0 to 1, so nothing is extrapolated)."""
+    cg, ixx, iyy = lookup("mass_properties", pr.fraction,
+                          [pr.cg_m, pr.ixx_kg_m2, pr.iyy_kg_m2], f)
+    return cg, ixx, iyy
 
 
 def element_mass_state(el: Element, k: int, x, p, model: VehicleModel) -> MassState:
