@@ -1,9 +1,14 @@
-"""Several 1-D tables on one grid, looked up at one argument by one interpolant.
+"""Several 1-D tables on one grid, looked up at one argument, held constant beyond its ends.
 
-A CasADi linear interpolant spends most of its time finding the interval; tables that share a
-grid and an argument (a bending mode's data vs time, a tank's slosh data vs fill level, the
-damping derivatives vs Mach) share that search when they are the columns of one multi-output
-interpolant. The values are those of separate linear interpolants exactly.
+Two forms of the same piecewise-linear function, which agree to rounding:
+- ``"interpolant"``: one multi-output CasADi linear interpolant, whose interval search is shared
+  by the columns (a bending mode's data vs time, a tank's slosh data vs fill level);
+- ``"ramps"``: a sum of clipped ramps, v0 + sum_k s_k (min(max(x, x_k), x_k+1) - x_k), the clip
+  shared by the columns: a few dozen branch-free operations for the small tables of the 6-DoF
+  model (<= 20 points), cheaper than an interpolant call in generated C and evaluated alike in
+  every SIMD lane of a batch (``engine.simulation.lanes``). The tables the optimizer also sees
+  (aerodynamics, wind) keep the interpolant: its convergence path is sensitive to the form of
+  the derivatives at the kinks.
 """
 
 from __future__ import annotations
@@ -14,12 +19,31 @@ import casadi as ca
 import numpy as np
 
 
-def lookup(name: str, grid: Sequence[float], columns: Sequence[Sequence[float]], arg) -> list:
+def lookup(name: str, grid: Sequence[float], columns: Sequence[Sequence[float]], arg,
+           form: str = "interpolant") -> list:
     """The columns' piecewise-linear values at ``arg``, held constant beyond the grid's ends."""
     grid = np.asarray(grid, dtype=float)
     cols = np.column_stack([np.asarray(c, dtype=float) for c in columns])
     if cols.shape[0] != len(grid):
         raise ValueError(f"{name}: {cols.shape[0]} values for {len(grid)} grid points")
+    if len(grid) > 1 and not np.all(np.diff(grid) > 0):
+        raise ValueError(f"{name}: the grid must be strictly increasing")
+    if form == "ramps" or len(grid) == 1:
+        return _ramps(grid, cols, arg)
     fn = ca.interpolant(name, "linear", [grid], cols.ravel())
     y = fn(ca.fmin(ca.fmax(arg, grid[0]), grid[-1]))
     return [y[j] for j in range(cols.shape[1])]
+
+
+def _ramps(grid: np.ndarray, cols: np.ndarray, arg) -> list:
+    slopes = np.diff(cols, axis=0) / np.diff(grid)[:, None]
+    zero = 0 * arg  # a constant of the argument's type
+    out = [zero + cols[0, j] for j in range(cols.shape[1])]
+    for k in range(len(grid) - 1):
+        if not np.any(slopes[k]):
+            continue
+        clip = ca.fmin(ca.fmax(arg, grid[k]), grid[k + 1]) - grid[k]
+        for j in range(cols.shape[1]):
+            if slopes[k, j]:
+                out[j] = out[j] + slopes[k, j] * clip
+    return out

@@ -42,7 +42,8 @@ class ModeData:
 
 def mode_data(mode: BendingMode, t) -> ModeData:
     v = dict(zip(_FIELDS, lookup("bend_mode", mode.time_s,
-                                 [getattr(mode, name) for name in _FIELDS], t), strict=True))
+                                 [getattr(mode, name) for name in _FIELDS], t,
+                                 "ramps"), strict=True))
     return ModeData(2 * math.pi * v["frequency_hz"], v["damping"], v["generalized_mass_kg"],
                     v["shape_engine"], v["slope_engine_rad"], v["shape_cp"],
                     v["slope_sensor_rad"])

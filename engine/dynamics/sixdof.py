@@ -59,7 +59,7 @@ def _x_cp(scn: Scenario, aero, mach):
     else:
         raise ValueError(f"vehicle.aerodynamics[{aero.name!r}].moments: the 6-DoF model needs "
                          "the centre of pressure (moments.x_cp_m or slope.x_cp_m)")
-    return lookup("x_cp", grid, [xcp], mach)[0]
+    return lookup("x_cp", grid, [xcp], mach, "ramps")[0]
 
 
 def _damping(aero, mach, q, speed, omega):
@@ -68,7 +68,7 @@ def _damping(aero, mach, q, speed, omega):
         return ca.DM.zeros(3)
     names = ("cmq_per_rad", "clp_per_rad")
     look = dict(zip(names, lookup("aero_damping", mom.mach, [
-        getattr(mom, n) or [0.0] * len(mom.mach) for n in names], mach), strict=True))
+        getattr(mom, n) or [0.0] * len(mom.mach) for n in names], mach, "ramps"), strict=True))
     ell = aero.reference_length_m
     k = q * aero.reference_area_m2 * ell * ell / (2 * ca.fmax(speed, 1.0))
     return k * ca.vertcat(look["clp_per_rad"] * omega[0], look["cmq_per_rad"] * omega[1],

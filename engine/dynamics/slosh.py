@@ -46,7 +46,7 @@ _DATA = ("frequency_1g_hz", "mass_fraction", "station_m", "damping")
 def tank_data(tank: SloshTank, fill) -> dict:
     """The tank's tables vs fill level at ``fill``, by one lookup."""
     return dict(zip(_DATA, lookup("slosh_tank", tank.fill,
-                                  [getattr(tank, n) for n in _DATA], fill), strict=True))
+                                  [getattr(tank, n) for n in _DATA], fill, "ramps"), strict=True))
 
 
 def slosh_frequency(tank: SloshTank, fill, accel, data: dict | None = None):

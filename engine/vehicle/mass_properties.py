@@ -58,7 +58,7 @@ def _propellant(mp: MassProperties, m, m_full: float):
 def _table(pr: PropellantTable, f):
     """The tables vs fraction left (which runs from 0 to 1, so nothing is extrapolated)."""
     cg, ixx, iyy = lookup("mass_properties", pr.fraction,
-                          [pr.cg_m, pr.ixx_kg_m2, pr.iyy_kg_m2], f)
+                          [pr.cg_m, pr.ixx_kg_m2, pr.iyy_kg_m2], f, "ramps")
     return cg, ixx, iyy
 
 
