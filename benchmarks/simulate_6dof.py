@@ -48,30 +48,36 @@ def _dispersed(scn, n: int, seed: int = 1) -> np.ndarray:
     return ps
 
 
-def _chunk(path: str, ps: np.ndarray) -> float:
-    sim = Simulator6(load_scenario(path))
+def _chunk(path: str, ps: np.ndarray, lanes: bool = True) -> float:
+    """Seconds to fly a batch (after the phase functions are built, as a worker holds them)."""
+    sim = Simulator6(load_scenario(path), lanes=lanes)
     sim.prepare()
+    sim.run_batch(ps[:, :3])  # loads (or compiles, once per machine) the lane blocks
     t0 = time.perf_counter()
     sim.run_batch(ps)
     return time.perf_counter() - t0
 
 
-def batch(path: str, scn, n: int) -> None:
+def batch(path: str, scn, n: int, n_base: int = 24) -> None:
+    """n dispersed runs on 2 processes (wall clock, start-up included), and per-trajectory
+    figures on one process: SIMD lane blocks against the mapped CasADi functions."""
     ps = _dispersed(scn, n)
-    t1 = _chunk(path, ps)
-    print(f"batch of {n}: 1 process {t1:.2f} s ({1e3 * t1 / n:.1f} ms per trajectory)")
+    t_base = _chunk(path, ps[:, :n_base], lanes=False) / n_base
+    t_lane = _chunk(path, ps[:, :n_base]) / n_base
+    print(f"batch, 1 process: {1e3 * t_lane:.1f} ms per trajectory on SIMD lanes, "
+          f"{1e3 * t_base:.1f} ms on mapped CasADi functions: {t_base / t_lane:.2f}x")
     halves = [ps[:, : n // 2], ps[:, n // 2:]]
     ctx = multiprocessing.get_context("fork")
     t0 = time.perf_counter()
     with ctx.Pool(2) as pool:
         pool.starmap(_chunk, [(path, h) for h in halves])
     t2 = time.perf_counter() - t0
-    print(f"batch of {n}: 2 processes {t2:.2f} s, speed-up {t1 / t2:.2f}x; "
-          f"1,000 runs on 2 cores: {1000 * t2 / n:.1f} s (target <= 60 s: "
-          f"{'met' if 1000 * t2 / n <= 60 else 'NOT met'})")
+    print(f"batch of {n}: 2 processes {t2:.1f} s wall clock (each builds its phase functions), "
+          f"{2 * t_lane * n / 2 / t2:.2f}x the 1-process rate; per 1,000 runs "
+          f"{1000 * t2 / n:.1f} s (target <= 60 s: {'met' if 1000 * t2 / n <= 60 else 'NOT met'})")
 
 
-def main(example: str = "small_launcher_2stage.json", n_batch: int = 100) -> None:
+def main(example: str = "small_launcher_2stage.json", n_batch: int = 1000) -> None:
     path = str(ROOT / "examples" / example)
     scn = load_scenario(path)
     rows = {}

@@ -58,19 +58,21 @@ def compile_functions(funcs: list[ca.Function]) -> tuple[dict[str, ca.Function],
     lib = cache_dir() / f"ascent_{digest}.so"
     if not lib.exists():
         try:
-            _build(cc, source, lib)
+            build_library(cc, source, lib, CFLAGS)
         except (OSError, subprocess.CalledProcessError) as err:
             log.warning("C compilation failed (%s); using interpreted functions", err)
             return interpreted, False
     return {name: ca.external(name, str(lib)) for name in interpreted}, True
 
 
-def _build(cc: str, source: str, lib: Path) -> None:
+def build_library(cc: str, source: str, lib: Path, flags: tuple[str, ...],
+                  libs: tuple[str, ...] = ("-lm",)) -> None:
+    """Compile C source into the shared library ``lib``."""
     with tempfile.TemporaryDirectory(dir=lib.parent) as tmp:
         src = Path(tmp) / "gen.c"
         src.write_text(source)
         out = Path(tmp) / lib.name
         log.info("compiling %s", lib.name)
-        subprocess.run([cc, *CFLAGS, str(src), "-o", str(out), "-lm"], check=True,
+        subprocess.run([cc, *flags, str(src), "-o", str(out), *libs], check=True,
                        capture_output=True)
         os.replace(out, lib)  # atomic, safe with concurrent builders

@@ -183,6 +183,16 @@ def period_function(scn: Scenario, model: VehicleModel, i: int, rhs: ca.Function
                        ["a", "g", "p"], ["a_next", "y"])
 
 
+def period_with_conditions(period: ca.Function, cond: ca.Function, n3: int) -> ca.Function:
+    """The period function with the end-condition leaves at the period's end appended to y:
+    (a, g, p) -> (a_next, [y; leaves]), for the lane blocks (``engine.simulation.lanes``)."""
+    a, g, p = (ca.MX.sym(n, period.size_in(j)) for j, n in enumerate(("a", "g", "p")))
+    a_next, y = period(a, g, p)
+    leaves = cond(a_next[0], a_next[1:1 + n3], p)
+    return ca.Function(f"{period.name()}_cond", [a, g, p], [a_next, ca.vertcat(y, leaves)],
+                       ["a", "g", "p"], ["a_next", "y"])
+
+
 def block_function(period: ca.Function, per_block: int, i: int) -> ca.Function:
     """K periods: (a, g, p) -> (a after each period (n_acc x K), period outputs (9 x K))."""
     acc = period.mapaccum(per_block)

@@ -23,6 +23,7 @@ from .prepare import PhaseSet, Prepared6
 
 REASONS = ("condition", "backup", "impact", "guidance")
 EVENT_TOL_S = 1e-7
+LANES_FROM = 3  # samples from which a block runs on SIMD lanes (8 lanes cost ~2.6 scalar runs)
 
 
 @dataclass
@@ -60,7 +61,7 @@ class PhaseRunner:
         self.prep, self.i, self.tree, self.t_max = prep, i, tree, t_max
         self.K, self.stride = per_block, stride
         fs: PhaseSet = prep.phases[i]
-        self.block, self.cond, self.summ = Mapped(fs.block), Mapped(fs.cond), Mapped(fs.summ)
+        self.mapped, self.cond, self.summ = Mapped(fs.block), Mapped(fs.cond), Mapped(fs.summ)
         self.step, self.ctrl = FastCall(fs.step), FastCall(fs.ctrl)
         self.n_leaves = len(flatten(tree))
         self.lay = prep.sizes.lay
@@ -84,12 +85,8 @@ class PhaseRunner:
             n = active.size
             cutoff = onboard.before_block(self.i, active, st) if onboard else np.full(n, np.inf)
             a0, p, g = st.a[:, active], st.p[:, active], st.g[:, active]
-            a_res, y_res = self.block(n, a0, g, p)
-            a_all = columns(a_res, a0.shape[0]).reshape(a0.shape[0], n, K)
-            y_all = columns(y_res, 9).reshape(9, n, K)
+            a_all, y_all, gv = self._block(n, a0, g, p)
             t_all = a_all[0]
-            gv = self._g(a_all.reshape(a0.shape[0], n * K), np.repeat(p, K, axis=1))
-            gv = gv.reshape(-1, n, K)
             neg = np.cumsum(gv < 0, axis=2) > 0
             arm_k = armed[:, :, None] | np.concatenate(
                 [np.zeros_like(neg[:, :, :1]), neg[:, :, :-1]], axis=2)
@@ -120,6 +117,19 @@ class PhaseRunner:
             blocks += 1
             if should_cancel is not None and blocks % 50 == 0 and should_cancel():
                 raise InterruptedError("cancelled")
+
+    def _block(self, n, a0, g, p):
+        """a after each period (n_acc, n, K), outputs (9, n, K) and end-condition leaves
+        (n_leaves + 2, n, K) of K periods from a0."""
+        K = self.K
+        lanes = self.prep.lanes()[self.i] if self.prep.compiled and n >= LANES_FROM else None
+        if lanes is not None:
+            a_all, y_all = lanes(n, a0, g, p)
+            return a_all, y_all[:9], y_all[9:]
+        a_res, y_res = self.mapped(n, a0, g, p)
+        a_all = columns(a_res, a0.shape[0]).reshape(a0.shape[0], n, K)
+        gv = self._g(a_all.reshape(a0.shape[0], n * K), np.repeat(p, K, axis=1))
+        return a_all, columns(y_res, 9).reshape(9, n, K), gv.reshape(-1, n, K)
 
     def _peaks(self, st, active, y_all, fired):
         valid = ~(np.cumsum(fired, axis=1) > 0)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import casadi as ca
 
@@ -20,6 +20,7 @@ from .functions import (
     outputs_function,
     period_function,
     period_summary_function,
+    period_with_conditions,
     rhs_function,
     step_function,
 )
@@ -45,6 +46,23 @@ class Prepared6:
     rates: Rates
     compiled: bool
     build_s: float
+    periods: list[ca.Function] = field(default_factory=list, repr=False)  # with conditions
+    use_lanes: bool = True
+    _lanes: list | None = field(default=None, init=False, repr=False)
+
+    def lanes(self) -> list:
+        """Per phase the compiled lane block (``engine.simulation.lane_blocks``) or None;
+        built on first use, for batches, only when the phase functions are compiled."""
+        if self._lanes is None:
+            if self.compiled and self.use_lanes:
+                from engine.simulation.lane_blocks import lane_blocks
+
+                per_block = [self.rates.per_block(self.scenario, i)
+                             for i in range(len(self.periods))]
+                self._lanes = lane_blocks(self.periods, per_block)
+            else:
+                self._lanes = [None] * len(self.periods)
+        return self._lanes
 
 
 def build(scn: Scenario, compiled: bool) -> Prepared6:
@@ -52,16 +70,19 @@ def build(scn: Scenario, compiled: bool) -> Prepared6:
     model = VehicleModel(scn)
     sizes, rates = Sizes.of(scn, model), Rates.of(scn)
     funcs: list[ca.Function] = []
+    periods: list[ca.Function] = []
     for i in range(len(scn.mission.phases)):
         rhs = rhs_function(scn, model, i)
         ctrl = controller_function(scn, model, i)
         period = period_function(scn, model, i, rhs, ctrl)
+        cond = conditions_function(scn, model, i)
+        periods.append(period_with_conditions(period, cond, sizes.lay.n3))
         funcs += [block_function(period, rates.per_block(scn, i), i),
                   step_function(rhs, sizes.lay, sizes.n_p, i), ctrl,
-                  conditions_function(scn, model, i), outputs_function(scn, model, i),
+                  cond, outputs_function(scn, model, i),
                   period_summary_function(scn, model, i)]
     by_name, ok = compile_functions(funcs) if compiled else ({f.name(): f for f in funcs}, False)
     phases = [PhaseSet(by_name[f"block6_{i}"], by_name[f"rk6_{i}"], by_name[f"ctrl6_{i}"],
                        by_name[f"cond_{i}"], by_name[f"out6_{i}"], by_name[f"psum6_{i}"])
               for i in range(len(scn.mission.phases))]
-    return Prepared6(scn, phases, sizes, rates, ok, time.perf_counter() - t0)
+    return Prepared6(scn, phases, sizes, rates, ok, time.perf_counter() - t0, periods)

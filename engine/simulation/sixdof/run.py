@@ -39,10 +39,15 @@ class BatchRun:
 
 @dataclass
 class Simulator6:
-    """Builds the 6-DoF phase functions once (compiled unless told otherwise) and runs them."""
+    """Builds the 6-DoF phase functions once (compiled unless told otherwise) and runs them.
+
+    ``lanes``: compiled batches of 3 or more run on SIMD lane blocks (``lane_blocks``); False
+    keeps them on the mapped CasADi functions (the baseline of the benchmark).
+    """
 
     scenario: Scenario
     compiled: bool | None = None
+    lanes: bool = True
     _prep: Prepared6 | None = field(default=None, init=False, repr=False)
 
     @property
@@ -54,6 +59,7 @@ class Simulator6:
         if self._prep is None:
             want = self.scenario.simulation.compiled if self.compiled is None else self.compiled
             self._prep = build(self.flown_scenario(want), want)
+            self._prep.use_lanes = self.lanes
         return self._prep
 
     def flown_scenario(self, compiled: bool) -> Scenario:
