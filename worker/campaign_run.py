@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import json
 import logging
+from functools import lru_cache
 
 from sqlalchemy.engine import Engine
 from sqlmodel import Session, select
@@ -14,6 +16,17 @@ from worker.celery_app import MC_AGGREGATE
 from worker.runners import montecarlo as files
 
 log = logging.getLogger(__name__)
+
+
+@lru_cache(maxsize=2)
+def _runner(content: str, samples: int, seed: int, dof: int):
+    """The campaign's SampleRunner, kept by this worker process for its next chunks: its
+    simulator (phase functions built, compiled code loaded) and its envelope grid are then
+    made once per process and campaign, not once per chunk."""
+    from engine.montecarlo import SampleRunner
+    from engine.spec import scenario_from_dict
+
+    return SampleRunner(scenario_from_dict(json.loads(content)), samples, seed, dof=dof)
 
 
 def _stop_reason(parent: mc.Parent | None) -> str | None:
@@ -31,9 +44,6 @@ def run_chunk(engine: Engine, settings: Settings, job_id: int, a: int, b: int,
               send: mc.Send) -> str:
     """Samples [a, b) of the parent's campaign; idempotent (a counted chunk is skipped, and a
     re-run rewrites the same part)."""
-    from engine.montecarlo import run_campaign
-    from engine.spec import scenario_from_dict
-
     parent = mc.load_parent(engine, job_id)
     reason = _stop_reason(parent)
     if reason == "cancelled":
@@ -45,9 +55,10 @@ def run_chunk(engine: Engine, settings: Settings, job_id: int, a: int, b: int,
     watch = mc.ParentWatch(engine, job_id, settings.heartbeat_interval_s)
     opts = parent.options
     try:
-        res = run_campaign(scenario_from_dict(parent.content), chunk=(a, b),
-                           samples=int(opts["samples"]), seed=int(opts["seed"]),
-                           should_cancel=watch.should_cancel, dof=int(opts.get("dof", 3)))
+        content = json.dumps(parent.content, sort_keys=True)
+        runner = _runner(content, int(opts["samples"]), int(opts["seed"]),
+                         int(opts.get("dof", 3)))
+        res = runner.run_range(a, b, should_cancel=watch.should_cancel)
         files.save_part(res, files.chunk_dir(mc.job_dir(settings, parent, job_id), a, b))
     except InterruptedError:
         if watch.cancel_requested:

@@ -46,10 +46,11 @@ def live_api(settings: Settings):
         thread.join(10)
 
 
-def start_worker(settings: Settings, log: Path, pool: str = "prefork") -> subprocess.Popen:
+def start_worker(settings: Settings, log: Path, pool: str = "prefork",
+                 processes: int = 1) -> subprocess.Popen:
     env = {**os.environ, **settings_env(settings)}
     with log.open("ab") as out:
-        return subprocess.Popen(worker_command(settings, 1, pool), env=env, cwd=ROOT,
+        return subprocess.Popen(worker_command(settings, processes, pool), env=env, cwd=ROOT,
                                 stdout=out, stderr=subprocess.STDOUT, start_new_session=True)
 
 

@@ -17,7 +17,7 @@ from support.jobs import make_job
 from support.montecarlo import assert_same_table
 from support.scenarios import montecarlo_small
 from worker.campaign import chunk_ranges, count_done, start
-from worker.campaign_run import aggregate, run_chunk
+from worker.campaign_run import _runner, aggregate, run_chunk
 from worker.celery_app import MC_AGGREGATE, MC_CHUNK
 from worker.execute import execute_job
 
@@ -49,10 +49,13 @@ def test_fan_out_counts_once_and_aggregates(db_settings, engine_of):
     assert sent == [(MC_CHUNK, [job_id, 0, 5]), (MC_CHUNK, [job_id, 5, 10]),
                     (MC_CHUNK, [job_id, 10, 12])]
     chunks, sent[:] = list(sent), []
+    before = _runner.cache_info()
     for _, (j, a, b) in chunks[:2]:
         assert run_chunk(engine, db_settings, j, a, b, send) == "counted"
     assert run_chunk(engine, db_settings, job_id, 0, 5, send) == "duplicate"  # re-delivered
     assert sent == []
+    after = _runner.cache_info()  # the second chunk reused the first one's prepared runner
+    assert (after.misses - before.misses, after.hits - before.hits) in ((1, 1), (0, 2))
     with Session(engine) as db:
         job, camp = db.get(Job, job_id), db.get(McCampaign, job_id)
         assert (camp.samples_done, camp.chunks_done) == (10, 2)
