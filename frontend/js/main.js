@@ -9,6 +9,7 @@ import { jobList, jobPage } from "./pages/jobs.js";
 import { resultPage } from "./pages/results.js";
 import { comparePage } from "./pages/compare.js";
 import { teamPage } from "./pages/team.js";
+import { preloadWhenIdle } from "./plots.js";
 
 const ROUTES = [
   [/^\/scenarios$/, scenarioList],
@@ -97,6 +98,7 @@ function start() {
   ctx.reload = () => render(true);  // after a change to the caller's own memberships
   let cleanup = null;
   let generation = 0;
+  let preloading = false;
 
   async function render(reloadSession = false) {
     const mine = ++generation;
@@ -125,6 +127,7 @@ function start() {
       const done = await route[1](view, { params, query, ctx, isCurrent, show });
       if (isCurrent()) { show(); cleanup = typeof done === "function" ? done : null; }
       else if (typeof done === "function") done();
+      if (!preloading) { preloading = true; preloadWhenIdle(); }
     } catch (err) {
       if (err instanceof ApiError && err.status === 401) { ctx.me = null; render(); return; }
       clear(view, notice(err.message || String(err), "error"));

@@ -8,7 +8,15 @@ const ZOOM_POINTS = 1000;
 
 export async function plotly() {
   await loadScript(PLOTLY_SRC);
+  document.documentElement.dataset.plotly = "ready";
   return window.Plotly;
+}
+
+// Once a signed-in page is shown, load plotly.js when the browser is idle: evaluating it takes
+// about a second on a slow machine, and a result opened later then draws at once.
+export function preloadWhenIdle() {
+  const idle = window.requestIdleCallback || ((fn) => setTimeout(fn, 500));
+  idle(() => plotly().catch(() => {}), { timeout: 3000 });
 }
 
 export async function drawFigure(div, figure) {

@@ -1,7 +1,9 @@
 """The dashboard of a 6-DoF result: its extra figures hold data, and it opens quickly.
 
-The open times (click on "Open the result" to every plot drawn, first and warm) are printed,
-never asserted: they depend on the machine.
+The open times are printed, never asserted (they depend on the machine): click on "Open the
+result" to every plot drawn, the first time (once the job page has shown, and so loaded
+plotly.js) and warm, and the result's link opened in a new browser context (plotly.js fetched
+and evaluated on the way: about a second here).
 """
 
 from __future__ import annotations
@@ -54,7 +56,7 @@ def _points(page, title: str) -> list[int]:
     }""", title)
 
 
-def test_sixdof_dashboard(page, server, http, editor, shots, capsys):
+def test_sixdof_dashboard(page, server, http, editor, shots, capsys, chromium):
     scenario_id, job_id = _sixdof_job(http, editor)
     login(page, server, editor)
     page.goto(f"{server}/ui/#/jobs/{job_id}")
@@ -63,13 +65,11 @@ def test_sixdof_dashboard(page, server, http, editor, shots, capsys):
     link = page.locator("#job-scenario")
     expect(link).to_have_attribute("href", f"#/scenarios/{scenario_id}?v=1")
     shots(page, "29-job-6dof")
+    expect(page.locator("html[data-plotly=ready]")).to_be_attached()
     first = open_dashboard(page)
     page.goto(f"{server}/ui/#/jobs/{job_id}")
     expect(page.locator("#open-result")).to_be_visible()
     warm = open_dashboard(page)
-    with capsys.disabled():  # reported, never asserted
-        print(f"\n6-DoF dashboard open, click to all plots drawn: first {first}; "  # noqa: T201
-              f"warm {warm}")
     expect(page.locator(".editor-head")).to_contain_text("6-DoF")
     for title in SIXDOF_FIGURES:
         points = _points(page, title)
@@ -81,3 +81,12 @@ def test_sixdof_dashboard(page, server, http, editor, shots, capsys):
     page.click("#job-scenario")
     expect(page).to_have_url(re.compile(rf"#/scenarios/{scenario_id}\?v=1"))
     expect(page.locator("#version-badge")).to_have_text("version 1")
+    fresh = chromium.new_context(viewport={"width": 1400, "height": 900})
+    fresh.add_cookies(page.context.cookies())
+    try:
+        link = open_dashboard(fresh.new_page(), f"{server}/ui/#/results/{job_id}")
+    finally:
+        fresh.close()
+    with capsys.disabled():  # reported, never asserted
+        print(f"\n6-DoF dashboard open, click to all plots drawn: first {first}; "  # noqa: T201
+              f"warm {warm}; the result's link in a new browser context: {link}")

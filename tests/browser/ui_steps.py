@@ -51,10 +51,14 @@ def plot_points(page: Page) -> list[list[int]]:
         (d) => d.data.map((t) => (t.x || []).filter((v) => v !== null).length))""")
 
 
-def open_dashboard(page: Page) -> str:
-    """Click "Open the result" on a job page; the time until every plot is drawn."""
+def open_dashboard(page: Page, url: str | None = None) -> str:
+    """Click "Open the result" on a job page (or go to ``url``); the time until every plot is
+    drawn."""
     started = time.perf_counter()
-    page.click("#open-result")
+    if url is None:
+        page.click("#open-result")
+    else:
+        page.goto(url)
     expect(page.locator('#plots[data-ready="1"]')).to_be_attached(timeout=60_000)
     elapsed = time.perf_counter() - started
     plots = page.locator("#plots")
