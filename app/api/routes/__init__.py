@@ -16,8 +16,9 @@ from app.api.routes import (
 
 
 def api_router() -> APIRouter:
+    """The routers, the hot ones first: a request is matched against the routes in order."""
     router = APIRouter(prefix="/api/v1")
-    for module in (health, auth, teams, scenarios, examples, jobs, montecarlo, results,
+    for module in (scenarios, jobs, health, auth, teams, examples, montecarlo, results,
                    figures):
         router.include_router(module.router)
     return router
