@@ -157,23 +157,27 @@ def _us76_tables() -> tuple[_Table1D, _Table1D]:
 def _us76_lower(z):
     """Kinetic T, p, rho and M at geometric z < 86 km, NOAA-S/T 76-1562 eqs. 23, 33, 42.
 
-    Each layer is evaluated on its own clamped altitude (no NaN in unused branches) and picked
-    by ``if_else``. The first layer is not clamped below, so it extends below sea level.
+    The constants of the layer holding H are picked first (``if_else``), then its formula is
+    evaluated once: one exp and one log per evaluation instead of one per layer. The first
+    layer extends below sea level; the altitude is clamped at the top of the last layer, so
+    nothing is NaN above it (where the upper branch is used).
     """
     k = G0 * M0 / R_STAR
     H = geopotential_altitude(z)
     layers = _us76_layers()
-    t_m = p = None
-    for i in reversed(range(len(layers))):
-        h_b, t_b, grad, p_b = layers[i]
-        dh = ca.fmin(H if i == 0 else ca.fmax(H, h_b), _LAYER_BASES_M[i + 1]) - h_b
-        t_i = t_b + grad * dh
-        p_i = p_b * (ca.exp(-k * dh / t_b) if grad == 0.0 else ca.exp(k / grad * ca.log(t_b / t_i)))
-        if t_m is None:
-            t_m, p = t_i, p_i
-        else:
-            below = H < _LAYER_BASES_M[i + 1]
-            t_m, p = ca.if_else(below, t_i, t_m), ca.if_else(below, p_i, p)
+
+    def pick(values):
+        v = values[-1]
+        for i in reversed(range(len(values) - 1)):
+            v = ca.if_else(H < _LAYER_BASES_M[i + 1], values[i], v)
+        return v
+
+    h_b, t_b, grad, p_b = (pick([row[j] for row in layers]) for j in range(4))
+    iso = pick([1.0 if row[2] == 0.0 else 0.0 for row in layers])
+    k_grad = pick([0.0 if row[2] == 0.0 else k / row[2] for row in layers])
+    dh = ca.fmin(H, _LAYER_BASES_M[len(layers)]) - h_b
+    t_m = t_b + grad * dh
+    p = p_b * ca.exp(ca.if_else(iso, -k * dh / t_b, k_grad * ca.log(t_b / t_m)))
     ratio = _us76_tables()[0](z)[0]
     return t_m * ratio, p, p * M0 / (R_STAR * t_m), M0 * ratio
 
