@@ -90,8 +90,9 @@ def sixdof_eval(scn: Scenario, model: VehicleModel, lay: SixDofLayout, i: int, t
     x3, q, omega = x[0:lay.n3], x[lay.q], x[lay.omega]
     c_bi = dcm_from_quat(q)
     b_I = c_bi[0, :].T
-    air = air_state(scn, model, t, x3, p)
-    fr = forces(scn, model, ph, t, x3, ca.vertcat(b_I, p[model.layout.ph("throttle")]), p, air)
+    air = air_state(scn, model, t, x3, p, "ramps")
+    fr = forces(scn, model, ph, t, x3, ca.vertcat(b_I, p[model.layout.ph("throttle")]), p, air,
+                tables="ramps")
     ms = vehicle_mass_state(model, ph, x3, p)
     d_dot, d_dd, deflection, d_acc = actuator_rates(
         scn.gnc.actuator, tvc, x[lay.delta], x[lay.delta_dot], u, blocks.actuator)

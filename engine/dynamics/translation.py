@@ -115,8 +115,10 @@ class AirState:
     v_air_I: ca.SX
 
 
-def air_state(scn: Scenario, model: VehicleModel, t, x, p) -> AirState:
-    """Geodetic position, atmosphere and air-relative velocity (Earth rotation and wind)."""
+def air_state(scn: Scenario, model: VehicleModel, t, x, p, tables: str = "interpolant"
+              ) -> AirState:
+    """Geodetic position, atmosphere and air-relative velocity (Earth rotation and wind);
+    ``tables``: the form of the wind table's lookup (``engine.tables``)."""
     env, L = scn.environment, model.layout
     pl = env.planet
     r, v = x[0:3], x[3:6]
@@ -125,7 +127,7 @@ def air_state(scn: Scenario, model: VehicleModel, t, x, p) -> AirState:
     atm = atmosphere_symbolic(
         alt, env.atmosphere, p[L.g("density_scale")], p[L.g("temperature_scale")]
     )
-    wind_N = wind_from_spec(alt, env.wind, p[L.g("wind_scale")])
+    wind_N = wind_from_spec(alt, env.wind, p[L.g("wind_scale")], tables)
     wind_I = rotation_IE(t, pl.rotation_rate_rad_s) @ (ned_rotation(lat, lon).T @ wind_N)
     omega_I = ca.vertcat(0, 0, pl.rotation_rate_rad_s)
     v_air = v - ca.cross(omega_I, r) - wind_I
@@ -133,8 +135,10 @@ def air_state(scn: Scenario, model: VehicleModel, t, x, p) -> AirState:
 
 
 def forces(scn: Scenario, model: VehicleModel, ph: PhaseStructure, t, x, u, p,
-           air: AirState | None = None, smooth: bool = False) -> Forces:
-    """Evaluate the translational dynamics and their intermediate quantities."""
+           air: AirState | None = None, smooth: bool = False,
+           tables: str = "interpolant") -> Forces:
+    """Evaluate the translational dynamics and their intermediate quantities; ``tables``: the
+    form of the aerodynamic tables' lookup (``engine.tables``)."""
     env, L = scn.environment, model.layout
     pl = env.planet
     air = air if air is not None else air_state(scn, model, t, x, p)
@@ -154,7 +158,7 @@ def forces(scn: Scenario, model: VehicleModel, ph: PhaseStructure, t, x, u, p,
     thrust, mdot = _propulsion(model, ph, t, x, throttle, p, air.pressure, guard=not smooth)
     f_aero = ca.DM.zeros(3)
     if ph.aero is not None:
-        c_a, cn_over_sin = coefficients(ph.aero, mach, s2, cos_a, alpha)
+        c_a, cn_over_sin = coefficients(ph.aero, mach, s2, cos_a, alpha, tables)
         qs = q * ph.aero.reference_area_m2
         f_axial = -qs * c_a * p[L.g("ca_scale")] * b
         f_normal = -qs * cn_over_sin * p[L.g("cn_scale")] * (v_hat - cos_a * b)

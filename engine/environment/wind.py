@@ -45,22 +45,24 @@ def wind_ned(
     speed_m_s: Sequence[float],
     direction_deg: Sequence[float],
     scale: Any = 1.0,
+    form: str = "interpolant",
 ) -> Any:
     """Wind velocity in N [m/s] (3x1: north, east, down = 0) at geometric altitude h [m].
 
     ``alt_m`` [m] strictly increasing, ``speed_m_s`` [m/s], ``direction_deg`` [deg] the
     direction the wind blows from, clockwise from north; ``scale`` [-] multiplies the
-    speed (may be a casadi symbol). Constant beyond the ends of the table.
+    speed (may be a casadi symbol). Constant beyond the ends of the table; ``form`` of the
+    lookup (``engine.tables``).
     """
     alt = tuple(float(v) for v in alt_m)
     north_col, east_col = _components(
         alt, tuple(float(v) for v in speed_m_s), tuple(float(v) for v in direction_deg)
     )
-    north, east = lookup("wind", alt, [north_col, east_col], h)
+    north, east = lookup("wind", alt, [north_col, east_col], h, form)
     return ca.vertcat(scale * north, scale * east, 0.0 * h)
 
 
-def wind_from_spec(h: Any, wind_spec: Any, scale: Any = None) -> Any:
+def wind_from_spec(h: Any, wind_spec: Any, scale: Any = None, form: str = "interpolant") -> Any:
     """``wind_ned`` for an ``engine.spec.environment.Wind``; ``scale`` defaults to its scale."""
     return wind_ned(
         h,
@@ -68,6 +70,7 @@ def wind_from_spec(h: Any, wind_spec: Any, scale: Any = None) -> Any:
         wind_spec.speed_m_s,
         wind_spec.direction_deg,
         wind_spec.scale if scale is None else scale,
+        form,
     )
 
 

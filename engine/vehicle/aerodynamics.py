@@ -36,14 +36,14 @@ def alpha_over_sin(s2, cos_a, alpha):
     return ca.if_else(ca.logic_and(s2 < 0.25, cos_a > 0), series, exact)
 
 
-def coefficients(model: Aerodynamics, mach, s2, cos_a, alpha):
+def coefficients(model: Aerodynamics, mach, s2, cos_a, alpha, form: str = "interpolant"):
     """(C_A, C_N / sin(alpha)) at Mach ``mach``; s2 = sin^2(alpha), cos_a = cos(alpha),
-    alpha the total angle of attack (rad)."""
+    alpha the total angle of attack (rad); ``form`` of the slope tables' lookup."""
     tag = _ident(model.name)
     g = alpha_over_sin(s2, cos_a, alpha)
     if model.slope is not None:
         s = model.slope
-        ca_m, cna_m = lookup(f"aero_{tag}", s.mach, [s.ca, s.cn_alpha_per_rad], mach)
+        ca_m, cna_m = lookup(f"aero_{tag}", s.mach, [s.ca, s.cn_alpha_per_rad], mach, form)
         return ca_m, cna_m * g
     t = model.tables
     mg = np.asarray(t.mach, dtype=float)
