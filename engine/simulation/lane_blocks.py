@@ -28,9 +28,6 @@ log = logging.getLogger(__name__)
 
 LANE_CFLAGS = ("-O2", "-march=native", "-ffp-contract=off", "-fno-math-errno", "-fPIC",
                "-shared")
-# glibc's vector math library (libmvec, <= 4 ulp) for exp, log, sin, cos, atan2 and pow;
-# where it is missing the library is built again with the scalar libm, lane by lane
-MVEC = (("-DASCENT_MVEC",), ("-Wl,--no-undefined", "-lmvec", "-lm"))
 _P = ctypes.POINTER(ctypes.c_double)
 
 
@@ -95,13 +92,10 @@ def lane_blocks(periods: list[ca.Function], per_block: list[int]) -> list[LaneBl
 def _load(cc: str, name: str, source: str, lib: Path):
     if not lib.exists():
         try:
-            build_library(cc, source, lib, LANE_CFLAGS + MVEC[0], MVEC[1])
-        except (OSError, subprocess.CalledProcessError):
-            try:
-                build_library(cc, source, lib, LANE_CFLAGS)
-            except (OSError, subprocess.CalledProcessError) as err:
-                log.warning("lane block %s did not compile (%s); using CasADi's", name, err)
-                return None
+            build_library(cc, source, lib, LANE_CFLAGS)
+        except (OSError, subprocess.CalledProcessError) as err:
+            log.warning("lane block %s did not compile (%s); using CasADi's", name, err)
+            return None
     fn = getattr(ctypes.CDLL(str(lib)), f"{name}_block")
     fn.argtypes = [_P] * 5 + [ctypes.c_int]
     fn.restype = ctypes.c_int

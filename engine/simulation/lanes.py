@@ -4,10 +4,18 @@ CasADi's code generator writes one scalar operation per line; a batch of traject
 repeats every operation once per trajectory. Here the same algorithm (the function's SX
 instruction list: ``instruction_id``, ``instruction_input``, ``instruction_output``,
 ``instruction_constant``) is written on GCC/Clang vector types of L doubles, so that each
-operation is one vector instruction over L trajectories (8 with AVX-512, split by the compiler
-into narrower instructions on smaller machines). Arithmetic, comparisons, min/max and selects
-are vector operations; transcendental functions and calls of other functions (the large
-interpolant tables) run lane by lane, the callees through CasADi's own generated C.
+operation is one vector instruction over L trajectories (L = 4: one AVX2 register; the
+compiler splits it on narrower machines). Measured on the 6-DoF example, per trajectory: 4
+lanes 98 ms, 8 lanes 109 ms (a 30 KB work array per call, beyond the first-level cache), 2
+lanes 118 ms, 16 lanes 145 ms. Arithmetic, comparisons, min/max and selects
+are vector operations (sqrt too, once the compiler vectorizes its lane loop); transcendental
+functions run lane by lane on the C library's scalar functions, and calls of other functions
+(interpolant tables) run lane by lane through CasADi's own generated C. Every lane therefore
+computes, bit for bit, what CasADi's generated C computes for one trajectory: a batch equals
+its samples run one at a time, and a Monte Carlo sample re-run alone reproduces its row
+exactly. (glibc's vector math library would make a batch about a third faster, but its
+last-bit differences grow, over a whole mission's coasts and attitude-control pulses, into
+percent-level differences of the attitude states, so it is not used.)
 
 The emitted ``<name>_block`` applies a period function ``(a, g, p) -> (a_next, y)`` K times,
 ``a`` carried from one period to the next, inputs and outputs laid out lane-minor: entry i of
@@ -18,7 +26,7 @@ from __future__ import annotations
 
 import casadi as ca
 
-LANES = 8
+LANES = 4
 
 _BINARY = {ca.OP_ADD: "{a} + {b}", ca.OP_SUB: "{a} - {b}", ca.OP_MUL: "{a} * {b}",
            ca.OP_DIV: "{a} / {b}",
@@ -30,13 +38,13 @@ _BINARY = {ca.OP_ADD: "{a} + {b}", ca.OP_SUB: "{a} - {b}", ca.OP_MUL: "{a} * {b}
 _UNARY = {ca.OP_NEG: "-{a}", ca.OP_SQ: "{a} * {a}", ca.OP_TWICE: "{a} + {a}",
           ca.OP_NOT: "B2D({a} == ZERO)", ca.OP_FABS: "(vd)((vl){a} & ABSMASK)",
           ca.OP_SIGN: "B2D({a} > ZERO) - B2D({a} < ZERO)", ca.OP_ASSIGN: "{a}"}
-_VMATH1 = {ca.OP_EXP: "exp", ca.OP_LOG: "log", ca.OP_SIN: "sin", ca.OP_COS: "cos"}
-_VMATH2 = {ca.OP_ATAN2: "atan2", ca.OP_POW: "pow", ca.OP_CONSTPOW: "pow"}
-_LANEWISE1 = {ca.OP_SQRT: "sqrt", ca.OP_TAN: "tan", ca.OP_ASIN: "asin", ca.OP_ACOS: "acos",
+_LANEWISE1 = {ca.OP_SQRT: "sqrt", ca.OP_EXP: "exp", ca.OP_LOG: "log", ca.OP_SIN: "sin",
+              ca.OP_COS: "cos", ca.OP_TAN: "tan", ca.OP_ASIN: "asin", ca.OP_ACOS: "acos",
               ca.OP_ATAN: "atan", ca.OP_SINH: "sinh", ca.OP_COSH: "cosh", ca.OP_TANH: "tanh",
               ca.OP_FLOOR: "floor", ca.OP_CEIL: "ceil", ca.OP_ERF: "erf", ca.OP_LOG1P: "log1p",
               ca.OP_EXPM1: "expm1"}
-_LANEWISE2 = {ca.OP_FMOD: "fmod", ca.OP_HYPOT: "hypot", ca.OP_COPYSIGN: "copysign"}
+_LANEWISE2 = {ca.OP_ATAN2: "atan2", ca.OP_POW: "pow", ca.OP_CONSTPOW: "pow",
+              ca.OP_FMOD: "fmod", ca.OP_HYPOT: "hypot", ca.OP_COPYSIGN: "copysign"}
 
 _PRELUDE = """
 #include <math.h>
@@ -48,27 +56,10 @@ typedef long vl __attribute__((vector_size(8 * L)));
 #define SEL(m, x, y) ((vd)(((m) & (vl)(x)) | (~(m) & (vl)(y))))
 #define LANEWISE1(r, f, x) do {{ vd t_ = (x); for (int l_ = 0; l_ < L; ++l_) \\
     (r)[l_] = f(t_[l_]); }} while (0)
+#define SINCOS(r, f, q, g, x) do {{ vd t_ = (x); for (int l_ = 0; l_ < L; ++l_) {{ \\
+    (r)[l_] = f(t_[l_]); (q)[l_] = g(t_[l_]); }} }} while (0)
 #define LANEWISE2(r, f, x, y) do {{ vd t_ = (x), u_ = (y); for (int l_ = 0; l_ < L; ++l_) \\
     (r)[l_] = f(t_[l_], u_[l_]); }} while (0)
-#if defined(ASCENT_MVEC) && defined(__AVX512F__) && L == 8
-vd _ZGVeN8v_exp(vd); vd _ZGVeN8v_log(vd); vd _ZGVeN8v_sin(vd); vd _ZGVeN8v_cos(vd);
-vd _ZGVeN8vv_atan2(vd, vd); vd _ZGVeN8vv_pow(vd, vd);
-#define VMATH1(r, f, x) ((r) = _ZGVeN8v_##f(x))
-#define VMATH2(r, f, x, y) ((r) = _ZGVeN8vv_##f(x, y))
-#elif defined(ASCENT_MVEC) && defined(__AVX2__) && L == 8
-typedef double vd4 __attribute__((vector_size(32)));
-vd4 _ZGVdN4v_exp(vd4); vd4 _ZGVdN4v_log(vd4); vd4 _ZGVdN4v_sin(vd4); vd4 _ZGVdN4v_cos(vd4);
-vd4 _ZGVdN4vv_atan2(vd4, vd4); vd4 _ZGVdN4vv_pow(vd4, vd4);
-#define HALF(v, h) (*((vd4*) &(v) + (h)))
-#define VMATH1(r, f, x) do {{ vd t_ = (x); HALF(r, 0) = _ZGVdN4v_##f(HALF(t_, 0)); \\
-    HALF(r, 1) = _ZGVdN4v_##f(HALF(t_, 1)); }} while (0)
-#define VMATH2(r, f, x, y) do {{ vd t_ = (x), u_ = (y); \\
-    HALF(r, 0) = _ZGVdN4vv_##f(HALF(t_, 0), HALF(u_, 0)); \\
-    HALF(r, 1) = _ZGVdN4vv_##f(HALF(t_, 1), HALF(u_, 1)); }} while (0)
-#else
-#define VMATH1(r, f, x) LANEWISE1(r, f, x)
-#define VMATH2(r, f, x, y) LANEWISE2(r, f, x, y)
-#endif
 """
 
 
@@ -122,15 +113,45 @@ def _call(f: ca.Function, ins: list[int], outs: list[int]) -> str:
     return "\n".join(lines)
 
 
-def _body(f: ca.Function, callees: _Callees, inputs: list[str], outputs: list[str]) -> list[str]:
-    """One evaluation of f on vectors: ``inputs[j][nz]`` read, ``outputs[j][nz]`` written."""
+def _sincos_pairs(f: ca.Function) -> dict[int, tuple[int, int]]:
+    """Instruction k of a sin (cos) whose argument's cos (sin) is taken later, the argument's
+    slot unchanged in between: k -> (the later instruction, pair number). Both are then
+    evaluated in one lane loop, which the compiler turns into ``sincos`` calls (the same
+    library code as sin and cos, so the same bits, at the cost of one call)."""
+    pairs: dict[int, tuple[int, int]] = {}
+    open_: dict[int, tuple[int, int]] = {}  # argument slot -> (instruction, op) waiting
+    for k in range(f.n_instructions()):
+        op, ins, outs = f.instruction_id(k), f.instruction_input(k), f.instruction_output(k)
+        if op in (ca.OP_SIN, ca.OP_COS):
+            first = open_.get(ins[0])
+            if first is not None and first[1] != op:
+                pairs[first[0]] = (k, len(pairs))
+                del open_[ins[0]]
+            elif first is None:
+                open_[ins[0]] = (k, op)
+        for o in outs:  # an overwritten slot closes what waits on it
+            open_.pop(o, None)
+    return pairs
+
+
+def _body(f: ca.Function, callees: _Callees, inputs: list[str], outputs: list[str]
+          ) -> tuple[list[str], int]:
+    """One evaluation of f on vectors: ``inputs[j][nz]`` read, ``outputs[j][nz]`` written;
+    also the number of sin/cos pairs (``sc`` slots) it uses."""
     calls = {k: e.which_function() for k, e in enumerate(ca.vertsplit(f.instructions_sx()))
              if e.is_call()}
+    pairs = _sincos_pairs(f)
+    second = {k2: j for k2, j in pairs.values()}
     lines = []
     for k in range(f.n_instructions()):
         op, ins, outs = f.instruction_id(k), f.instruction_input(k), f.instruction_output(k)
         w = [f"w[{i}]" for i in ins]
-        if op == ca.OP_INPUT:
+        if k in pairs:
+            one, other = ("sin", "cos") if op == ca.OP_SIN else ("cos", "sin")
+            lines.append(f"SINCOS(w[{outs[0]}], {one}, sc[{pairs[k][1]}], {other}, {w[0]});")
+        elif k in second:
+            lines.append(f"w[{outs[0]}] = sc[{second[k]}];")
+        elif op == ca.OP_INPUT:
             lines.append(f"w[{outs[0]}] = {inputs[ins[0]]}[{ins[1]}];")
         elif op == ca.OP_OUTPUT:
             lines.append(f"{outputs[outs[0]]}[{outs[1]}] = w[{ins[0]}];")
@@ -140,10 +161,6 @@ def _body(f: ca.Function, callees: _Callees, inputs: list[str], outputs: list[st
             lines.append(f"w[{outs[0]}] = " + _BINARY[op].format(a=w[0], b=w[1]) + ";")
         elif op in _UNARY:
             lines.append(f"w[{outs[0]}] = " + _UNARY[op].format(a=w[0]) + ";")
-        elif op in _VMATH1:
-            lines.append(f"VMATH1(w[{outs[0]}], {_VMATH1[op]}, {w[0]});")
-        elif op in _VMATH2:
-            lines.append(f"VMATH2(w[{outs[0]}], {_VMATH2[op]}, {w[0]}, {w[1]});")
         elif op in _LANEWISE1:
             lines.append(f"LANEWISE1(w[{outs[0]}], {_LANEWISE1[op]}, {w[0]});")
         elif op in _LANEWISE2:
@@ -153,7 +170,7 @@ def _body(f: ca.Function, callees: _Callees, inputs: list[str], outputs: list[st
             lines.append(_call(callees.wrapped[c], ins, outs))
         else:
             raise Unsupported(f"{f.name()}: operation {op} has no lane code")
-    return lines
+    return lines, len(pairs)
 
 
 def block_source(period: ca.Function, name: str) -> str:
@@ -162,12 +179,12 @@ def block_source(period: ca.Function, name: str) -> str:
     f = period.expand() if period.is_a("MXFunction") else period
     n_a, n_y = f.nnz_out(0), f.nnz_out(1)
     callees = _Callees()
-    body = _body(f, callees, ["a", "g", "p"], ["an", "yo"])
+    body, n_sc = _body(f, callees, ["a", "g", "p"], ["an", "yo"])
     lines = [_callee_source(callees), _PRELUDE.format(lanes=LANES), _bits_constants()]
     sizes = ", ".join(f"const double* {n}_in" for n in ("a0", "g", "p"))
     lines += [f"int {name}_block({sizes}, double* a_all, double* y_all, int K) {{",
               "  const vd ZERO = {0};",
-              f"  vd w[{max(f.sz_w(), 1)}], a[{n_a}], an[{n_a}], yo[{n_y}];",
+              f"  vd w[{max(f.sz_w(), 1)}], a[{n_a}], an[{n_a}], yo[{n_y}], sc[{max(n_sc, 1)}];",
               f"  vd g[{max(f.nnz_in(1), 1)}], p[{max(f.nnz_in(2), 1)}];",
               f"  memcpy(a, a0_in, sizeof(vd) * {n_a});",
               f"  memcpy(g, g_in, sizeof(vd) * {f.nnz_in(1)});",

@@ -23,7 +23,7 @@ from .prepare import PhaseSet, Prepared6
 
 REASONS = ("condition", "backup", "impact", "guidance")
 EVENT_TOL_S = 1e-7
-LANES_FROM = 3  # samples from which a block runs on SIMD lanes (8 lanes cost ~2.6 scalar runs)
+LANES_FROM = 3  # samples from which a block runs on SIMD lanes (a padded group costs more)
 
 
 @dataclass

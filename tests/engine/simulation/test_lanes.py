@@ -54,9 +54,8 @@ def test_lane_block_matches_casadi_for_every_operation():
     for s in range(n):
         ref_a, ref_y = (np.array(v) for v in acc(a0[:, s], ca.repmat(g[:, s], 1, K),
                                                  ca.repmat(p[:, s], 1, K)))
-        # vector exp/log/sin/cos/atan2/pow (libmvec) are within 4 ulp of the scalar ones
-        assert np.allclose(a_all[:, s], ref_a, rtol=1e-12, atol=1e-12)
-        assert np.allclose(y_all[:, s], ref_y, rtol=1e-12, atol=1e-12)
+        # the same IEEE operations and the same C library: equal to the last bit
+        assert np.array_equal(a_all[:, s], ref_a) and np.array_equal(y_all[:, s], ref_y)
 
 
 def test_operation_without_lane_code_is_refused_and_falls_back(caplog):

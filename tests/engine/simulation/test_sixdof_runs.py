@@ -104,6 +104,25 @@ def test_compiled_interpreted_batched_and_single_runs_agree(compiled_sim):
     assert not np.allclose(batch.state.a[:, 0], batch.state.a[:, 1], rtol=1e-6)
 
 
+def test_a_batch_on_simd_lanes_equals_the_mapped_casadi_batch_over_a_whole_mission():
+    """Lift-off to the end of the mission (PEG cutoff, coast, circularization, payload coast):
+    11 dispersed trajectories (two lane groups, the second padded) flown by the SIMD lane
+    blocks equal, to the last bit, the same batch on CasADi's mapped generated C. Any
+    difference would grow over the coasts' attitude-control pulses, so equality is the test."""
+    scn = scenario_from_dict(json.loads(EXAMPLE.read_text()))
+    model = VehicleModel(scn)
+    ps = np.tile(model.nominal_params()[:, None], (1, 11))
+    rng = np.random.default_rng(8)
+    for k in range(model.n_elements):
+        ps[model.layout.e(k, "thrust_mult")] *= 1 + 0.01 * rng.standard_normal(11)
+    runs = [Simulator6(scn, lanes=lanes).run_batch(ps) for lanes in (True, False)]
+    assert runs[0].stats["compiled"]
+    assert np.array_equal(runs[0].state.a, runs[1].state.a)
+    assert [[o.reason for o in s] for s in runs[0].state.outcomes] == \
+        [[o.reason for o in s] for s in runs[1].state.outcomes]
+    assert len(runs[0].state.outcomes[0]) == len(scn.mission.phases)
+
+
 def test_sixdof_result_has_its_channels_and_summary(compiled_sim):
     sim, _ = compiled_sim
     res = sim.run()
