@@ -58,14 +58,15 @@ def _chunk(path: str, ps: np.ndarray, lanes: bool = True) -> float:
     return time.perf_counter() - t0
 
 
-def batch(path: str, scn, n: int, n_base: int = 24) -> None:
+def batch(path: str, scn, n: int, periods: int, n_base: int = 24) -> None:
     """n dispersed runs on 2 processes (wall clock, start-up included), and per-trajectory
     figures on one process: SIMD lane blocks against the mapped CasADi functions."""
     ps = _dispersed(scn, n)
     t_base = _chunk(path, ps[:, :n_base], lanes=False) / n_base
     t_lane = _chunk(path, ps[:, :n_base]) / n_base
-    print(f"batch, 1 process: {1e3 * t_lane:.1f} ms per trajectory on SIMD lanes, "
-          f"{1e3 * t_base:.1f} ms on mapped CasADi functions: {t_base / t_lane:.2f}x")
+    print(f"batch, 1 process: {1e3 * t_lane:.1f} ms per trajectory on SIMD lanes "
+          f"({1e6 * t_lane / periods:.2f} us per trajectory-step), {1e3 * t_base:.1f} ms on "
+          f"mapped CasADi functions: {t_base / t_lane:.2f}x")
     halves = [ps[:, : n // 2], ps[:, n // 2:]]
     ctx = multiprocessing.get_context("fork")
     t0 = time.perf_counter()
@@ -94,10 +95,11 @@ def main(example: str = "small_launcher_2stage.json", n_batch: int = 1000) -> No
         print(f"{label:12s} run {med:7.3f} s  setup {setup:5.1f} s  flight {flight:.0f} s "
               f"= {flight / med:,.0f}x real time  {periods} control periods, "
               f"{1e6 * med / max(periods, 1):.2f} us per trajectory-step  compiled={prep.compiled}")
+        rows.setdefault("periods", periods)
     print(f"target one compiled run <= 0.5 s: {rows['compiled']:.3f} s "
           f"({'met' if rows['compiled'] <= 0.5 else 'NOT met'})")
     print(f"ratio interpreted/compiled: {rows['interpreted'] / rows['compiled']:.1f}x")
-    batch(path, scn, n_batch)
+    batch(path, scn, n_batch, int(rows["periods"]))
 
 
 if __name__ == "__main__":
