@@ -37,9 +37,10 @@ def compiler() -> str | None:
     return None
 
 
-def _generate(funcs: list[ca.Function]) -> str:
+def generate_source(funcs: list[ca.Function], options: dict | None = None) -> str:
+    """CasADi's generated C of ``funcs`` (one translation unit, no header)."""
     with tempfile.TemporaryDirectory() as tmp:
-        cg = ca.CodeGenerator("ascent_gen.c", {"with_header": False})
+        cg = ca.CodeGenerator("ascent_gen.c", {"with_header": False, **(options or {})})
         for f in funcs:
             cg.add(f)
         cg.generate(tmp + os.sep)
@@ -53,7 +54,7 @@ def compile_functions(funcs: list[ca.Function]) -> tuple[dict[str, ca.Function],
     if cc is None:
         log.warning("no C compiler found; using interpreted CasADi functions")
         return interpreted, False
-    source = _generate(funcs)
+    source = generate_source(funcs)
     digest = hashlib.sha256((source + " ".join(CFLAGS)).encode()).hexdigest()[:24]
     lib = cache_dir() / f"ascent_{digest}.so"
     if not lib.exists():

@@ -26,6 +26,8 @@ from __future__ import annotations
 
 import casadi as ca
 
+from .compiled import generate_source
+
 LANES = 4
 
 _BINARY = {ca.OP_ADD: "{a} + {b}", ca.OP_SUB: "{a} - {b}", ca.OP_MUL: "{a} * {b}",
@@ -201,13 +203,4 @@ def block_source(period: ca.Function, name: str) -> str:
 def _callee_source(callees: _Callees) -> str:
     if not callees.wrapped:
         return ""
-    import os
-    import tempfile
-    from pathlib import Path
-
-    with tempfile.TemporaryDirectory() as tmp:
-        cg = ca.CodeGenerator("lane_callees.c", {"with_header": False, "casadi_int": "long long"})
-        for f in callees.wrapped:
-            cg.add(f)
-        cg.generate(tmp + os.sep)
-        return (Path(tmp) / "lane_callees.c").read_text()
+    return generate_source(callees.wrapped, {"casadi_int": "long long"})
