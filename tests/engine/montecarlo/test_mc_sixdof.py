@@ -39,3 +39,18 @@ def test_batched_6dof_chunk_equals_samples_run_alone():
             assert np.isclose(row[j], expected, rtol=1e-9, atol=1e-9, equal_nan=True), name
     assert np.ptp(res.outputs[:, names.index("max_q.value_Pa")]) > 0  # the samples differ
     assert "max_tvc_deflection_deg" in names
+
+
+def test_compiled_chunk_on_simd_lanes_is_reproduced_exactly_by_the_rerun():
+    """Compiled, a chunk of 5 steps on SIMD lanes (two groups of 4, the second padded) and a
+    re-run steps one trajectory on CasADi's generated C: the same operations, so the re-run
+    reproduces every scalar of its row to the last bit (the issue's "exactly")."""
+    data = _short()
+    data["simulation"]["compiled"] = True
+    scn = scenario_from_dict(data)
+    res = run_campaign(scn, samples=5, seed=11, chunk=(0, 5), dof=6)
+    assert res.info.compiled
+    for k in (0, 4):
+        alone = rerun_sample(scn, k, 11, samples=5, dof=6)
+        expected = np.array(scalar_row(alone.summary, res.output_names))
+        assert np.array_equal(res.outputs[k], expected, equal_nan=True)
