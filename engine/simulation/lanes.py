@@ -39,7 +39,9 @@ _BINARY = {ca.OP_ADD: "{a} + {b}", ca.OP_SUB: "{a} - {b}", ca.OP_MUL: "{a} * {b}
            ca.OP_IF_ELSE_ZERO: "(vd)(({a} != ZERO) & (vl){b})"}
 _UNARY = {ca.OP_NEG: "-{a}", ca.OP_SQ: "{a} * {a}", ca.OP_TWICE: "{a} + {a}",
           ca.OP_NOT: "B2D({a} == ZERO)", ca.OP_FABS: "(vd)((vl){a} & ABSMASK)",
-          ca.OP_SIGN: "B2D({a} > ZERO) - B2D({a} < ZERO)", ca.OP_ASSIGN: "{a}"}
+          # sign as CasADi's C: -1, 1, or x itself (0, -0, NaN)
+          ca.OP_SIGN: "SEL({a} > ZERO, ZERO + 1.0, SEL({a} < ZERO, ZERO - 1.0, {a}))",
+          ca.OP_ASSIGN: "{a}"}
 _LANEWISE1 = {ca.OP_SQRT: "sqrt", ca.OP_EXP: "exp", ca.OP_LOG: "log", ca.OP_SIN: "sin",
               ca.OP_COS: "cos", ca.OP_TAN: "tan", ca.OP_ASIN: "asin", ca.OP_ACOS: "acos",
               ca.OP_ATAN: "atan", ca.OP_SINH: "sinh", ca.OP_COSH: "cosh", ca.OP_TANH: "tanh",

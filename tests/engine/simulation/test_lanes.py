@@ -32,7 +32,8 @@ def _every_operation() -> ca.Function:
              ca.log(pos), ca.sin(x), ca.cos(y), ca.tan(u), ca.asin(u), ca.acos(u), ca.atan(x),
              ca.atan2(x, y + 2.0), pos ** p[0], pos ** 2.5, ca.sinh(u), ca.cosh(u), ca.floor(x),
              ca.ceil(y), ca.fmod(x, 0.7), ca.erf(x), ca.log1p(pos), ca.expm1(u), ca.hypot(x, y),
-             ca.copysign(x, y), ca.fabs(y), ca.sign(x), ca.fmin(x, y), ca.fmax(x, g[0]),
+             ca.copysign(x, y), ca.fabs(y), ca.sign(x), ca.sign(ca.floor(0.3 * y)),
+             ca.fmin(x, y), ca.fmax(x, g[0]),
              x < y, x <= g[1], x == y, x != y, ca.logic_and(x < 0, y > 0),
              ca.logic_or(x > 0.5, y < -0.5), ca.logic_not(x > 0), ca.if_else(x < y, x, y),
              table(ca.fmin(ca.fmax(x, -3.0), 3.0))]
