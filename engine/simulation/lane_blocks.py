@@ -15,7 +15,8 @@ import logging
 import os
 import platform
 import subprocess
-from concurrent.futures import ThreadPoolExecutor
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor, wait
 from pathlib import Path
 
 import casadi as ca
@@ -65,8 +66,10 @@ class LaneBlock:
         return a_all, y_all
 
 
-def lane_blocks(periods: list[ca.Function], per_block: list[int]) -> list[LaneBlock | None]:
-    """A compiled lane block per period function, None where it could not be built."""
+def lane_blocks(periods: list[ca.Function], per_block: list[int],
+                waiting: Callable[[], object] | None = None) -> list[LaneBlock | None]:
+    """A compiled lane block per period function, None where it could not be built.
+    ``waiting()`` is called about once a second while compilers run (a job's heartbeat)."""
     cc = compiler()
     if cc is None:
         log.warning("no C compiler found; batches run on the mapped CasADi functions")
@@ -84,7 +87,11 @@ def lane_blocks(periods: list[ca.Function], per_block: list[int]) -> list[LaneBl
         digest = hashlib.sha256(key.encode()).hexdigest()[:24]
         jobs.append((name, source, cache_dir() / f"ascent_lanes_{digest}.so"))
     with ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
-        built = list(pool.map(lambda j: j and _load(cc, *j), jobs))
+        futures = [pool.submit(lambda j=j: j and _load(cc, *j)) for j in jobs]
+        while wait(futures, timeout=1.0).not_done:
+            if waiting is not None:
+                waiting()
+        built = [f.result() for f in futures]
     return [None if fn is None else LaneBlock(fn, f.nnz_out(0), f.nnz_out(1), k)
             for fn, f, k in zip(built, periods, per_block, strict=True)]
 

@@ -50,16 +50,17 @@ class Prepared6:
     use_lanes: bool = True
     _lanes: list | None = field(default=None, init=False, repr=False)
 
-    def lanes(self) -> list:
+    def lanes(self, waiting=None) -> list:
         """Per phase the compiled lane block (``engine.simulation.lane_blocks``) or None;
-        built on first use, for batches, only when the phase functions are compiled."""
+        built on first use, for batches, only when the phase functions are compiled
+        (``waiting()`` is called while compilers run)."""
         if self._lanes is None:
             if self.compiled and self.use_lanes:
                 from engine.simulation.lane_blocks import lane_blocks
 
                 per_block = [self.rates.per_block(self.scenario, i)
                              for i in range(len(self.periods))]
-                self._lanes = lane_blocks(self.periods, per_block)
+                self._lanes = lane_blocks(self.periods, per_block, waiting)
             else:
                 self._lanes = [None] * len(self.periods)
         return self._lanes

@@ -21,7 +21,7 @@ from engine.spec import Scenario
 from engine.vehicle.model import VehicleModel
 
 from .onboard import Onboard
-from .phase_loop import BatchState, PhaseRunner
+from .phase_loop import LANES_FROM, BatchState, PhaseRunner
 from .prepare import Prepared6, build
 from .start import initial_frames, set_phase_params
 
@@ -102,6 +102,8 @@ class Simulator6:
         scn = prep.scenario
         model = VehicleModel(scn)
         st = self.initial_batch(np.asarray(params, dtype=float), record)
+        if prep.compiled and st.a.shape[1] >= LANES_FROM:
+            prep.lanes(should_cancel)  # compiled once per machine; beats while it compiles
         onboard = Onboard(scn, prep, st, seed)
         onboard = onboard if onboard.active else None
         if record:

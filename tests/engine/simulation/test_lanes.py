@@ -67,3 +67,16 @@ def test_operation_without_lane_code_is_refused_and_falls_back(caplog):
     with caplog.at_level(logging.WARNING):
         assert lane_blocks([period], [2]) == [None]
     assert "mapped CasADi" in caplog.text
+
+
+def test_waiting_is_called_while_the_compilers_run(monkeypatch):
+    """A Monte Carlo chunk beats its job while the lane blocks compile (once per machine)."""
+    import time
+
+    import engine.simulation.lane_blocks as lb
+
+    load = lb._load
+    monkeypatch.setattr(lb, "_load", lambda *a: (time.sleep(1.6), load(*a))[1])
+    calls = []
+    blocks = lane_blocks([_every_operation()], [2], waiting=lambda: calls.append(1))
+    assert blocks[0] is not None and len(calls) >= 1
