@@ -19,6 +19,7 @@ from engine.simulation.conditions import flatten
 from engine.simulation.fastcall import FastCall
 
 from .batch import Mapped, columns, totals
+from .functions import N_PERIOD_OUT
 from .prepare import PhaseSet, Prepared6
 
 REASONS = ("condition", "backup", "impact", "guidance")
@@ -122,14 +123,15 @@ class PhaseRunner:
         """a after each period (n_acc, n, K), outputs (9, n, K) and end-condition leaves
         (n_leaves + 2, n, K) of K periods from a0."""
         K = self.K
-        lanes = self.prep.lanes()[self.i] if self.prep.compiled and n >= LANES_FROM else None
+        lanes = self.prep.lanes()[self.i] if n >= LANES_FROM else None  # None: not compiled
         if lanes is not None:
             a_all, y_all = lanes(n, a0, g, p)
-            return a_all, y_all[:9], y_all[9:]
+            return a_all, y_all[:N_PERIOD_OUT], y_all[N_PERIOD_OUT:]
         a_res, y_res = self.mapped(n, a0, g, p)
         a_all = columns(a_res, a0.shape[0]).reshape(a0.shape[0], n, K)
         gv = self._g(a_all.reshape(a0.shape[0], n * K), np.repeat(p, K, axis=1))
-        return a_all, columns(y_res, 9).reshape(9, n, K), gv.reshape(-1, n, K)
+        y_all = columns(y_res, N_PERIOD_OUT).reshape(N_PERIOD_OUT, n, K)
+        return a_all, y_all, gv.reshape(-1, n, K)
 
     def _peaks(self, st, active, y_all, fired):
         valid = ~(np.cumsum(fired, axis=1) > 0)

@@ -66,7 +66,7 @@ class Prepared6:
         return self._lanes
 
 
-def build(scn: Scenario, compiled: bool) -> Prepared6:
+def build(scn: Scenario, compiled: bool, lanes: bool = True) -> Prepared6:
     t0 = time.perf_counter()
     model = VehicleModel(scn)
     sizes, rates = Sizes.of(scn, model), Rates.of(scn)
@@ -86,4 +86,4 @@ def build(scn: Scenario, compiled: bool) -> Prepared6:
     phases = [PhaseSet(by_name[f"block6_{i}"], by_name[f"rk6_{i}"], by_name[f"ctrl6_{i}"],
                        by_name[f"cond_{i}"], by_name[f"out6_{i}"], by_name[f"psum6_{i}"])
               for i in range(len(scn.mission.phases))]
-    return Prepared6(scn, phases, sizes, rates, ok, time.perf_counter() - t0, periods)
+    return Prepared6(scn, phases, sizes, rates, ok, time.perf_counter() - t0, periods, lanes)

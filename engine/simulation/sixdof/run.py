@@ -58,8 +58,7 @@ class Simulator6:
         """Build the phase functions of the scenario as flown (``flown_scenario``)."""
         if self._prep is None:
             want = self.scenario.simulation.compiled if self.compiled is None else self.compiled
-            self._prep = build(self.flown_scenario(want), want)
-            self._prep.use_lanes = self.lanes
+            self._prep = build(self.flown_scenario(want), want, self.lanes)
         return self._prep
 
     def flown_scenario(self, compiled: bool) -> Scenario:
@@ -102,7 +101,7 @@ class Simulator6:
         scn = prep.scenario
         model = VehicleModel(scn)
         st = self.initial_batch(np.asarray(params, dtype=float), record)
-        if prep.compiled and st.a.shape[1] >= LANES_FROM:
+        if st.a.shape[1] >= LANES_FROM:
             prep.lanes(should_cancel)  # compiled once per machine; beats while it compiles
         onboard = Onboard(scn, prep, st, seed)
         onboard = onboard if onboard.active else None
