@@ -7,11 +7,13 @@ from contextlib import asynccontextmanager
 from fastapi import FastAPI
 
 from app import problems, web
-from app.api.routes import api_router
+from app.api.deps import editor_in_team
+from app.api.routes import include_api
 from app.db import WriteGate, make_engine
 from app.limits import BodyLimit
 from app.services.dispatch import Dispatcher
 from app.services.figcache import BytesCache
+from app.services.submissions import Submissions
 from app.services.validated import ValidatedVersions
 from app.settings import Settings, get_settings
 
@@ -36,9 +38,12 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.dispatcher = Dispatcher(settings)
     app.state.validated = ValidatedVersions()
     app.state.write_gate = WriteGate(engine)
+    app.state.submissions = Submissions(engine, settings, app.state.validated,
+                                        app.state.dispatcher, app.state.write_gate,
+                                        editor_in_team)
     app.state.figures = BytesCache()  # built dashboard figures (app/api/routes/figures.py)
     problems.install(app)
-    app.include_router(api_router())
+    include_api(app)
     web.install(app)
     app.add_middleware(BodyLimit, max_bytes=settings.max_request_bytes)
     return app

@@ -55,29 +55,46 @@ def _unauthorized(detail: str) -> Problem:
     return Problem(401, detail, headers={"WWW-Authenticate": "Bearer"})
 
 
-def authenticate(request: Request) -> Principal:
-    """The caller, from ``Authorization: Bearer <api key>`` or the session cookie: one query on
-    a connection of its own, returned to the pool at once."""
-    engine = request.app.state.engine
+@dataclass(frozen=True)
+class Credential:
+    """What a request presents: an API key (``Authorization: Bearer``) or a session cookie."""
+
+    kind: str  # "api_key" or "session"
+    secret: str
+
+
+def credential(request: Request) -> Credential:
+    """The request's credential, read from its headers (no query)."""
     auth = request.headers.get("authorization", "")
     if auth:
         scheme, _, key = auth.partition(" ")
-        if scheme.lower() != "bearer" or not key:
+        if scheme.lower() != "bearer" or not key.strip():
             raise _unauthorized("use 'Authorization: Bearer <api key>'")
-        with engine.connect() as conn:
-            principal = accounts.principal_for_api_key(conn, key.strip())
+        return Credential("api_key", key.strip())
+    token = request.cookies.get(SESSION_COOKIE)
+    if not token:
+        raise _unauthorized("sign in or pass an API key")
+    return Credential("session", token)
+
+
+def principal_of(conn, settings: Settings, cred: Credential) -> Principal:
+    """The live owner of ``cred``: one query on ``conn``."""
+    if cred.kind == "api_key":
+        principal = accounts.principal_for_api_key(conn, cred.secret)
         if principal is None:
             raise _unauthorized("unknown or revoked API key")
         return principal
-    token = request.cookies.get(SESSION_COOKIE)
-    principal = None
-    if token:
-        with engine.connect() as conn:
-            principal = accounts.principal_for_session(conn, request.app.state.settings.secret,
-                                                       token)
+    principal = accounts.principal_for_session(conn, settings.secret, cred.secret)
     if principal is None:
         raise _unauthorized("sign in or pass an API key")
     return principal
+
+
+def authenticate(request: Request) -> Principal:
+    """The caller: one query on a connection of its own, returned to the pool at once."""
+    cred = credential(request)
+    with request.app.state.engine.connect() as conn:
+        return principal_of(conn, request.app.state.settings, cred)
 
 
 async def current_user(request: Request) -> Principal:
@@ -98,20 +115,36 @@ class Caller:
             raise Problem(403, f"this needs the {role.value} role in the team")
 
 
-async def caller(request: Request,
-                 x_team: Annotated[str | None, Header(description="team id or name")] = None,
-                 team: Annotated[str | None, Query(description="team id or name")] = None
-                 ) -> Caller:
-    """The caller in the team chosen by ``X-Team`` or ``?team=`` (default: their first team).
-    One query (user and teams), inline on SQLite."""
-    user = await run_read(request, authenticate, request)
-    wanted = x_team or team
+def in_team(user: Principal, wanted: str | None) -> Caller:
+    """The user acting in team ``wanted`` (id or name; default: their first team)."""
     for t in user.teams:
         if wanted is None or wanted in (str(t.team_id), t.team_name):
             return Caller(user, t.team_id, Role(t.role))
     if wanted is None:
         raise Problem(403, "you belong to no team")
     raise Problem(404, f"no team {wanted!r} among yours")
+
+
+def editor_in_team(conn, settings: Settings, cred: Credential, wanted: str | None) -> Caller:
+    """The owner of ``cred`` acting as an editor (or above) in team ``wanted``."""
+    c = in_team(principal_of(conn, settings, cred), wanted)
+    c.require(Role.editor)
+    return c
+
+
+async def get_credential(request: Request) -> Credential:
+    return credential(request)
+
+
+CredentialDep = Annotated[Credential, Depends(get_credential)]
+TeamHeader = Annotated[str | None, Header(description="team id or name")]
+TeamQuery = Annotated[str | None, Query(description="team id or name")]
+
+
+async def caller(request: Request, x_team: TeamHeader = None, team: TeamQuery = None) -> Caller:
+    """The caller in the team chosen by ``X-Team`` or ``?team=`` (default: their first team).
+    One query (user and teams), inline on SQLite."""
+    return in_team(await run_read(request, authenticate, request), x_team or team)
 
 
 CallerDep = Annotated[Caller, Depends(caller)]

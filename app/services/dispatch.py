@@ -4,10 +4,15 @@ from __future__ import annotations
 
 import logging
 from functools import cached_property
+from uuid import uuid4
 
 from app.settings import Settings
 
 log = logging.getLogger(__name__)
+
+
+def uuid() -> str:
+    return str(uuid4())
 
 
 class Dispatcher:
@@ -21,7 +26,21 @@ class Dispatcher:
         return create_celery(self.settings)
 
     def enqueue(self, job_id: int) -> None:
+        self.enqueue_many([job_id])
+
+    def enqueue_many(self, job_ids: list[int]) -> None:
+        """One task message per job, built by Celery (``as_task_v2``, protocol 2) and published
+        through one producer to the queue by name (the default exchange, as ``send_task`` does
+        for a direct queue), without ``send_task``'s per-call routing and signal machinery."""
         from worker.celery_app import RUN_JOB
 
-        self.celery.send_task(RUN_JOB, args=[job_id], queue=self.settings.queue)
-        log.debug("enqueued job %s", job_id)
+        celery, queue = self.celery, self.settings.queue
+        declare = [celery.amqp.queues[queue]]  # declared once per channel, as send_task does
+        with celery.producer_or_acquire() as producer:
+            for job_id in job_ids:
+                msg = celery.amqp.as_task_v2(uuid(), RUN_JOB, args=[job_id], kwargs={},
+                                             ignore_result=True)
+                producer.publish(msg.body, exchange="", routing_key=queue, serializer="json",
+                                 delivery_mode=2, headers=msg.headers, retry=True, declare=declare,
+                                 **msg.properties)
+        log.debug("enqueued jobs %s", job_ids)

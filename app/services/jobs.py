@@ -5,7 +5,8 @@ from __future__ import annotations
 from typing import Any
 
 from pydantic import ValidationError
-from sqlalchemy import and_, func, insert, update
+from sqlalchemy import and_, func, update
+from sqlalchemy import insert as insert_stmt
 from sqlmodel import Session, select
 
 from app.models import Job, JobState, ScenarioVersion
@@ -56,23 +57,44 @@ def new_job(team_id: int, user_id: int, job_type: str, version_id: int,
             "started_at": None, "finished_at": None}
 
 
-def submit(db: Session, settings: Settings, team_id: int, user_id: int, job_type: str,
-           version_id: int, options: dict[str, Any], validated: ValidatedVersions
-           ) -> dict[str, Any]:
-    """Check and insert a queued job; its row. The version's content is read and validated
-    only the first time this process sees its content hash (``validated``); the insert is one
-    Core statement (the ORM unit of work costs more than the rest of the request). The row
-    comes back with the version's ``scenario_id`` and number (``scenario_version``)."""
+def prepare(db: Session, settings: Settings, team_id: int, user_id: int, job_type: str,
+            version_id: int, options: dict[str, Any], validated: ValidatedVersions,
+            refs: dict | None = None) -> tuple[dict[str, Any], dict[str, Any]]:
+    """Check a submission; the queued job's columns (no id yet) and what the answer adds to
+    them (the version's ``scenario_id`` and number, ``scenario_version``). The version's content
+    is read and validated only the first time this process sees its content hash
+    (``validated``). ``refs`` memoizes version lookups within one transaction."""
     opts = check_options(job_type, options)
-    vid, content_hash, scenario_id, number = scenarios.version_ref(db, team_id, version_id)
+    refs = {} if refs is None else refs
+    if (team_id, version_id) not in refs:
+        refs[team_id, version_id] = scenarios.version_ref(db, team_id, version_id)
+    vid, content_hash, scenario_id, number = refs[team_id, version_id]
     check_samples(validated.sample_bound(
         content_hash, lambda: sample_bound(db.get(ScenarioVersion, vid), settings)), settings)
     if job_type == "montecarlo":
         opts = montecarlo.resolve_options(db, vid, opts, settings)
-    row = new_job(team_id, user_id, job_type, vid, opts)
-    row["id"] = db.connection().execute(insert(Job), row).inserted_primary_key[0]
+    return new_job(team_id, user_id, job_type, vid, opts), {"scenario_id": scenario_id,
+                                                            "scenario_version": number}
+
+
+def insert(db: Session, rows: list[dict[str, Any]]) -> list[int]:
+    """Insert queued jobs (one Core statement: the ORM unit of work costs more than the rest
+    of a submission); their ids, in order. The caller commits."""
+    if not rows:
+        return []
+    stmt = insert_stmt(Job).returning(Job.id, sort_by_parameter_order=True)
+    return list(db.connection().execute(stmt, rows).scalars())
+
+
+def submit(db: Session, settings: Settings, team_id: int, user_id: int, job_type: str,
+           version_id: int, options: dict[str, Any], validated: ValidatedVersions
+           ) -> dict[str, Any]:
+    """Check, insert and commit one queued job; its row with ``scenario_id`` and
+    ``scenario_version``."""
+    row, ref = prepare(db, settings, team_id, user_id, job_type, version_id, options, validated)
+    (row["id"],) = insert(db, [row])
     db.commit()
-    return {**row, "scenario_id": scenario_id, "scenario_version": number}
+    return {**row, **ref}
 
 
 def get(db: Session, team_id: int, job_id: int) -> Job:

@@ -1,7 +1,5 @@
 """Routers of /api/v1."""
 
-from fastapi import APIRouter
-
 from app.api.routes import (
     auth,
     examples,
@@ -14,11 +12,13 @@ from app.api.routes import (
     teams,
 )
 
+MODULES = (scenarios, jobs, health, auth, teams, examples, montecarlo, results, figures)
+PREFIX = "/api/v1"
 
-def api_router() -> APIRouter:
-    """The routers, the hot ones first: a request is matched against the routes in order."""
-    router = APIRouter(prefix="/api/v1")
-    for module in (scenarios, jobs, health, auth, teams, examples, montecarlo, results,
-                   figures):
-        router.include_router(module.router)
-    return router
+
+def include_api(app) -> None:
+    """Each router straight on the app under /api/v1, the hot ones first: FastAPI matches a
+    request against the routes in order, and one level of inclusion (no /api/v1 router
+    around them) is less matching per request."""
+    for module in MODULES:
+        app.include_router(module.router, prefix=PREFIX)

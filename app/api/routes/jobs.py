@@ -2,19 +2,30 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Any
+from typing import Annotated
 
 from fastapi import APIRouter, Query, Request
 from fastapi.responses import StreamingResponse
 from sqlmodel import Session, select
-from starlette.concurrency import run_in_threadpool
 
-from app.api.deps import DB, MAX_ID, Caller, CallerDep, EditorDep, Id, Limit, Offset
+from app.api.deps import (
+    DB,
+    MAX_ID,
+    CallerDep,
+    CredentialDep,
+    EditorDep,
+    Id,
+    Limit,
+    Offset,
+    TeamHeader,
+    TeamQuery,
+)
 from app.api.schemas.jobs import JobIn, JobOut, JobPage
 from app.api.sse import job_events
 from app.models import Job, JobState, ScenarioVersion
 from app.services import jobs as svc
 from app.services.jobtypes import job_types
+from app.services.submissions import Submission
 
 router = APIRouter(prefix="/jobs", tags=["jobs"])
 
@@ -23,14 +34,6 @@ router = APIRouter(prefix="/jobs", tags=["jobs"])
 def list_types() -> dict[str, str]:
     """Supported job types and what they do."""
     return {name: t.description for name, t in job_types().items()}
-
-
-def _submit(state, c: Caller, body: JobIn) -> dict[str, Any]:
-    with state.write_gate, Session(state.engine, expire_on_commit=False) as db:
-        job = svc.submit(db, state.settings, c.team_id, c.user.id, body.type,
-                         body.scenario_version, body.options, state.validated)
-    state.dispatcher.enqueue(job["id"])
-    return job
 
 
 def _out(db: Session, rows: list[Job]) -> list[JobOut]:
@@ -47,10 +50,12 @@ def _out(db: Session, rows: list[Job]) -> list[JobOut]:
 
 
 @router.post("", status_code=201)
-async def submit(body: JobIn, request: Request, c: EditorDep) -> JobOut:
-    """Validate and enqueue. A hot route: one threadpool hop for the SQL and the broker (a
-    plain ``def`` route takes two, FastAPI validates its response in the threadpool too)."""
-    return JobOut(**await run_in_threadpool(_submit, request.app.state, c, body))
+async def submit(body: JobIn, request: Request, cred: CredentialDep, x_team: TeamHeader = None,
+                 team: TeamQuery = None) -> JobOut:
+    """Validate and enqueue (needs the editor role). Concurrent submissions are written
+    together, see ``app.services.submissions``."""
+    sub = Submission(cred, x_team or team, body.type, body.scenario_version, body.options)
+    return JobOut(**await request.app.state.submissions.submit(sub))
 
 
 @router.get("")

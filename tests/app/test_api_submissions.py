@@ -1,0 +1,124 @@
+"""Job submission under concurrency: submissions that arrive together are written together
+(one transaction, one commit, one broker connection per batch), and each keeps its own answer."""
+
+from __future__ import annotations
+
+import asyncio
+
+import httpx
+from sqlalchemy.exc import OperationalError
+from sqlmodel import Session, select
+
+from app.main import create_app
+from app.models import Job
+from app.services import jobs, submissions
+from support.scenarios import small
+
+
+class Spy:
+    """Records the batches written and the job ids published, and publishes nothing."""
+
+    def __init__(self, monkeypatch, app):
+        self.batches: list[int] = []
+        self.published: list[int] = []
+        real = submissions.Submissions.write
+
+        def write(s, batch):
+            self.batches.append(len(batch))
+            return real(s, batch)
+
+        monkeypatch.setattr(submissions.Submissions, "write", write)
+        monkeypatch.setattr(app.state.dispatcher, "enqueue_many", self.published.extend)
+
+
+async def _post_all(app, requests: list[tuple[dict, dict]]) -> list[httpx.Response]:
+    transport = httpx.ASGITransport(app=app, raise_app_exceptions=False)
+    async with httpx.AsyncClient(transport=transport, base_url="http://api") as http:
+        return await asyncio.gather(*(http.post("/api/v1/jobs", json=body, headers=headers)
+                                      for body, headers in requests))
+
+
+def _scenario_version(app, m) -> int:
+    transport = httpx.ASGITransport(app=app)
+
+    async def post():
+        async with httpx.AsyncClient(transport=transport, base_url="http://api") as http:
+            r = await http.post("/api/v1/scenarios", json={"content": small()}, headers=m.headers)
+            return r.json()["version"]["id"]
+
+    return asyncio.run(post())
+
+
+def _jobs_of(db_engine, team_id: int) -> list[Job]:
+    with Session(db_engine) as db:
+        return list(db.exec(select(Job).where(Job.team_id == team_id)).all())
+
+
+def test_concurrent_submissions_share_batches_and_keep_their_own_answers(
+        settings, member, db_engine, monkeypatch):
+    app = create_app(settings)
+    spy = Spy(monkeypatch, app)
+    editor = member()
+    viewer = member("viewer", editor.team_id)
+    outsider = member()
+    version = _scenario_version(app, editor)
+    ok = {"type": "simulate", "scenario_version": version}
+    requests = [(ok, editor.headers)] * 8 + [
+        ({"type": "simulate", "scenario_version": 10**9}, editor.headers),  # no such version
+        (ok, viewer.headers),  # a viewer may not submit
+        (ok, outsider.headers),  # another team's version
+        (ok, {"Authorization": "Bearer not-a-key"}),
+        ({"type": "simulate", "scenario_version": version, "options": {"dof": 5}},
+         editor.headers),  # invalid options
+    ] + [(ok, editor.headers)] * 8
+    answers = asyncio.run(_post_all(app, requests))
+    codes = [r.status_code for r in answers]
+    assert codes == [201] * 8 + [404, 403, 404, 401, 422] + [201] * 8, [r.text for r in answers]
+    assert all(r.headers["content-type"] == "application/problem+json" for r in answers[8:13])
+    assert answers[12].json()["errors"][0]["path"].startswith("options")
+    ids = [r.json()["id"] for r in answers if r.status_code == 201]
+    assert len(set(ids)) == 16
+    assert all(r.json()["state"] == "queued" and r.json()["scenario_version_id"] == version
+               for r in answers if r.status_code == 201)
+    assert sorted(j.id for j in _jobs_of(db_engine, editor.team_id)) == sorted(ids)
+    assert sorted(spy.published) == sorted(ids)  # each accepted job published once
+    assert _jobs_of(db_engine, outsider.team_id) == []
+    assert sum(spy.batches) == len(requests)
+    assert max(spy.batches) > 1, spy.batches  # they did go together
+
+
+def test_a_row_that_fails_to_insert_fails_alone(settings, member, db_engine, monkeypatch):
+    """When the batch's insert fails, its rows are inserted one by one: the failing one gets a
+    500 and the others are stored and published."""
+    app = create_app(settings)
+    spy = Spy(monkeypatch, app)
+    m = member()
+    version = _scenario_version(app, m)
+    real_insert = jobs.insert
+
+    def insert(db, rows):
+        if any(r["options"].get("dof") == 6 for r in rows):
+            raise OperationalError("INSERT", {}, Exception("disk I/O error"))
+        return real_insert(db, rows)
+
+    monkeypatch.setattr(jobs, "insert", insert)
+    good = {"type": "simulate", "scenario_version": version}
+    bad = {**good, "options": {"dof": 6}}
+    answers = asyncio.run(_post_all(app, [(good, m.headers)] * 3 + [(bad, m.headers)]
+                                    + [(good, m.headers)] * 3))
+    assert [r.status_code for r in answers] == [201] * 3 + [500] + [201] * 3
+    ids = sorted(r.json()["id"] for r in answers if r.status_code == 201)
+    assert sorted(j.id for j in _jobs_of(db_engine, m.team_id)) == ids
+    assert sorted(spy.published) == ids
+
+
+def test_a_lone_submission_is_a_batch_of_one(settings, member, monkeypatch):
+    app = create_app(settings)
+    spy = Spy(monkeypatch, app)
+    m = member()
+    version = _scenario_version(app, m)
+    for _ in range(3):
+        (r,) = asyncio.run(_post_all(app, [({"type": "simulate", "scenario_version": version},
+                                           m.headers)]))
+        assert r.status_code == 201, r.text
+    assert spy.batches == [1, 1, 1]
