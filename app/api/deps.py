@@ -137,6 +137,16 @@ async def get_credential(request: Request) -> Credential:
 
 
 CredentialDep = Annotated[Credential, Depends(get_credential)]
+def chosen_team(request: Request) -> str | None:
+    """The team named by ``X-Team`` or ``?team=``, as ``caller`` reads them."""
+    return request.headers.get("x-team") or request.query_params.get("team")
+
+
+TEAM_PARAMETERS = [
+    {"name": "x-team", "in": "header", "required": False, "schema": {"type": "string"},
+     "description": "team id or name"},
+    {"name": "team", "in": "query", "required": False, "schema": {"type": "string"},
+     "description": "team id or name"}]
 TeamHeader = Annotated[str | None, Header(description="team id or name")]
 TeamQuery = Annotated[str | None, Query(description="team id or name")]
 

@@ -11,14 +11,14 @@ from sqlmodel import Session, select
 from app.api.deps import (
     DB,
     MAX_ID,
+    TEAM_PARAMETERS,
     CallerDep,
-    CredentialDep,
     EditorDep,
     Id,
     Limit,
     Offset,
-    TeamHeader,
-    TeamQuery,
+    chosen_team,
+    credential,
 )
 from app.api.schemas.jobs import JobIn, JobOut, JobPage
 from app.api.sse import job_events
@@ -49,12 +49,14 @@ def _out(db: Session, rows: list[Job]) -> list[JobOut]:
     return out
 
 
-@router.post("", status_code=201)
-async def submit(body: JobIn, request: Request, cred: CredentialDep, x_team: TeamHeader = None,
-                 team: TeamQuery = None) -> JobOut:
+@router.post("", status_code=201, openapi_extra={"parameters": TEAM_PARAMETERS})
+async def submit(body: JobIn, request: Request) -> JobOut:
     """Validate and enqueue (needs the editor role). Concurrent submissions are written
-    together, see ``app.services.submissions``."""
-    sub = Submission(cred, x_team or team, body.type, body.scenario_version, body.options)
+    together, see ``app.services.submissions``. A hot route: the credential and the team are
+    read from the request here rather than as dependencies (FastAPI resolves each dependency
+    and parameter per request), and are documented through ``TEAM_PARAMETERS``."""
+    sub = Submission(credential(request), chosen_team(request), body.type,
+                     body.scenario_version, body.options)
     return JobOut(**await request.app.state.submissions.submit(sub))
 
 
