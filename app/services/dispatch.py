@@ -35,12 +35,12 @@ class Dispatcher:
         from worker.celery_app import RUN_JOB
 
         celery, queue = self.celery, self.settings.queue
-        declare = [celery.amqp.queues[queue]]  # declared once per channel, as send_task does
         with celery.producer_or_acquire() as producer:
+            producer.maybe_declare(celery.amqp.queues[queue])  # as send_task does, once
             for job_id in job_ids:
                 msg = celery.amqp.as_task_v2(uuid(), RUN_JOB, args=[job_id], kwargs={},
                                              ignore_result=True)
                 producer.publish(msg.body, exchange="", routing_key=queue, serializer="json",
-                                 delivery_mode=2, headers=msg.headers, retry=True, declare=declare,
+                                 delivery_mode=2, headers=msg.headers, retry=True,
                                  **msg.properties)
         log.debug("enqueued jobs %s", job_ids)
