@@ -98,43 +98,83 @@ def _errors(res: SimulationResult, keys: list[str]) -> np.ndarray:
     return np.array([err[k] / SCALE[k] for k in keys])
 
 
-def retarget(scn: Scenario, inj: int, cut_on: str | None, max_iter: int = 6) -> tuple[
+def _jacobian(errors, delta: np.ndarray, e: np.ndarray, steps: np.ndarray) -> np.ndarray:
+    """Finite-difference sensitivities of the errors to the knobs (one evaluation each)."""
+    J = np.zeros((len(e), len(delta)))
+    for c in range(len(delta)):
+        dd = delta.copy()
+        dd[c] += steps[c]
+        J[:, c] = (errors(dd)[0] - e) / steps[c]
+    return J
+
+
+def _line_search(errors, delta, step, e):
+    """The first of step, step/4, ... (6 tries) that reduces the residual: (delta, errors,
+    result, evaluations); delta None when none does."""
+    for k in range(6):
+        e_trial, out = errors(delta + step)
+        if np.all(np.isfinite(e_trial)) and np.linalg.norm(e_trial) < np.linalg.norm(e):
+            return delta + step, e_trial, out, k + 1
+        step = step / 4
+    return None, e, None, 6
+
+
+def correct(errors, steps: np.ndarray, start: tuple, max_iter: int = 8):
+    """Knob corrections that bring scaled errors within 1: ``errors(delta) -> (e, result)``,
+    ``start`` being its value at no correction.
+
+    Gauss-Newton: a finite-difference Jacobian first, then Broyden's rank-one update from each
+    accepted step (J += (de - J dx) dx^T / dx^T dx; Dennis & Schnabel, Numerical Methods for
+    Unconstrained Optimization, SIAM 1996, sec. 8.1), one evaluation per iteration instead of
+    one per knob; a fresh Jacobian only when an updated one gives no descent. Stops when every
+    error is within 1, or when a step gains less than 10 % (the knobs can do no better, e.g.
+    one knob against two errors). Returns (delta, errors, result, evaluations after start)."""
+    delta = np.zeros(len(steps))
+    e, out = start
+    count, J, fresh = 0, None, False
+    for _ in range(max_iter if len(steps) else 0):
+        if np.all(np.abs(e) < 1.0) or not np.all(np.isfinite(e)):
+            break
+        if J is None:
+            J, fresh = _jacobian(errors, delta, e, steps), True
+            count += len(steps)
+            if not np.all(np.isfinite(J)):
+                break
+        new, e_new, out_new, spent = _line_search(errors, delta, np.linalg.lstsq(J, -e, rcond=None)[0], e)
+        count += spent
+        if new is None:
+            if fresh:
+                break
+            J = None  # the updated Jacobian misleads: measure it again
+            continue
+        dx = new - delta
+        J, fresh = J + np.outer(e_new - e - J @ dx, dx) / (dx @ dx), False
+        stalled = np.linalg.norm(e_new) > 0.9 * np.linalg.norm(e)
+        delta, e, out = new, e_new, out_new
+        if stalled:
+            break
+    return delta, e, out, count
+
+
+def retarget(scn: Scenario, inj: int, cut_on: str | None) -> tuple[
         Scenario, SimulationResult, Retarget]:
-    """Correct ``scn`` (already optimal) so its simulation meets the target orbit."""
+    """Correct ``scn`` (already optimal) so its simulation meets the target orbit (see
+    ``correct``)."""
     data = scn.model_dump(mode="json")
     keys = [k for k in SCALE if k != cut_on]
     knobs = _knobs(data, inj, cut_on)
     simulator = Simulator(scn, compiled=False)
     p0 = simulator.model.nominal_params()
-    sim = lambda dd: _run(simulator, p0, knobs, dd)  # noqa: E731
-    res = sim(np.zeros(len(knobs)))
-    count = 1
-    before = dict(res.summary.get("target_errors") or {})
-    delta = np.zeros(len(knobs))
-    e = _errors(res, keys)
+
+    def errors(delta):
+        res = _run(simulator, p0, knobs, delta)
+        return _errors(res, keys), res
+
     steps = np.array([{"coast": 0.5, "payload": 1.0}.get(k[2], 0.01) for k in knobs])
-    for _ in range(max_iter if knobs else 0):
-        if np.all(np.abs(e) < 1.0) or not np.all(np.isfinite(e)):
-            break
-        J = np.zeros((len(keys), len(knobs)))
-        for c in range(len(knobs)):
-            dd = delta.copy()
-            dd[c] += steps[c]
-            J[:, c] = (_errors(sim(dd), keys) - e) / steps[c]
-            count += 1
-        if not np.all(np.isfinite(J)):
-            break
-        step = np.linalg.lstsq(J, -e, rcond=None)[0]
-        for _ in range(6):  # backtracking: accept only a step that reduces the residual
-            trial = sim(delta + step)
-            count += 1
-            e_trial = _errors(trial, keys)
-            if np.all(np.isfinite(e_trial)) and np.linalg.norm(e_trial) < np.linalg.norm(e):
-                break
-            step = step / 4
-        else:
-            break
-        delta, res, e = delta + step, trial, e_trial
+    start = errors(np.zeros(len(knobs)))
+    delta, _, res, count = correct(errors, steps, start)
+    count += 1
+    before = dict(start[1].summary.get("target_errors") or {})
     final = scenario_from_dict(_apply(data, knobs, delta))
     if np.any(delta != 0):
         res = Simulator(final, compiled=False).run()  # the corrected scenario, as written

@@ -1,0 +1,57 @@
+"""The re-targeting solver (``retarget.correct``): Gauss-Newton with Broyden updates, on
+systems whose solutions are known in closed form."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from engine.optimization.retarget import correct
+
+
+class Counted:
+    def __init__(self, fn):
+        self.fn, self.calls = fn, 0
+
+    def __call__(self, delta):
+        self.calls += 1
+        e = np.asarray(self.fn(delta), dtype=float)
+        return e, {"delta": delta.copy()}
+
+
+def test_a_linear_system_is_solved_in_one_step():
+    A = np.array([[2.0, 1.0, 0.0], [0.5, 3.0, -1.0], [0.0, 1.0, 4.0]])
+    b = np.array([40.0, -25.0, 60.0])
+    f = Counted(lambda d: A @ d + b)
+    delta, e, out, count = correct(f, np.full(3, 0.1), f(np.zeros(3)))
+    assert np.all(np.abs(e) < 1e-9)
+    np.testing.assert_allclose(delta, np.linalg.solve(A, -b), rtol=1e-10)
+    assert count == 3 + 1 == f.calls - 1  # one Jacobian (3 evaluations) and one step
+    np.testing.assert_array_equal(out["delta"], delta)
+
+
+def test_himmelblau_root_with_fewer_evaluations_than_a_jacobian_per_step():
+    """Himmelblau's system x^2 + y - 11 = 0, x + y^2 - 7 = 0 has the root (3, 2) (Himmelblau,
+    Applied Nonlinear Programming, 1972). Errors are scaled so that "within 1" is 1e-3."""
+    x0 = np.array([3.4, 1.5])
+
+    def residual(d):
+        x, y = x0 + d
+        return np.array([x * x + y - 11.0, x + y * y - 7.0]) / 1e-3
+
+    f = Counted(residual)
+    delta, e, _, count = correct(f, np.full(2, 1e-4), f(np.zeros(2)))
+    np.testing.assert_allclose(x0 + delta, [3.0, 2.0], atol=1e-3)
+    assert np.all(np.abs(e) < 1.0)
+    iterations_with_fresh_jacobians = 4 * (2 + 1)
+    assert count < iterations_with_fresh_jacobians, count
+
+
+def test_it_stops_when_the_knobs_can_do_no_better():
+    """One knob against two errors, one of which no knob moves: the least-squares point is
+    x = 1, and the solver stops near it (the movable error within 1) instead of iterating to
+    its limit."""
+    f = Counted(lambda d: np.array([10.0 * (d[0] - 1.0) + (d[0] - 1.0) ** 3, 5.0]))
+    delta, e, _, count = correct(f, np.array([1e-3]), f(np.zeros(1)), max_iter=20)
+    assert abs(e[0]) < 1.0 and abs(delta[0] - 1.0) < 0.1
+    assert e[1] == 5.0
+    assert count <= 6, count
