@@ -25,8 +25,12 @@ class BodyLimit:
             await self.app(scope, receive, send)
             return
         length = dict(scope.get("headers", [])).get(b"content-length")
-        if length is not None and (not length.isdigit() or int(length) > self.max_bytes):
-            await self._reject(scope, receive, send)
+        if length is not None:
+            if not length.isdigit() or int(length) > self.max_bytes:
+                await self._reject(scope, receive, send)
+                return
+            # the server delivers no more than the declared length: nothing to count
+            await self.app(scope, receive, send)
             return
         seen = 0
         started = False
