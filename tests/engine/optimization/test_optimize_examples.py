@@ -48,12 +48,20 @@ def test_boosted_resimulation_reaches_target(boosted):
     assert 500 < boosted.parameters["payload_mass_kg"] < 5000
 
 
-def test_optimal_scenario_simulates_directly(small):
-    scn = small.scenario()
+@pytest.mark.parametrize("name", ["small", "boosted"])
+def test_optimal_scenario_simulates_directly(name, request):
+    """The optimal scenario, written out and read back, flies the result's trajectory, target
+    errors included (the boosted example's re-targeting corrects payload, pitch, yaw and coast)."""
+    res = request.getfixturevalue(name)
+    scn = res.scenario()
     again = simulate(scenario_from_dict(json.loads(json.dumps(scn.model_dump(mode="json")))),
                      compiled=False)
-    assert again.summary["injection"] == pytest.approx(small.trajectory.summary["injection"],
+    assert res.retarget is not None and any(c != 0 for c in res.retarget.corrections)
+    assert again.summary["injection"] == pytest.approx(res.trajectory.summary["injection"],
                                                        rel=1e-9, abs=1e-6)
+    assert again.summary["target_errors"] == pytest.approx(
+        res.trajectory.summary["target_errors"], rel=1e-6, abs=1e-3)
+    assert res.trajectory.scenario.model_dump() == res.scenario().model_dump()
 
 
 def test_transcriptions_agree_on_the_objective(small, small_shooting):
