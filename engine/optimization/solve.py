@@ -18,6 +18,10 @@ log = logging.getLogger(__name__)
 
 DEFAULT_IPOPT = {
     "mu_strategy": "adaptive",
+    # MUMPS ICNTL(8) = 8, simultaneous row and column iterative scaling of the KKT matrix:
+    # on the three-stage ascent it keeps MUMPS from delaying pivots, and a factorization costs
+    # a sixth of IPOPT's default automatic choice (benchmarks/optimize.py).
+    "mumps_scaling": 8,
     "tol": 1e-8,
     "acceptable_tol": 1e-6,
     "max_iter": 500,
