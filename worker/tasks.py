@@ -7,7 +7,7 @@ import os
 from functools import lru_cache
 
 from celery import Celery
-from celery.signals import worker_ready, worker_shutdown
+from celery.signals import worker_process_init, worker_ready, worker_shutdown
 
 from app.db import make_engine
 from app.settings import Settings
@@ -52,6 +52,15 @@ def register(app: Celery, settings: Settings) -> None:
         for stop in stops:
             stop.set()
 
+    def _warm(**_kw) -> None:
+        """A new pool process loads the job code and opens its database connection now, so
+        its first job does not wait for them (about 150 ms of dispatch latency)."""
+        import worker.execute  # noqa: F401
+
+        with _engine(settings.database_url, os.getpid()).connect():
+            pass
+
+    worker_process_init.connect(_warm, weak=False)
     worker_ready.connect(_start, weak=False)
     worker_shutdown.connect(_stop, weak=False)
 
