@@ -42,6 +42,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
                                         app.state.dispatcher, app.state.write_gate,
                                         editor_in_team)
     app.state.figures = BytesCache()  # built dashboard figures (app/api/routes/figures.py)
+    app.state.contents = BytesCache(32 * 2**20)  # scenario versions' JSON, by version id
     problems.install(app)
     include_api(app)
     web.install(app)

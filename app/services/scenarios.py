@@ -70,8 +70,13 @@ def version(db: Session, scenario_id: int, number: int) -> ScenarioVersion:
 @cache
 def _with_version_stmt(latest: bool) -> Select:
     """Built once per process (reused statements skip SQLAlchemy's per-call construction)."""
+    return _joined((Scenario, ScenarioVersion), latest)
+
+
+def _joined(columns, latest: bool) -> Select:
+    """``columns`` of a live scenario of the team joined with one version (default: latest)."""
     number = Scenario.latest_version if latest else bindparam("number")
-    return (select(Scenario, ScenarioVersion)
+    return (select(*columns)
             .join(ScenarioVersion, and_(ScenarioVersion.scenario_id == Scenario.id,
                                         ScenarioVersion.number == number))
             .where(Scenario.id == bindparam("scenario_id"), Scenario.team_id == bindparam("team_id"),
@@ -87,6 +92,26 @@ def get_with_version(db: Session, team_id: int, scenario_id: int,
         get(db, team_id, scenario_id)  # 404 for the scenario itself
         raise Problem(404, f"scenario {scenario_id} has no version {number}")
     return row[0], row[1]
+
+
+@cache
+def _head_stmt(latest: bool) -> Select:
+    return _joined((Scenario.id, Scenario.name, Scenario.team_id, Scenario.created_at,
+                    Scenario.updated_at, ScenarioVersion.id, ScenarioVersion.number,
+                    ScenarioVersion.content_hash, ScenarioVersion.created_at,
+                    ScenarioVersion.created_by), latest)
+
+
+def head_with_version(db: Session, team_id: int, scenario_id: int, number: int | None = None):
+    """``get_with_version`` without the content: the scenario's and the version's columns,
+    ``(id, name, team_id, created_at, updated_at, version id, number, content_hash,
+    created_at, created_by)``."""
+    row = db.execute(_head_stmt(number is None),
+                     {"scenario_id": scenario_id, "team_id": team_id, "number": number}).first()
+    if row is None:
+        get(db, team_id, scenario_id)  # 404 for the scenario itself
+        raise Problem(404, f"scenario {scenario_id} has no version {number}")
+    return row
 
 
 @cache

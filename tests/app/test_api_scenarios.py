@@ -75,3 +75,32 @@ def test_validate_without_saving(client, member):
 def test_schema(client):
     schema = client.get("/api/v1/schema").json()
     assert "properties" in schema and "vehicle" in schema["properties"]
+
+
+def test_scenario_read_is_the_stored_version_as_scenario_out(client, member, db_engine):
+    """The read route splices a cached content JSON into the head: the body is exactly what
+    ``ScenarioOut`` writes for the stored rows, on the first read, a cached read, after an
+    update and for an older version."""
+    from sqlmodel import Session
+
+    from app.api.routes.scenarios import _out
+    from app.services import scenarios as svc
+
+    m = member()
+    s = client.post("/api/v1/scenarios", json={"content": small()}, headers=m.headers).json()
+    url = f"/api/v1/scenarios/{s['id']}"
+
+    def expected(number=None) -> bytes:
+        with Session(db_engine) as db:
+            return _out(*svc.get_with_version(db, m.team_id, s["id"], number)).model_dump_json()
+
+    first = client.get(url, headers=m.headers)
+    assert first.headers["content-type"] == "application/json"
+    assert first.content == expected().encode()
+    assert client.get(url, headers=m.headers).content == first.content
+    client.put(url, json={"content": small(output_step_s=2.0)}, headers=m.headers)
+    latest = client.get(url, headers=m.headers)
+    assert latest.content == expected().encode()
+    assert latest.json()["content"]["simulation"]["output_step_s"] == 2.0
+    assert client.get(url, params={"version": 1}, headers=m.headers).content == \
+        expected(1).encode()

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from typing import Annotated, Any
 
-from fastapi import APIRouter, Body, Query, Request
-from sqlalchemy.engine import Engine
+from fastapi import APIRouter, Body, Query, Request, Response
+from pydantic import TypeAdapter
 from sqlmodel import Session, select
 
 from app.api.deps import (
@@ -21,6 +21,7 @@ from app.api.deps import (
 )
 from app.api.schemas.scenarios import (
     DiffOut,
+    ScenarioHead,
     ScenarioIn,
     ScenarioItem,
     ScenarioOut,
@@ -33,6 +34,7 @@ from app.models.base import utcnow
 from app.problems import Problem
 from app.services import scenarios as svc
 from app.services.diff import json_diff
+from app.services.figcache import Entry
 
 router = APIRouter(tags=["scenarios"])
 VersionNo = Annotated[int, Query(ge=1, le=MAX_ID)]
@@ -82,18 +84,37 @@ def list_scenarios(db: DB, c: CallerDep, q: Annotated[str | None, Query(max_leng
                         items=[ScenarioItem(**r.model_dump()) for r in rows])
 
 
-def _read(engine: Engine, team_id: int, scenario_id: int, version: int | None) -> ScenarioOut:
-    with Session(engine) as db:
-        return _out(*svc.get_with_version(db, team_id, scenario_id, version))
+CONTENT = TypeAdapter(dict[str, Any])
 
 
-@router.get("/scenarios/{scenario_id}")
+def _content_json(state, db: Session, version_id: int) -> bytes:
+    """A version's content as JSON, cached by version id (a version never changes)."""
+    entry = state.contents.get(version_id)
+    if entry is None:
+        content = db.get(ScenarioVersion, version_id).content
+        entry = state.contents.put(version_id, Entry(CONTENT.dump_json(content), ""))
+    return entry.body
+
+
+def _read(state, team_id: int, scenario_id: int, version: int | None) -> Response:
+    with Session(state.engine) as db:
+        (sid, name, team, created, updated, vid, number, content_hash, v_created,
+         v_by) = svc.head_with_version(db, team_id, scenario_id, version)
+        content = _content_json(state, db, vid)
+    head = ScenarioHead(id=sid, name=name, team_id=team, created_at=created, updated_at=updated,
+                        version=VersionOut(id=vid, number=number, content_hash=content_hash,
+                                           created_at=v_created, created_by=v_by))
+    return Response(head.model_dump_json().encode()[:-1] + b',"content":' + content + b"}",
+                    media_type="application/json")
+
+
+@router.get("/scenarios/{scenario_id}", response_model=ScenarioOut)
 async def read(scenario_id: Id, request: Request, c: CallerDep,
-               version: VersionNo | None = None) -> ScenarioOut:
-    """A scenario with one version (default: the latest); a hot route, so one query, run
-    inline on SQLite."""
-    return await run_read(request, _read, request.app.state.engine, c.team_id, scenario_id,
-                          version)
+               version: VersionNo | None = None) -> Response:
+    """A scenario with one version (default: the latest). A hot route: one query without the
+    content, run inline on SQLite, and the content's JSON from a cache by version id (the
+    body is the head's JSON with the content spliced in, as ``ScenarioOut`` would write it)."""
+    return await run_read(request, _read, request.app.state, c.team_id, scenario_id, version)
 
 
 @router.put("/scenarios/{scenario_id}")

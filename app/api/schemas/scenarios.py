@@ -21,13 +21,18 @@ class VersionOut(BaseModel):
     created_by: int | None = None
 
 
-class ScenarioOut(BaseModel):
+class ScenarioHead(BaseModel):
+    """A scenario and one version of it, without the content."""
+
     id: int
     name: str
     team_id: int
     created_at: datetime
     updated_at: datetime
     version: VersionOut
+
+
+class ScenarioOut(ScenarioHead):
     content: dict[str, Any]
 
 
