@@ -132,11 +132,6 @@ def editor_in_team(conn, settings: Settings, cred: Credential, wanted: str | Non
     return c
 
 
-async def get_credential(request: Request) -> Credential:
-    return credential(request)
-
-
-CredentialDep = Annotated[Credential, Depends(get_credential)]
 def chosen_team(request: Request) -> str | None:
     """The team named by ``X-Team`` or ``?team=``, as ``caller`` reads them."""
     return request.headers.get("x-team") or request.query_params.get("team")
