@@ -132,6 +132,12 @@ def editor_in_team(conn, settings: Settings, cred: Credential, wanted: str | Non
     return c
 
 
+async def has_credential(request: Request) -> None:
+    """A 401 for a request without a credential, before its body is validated (a cheap check:
+    the credential is looked up later)."""
+    credential(request)
+
+
 def chosen_team(request: Request) -> str | None:
     """The team named by ``X-Team`` or ``?team=``, as ``caller`` reads them."""
     return request.headers.get("x-team") or request.query_params.get("team")

@@ -122,3 +122,10 @@ def test_a_lone_submission_is_a_batch_of_one(settings, member, monkeypatch):
                                            m.headers)]))
         assert r.status_code == 201, r.text
     assert spy.batches == [1, 1, 1]
+
+
+def test_a_request_without_credential_is_refused_before_its_body_is_read(client):
+    r = client.post("/api/v1/jobs", json={"type": 3})
+    assert r.status_code == 401 and r.headers["content-type"] == "application/problem+json"
+    r = client.post("/api/v1/jobs", json={"type": 3}, headers={"Authorization": "Basic x"})
+    assert r.status_code == 401

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Annotated
 
-from fastapi import APIRouter, Query, Request
+from fastapi import APIRouter, Depends, Query, Request
 from fastapi.responses import StreamingResponse
 from sqlmodel import Session, select
 
@@ -19,6 +19,7 @@ from app.api.deps import (
     Offset,
     chosen_team,
     credential,
+    has_credential,
 )
 from app.api.schemas.jobs import JobIn, JobOut, JobPage
 from app.api.sse import job_events
@@ -49,7 +50,8 @@ def _out(db: Session, rows: list[Job]) -> list[JobOut]:
     return out
 
 
-@router.post("", status_code=201, openapi_extra={"parameters": TEAM_PARAMETERS})
+@router.post("", status_code=201, dependencies=[Depends(has_credential)],
+             openapi_extra={"parameters": TEAM_PARAMETERS})
 async def submit(body: JobIn, request: Request) -> JobOut:
     """Validate and enqueue (needs the editor role). Concurrent submissions are written
     together, see ``app.services.submissions``. A hot route: the credential and the team are
