@@ -77,12 +77,14 @@ class Submissions:
                         fut.set_exception(res)
                     else:
                         fut.set_result(res)
-        except BaseException as err:
+        except BaseException as err:  # a bug, or shutdown: fail what waits, keep no queue
             for _, fut in batch + self._queue:
                 if not fut.done():
                     fut.set_exception(err)
             self._queue = []
-            raise
+            if not isinstance(err, Exception):
+                raise
+            log.exception("a batch of %d submissions failed", len(batch))
         finally:
             self._drainer = None
 

@@ -129,3 +129,29 @@ def test_a_request_without_credential_is_refused_before_its_body_is_read(client)
     assert r.status_code == 401 and r.headers["content-type"] == "application/problem+json"
     r = client.post("/api/v1/jobs", json={"type": 3}, headers={"Authorization": "Basic x"})
     assert r.status_code == 401
+
+
+def test_a_batch_that_breaks_fails_its_own_requests_and_the_next_batch_works(
+        settings, member, monkeypatch):
+    """An unexpected error in a batch (not a refusal) answers that batch's requests with a 500
+    and leaves the queue working: the next submission is written."""
+    app = create_app(settings)
+    spy = Spy(monkeypatch, app)
+    m = member()
+    version = _scenario_version(app, m)
+    body = {"type": "simulate", "scenario_version": version}
+    real = submissions.Submissions.write
+    broken = {"left": 1}
+
+    def write(s, batch):
+        if broken["left"]:
+            broken["left"] -= 1
+            raise RuntimeError("broken batch")
+        return real(s, batch)
+
+    monkeypatch.setattr(submissions.Submissions, "write", write)
+    first = asyncio.run(_post_all(app, [(body, m.headers)] * 3))
+    assert [r.status_code for r in first] == [500] * 3
+    again = asyncio.run(_post_all(app, [(body, m.headers)] * 3))
+    assert [r.status_code for r in again] == [201] * 3
+    assert len(spy.published) == 3
