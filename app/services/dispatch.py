@@ -11,10 +11,6 @@ from app.settings import Settings
 log = logging.getLogger(__name__)
 
 
-def uuid() -> str:
-    return str(uuid4())
-
-
 class Dispatcher:
     def __init__(self, settings: Settings):
         self.settings = settings
@@ -38,7 +34,7 @@ class Dispatcher:
         with celery.producer_or_acquire() as producer:
             producer.maybe_declare(celery.amqp.queues[queue])  # as send_task does, once
             for job_id in job_ids:
-                msg = celery.amqp.as_task_v2(uuid(), RUN_JOB, args=[job_id], kwargs={},
+                msg = celery.amqp.as_task_v2(str(uuid4()), RUN_JOB, args=[job_id], kwargs={},
                                              ignore_result=True)
                 producer.publish(msg.body, exchange="", routing_key=queue, serializer="json",
                                  delivery_mode=2, headers=msg.headers, retry=True,

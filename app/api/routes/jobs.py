@@ -54,9 +54,10 @@ def _out(db: Session, rows: list[Job]) -> list[JobOut]:
              openapi_extra={"parameters": TEAM_PARAMETERS})
 async def submit(body: JobIn, request: Request) -> JobOut:
     """Validate and enqueue (needs the editor role). Concurrent submissions are written
-    together, see ``app.services.submissions``. A hot route: the credential and the team are
-    read from the request here rather than as dependencies (FastAPI resolves each dependency
-    and parameter per request), and are documented through ``TEAM_PARAMETERS``."""
+    together, see ``app.services.submissions``. A hot route: its one dependency only checks
+    that a credential is there (a 401 before the body); the credential and the team are read
+    here and resolved in the batch, and the team parameters are documented through
+    ``TEAM_PARAMETERS`` rather than resolved by FastAPI on every request."""
     sub = Submission(credential(request), chosen_team(request), body.type,
                      body.scenario_version, body.options)
     return JobOut(**await request.app.state.submissions.submit(sub))
