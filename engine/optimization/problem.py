@@ -25,6 +25,7 @@ from engine.vehicle.model import N_KINEMATIC, VehicleModel
 
 from .endings import phase_ending
 from .ocp import OCP, FreeParameter, Guess, PathConstraint, Phase
+from .screening import Screened, screen
 from .targets import objective, terminal_constraints
 
 
@@ -41,6 +42,7 @@ class LauncherProblem:
     guess: SimulationResult
     n_layout: int
     notes: list[str] = field(default_factory=list)
+    screened: list[Screened] = field(default_factory=list)
 
 
 def injection_phase(scn: Scenario) -> int:
@@ -80,7 +82,9 @@ def _guess(res: SimulationResult, i: int, controlled: bool, azimuth: float) -> G
     return Guess(t, x, np.column_stack([pitch, yaw]))
 
 
-def _path(scn: Scenario, opt: Optimization, ch: ca.Function, i: int) -> list[PathConstraint]:
+def _path(scn: Scenario, opt: Optimization, ch: ca.Function,
+          i: int) -> list[tuple[PathConstraint, str]]:
+    """The path constraints of mission phase i, each with the channel it bounds."""
     limits = [("q_Pa", opt.path.max_q_Pa, "max_q", 1e4), ("qalpha_Pa_deg", opt.path.max_qalpha_Pa_deg,
                "max_qalpha", 1e5), ("n_axial_g", opt.path.max_axial_g, "max_axial_g", 1.0)]
     out = []
@@ -90,12 +94,12 @@ def _path(scn: Scenario, opt: Optimization, ch: ca.Function, i: int) -> list[Pat
     for chan, bound, name, scale in limits:
         if bound is not None:
             fn = ca.Function(name, [t, x, u, p], [y[NAMES.index(chan)]])
-            out.append(PathConstraint(name, fn, np.array([-np.inf]), np.array([bound]),
-                                      np.array([scale])))
+            out.append((PathConstraint(name, fn, np.array([-np.inf]), np.array([bound]),
+                                       np.array([scale])), chan))
     if opt.path.min_altitude_m is not None and i > 0:
         fn = ca.Function("min_alt", [t, x, u, p], [y[NAMES.index("alt_m")]])
-        out.append(PathConstraint("min_altitude", fn, np.array([opt.path.min_altitude_m]),
-                                  np.array([np.inf]), np.array([1e4])))
+        out.append((PathConstraint("min_altitude", fn, np.array([opt.path.min_altitude_m]),
+                                   np.array([np.inf]), np.array([1e4])), "alt_m"))
     return out
 
 
@@ -174,8 +178,10 @@ def _kick_limit(mph, guess: SimulationResult, mi: int) -> float:
     return min(math.radians(45), cap) if cap > 0 else math.radians(45)
 
 
-def build_problem(scn: Scenario, guess: SimulationResult | None = None) -> LauncherProblem:
-    """The OCP of ``scn.optimization`` (defaults apply when the section is absent)."""
+def build_problem(scn: Scenario, guess: SimulationResult | None = None,
+                  screen_paths: bool = True) -> LauncherProblem:
+    """The OCP of ``scn.optimization`` (defaults apply when the section is absent). With
+    ``screen_paths``, path constraints the guess keeps far inside are left out (``screening``)."""
     opt = scn.optimization or Optimization()
     if not opt.terminal and scn.mission.target_orbit is None:
         raise ValueError("mission.target_orbit: required to optimize (or give "
@@ -192,7 +198,7 @@ def build_problem(scn: Scenario, guess: SimulationResult | None = None) -> Launc
     p_nom = guess.params.copy()
     free, kick_slot, extra = [], {}, []
     az = math.radians(scn.mission.launch_azimuth_deg)
-    phases, controlled, chans, boundary = [], [], [], []
+    phases, controlled, chans, boundary, screened = [], [], [], [], []
     for j, mi in enumerate(phase_index):
         mph = scn.mission.phases[mi]
         fr = _freedom(opt, mph.name)
@@ -215,8 +221,13 @@ def build_problem(scn: Scenario, guess: SimulationResult | None = None) -> Launc
             rate = np.full(2, math.radians(fr.pitch_rate_max_deg_s))
         u_lb = np.array([-math.pi / 2, az - math.pi]) if ctrl else np.zeros(0)
         u_ub = np.array([math.pi / 2, az + math.pi]) if ctrl else np.zeros(0)
+        sel = guess.phase_index == mi
+        path, left_out = screen(_path(scn, opt, ch, mi),
+                                (lambda c, sel=sel: guess.channel(c)[sel]) if screen_paths else None,
+                                j)
+        screened += left_out
         phases.append(Phase(mph.name, f, n_int, bounds, g, x_lb, np.full(model.n_states, np.inf),
-                            u_lb, u_ub, np.ones(2 if ctrl else 0), rate, _path(scn, opt, ch, mi)))
+                            u_lb, u_ub, np.ones(2 if ctrl else 0), rate, path))
         controlled.append(ctrl)
         chans.append(ch)
     p_ext = np.concatenate([p_nom, extra])
@@ -235,4 +246,5 @@ def build_problem(scn: Scenario, guess: SimulationResult | None = None) -> Launc
               boundary=boundary,
               phase_params=_phase_params_hook(scn, model, phase_index,
                                               _hold_axes(guess, phase_index), kick_slot))
-    return LauncherProblem(scn, ocp, phase_index, controlled, chans, kick_slot, guess, L.size)
+    return LauncherProblem(scn, ocp, phase_index, controlled, chans, kick_slot, guess, L.size,
+                           screened=screened)

@@ -15,6 +15,7 @@ from engine.spec import Scenario
 from engine.spec.optimization import Optimization
 from engine.vehicle.model import VehicleModel
 
+from . import screening
 from . import transcription as tr
 from .problem import LauncherProblem, build_problem
 from .program import optimal_scenario
@@ -88,28 +89,56 @@ def _channel_reader(prob: LauncherProblem, phases, p_of_phase: list[np.ndarray])
     return values
 
 
+def _transcribe_and_solve(scenario: Scenario, prob: LauncherProblem, method: str, t_start: float,
+                          progress, should_cancel):
+    opt = scenario.optimization or Optimization()
+    setting = opt.transcription
+    trans = tr.make(method, **({"degree": setting.degree} if method == "collocation"
+                               else {"steps": setting.steps}))
+    built = trans.build(prob.ocp)
+    wopt, report = solve(built, opt.ipopt, progress, should_cancel,
+                         setup_s=time.perf_counter() - t_start)
+    phases = built.phases(wopt)
+    return built, wopt, report, phases, _phase_params(prob, built, wopt, phases)
+
+
+def _screened_rows(prob: LauncherProblem, phases, p_phase) -> list[dict]:
+    """The screened path constraints at the solution's nodes (constraint-table rows)."""
+    return screening.table_rows(prob.screened, phases, lambda s: screening.node_values(
+        prob.channels[s.phase], phases[s.phase], p_phase[s.phase], NAMES.index(s.channel)))
+
+
 def optimize(scenario: Scenario, *, method: str | None = None, progress: Callable | None = None,
              should_cancel: Callable | None = None, resimulate: bool = True) -> OptimizationResult:
     """Optimize the scenario's ascent; the result holds the optimal scenario re-simulated."""
     t_start = time.perf_counter()
     opt = scenario.optimization or Optimization()
+    method = method or opt.transcription.method
     prob = build_problem(scenario)
-    setting = opt.transcription
-    method = method or setting.method
-    trans = tr.make(method, **({"degree": setting.degree} if method == "collocation"
-                               else {"steps": setting.steps}))
-    built = trans.build(prob.ocp)
-    setup = time.perf_counter() - t_start
-    wopt, report = solve(built, opt.ipopt, progress, should_cancel, setup_s=setup)
-    phases = built.phases(wopt)
+    built, wopt, report, phases, p_phase = _transcribe_and_solve(
+        scenario, prob, method, t_start, progress, should_cancel)
+    screened = _screened_rows(prob, phases, p_phase)
+    notes = []
+    if report.converged and screening.breached(screened):
+        near = [r["name"] for r in screened if r["value"] > screening.VERIFY_FRACTION * r["upper"]]
+        names = ", ".join(near)
+        log.info("screened path constraints came close at the solution (%s): solving again "
+                 "with every path constraint", names)
+        notes.append(f"solved again with every path constraint imposed ({names} came within "
+                     f"{screening.VERIFY_FRACTION:.0%} of its bound)")
+        t_again = time.perf_counter()
+        prob = build_problem(scenario, prob.guess, screen_paths=False)
+        built, wopt, report, phases, p_phase = _transcribe_and_solve(
+            scenario, prob, method, t_again, progress, should_cancel)
+        screened = []
     p_ext = built.params(wopt)
-    p_phase = _phase_params(prob, built, wopt, phases)
     optimal = optimal_scenario(prob, phases, p_ext, _channel_reader(prob, phases, p_phase),
                                piecewise_constant=method == "multiple_shooting")
     res = OptimizationResult(
         report=report, phases=phases, phase_index=prob.phase_index, controlled=prob.controlled,
-        parameters=_parameters(prob, phases, p_ext), constraints=_constraint_table(built, wopt, report),
-        optimal=optimal, input_scenario=scenario, transcription=method)
+        parameters=_parameters(prob, phases, p_ext),
+        constraints=_constraint_table(built, wopt, report) + screened,
+        optimal=optimal, input_scenario=scenario, transcription=method, notes=notes)
     if resimulate:
         _resimulate(res, prob)
     if progress is not None:
