@@ -19,7 +19,7 @@ import pytest
 from app.db import WriteGate, make_engine
 from app.serve import settings_env
 from app.settings import Settings
-from support.live import free_port, kill_worker
+from support.live import free_port, kill_worker, wait_for
 
 ROOT = Path(__file__).resolve().parents[2]
 pytestmark = pytest.mark.skipif(not hasattr(socket, "SO_REUSEPORT"), reason="needs SO_REUSEPORT")
@@ -71,16 +71,6 @@ def _wait_healthy(port: int, timeout: float = 60.0) -> None:
     raise AssertionError("the API did not answer")
 
 
-def _wait_for(predicate, timeout: float = 30.0):
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        value = predicate()
-        if value:
-            return value
-        time.sleep(0.1)
-    raise AssertionError("timed out")
-
-
 def test_api_processes_share_connections_restart_and_stop(tmp_path):
     settings = Settings(var_dir=tmp_path / "var")
     port = free_port()
@@ -89,7 +79,7 @@ def test_api_processes_share_connections_restart_and_stop(tmp_path):
                             "--workers", "2"], env=env, cwd=ROOT, start_new_session=True)
     try:
         _wait_healthy(port)
-        procs = _wait_for(lambda: (c := _children(api.pid)) and len(c) == 2 and c)
+        procs = wait_for(lambda: (c := _children(api.pid)) and len(c) == 2 and c)
         conns = [socket.create_connection(("127.0.0.1", port)) for _ in range(24)]
         for c in conns:  # one request each, so every connection has been accepted
             c.sendall(b"GET /api/v1/health HTTP/1.1\r\nHost: x\r\n\r\n")
@@ -100,12 +90,12 @@ def test_api_processes_share_connections_restart_and_stop(tmp_path):
             c.close()
         victim = min(procs)
         os.kill(victim, signal.SIGKILL)
-        _wait_for(lambda: len(_children(api.pid) - {victim}) == 2)
+        wait_for(lambda: len(_children(api.pid) - {victim}) == 2)
         _wait_healthy(port)
         survivors = _children(api.pid)
         api.send_signal(signal.SIGTERM)
         assert api.wait(30) == 0
-        _wait_for(lambda: not any(Path(f"/proc/{p}").exists() for p in survivors), 15)
+        wait_for(lambda: not any(Path(f"/proc/{p}").exists() for p in survivors), 15)
     finally:
         kill_worker(api)
 

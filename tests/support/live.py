@@ -63,3 +63,14 @@ def kill_worker(proc: subprocess.Popen, sig: int = signal.SIGKILL) -> None:
         except subprocess.TimeoutExpired:
             os.killpg(proc.pid, signal.SIGKILL)
             proc.wait()
+
+
+def wait_for(predicate, timeout: float = 30.0, what: str = "a condition"):
+    """``predicate()``'s first truthy value, polled every 0.1 s; AssertionError after timeout."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        value = predicate()
+        if value:
+            return value
+        time.sleep(0.1)
+    raise AssertionError(f"timed out waiting for {what}")

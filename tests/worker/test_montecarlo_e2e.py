@@ -14,7 +14,7 @@ from sqlmodel import Session, select
 
 from app.models import Result
 from support.accounts import make_member
-from support.live import kill_worker, live_api, start_worker
+from support.live import kill_worker, live_api, start_worker, wait_for
 from support.montecarlo import assert_same_table
 from support.scenarios import montecarlo_small
 
@@ -43,16 +43,6 @@ def _events(http, m, job_id, timeout=120):
                 if name == "end":
                     break
     return events
-
-
-def _wait(predicate, timeout, what):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        value = predicate()
-        if value:
-            return value
-        time.sleep(0.1)
-    raise AssertionError(f"timed out waiting for {what}")
 
 
 def test_montecarlo_end_to_end(broker_settings, engine_of, tmp_path):
@@ -111,10 +101,10 @@ def test_montecarlo_cancel_stops_remaining_chunks(fs_settings, engine_of, tmp_pa
             def campaign():
                 return http.get(f"/api/v1/jobs/{job_id}/montecarlo", headers=m.headers).json()
 
-            _wait(lambda: campaign()["chunks_done"] >= 1, 60, "a first chunk")
+            wait_for(lambda: campaign()["chunks_done"] >= 1, 60, "a first chunk")
             r = http.post(f"/api/v1/jobs/{job_id}/cancel", headers=m.headers)
             assert r.status_code == 202 and r.json()["cancel_requested"] is True
-            done = _wait(lambda: (j := http.get(f"/api/v1/jobs/{job_id}", headers=m.headers)
+            done = wait_for(lambda: (j := http.get(f"/api/v1/jobs/{job_id}", headers=m.headers)
                                   .json())["state"] in ("cancelled", "succeeded", "failed") and j,
                          30, "the parent to end")
             assert done["state"] == "cancelled"
