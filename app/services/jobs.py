@@ -86,17 +86,6 @@ def insert(db: Session, rows: list[dict[str, Any]]) -> list[int]:
     return list(db.connection().execute(stmt, rows).scalars())
 
 
-def submit(db: Session, settings: Settings, team_id: int, user_id: int, job_type: str,
-           version_id: int, options: dict[str, Any], validated: ValidatedVersions
-           ) -> dict[str, Any]:
-    """Check, insert and commit one queued job; its row with ``scenario_id`` and
-    ``scenario_version``."""
-    row, ref = prepare(db, settings, team_id, user_id, job_type, version_id, options, validated)
-    (row["id"],) = insert(db, [row])
-    db.commit()
-    return {**row, **ref}
-
-
 def get(db: Session, team_id: int, job_id: int) -> Job:
     job = db.get(Job, job_id)
     if job is None or job.team_id != team_id:

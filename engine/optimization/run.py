@@ -119,8 +119,8 @@ def optimize(scenario: Scenario, *, method: str | None = None, progress: Callabl
         scenario, prob, method, t_start, progress, should_cancel)
     screened = _screened_rows(prob, phases, p_phase)
     notes = []
-    if report.converged and screening.breached(screened):
-        near = [r["name"] for r in screened if r["value"] > screening.VERIFY_FRACTION * r["upper"]]
+    near = screening.near_bound(screened) if report.converged else []
+    if near:
         names = ", ".join(near)
         log.info("screened path constraints came close at the solution (%s): solving again "
                  "with every path constraint", names)

@@ -75,6 +75,7 @@ def table_rows(screened: list[Screened], phases: list[PhaseSolution], values) ->
     return rows
 
 
-def breached(rows: list[dict]) -> bool:
-    """A screened constraint came close enough to its bound to be imposed after all."""
-    return any(r["value"] > VERIFY_FRACTION * r["upper"] for r in rows if r.get("screened"))
+def near_bound(rows: list[dict]) -> list[str]:
+    """The screened constraints that came within ``VERIFY_FRACTION`` of their bound: to be
+    imposed after all."""
+    return [r["name"] for r in rows if r.get("screened") and r["value"] > VERIFY_FRACTION * r["upper"]]
