@@ -52,25 +52,28 @@ def loc_path(loc: tuple[Any, ...] | list[Any]) -> str:
     return out
 
 
-async def _problem(_request: Request, exc: Problem) -> JSONResponse:
-    return problem_response(exc.status, exc.detail, title=exc.title, errors=exc.errors,
-                            type_=exc.type, headers=exc.headers)
+def known_response(exc: Exception) -> JSONResponse | None:
+    """The problem+json answer to an error the API knows (a ``Problem``, an HTTP error, a
+    validation error, a value the database refused); None for any other (a bug: a 500)."""
+    if isinstance(exc, Problem):
+        return problem_response(exc.status, exc.detail, title=exc.title, errors=exc.errors,
+                                type_=exc.type, headers=exc.headers)
+    if isinstance(exc, StarletteHTTPException):
+        return problem_response(exc.status_code, str(exc.detail or ""),
+                                headers=getattr(exc, "headers", None))
+    if isinstance(exc, RequestValidationError):
+        errors = [{"path": loc_path(e.get("loc", ())), "message": str(e.get("msg", ""))}
+                  for e in exc.errors()]
+        return problem_response(422, "the request is not valid", errors=errors)
+    if isinstance(exc, DataError):
+        log.info("value refused by the database: %s", exc.orig)
+        return problem_response(
+            422, "a value cannot be stored (out of range or invalid characters)")
+    return None
 
 
-async def _http(_request: Request, exc: StarletteHTTPException) -> JSONResponse:
-    return problem_response(exc.status_code, str(exc.detail or ""),
-                            headers=getattr(exc, "headers", None))
-
-
-async def _validation(_request: Request, exc: RequestValidationError) -> JSONResponse:
-    errors = [{"path": loc_path(e.get("loc", ())), "message": str(e.get("msg", ""))}
-              for e in exc.errors()]
-    return problem_response(422, "the request is not valid", errors=errors)
-
-
-async def _data_error(_request: Request, exc: DataError) -> JSONResponse:
-    log.info("value refused by the database: %s", exc.orig)
-    return problem_response(422, "a value cannot be stored (out of range or invalid characters)")
+async def _known(_request: Request, exc: Exception) -> JSONResponse:
+    return known_response(exc)
 
 
 async def _unhandled(request: Request, exc: Exception) -> JSONResponse:
@@ -79,8 +82,6 @@ async def _unhandled(request: Request, exc: Exception) -> JSONResponse:
 
 
 def install(app: FastAPI) -> None:
-    app.add_exception_handler(Problem, _problem)
-    app.add_exception_handler(StarletteHTTPException, _http)
-    app.add_exception_handler(RequestValidationError, _validation)
-    app.add_exception_handler(DataError, _data_error)
+    for known in (Problem, StarletteHTTPException, RequestValidationError, DataError):
+        app.add_exception_handler(known, _known)
     app.add_exception_handler(Exception, _unhandled)

@@ -86,6 +86,14 @@ def load_api(settings: Settings, member, workers: int, requests: int) -> dict[st
         post = httpload.request_bytes("POST", "/api/v1/jobs", member.headers, body)
         s, cpu = measured(api, port, post, requests // 4)
         report(f"job submission, filesystem ({tag})", s, cpu=cpu)
+        # baseline: the same request through the FastAPI route, which the fast path
+        # (app.api.fast_submit) hands every content type but exactly application/json
+        routed = httpload.request_bytes("POST", "/api/v1/jobs", member.headers, body,
+                                        "application/json; charset=utf-8")
+        r, cpu = measured(api, port, routed, requests // 4)
+        report("  baseline: through the FastAPI route", r, cpu=cpu)
+        print(f"  fast path vs route: p50 x{pct(r.latencies, 50) / pct(s.latencies, 50):.2f}, "
+              f"rate x{s.rate / r.rate:.2f}")
         one, cpu = measured(api, port, post, 200, 1)
         report(f"job submission, filesystem ({tag})", one, 1, cpu)
     finally:

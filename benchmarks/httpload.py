@@ -32,12 +32,13 @@ def run(coro):
     return uvloop.run(coro)
 
 
-def request_bytes(method: str, path: str, headers: dict[str, str], body=None) -> bytes:
+def request_bytes(method: str, path: str, headers: dict[str, str], body=None,
+                  content_type: str = "application/json") -> bytes:
     data = b"" if body is None else json.dumps(body).encode()
     lines = [f"{method} {path} HTTP/1.1", "Host: 127.0.0.1", "Connection: keep-alive",
              *(f"{k}: {v}" for k, v in headers.items())]
     if body is not None:
-        lines += ["Content-Type: application/json", f"Content-Length: {len(data)}"]
+        lines += [f"Content-Type: {content_type}", f"Content-Length: {len(data)}"]
     return ("\r\n".join(lines) + "\r\n\r\n").encode() + data
 
 
