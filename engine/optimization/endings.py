@@ -27,6 +27,7 @@ _CHANNEL = {
     "dynamic_pressure": ("q_Pa", 1e4),
     "apogee_altitude": ("apogee_alt_m", 1e5),
     "perigee_altitude": ("perigee_alt_m", 1e5),
+    "semi_major_axis": ("sma_m", 1e5),
 }
 
 

@@ -40,19 +40,32 @@ def _burnouts(prob: LauncherProblem, mi: int) -> list[dict]:
             for k in model.phase(mi).burning if burn_time(model.elements[k]) is None]
 
 
+NEAR_CIRCULAR = 0.01  # apogee - perigee below this fraction of the apogee radius
+
+
 def _injection_cutoff(prob: LauncherProblem, sol: PhaseSolution, mi: int, ch_values) -> dict | None:
-    """Cut off on the apsis the final burn moves most (as a guidance cutoff would)."""
+    """Cut off on the apsis the final burn moves most (as a guidance cutoff would), or on the
+    semi-major axis when that apsis is the perigee of a near-circular target."""
     burnouts = _burnouts(prob, mi)
     if not burnouts:
         return None  # a solid motor burns to its end
     tgt = prob.scenario.mission.target_orbit
+    R = prob.scenario.environment.planet.equatorial_radius_m
     start, end = ch_values(sol, 0), ch_values(sol, -1)
     d_rp = abs(end["perigee_alt_m"] - start["perigee_alt_m"])
     d_ra = abs(end["apogee_alt_m"] - start["apogee_alt_m"])
     if tgt is None:
         return {"condition": {"any": [{"kind": "time", "value": float(sol.t[-1] - sol.t[0])}] + burnouts}}
-    leaf = ({"kind": "apogee_altitude", "value": tgt.apogee_alt_m} if d_ra >= d_rp
-            else {"kind": "perigee_altitude", "value": tgt.perigee_alt_m})
+    if d_ra >= d_rp:
+        leaf = {"kind": "apogee_altitude", "value": tgt.apogee_alt_m}
+    elif tgt.apogee_alt_m - tgt.perigee_alt_m < NEAR_CIRCULAR * (R + tgt.apogee_alt_m):
+        # raising perigee to a near-circular target: the replay's apogee may end a little
+        # below the target perigee, which the perigee then never reaches; the energy (the
+        # semi-major axis) rises through its target in any prograde burn
+        leaf = {"kind": "semi_major_axis",
+                "value": R + 0.5 * (tgt.perigee_alt_m + tgt.apogee_alt_m)}
+    else:
+        leaf = {"kind": "perigee_altitude", "value": tgt.perigee_alt_m}
     return {"condition": {"any": [leaf] + burnouts}}
 
 

@@ -153,6 +153,8 @@ def _cut_on(scn: Scenario, inj: int) -> str | None:
         kind = getattr(leaf, "kind", None)
         if kind in ("apogee_altitude", "perigee_altitude"):
             return kind.replace("_altitude", "_alt_m")
+        if kind == "semi_major_axis":  # fixes the energy, not an apsis: both stay errors
+            return "sma_m"
     return None
 
 

@@ -146,6 +146,8 @@ def _leaf(scn: Scenario, model: VehicleModel, c: Condition, t, x, p, fr, t_start
         q = ca.norm_2(v - ca.cross(ca.vertcat(0, 0, pl.rotation_rate_rad_s), r))
     elif kind == "dynamic_pressure":
         q = fr.q
+    elif kind == "semi_major_axis":  # vis-viva; rises monotonically in a prograde burn
+        q = 1.0 / (2.0 / ca.norm_2(r) - ca.dot(v, v) / pl.mu_m3_s2)
     else:
         rp, ra = _apsides(r, v, pl.mu_m3_s2)
         q = (ra if kind == "apogee_altitude" else rp) - pl.equatorial_radius_m

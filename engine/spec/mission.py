@@ -110,6 +110,7 @@ ConditionKind = Literal[
     "apoapsis",
     "apogee_altitude",
     "perigee_altitude",
+    "semi_major_axis",
 ]
 
 
@@ -119,7 +120,8 @@ class Condition(SpecModel):
     kind: ConditionKind = text(
         description="time: phase duration; mission_time: time since lift-off; burnout: an "
         "element's propellant is spent; altitude, velocity_*, dynamic_pressure, apogee_altitude, "
-        "perigee_altitude: the quantity crosses value; apoapsis: radial velocity turns negative"
+        "perigee_altitude, semi_major_axis (osculating, from the planet's centre): the quantity "
+        "crosses value; apoapsis: radial velocity turns negative"
     )
     value: float | None = quantity(
         None, unit="s | m | m/s | Pa",

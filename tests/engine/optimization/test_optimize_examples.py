@@ -64,6 +64,20 @@ def test_optimal_scenario_simulates_directly(name, request):
     assert res.trajectory.scenario.model_dump() == res.scenario().model_dump()
 
 
+@pytest.mark.parametrize("degree", [4, 6])
+def test_even_collocation_degrees_resimulate_to_a_circular_target(degree):
+    """The two-stage target is circular: a perigee cutoff can miss it when the replay's apogee
+    ends a little below the target perigee (it did at degrees 4 and 6, a 250-900 km apogee
+    error). The injection burn is cut on the semi-major axis instead, which any prograde burn
+    rises through."""
+    data = json.loads((EXAMPLES / "small_launcher_2stage.json").read_text())
+    data["optimization"]["transcription"]["degree"] = degree
+    res = optimize(scenario_from_dict(data))
+    cut = res.optimal.mission.phases[res.phase_index[-1]].end.condition
+    assert cut.any[0].kind == "semi_major_axis"
+    _check_target(res)
+
+
 def test_transcriptions_agree_on_the_objective(small, small_shooting):
     assert small_shooting.converged
     a, b = small.report.objective, small_shooting.report.objective

@@ -38,6 +38,27 @@ def test_dynamic_pressure_below_fires_after_max_q():
     assert np.max(q) > 20000
 
 
+def test_semi_major_axis_fires_on_the_vis_viva_value():
+    """The stage-2 burn is cut when the osculating semi-major axis reaches 6,700 km; checked
+    against vis-viva, a = 1 / (2/r - v^2/mu) (Vallado, Fundamentals of Astrodynamics and
+    Applications, 4th ed., eq. 1-31), from the simulator's own position and velocity."""
+    d = _truncate(_example(), 5)
+    target = 6.70e6
+    d["mission"]["phases"][4]["end"] = {"condition": {"any": [
+        {"kind": "semi_major_axis", "value": target},
+        {"kind": "burnout", "element": "stage2"}]}}
+    scn = scenario_from_dict(d)
+    res = simulate(scn)
+    assert res.events[-1]["reason"] != "back-up timer"
+    mu = scn.environment.planet.mu_m3_s2
+    r, v = res.states[-1, 0:3], res.states[-1, 3:6]
+    a = 1.0 / (2.0 / np.linalg.norm(r) - v @ v / mu)
+    assert abs(a - target) < 10.0  # located on the crossing
+    assert abs(res.channel("sma_m")[-1] - a) < 1.0
+    sel = res.phase_index == 4
+    assert res.channel("sma_m")[sel][0] < target
+
+
 def test_backup_timer_fires_when_the_condition_does_not():
     d = _truncate(_example(), 3)
     d["mission"]["phases"][2]["end"] = {"condition": {"kind": "altitude", "value": 1e7},
