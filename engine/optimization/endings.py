@@ -3,7 +3,8 @@
 Mission end conditions become equalities at the phase end (altitude = value, propellant = 0,
 ...). A coast to apoapsis becomes a free coast length. A cutoff that races a burnout ('any' with a liquid burnout) becomes a
 free duration bounded by the propellant, as does the injection phase, whose end is given by the
-terminal targets instead. Back-up timers play no part in the optimum.
+terminal targets instead. A back-up timer bounds its phase's duration (the optimal scenario keeps
+it, so the flown program would be cut by it); it is no end condition of the optimum.
 """
 
 from __future__ import annotations
@@ -105,4 +106,10 @@ def phase_ending(scn: Scenario, model: VehicleModel, opt: Optimization, fr: Phas
         return (fixed[0], fixed[0]), cons
     lo = fr.duration_min_s if fr.duration_min_s is not None else max(0.5, 0.2 * T_guess)
     hi = fr.duration_max_s if fr.duration_max_s is not None else 3.0 * T_guess + 60.0
+    if ph.end.backup_time_s is not None and not injection:
+        # the optimal scenario keeps the phase's back-up timer: a longer phase would be cut
+        # short by it when the program is flown (1 ms inside it, more than IPOPT's bound
+        # relaxation, so that the end condition fires first)
+        hi = min(hi, ph.end.backup_time_s - min(1e-3, 0.5 * ph.end.backup_time_s))
+        lo = min(lo, hi)
     return (lo, hi), cons
