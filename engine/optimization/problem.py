@@ -247,4 +247,16 @@ def build_problem(scn: Scenario, guess: SimulationResult | None = None,
               phase_params=_phase_params_hook(scn, model, phase_index,
                                               _hold_axes(guess, phase_index), kick_slot))
     return LauncherProblem(scn, ocp, phase_index, controlled, chans, kick_slot, guess, L.size,
-                           screened=screened)
+                           notes=_guess_notes(guess, set(phase_index), scn), screened=screened)
+
+
+def _guess_notes(guess: SimulationResult, phases: set[int], scn: Scenario) -> list[str]:
+    """What makes the initial guess a poor one: a phase that its back-up timer ended, so its
+    end condition, which the optimum must meet, does not hold along the guess."""
+    names = {scn.mission.phases[i].name for i in phases}
+    return [f"initial guess: '{e['phase']}' ended on its back-up timer at {e['time_s']:.1f} s, "
+            "before its end condition held; the optimizer has to find a program that meets it, "
+            "which takes more iterations (a nominal program that meets it is a better guess)"
+            for e in guess.events
+            if e.get("kind") == "phase_end" and e.get("reason") == "back-up timer"
+            and e["phase"] in names]

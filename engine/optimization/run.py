@@ -118,7 +118,9 @@ def optimize(scenario: Scenario, *, method: str | None = None, progress: Callabl
     built, wopt, report, phases, p_phase = _transcribe_and_solve(
         scenario, prob, method, t_start, progress, should_cancel)
     screened = _screened_rows(prob, phases, p_phase)
-    notes = []
+    notes = list(prob.notes)
+    for note in notes:
+        log.info("%s", note)
     near = screening.near_bound(screened) if report.converged else []
     if near:
         names = ", ".join(near)

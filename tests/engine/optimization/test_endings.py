@@ -24,6 +24,15 @@ def test_a_back_up_timer_bounds_its_phase_duration():
     bounds = {ph.name: ph.duration_bounds for ph in prob.ocp.phases}
     assert 119.99 < bounds["stage 2 early"][1] <= 120.0
     assert bounds["vertical rise"] == (10.0, 10.0)  # a time end stays fixed
+    assert prob.notes == []  # the nominal program meets its end conditions
+
+
+def test_a_guess_cut_by_its_back_up_timer_is_reported():
+    """With a 20 s timer the nominal program is still far below 120 km when the timer fires:
+    the optimum has to meet the altitude anyway, and the problem says why its guess is poor."""
+    prob = build_problem(scenario_from_dict(_two_stage(20.0)))
+    (note,) = prob.notes
+    assert "'stage 2 early' ended on its back-up timer" in note
 
 
 def test_a_binding_back_up_timer_is_respected_by_the_optimum_and_its_replay():
