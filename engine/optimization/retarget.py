@@ -62,8 +62,9 @@ def _apply(data: dict, knobs, delta: np.ndarray) -> dict:
     """Write the corrections into scenario data."""
     d = copy.deepcopy(data)
     for (_, i, kind), dv in zip(knobs, delta, strict=True):
-        if kind == "payload":
-            d["vehicle"]["elements"][i]["dry_mass_kg"] += dv
+        if kind == "payload":  # dv is the element's whole mass (as in _run), count units
+            el = d["vehicle"]["elements"][i]
+            el["dry_mass_kg"] += dv / el.get("count", 1)
             continue
         ph = d["mission"]["phases"][i]
         if kind == "pitch":
@@ -130,7 +131,7 @@ def correct(errors, steps: np.ndarray, start: tuple, max_iter: int = 8):
     accepted step (J += (de - J dx) dx^T / dx^T dx; Dennis & Schnabel, Numerical Methods for
     Unconstrained Optimization, SIAM 1996, sec. 8.1), one evaluation per iteration instead of
     one per knob; a fresh Jacobian only when an updated one gives no descent. Stops when every
-    error is within 1, or when a step gains less than 10 % (the knobs can do no better, e.g.
+    error is within 1, or when a step gains less than 20 % (the knobs can do no better, e.g.
     one knob against two errors). Returns (delta, errors, result, evaluations after start)."""
     delta = np.zeros(len(steps))
     e, out = start
@@ -153,7 +154,7 @@ def correct(errors, steps: np.ndarray, start: tuple, max_iter: int = 8):
             continue
         dx = new - delta
         J, fresh = J + np.outer(e_new - e - J @ dx, dx) / (dx @ dx), False
-        stalled = np.linalg.norm(e_new) > 0.9 * np.linalg.norm(e)
+        stalled = np.linalg.norm(e_new) > 0.8 * np.linalg.norm(e)
         delta, e, out = new, e_new, out_new
         if stalled:
             break

@@ -55,3 +55,25 @@ def test_it_stops_when_the_knobs_can_do_no_better():
     assert abs(e[0]) < 1.0 and abs(delta[0] - 1.0) < 0.1
     assert e[1] == 5.0
     assert count <= 6, count
+
+
+def test_a_mass_correction_is_written_as_the_element_mass_it_was_flown_with():
+    """The replay corrects an element's whole mass (count units together); the scenario it
+    writes spreads that over the units, so the written vehicle carries the same mass."""
+    import json
+    from pathlib import Path
+
+    from engine.optimization.retarget import _apply
+    from engine.spec import scenario_from_dict
+    from engine.vehicle.model import VehicleModel
+
+    data = json.loads((Path(__file__).resolve().parents[3] / "examples"
+                       / "boosted_3stage.json").read_text())
+    k = [e["name"] for e in data["vehicle"]["elements"]].index("ground-lit boosters")
+    assert data["vehicle"]["elements"][k]["count"] == 6
+    model = VehicleModel(scenario_from_dict(data))
+    slot = model.layout.e(k, "dry_mass_kg")
+    before = model.nominal_params()[slot]
+    after = VehicleModel(scenario_from_dict(_apply(data, [("mass", k, "payload")],
+                                                   np.array([12.0])))).nominal_params()[slot]
+    assert abs(after - before - 12.0) < 1e-9
