@@ -118,20 +118,30 @@ class AirState:
 def air_state(scn: Scenario, model: VehicleModel, t, x, p, tables: str = "interpolant"
               ) -> AirState:
     """Geodetic position, atmosphere and air-relative velocity (Earth rotation and wind);
-    ``tables``: the form of the wind table's lookup (``engine.tables``)."""
-    env, L = scn.environment, model.layout
+    ``tables``: the form of the wind table's lookup (``engine.tables``). Built once per
+    vehicle model and inlined into each phase (``VehicleModel.shared``)."""
+    L = model.layout
+    fn = model.shared(("air_state", tables), lambda: _air_function(scn, tables))
+    scales = ca.vertcat(p[L.g("density_scale")], p[L.g("temperature_scale")],
+                        p[L.g("wind_scale")])
+    out = fn(t, x[0:3], x[3:6], scales)
+    return AirState(*out[:7], out[7])
+
+
+def _air_function(scn: Scenario, tables: str) -> ca.Function:
+    """(t, r_I, v_I, [density, temperature, wind scales]) -> the AirState fields in order."""
+    env = scn.environment
     pl = env.planet
-    r, v = x[0:3], x[3:6]
+    t, r, v, s = ca.SX.sym("t"), ca.SX.sym("r", 3), ca.SX.sym("v", 3), ca.SX.sym("s", 3)
     r_E = inertial_to_ecef(r, t, pl.rotation_rate_rad_s)
     lat, lon, alt = ecef_to_geodetic(r_E, pl.equatorial_radius_m, pl.flattening)
-    atm = atmosphere_symbolic(
-        alt, env.atmosphere, p[L.g("density_scale")], p[L.g("temperature_scale")]
-    )
-    wind_N = wind_from_spec(alt, env.wind, p[L.g("wind_scale")], tables)
+    atm = atmosphere_symbolic(alt, env.atmosphere, s[0], s[1])
+    wind_N = wind_from_spec(alt, env.wind, s[2], tables)
     wind_I = rotation_IE(t, pl.rotation_rate_rad_s) @ (ned_rotation(lat, lon).T @ wind_N)
     omega_I = ca.vertcat(0, 0, pl.rotation_rate_rad_s)
     v_air = v - ca.cross(omega_I, r) - wind_I
-    return AirState(lat, lon, alt, atm[0], atm[1], atm[2], atm[3], v_air)
+    return ca.Function("air_state", [t, r, v, s],
+                       [lat, lon, alt, atm[0], atm[1], atm[2], atm[3], v_air])
 
 
 def forces(scn: Scenario, model: VehicleModel, ph: PhaseStructure, t, x, u, p,

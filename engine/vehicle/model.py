@@ -13,7 +13,7 @@ magnitude. m_prop[k]: usable propellant left in element k (all units of a booste
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -42,6 +42,15 @@ class VehicleModel:
     """Index bookkeeping derived from a scenario. Building it computes nothing heavy."""
 
     scenario: Scenario
+    _shared: dict = field(default_factory=dict, compare=False, hash=False, repr=False)
+
+    def shared(self, key, build):
+        """A symbolic block every phase of this vehicle uses, such as the air state: built by
+        ``build()`` on first use, then the same CasADi function for each phase (a call of an
+        SX function inlines it, so the phases' functions are as if built each time)."""
+        if key not in self._shared:
+            self._shared[key] = build()
+        return self._shared[key]
 
     @property
     def elements(self) -> list[Element]:
