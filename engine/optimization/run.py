@@ -96,7 +96,7 @@ def _transcribe_and_solve(scenario: Scenario, prob: LauncherProblem, method: str
     trans = tr.make(method, **({"degree": setting.degree} if method == "collocation"
                                else {"steps": setting.steps}))
     built = trans.build(prob.ocp)
-    wopt, report = solve(built, opt.ipopt, progress, should_cancel,
+    wopt, report = solve(built, {**trans.ipopt_defaults, **opt.ipopt}, progress, should_cancel,
                          setup_s=time.perf_counter() - t_start)
     phases = built.phases(wopt)
     return built, wopt, report, phases, _phase_params(prob, built, wopt, phases)

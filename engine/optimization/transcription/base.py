@@ -97,6 +97,7 @@ class Transcription:
     """Common driver: free parameters, phase times, linkage, boundary constraints, objective."""
 
     name = "base"
+    ipopt_defaults: dict = {}  # IPOPT options this transcription solves best with
 
     def build(self, ocp: OCP) -> Built:
         nlp = NLP()
@@ -169,10 +170,12 @@ def specialize(ph: Phase, p: ca.MX, w: ca.MX) -> tuple[Phase, ca.MX]:
 
 
 def path_constraints(nlp: NLP, ph, t, X, U, p) -> None:
-    """Path constraints of a phase at the given node times/states/controls (columns)."""
+    """Path constraints of a phase at the given node times/states/controls (columns); ``p`` is
+    one column for every node, or a column per node."""
     n = X.shape[1]
+    P = p if p.shape[1] == n and n > 1 else ca.repmat(p, 1, n)
     for pc in ph.path:
-        g = pc.fn.map(n)(t, X, U, ca.repmat(p, 1, n))
+        g = pc.fn.map(n)(t, X, U, P)
         nlp.con(f"{ph.name}.{pc.name}", g, np.tile(pc.lb, n), np.tile(pc.ub, n), np.tile(pc.scale, n))
 
 

@@ -9,6 +9,7 @@ import numpy as np
 
 from ..ocp import OCP, Endpoint, Phase
 from .base import NLP, PhaseSolution, Transcription, path_constraints, rate_constraints
+from .lifting import interval_copies, spread
 
 
 def radau_matrices(d: int) -> tuple[np.ndarray, np.ndarray]:
@@ -56,13 +57,16 @@ class RadauCollocation(Transcription):
         U, us = nlp.var(f"{ph.name}.u", ph.nu * n_u, np.tile(ph.u_lb, n_u), np.tile(ph.u_ub, n_u),
                         ug[1:].ravel(), np.tile(ph.u_scale, n_u))
         U = ca.reshape(U, ph.nu, n_u)
-        t = t0 + T * ca.DM(frac).T
-        tc = t[1:]
-        h = T / N
+        # t0, T and pv at every collocation point, from its interval's copy (``lifting``)
+        C = spread(interval_copies(nlp, ph.name, ca.vertcat(t0, T, pv), N), d)
+        tc = C[0, :] + C[1, :] * ca.DM(frac[1:]).T
+        h = C[1, :] / N
+        pvc = C[2:, :]
         D = ca.sparsify(ca.DM(self._differentiation(N)))
-        F = ph.dynamics.map(n_u)(tc, X[:, 1:], U, ca.repmat(pv, 1, n_u))
-        nlp.con(f"{ph.name}.collocation", X @ D - h * F, 0, 0, np.tile(ocp.x_scale, n_u))
-        path_constraints(nlp, ph, tc, X[:, 1:], U, pv)
+        F = ph.dynamics.map(n_u)(tc, X[:, 1:], U, pvc)
+        nlp.con(f"{ph.name}.collocation", X @ D - ca.repmat(h, ph.nx, 1) * F, 0, 0,
+                np.tile(ocp.x_scale, n_u))
+        path_constraints(nlp, ph, tc, X[:, 1:], U, pvc)
         rate_constraints(nlp, ph, tc, U)
         end = Endpoint(t0=t0, tf=t0 + T, x0=X[:, 0], xf=X[:, -1], uf=U[:, -1], p=p)
 
