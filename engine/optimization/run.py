@@ -25,7 +25,10 @@ from .solve import solve
 
 log = logging.getLogger(__name__)
 
-_DEFECTS = ("collocation", "continuity", "linkage", "initial_state", "control_rate")
+_DEFECTS = ("collocation", "continuity", "linkage", "initial_state", "control_rate", "copy",
+            "copy_chain")
+# how far the re-simulated orbit may miss its target before the result says so
+REPLAY_TOLERANCE = {"perigee_alt_m": 1000.0, "apogee_alt_m": 1000.0, "inclination_deg": 0.01}
 
 
 def _constraint_table(built, wopt: np.ndarray, report) -> list[dict]:
@@ -172,3 +175,12 @@ def _resimulate(res: OptimizationResult, prob: LauncherProblem) -> None:
         "re-targeted the open-loop replay: " + ", ".join(
             f"{k} {v:+.4g}" for k, v in zip(info.knobs, info.corrections, strict=True))
         + f" ({info.simulations} simulations)")
+    missed = {k: v for k, v in info.errors_after.items()
+              if v is not None and abs(v) > REPLAY_TOLERANCE.get(k, np.inf)}
+    if missed:
+        res.notes.append(
+            "the re-simulated trajectory misses the target: " + ", ".join(
+                f"{k} {v:+.4g}" for k, v in missed.items())
+            + "; a finer grid (optimization.transcription.max_interval_burn_s) or a higher "
+            "collocation degree brings the transcription closer to the simulator")
+        log.warning("%s", res.notes[-1])

@@ -92,6 +92,7 @@ def test_outputs_hold_tables_and_constraints(small):
         assert len(table["altitude_m"]) == len(table["velocity_ng_m_s"])
     names = [c["name"] for c in small.constraints]
     assert "target.inclination" in names and any(n.endswith(".max_q") for n in names)
+    assert not [n for n in names if ".copy" in n or n.endswith(".collocation")]  # no defects
     s = small.summary()
     for key in ("objective", "status", "converged", "iterations", "solve_time_s",
                 "max_constraint_violation", "injection", "max_q"):
@@ -109,3 +110,14 @@ def test_infeasible_target_fails_clearly():
                                  "search_direction_too_small", "step_computation_error")
     assert res.report.max_constraint_violation > 1.0
     assert res.report.violations and res.report.worst_constraint
+
+
+def test_a_replay_that_misses_the_target_is_noted(monkeypatch):
+    """The two-stage replay ends about 120 m from its apogee target after re-targeting: with a
+    1 m tolerance the result must say that it misses, and by how much."""
+    from engine.optimization import run
+
+    monkeypatch.setattr(run, "REPLAY_TOLERANCE", {"apogee_alt_m": 1.0})
+    res = optimize(load_scenario(EXAMPLES / "small_launcher_2stage.json"))
+    (note,) = [n for n in res.notes if "misses the target" in n]
+    assert "apogee_alt_m" in note and "perigee_alt_m" not in note
