@@ -121,7 +121,8 @@ def air_state(scn: Scenario, model: VehicleModel, t, x, p, tables: str = "interp
     ``tables``: the form of the wind table's lookup (``engine.tables``). Built once per
     vehicle model and inlined into each phase (``VehicleModel.shared``)."""
     L = model.layout
-    fn = model.shared(("air_state", tables), lambda: _air_function(scn, tables))
+    key = ("air_state", tables, scn.environment.model_dump_json())  # the model's own, usually
+    fn = model.shared(key, lambda: _air_function(scn, tables))
     scales = ca.vertcat(p[L.g("density_scale")], p[L.g("temperature_scale")],
                         p[L.g("wind_scale")])
     out = fn(t, x[0:3], x[3:6], scales)

@@ -72,3 +72,24 @@ def test_normal_force_lifts_toward_the_nose():
     assert abs(float(fr.alpha) - alpha) < 1e-9
     assert np.dot(a_ng, up) > 0  # lift
     assert np.dot(a_ng, v_hat) < 0  # drag
+
+
+def test_the_shared_air_state_follows_the_scenario_it_is_asked_for():
+    """The air state is built once per vehicle model and environment (``VehicleModel.shared``):
+    asked again with another atmosphere, the same model gives that atmosphere's density,
+    rho0 exp(-h/H) for the exponential model (checked in closed form)."""
+    from engine.dynamics.translation import air_state
+    from engine.spec import scenario_from_dict
+
+    scn = load_scenario(EXAMPLES / "small_launcher_2stage.json")
+    model = VehicleModel(scn)
+    x = _state_in_atmosphere(model)
+    p = model.nominal_params()
+    us76 = float(air_state(scn, model, 0.0, ca.DM(x), ca.DM(p)).density)
+    data = scn.model_dump(mode="json")
+    data["environment"]["atmosphere"] = {"model": "exponential", "surface_density_kg_m3": 1.0,
+                                         "scale_height_m": 8000.0}
+    other = scenario_from_dict(data)
+    air = air_state(other, model, 0.0, ca.DM(x), ca.DM(p))
+    assert abs(float(air.density) - math.exp(-float(air.alt) / 8000.0)) < 1e-12
+    assert float(air_state(scn, model, 0.0, ca.DM(x), ca.DM(p)).density) == us76
