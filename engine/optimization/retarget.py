@@ -78,8 +78,10 @@ def _apply(data: dict, knobs, delta: np.ndarray) -> dict:
     return d
 
 
-def _run(sim: Simulator, p0: np.ndarray, knobs, delta: np.ndarray) -> SimulationResult:
-    """Simulate with the corrections as parameters (no rebuild of the functions)."""
+def _run(sim: Simulator, p0: np.ndarray, knobs, delta: np.ndarray,
+         samples: bool = True) -> SimulationResult:
+    """Simulate with the corrections as parameters (no rebuild of the functions); trial runs
+    go without samples, as only their end orbit counts."""
     p = p0.copy()
     phase: dict[int, dict[str, float]] = {}
     lay = sim.model.layout
@@ -89,7 +91,7 @@ def _run(sim: Simulator, p0: np.ndarray, knobs, delta: np.ndarray) -> Simulation
         else:
             name = {"pitch": "pitch_bias_rad", "yaw": "yaw_bias_rad", "coast": "time_shift_s"}[kind]
             phase.setdefault(i, {})[name] = np.radians(dv) if kind != "coast" else dv
-    return sim.run(params=p, phase_params=phase)
+    return sim.run(params=p, phase_params=phase, samples=samples)
 
 
 def _errors(res: SimulationResult, keys: list[str]) -> np.ndarray:
@@ -171,12 +173,12 @@ def retarget(scn: Scenario, inj: int, cut_on: str | None) -> tuple[
     simulator = Simulator(scn, compiled=False)
     p0 = simulator.model.nominal_params()
 
-    def errors(delta):
-        res = _run(simulator, p0, knobs, delta)
+    def errors(delta, samples=False):
+        res = _run(simulator, p0, knobs, delta, samples)
         return _errors(res, keys), res
 
     steps = np.array([{"coast": 0.5, "payload": 1.0}.get(k[2], 0.01) for k in knobs])
-    start = errors(np.zeros(len(knobs)))
+    start = errors(np.zeros(len(knobs)), samples=True)  # the trajectory when nothing changes
     delta, _, res, count = correct(errors, steps, start)
     count += 1
     before = dict(start[1].summary.get("target_errors") or {})

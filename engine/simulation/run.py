@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import logging
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
@@ -84,12 +85,16 @@ class Simulator:
 
     def run(self, params: np.ndarray | None = None, progress: Progress | None = None,
             should_cancel: Cancel | None = None, x0: np.ndarray | None = None,
-            phase_params: dict[int, dict[str, float]] | None = None) -> SimulationResult:
+            phase_params: dict[int, dict[str, float]] | None = None,
+            samples: bool = True) -> SimulationResult:
         """Fly the mission's phases in order and collect the time series and events.
 
         ``params`` overrides the nominal parameter vector (``engine.dynamics.params``), ``x0``
         the initial state (default: at rest on the pad, tanks full), and ``phase_params`` sets
-        phase entries per phase index (for example ``{5: {"pitch_bias_rad": 1e-3}}``).
+        phase entries per phase index (for example ``{5: {"pitch_bias_rad": 1e-3}}``). Without
+        ``samples`` only the phase ends are recorded, for a caller that needs the end states
+        only (the same integration: a sample is a step taken off it, which it does not follow); the
+        summary's peaks then see those rows only.
         """
         prep = self.prepare()
         scn, model = self.scenario, self.model
@@ -125,6 +130,7 @@ class Simulator:
                                 ph.end.condition, len(flatten(ph.end.condition)))
             step = tol.output_step if ph.burning else max(tol.output_step,
                                                           scn.simulation.coast_output_step_s)
+            step = step if samples else math.inf
             run = PhaseIntegrator(fn, p.copy(), replace(tol, output_step=step)).run(
                 t, x, scn.mission.max_duration_s, h, should_cancel)
             outs[i].args[2][:] = p

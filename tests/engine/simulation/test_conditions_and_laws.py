@@ -105,3 +105,17 @@ def test_pitch_table_by_non_gravitational_velocity_is_followed():
     yaw = np.mod(res.channel("yaw_deg")[sel], 360)
     assert np.max(np.abs(pitch - np.interp(vng, [0, 400, 800], [89, 85, 75]))) < 1e-6
     assert np.max(np.abs(yaw - np.interp(vng, [0, 400, 800], [190, 192, 194]))) < 1e-6
+
+
+def test_a_run_without_samples_flies_the_same_trajectory():
+    """Samples are steps taken off the integration, which does not follow them: without them
+    the phase ends, events and injection orbit are the same to the last bit."""
+    from engine.simulation.run import Simulator
+
+    sim = Simulator(scenario_from_dict(_example()), compiled=False)
+    full, ends = sim.run(), sim.run(samples=False)
+    assert len(ends.time_s) < len(full.time_s) / 10
+    assert ends.events == full.events
+    assert ends.summary["injection"] == full.summary["injection"]
+    assert ends.summary["target_errors"] == full.summary["target_errors"]
+    np.testing.assert_array_equal(ends.states[-1], full.states[-1])
