@@ -61,8 +61,14 @@ class OptimizationResult:
         return out
 
     def summary(self) -> dict[str, Any]:
+        from engine import __version__
+
         r = self.report
         s: dict[str, Any] = {
+            "scenario": self.input_scenario.name,
+            "scenario_hash": self.input_scenario.content_hash(),
+            "optimal_scenario_hash": self.optimal.content_hash(),
+            "engine_version": __version__,
             "objective": r.objective, "status": r.status, "ipopt_status": r.ipopt_status,
             "converged": r.converged, "iterations": r.iterations, "solve_time_s": r.solve_s,
             "setup_time_s": r.setup_s, "function_eval_time_s": r.function_eval_s,

@@ -1,15 +1,22 @@
 // Result dashboard: figures from /results/{job}/figures, injection orbit, events, requirement
-// checks, downloads. Zooming a time axis re-queries the series for the window.
+// checks, downloads, and for an optimize job its solve, parameters and constraints. Zooming a time axis re-queries the series for the window.
 import { api, artifactUrl } from "../api.js";
 import { card, clear, fmtBytes, fmtNumber, h, notice, table } from "../dom.js";
 import { attachZoom, drawFigure, plotly, purgeAll } from "../plots.js";
 import { isCampaign, montecarloView } from "./montecarlo.js";
+import { isOptimization, optimizationView, succeeded } from "./optimization.js";
 
 const KM = 1e-3;
 // Samples per trace of the first draw: enough for the whole flight; a zoom re-queries the window.
 // A simulate job stores its figures for this count when it finishes (FIRST_POINTS of
 // app/services/dashboard.py), so the first visit reads them rather than builds them.
 const FIRST_POINTS = 1000;
+
+function wideCard(title, content) {
+  const c = card(title, content);
+  c.classList.add("card-wide");
+  return c;
+}
 
 function orbitTable(inj) {
   if (!inj) return notice("No injection: the vehicle did not reach orbit.");
@@ -106,10 +113,11 @@ export async function resultPage(root, { params, ctx, isCurrent, show }) {
   clear(root,
     h("div", { class: "editor-head" }, h("h1", {}, `Result of job #${id}`),
       h("span", { class: "badge" }, s.scenario || ""), h("span", { class: "badge" }, `${s.dof || 3}-DoF`),
-      h("span", { class: `badge ${s.status === "completed" ? "state-succeeded" : "state-failed"}` }, s.status || ""),
+      h("span", { class: `badge ${succeeded(s) ? "state-succeeded" : "state-failed"}` }, s.status || ""),
       h("a", { class: "button", href: `#/compare?jobs=${id}` }, "Compare with…"),
       h("a", { class: "button", id: "result-job", href: `#/jobs/${id}` }, "Job")),
     h("div", { class: "cards" },
+      isOptimization(s) ? wideCard("Optimization", optimizationView(s)) : null,
       card("Orbit at injection", orbitTable(s.injection)),
       card("Peaks", peaks(s)),
       card("Events", table(["t [s]", "Event", "Reason"], events, { id: "events" })),

@@ -95,8 +95,10 @@ def test_outputs_hold_tables_and_constraints(small):
     assert not [n for n in names if ".copy" in n or n.endswith(".collocation")]  # no defects
     s = small.summary()
     for key in ("objective", "status", "converged", "iterations", "solve_time_s",
-                "max_constraint_violation", "injection", "max_q"):
+                "max_constraint_violation", "injection", "max_q", "engine_version"):
         assert key in s
+    assert s["scenario_hash"] == small.input_scenario.content_hash()
+    assert s["optimal_scenario_hash"] == small.scenario().content_hash() != s["scenario_hash"]
 
 
 def test_infeasible_target_fails_clearly():

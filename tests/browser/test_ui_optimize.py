@@ -1,0 +1,61 @@
+"""The dashboard of an optimize job: how the solve went, its notes, the free parameters and the
+constraint table, beside the re-simulated trajectory's figures."""
+
+from __future__ import annotations
+
+import json
+import os
+import time
+from pathlib import Path
+
+import pytest
+
+try:
+    from playwright.sync_api import expect
+except ImportError:  # a laptop without the test extras; CI has them and must not skip
+    if os.environ.get("CI", "").lower() == "true":
+        raise
+    pytest.skip("playwright is not installed (pip install -e '.[test]')", allow_module_level=True)
+
+from ui_steps import login, open_dashboard  # noqa: E402
+
+EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "small_launcher_2stage.json"
+
+
+def _optimize_job(http, member) -> int:
+    s = http.post("/api/v1/scenarios", json={"content": json.loads(EXAMPLE.read_text()),
+                                             "name": "optimized two-stage"},
+                  headers=member.headers)
+    assert s.status_code == 201, s.text
+    job = http.post("/api/v1/jobs", json={"type": "optimize",
+                                          "scenario_version": s.json()["version"]["id"]},
+                    headers=member.headers)
+    assert job.status_code == 201, job.text
+    job_id = job.json()["id"]
+    deadline = time.monotonic() + 180
+    while True:
+        state = http.get(f"/api/v1/jobs/{job_id}", headers=member.headers).json()["state"]
+        if state not in ("queued", "running") or time.monotonic() > deadline:
+            break
+        time.sleep(0.3)
+    assert state == "succeeded", state
+    return job_id
+
+
+def test_optimization_dashboard(page, server, http, editor, shots):
+    job_id = _optimize_job(http, editor)
+    login(page, server, editor)
+    open_dashboard(page, f"{server}/ui/#/results/{job_id}")
+    card = page.locator("#optimization")
+    expect(card.locator("#optimization-solve")).to_contain_text("optimal (Solve_Succeeded)")
+    expect(card.locator("#optimization-parameters")).to_contain_text("launch_azimuth_deg")
+    expect(card.locator("#optimization-parameters")).to_contain_text("coast to apogee.duration_s")
+    constraints = card.locator("#optimization-constraints")
+    expect(constraints).to_contain_text("target.inclination")
+    expect(constraints).to_contain_text("gravity turn.max_q")
+    expect(constraints).not_to_contain_text("violated")
+    expect(card.locator("#optimization-notes")).to_contain_text("re-targeted the open-loop replay")
+    expect(page.locator(".editor-head .badge.state-succeeded")).to_have_text("optimal")
+    assert page.locator("#plots .js-plotly-plot").count() > 3  # the re-simulated trajectory
+    expect(page.locator("text=Scenario hash")).not_to_contain_text("Scenario hash –")
+    shots(page, "31-dashboard-optimize")
