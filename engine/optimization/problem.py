@@ -197,48 +197,25 @@ def build_problem(scn: Scenario, guess: SimulationResult | None = None,
     x_scale, t_scale = _scales(scn, model)
     p_nom = guess.params.copy()
     free, kick_slot, extra = [], {}, []
-    az = math.radians(scn.mission.launch_azimuth_deg)
     phases, controlled, chans, boundary, screened = [], [], [], [], []
     for j, mi in enumerate(phase_index):
         mph = scn.mission.phases[mi]
         fr = _freedom(opt, mph.name)
-        ctrl = _is_controlled(scn, mi, fr)
         if mph.attitude.law == "kick" and fr.free_kick:
             kick_slot[mi] = L.size + len(extra)
             ub = _kick_limit(mph, guess, mi)
             extra.append(min(math.radians(mph.attitude.kick_deg), ub))
             free.append(FreeParameter(f"{mph.name}.kick_rad", kick_slot[mi], math.radians(0.05),
                                       ub, extra[-1], 0.1))
-        f = controlled_rhs_function(scn, model, mi, ctrl)
-        ch = channels_function(scn, model, mi, ctrl)
-        g = _guess(guess, mi, ctrl, az)
-        bounds, cons = phase_ending(scn, model, opt, fr, mi, j, mi == inj, g, ch)
-        boundary += cons
-        n_int = fr.intervals or _intervals(opt, mph, g, ctrl)
-        x_lb = _state_lower_bounds(model, mi)
-        rate = None
-        if ctrl and fr.pitch_rate_max_deg_s:
-            rate = np.full(2, math.radians(fr.pitch_rate_max_deg_s))
-        u_lb = np.array([-math.pi / 2, az - math.pi]) if ctrl else np.zeros(0)
-        u_ub = np.array([math.pi / 2, az + math.pi]) if ctrl else np.zeros(0)
-        sel = guess.phase_index == mi
-        path, left_out = screen(_path(scn, opt, ch, mi),
-                                (lambda c, sel=sel: guess.channel(c)[sel]) if screen_paths else None,
-                                j)
-        screened += left_out
-        phases.append(Phase(mph.name, f, n_int, bounds, g, x_lb, np.full(model.n_states, np.inf),
-                            u_lb, u_ub, np.ones(2 if ctrl else 0), rate, path))
+        phase, ch, ctrl, cons, left_out = _ocp_phase(scn, model, opt, fr, guess, mi, j,
+                                                     mi == inj, screen_paths)
+        phases.append(phase)
         controlled.append(ctrl)
         chans.append(ch)
+        boundary += cons
+        screened += left_out
     p_ext = np.concatenate([p_nom, extra])
-    if opt.free_launch_azimuth:
-        free.append(FreeParameter("launch_azimuth_rad", L.g("launch_azimuth_rad"), az - 0.5,
-                                  az + 0.5, az, 0.1))
-    if opt.objective == "max_payload":
-        k = model.index(opt.payload_element)
-        m = scn.vehicle.elements[k].dry_mass_kg
-        free.append(FreeParameter("payload_mass_kg", L.e(k, "dry_mass_kg"), opt.payload_min_kg,
-                                  opt.payload_max_kg, m, max(m, 1.0)))
+    free += _global_free(scn, opt, model)
     boundary += terminal_constraints(scn, opt, model, chans[-1], len(phases) - 1)
     obj, obj_scale = objective(scn, opt, model)
     ocp = OCP(phases=phases, x_scale=x_scale, t_scale=t_scale, p_nominal=p_ext, objective=obj,
@@ -260,3 +237,44 @@ def _guess_notes(guess: SimulationResult, phases: set[int], scn: Scenario) -> li
             for e in guess.events
             if e.get("kind") == "phase_end" and e.get("reason") == "back-up timer"
             and e["phase"] in names]
+
+
+def _ocp_phase(scn: Scenario, model: VehicleModel, opt: Optimization, fr: PhaseFreedom,
+               guess: SimulationResult, mi: int, j: int, injection: bool, screen_paths: bool):
+    """OCP phase j of mission phase mi: (Phase, channels function, controlled, end-point
+    constraints, screened path limits)."""
+    mph = scn.mission.phases[mi]
+    az = math.radians(scn.mission.launch_azimuth_deg)
+    ctrl = _is_controlled(scn, mi, fr)
+    f = controlled_rhs_function(scn, model, mi, ctrl)
+    ch = channels_function(scn, model, mi, ctrl)
+    g = _guess(guess, mi, ctrl, az)
+    bounds, cons = phase_ending(scn, model, opt, fr, mi, j, injection, g, ch)
+    n_int = fr.intervals or _intervals(opt, mph, g, ctrl)
+    rate = None
+    if ctrl and fr.pitch_rate_max_deg_s:
+        rate = np.full(2, math.radians(fr.pitch_rate_max_deg_s))
+    u_lb = np.array([-math.pi / 2, az - math.pi]) if ctrl else np.zeros(0)
+    u_ub = np.array([math.pi / 2, az + math.pi]) if ctrl else np.zeros(0)
+    sel = guess.phase_index == mi
+    path, left_out = screen(_path(scn, opt, ch, mi),
+                            (lambda c: guess.channel(c)[sel]) if screen_paths else None, j)
+    phase = Phase(mph.name, f, n_int, bounds, g, _state_lower_bounds(model, mi),
+                  np.full(model.n_states, np.inf), u_lb, u_ub, np.ones(2 if ctrl else 0), rate,
+                  path)
+    return phase, ch, ctrl, cons, left_out
+
+
+def _global_free(scn: Scenario, opt: Optimization, model: VehicleModel) -> list[FreeParameter]:
+    """The launch azimuth and the payload mass, when free."""
+    L, out = model.layout, []
+    az = math.radians(scn.mission.launch_azimuth_deg)
+    if opt.free_launch_azimuth:
+        out.append(FreeParameter("launch_azimuth_rad", L.g("launch_azimuth_rad"), az - 0.5,
+                                 az + 0.5, az, 0.1))
+    if opt.objective == "max_payload":
+        k = model.index(opt.payload_element)
+        m = scn.vehicle.elements[k].dry_mass_kg
+        out.append(FreeParameter("payload_mass_kg", L.e(k, "dry_mass_kg"), opt.payload_min_kg,
+                                 opt.payload_max_kg, m, max(m, 1.0)))
+    return out
