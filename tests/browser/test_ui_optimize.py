@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import json
 import os
-import time
 from pathlib import Path
 
 import pytest
@@ -17,33 +16,14 @@ except ImportError:  # a laptop without the test extras; CI has them and must no
         raise
     pytest.skip("playwright is not installed (pip install -e '.[test]')", allow_module_level=True)
 
-from ui_steps import login, open_dashboard  # noqa: E402
+from ui_steps import login, open_dashboard, submitted_job  # noqa: E402
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "small_launcher_2stage.json"
 
 
-def _optimize_job(http, member) -> int:
-    s = http.post("/api/v1/scenarios", json={"content": json.loads(EXAMPLE.read_text()),
-                                             "name": "optimized two-stage"},
-                  headers=member.headers)
-    assert s.status_code == 201, s.text
-    job = http.post("/api/v1/jobs", json={"type": "optimize",
-                                          "scenario_version": s.json()["version"]["id"]},
-                    headers=member.headers)
-    assert job.status_code == 201, job.text
-    job_id = job.json()["id"]
-    deadline = time.monotonic() + 180
-    while True:
-        state = http.get(f"/api/v1/jobs/{job_id}", headers=member.headers).json()["state"]
-        if state not in ("queued", "running") or time.monotonic() > deadline:
-            break
-        time.sleep(0.3)
-    assert state == "succeeded", state
-    return job_id
-
-
 def test_optimization_dashboard(page, server, http, editor, shots):
-    job_id = _optimize_job(http, editor)
+    _, job_id = submitted_job(http, editor, json.loads(EXAMPLE.read_text()),
+                              "optimized two-stage", {"type": "optimize"})
     login(page, server, editor)
     open_dashboard(page, f"{server}/ui/#/results/{job_id}")
     card = page.locator("#optimization")

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import os
 import re
-import time
 
 import pytest
 
@@ -23,7 +22,7 @@ except ImportError:  # a laptop without the test extras; CI has them and must no
         raise
     pytest.skip("playwright is not installed (pip install -e '.[test]')", allow_module_level=True)
 
-from ui_steps import login, open_dashboard  # noqa: E402
+from ui_steps import login, open_dashboard, submitted_job  # noqa: E402
 
 SIXDOF_FIGURES = ("TVC", "Body rates and attitude errors", "Slosh", "Bending")
 
@@ -31,22 +30,8 @@ SIXDOF_FIGURES = ("TVC", "Body rates and attitude errors", "Slosh", "Bending")
 def _sixdof_job(http, member) -> tuple[int, int]:
     content = small()
     content["mission"]["max_duration_s"] = 60
-    s = http.post("/api/v1/scenarios", json={"content": content, "name": "six dof"},
-                  headers=member.headers)
-    assert s.status_code == 201, s.text
-    job = http.post("/api/v1/jobs", json={"type": "simulate", "options": {"dof": 6},
-                                          "scenario_version": s.json()["version"]["id"]},
-                    headers=member.headers)
-    assert job.status_code == 201, job.text
-    job_id = job.json()["id"]
-    deadline = time.monotonic() + 120
-    while True:
-        state = http.get(f"/api/v1/jobs/{job_id}", headers=member.headers).json()["state"]
-        if state not in ("queued", "running") or time.monotonic() > deadline:
-            break
-        time.sleep(0.2)
-    assert state == "succeeded", state
-    return s.json()["id"], job_id
+    return submitted_job(http, member, content, "six dof",
+                         {"type": "simulate", "options": {"dof": 6}}, timeout_s=120)
 
 
 def _points(page, title: str) -> list[int]:

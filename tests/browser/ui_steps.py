@@ -9,6 +9,27 @@ from playwright.sync_api import Page, expect
 from support.accounts import Member
 
 
+def submitted_job(http, member: Member, content: dict, name: str, job: dict,
+                  timeout_s: float = 180) -> tuple[int, int]:
+    """Store ``content`` as a scenario, submit ``job`` (type and options) on its first version
+    over the API, and wait for the job to succeed: (scenario id, job id)."""
+    s = http.post("/api/v1/scenarios", json={"content": content, "name": name},
+                  headers=member.headers)
+    assert s.status_code == 201, s.text
+    r = http.post("/api/v1/jobs", json={**job, "scenario_version": s.json()["version"]["id"]},
+                  headers=member.headers)
+    assert r.status_code == 201, r.text
+    job_id = r.json()["id"]
+    deadline = time.monotonic() + timeout_s
+    while True:
+        state = http.get(f"/api/v1/jobs/{job_id}", headers=member.headers).json()["state"]
+        if state not in ("queued", "running") or time.monotonic() > deadline:
+            break
+        time.sleep(0.2)
+    assert state == "succeeded", state
+    return s.json()["id"], job_id
+
+
 def login(page: Page, base: str, member: Member) -> None:
     page.goto(f"{base}/ui/")
     page.fill("input[name=username]", member.username)
