@@ -25,8 +25,8 @@ from .solve import solve
 
 log = logging.getLogger(__name__)
 
-_DEFECTS = ("collocation", "continuity", "linkage", "initial_state", "control_rate", "copy",
-            "copy_chain")
+_DEFECTS = ("collocation", "continuity", "linkage", "initial_state", "control_rate",
+            "copy")  # "copy" also covers the lifting's "copy_chain"
 # how far the re-simulated orbit may miss its target before the result says so
 REPLAY_TOLERANCE = {"perigee_alt_m": 1000.0, "apogee_alt_m": 1000.0, "inclination_deg": 0.01}
 

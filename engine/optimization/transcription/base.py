@@ -170,12 +170,11 @@ def specialize(ph: Phase, p: ca.MX, w: ca.MX) -> tuple[Phase, ca.MX]:
 
 
 def path_constraints(nlp: NLP, ph, t, X, U, p) -> None:
-    """Path constraints of a phase at the given node times/states/controls (columns); ``p`` is
-    one column for every node, or a column per node."""
+    """Path constraints of a phase at the given node times/states/controls/parameters
+    (a column per node)."""
     n = X.shape[1]
-    P = p if p.shape[1] == n and n > 1 else ca.repmat(p, 1, n)
     for pc in ph.path:
-        g = pc.fn.map(n)(t, X, U, P)
+        g = pc.fn.map(n)(t, X, U, p)
         nlp.con(f"{ph.name}.{pc.name}", g, np.tile(pc.lb, n), np.tile(pc.ub, n), np.tile(pc.scale, n))
 
 

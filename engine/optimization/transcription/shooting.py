@@ -57,7 +57,7 @@ class MultipleShooting(Transcription):
         X_next = phi(t[:-1], X[:, :-1], U, ca.repmat(h, 1, N), ca.repmat(pv, 1, N))
         nlp.con(f"{ph.name}.continuity", X[:, 1:] - X_next, 0, 0, np.tile(ocp.x_scale, N))
         U_nodes = ca.horzcat(U, U[:, -1])
-        path_constraints(nlp, ph, t, X, U_nodes, pv)
+        path_constraints(nlp, ph, t, X, U_nodes, ca.repmat(pv, 1, N + 1))
         rate_constraints(nlp, ph, t[:-1], U)
         end = Endpoint(t0=t0, tf=t0 + T, x0=X[:, 0], xf=X[:, -1], uf=U[:, -1], p=p)
 
