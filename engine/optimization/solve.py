@@ -13,6 +13,7 @@ import casadi as ca
 import numpy as np
 
 from .transcription.base import NLP, Built
+from .transcription.derivatives import node_derivatives
 
 log = logging.getLogger(__name__)
 
@@ -122,7 +123,7 @@ def solve(built: Built, options: dict | None = None, progress: Callable | None =
     cb = _Iteration(w.numel(), g.numel(), progress, should_cancel, int(opts["max_iter"]))
     solver = ca.nlpsol("ascent_nlp", "ipopt", {"x": w, "f": nlp.f, "g": g},
                        {"ipopt": opts, "print_time": False, "iteration_callback": cb,
-                        "error_on_fail": False})
+                        "error_on_fail": False, **node_derivatives(nlp)})
     setup_s += time.perf_counter() - t0
     t1 = time.perf_counter()
     sol = solver(x0=arrays["x0"], lbx=arrays["lbx"], ubx=arrays["ubx"],

@@ -21,8 +21,22 @@ class Block:
 
 
 @dataclass
+class NodeTerm:
+    """The nonlinear part of a constraint block, one node at a time: node j adds
+    ``fn(w[idx[:, j]], data[:, j])`` (already divided by the block's scale) to the block's rows
+    ``rows[:, j]``. Its inputs are decision variables as they are, so its derivatives with
+    respect to w are those of ``fn``, scattered (``derivatives``)."""
+
+    fn: ca.Function
+    idx: np.ndarray
+    data: np.ndarray
+    rows: np.ndarray
+
+
+@dataclass
 class NLP:
-    """Decision variables (scaled), constraints (scaled), objective and their bounds."""
+    """Decision variables (scaled), constraints (scaled), objective and their bounds. ``g_rest``
+    is g without the node terms' contributions; ``terms`` are those (``NodeTerm``)."""
 
     w: list = field(default_factory=list)
     lbw: list = field(default_factory=list)
@@ -32,6 +46,8 @@ class NLP:
     lbg: list = field(default_factory=list)
     ubg: list = field(default_factory=list)
     blocks: list[Block] = field(default_factory=list)
+    g_rest: list = field(default_factory=list)
+    terms: list[NodeTerm] = field(default_factory=list)
     f: ca.MX | None = None
     _n_w: int = 0
     _n_g: int = 0
@@ -51,13 +67,36 @@ class NLP:
     def con(self, name: str, expr: ca.MX, lb, ub, scale=1.0) -> None:
         """Constraint lb <= expr <= ub, stored divided by scale."""
         n = expr.numel()
-        expr = ca.vec(expr)
         scale = np.broadcast_to(np.asarray(scale, dtype=float), (n,)).copy()
-        self.g.append(expr / scale)
+        g = ca.vec(expr) / scale
+        self._block(name, g, g, lb, ub, scale)
+
+    def _block(self, name: str, g, g_rest, lb, ub, scale: np.ndarray) -> None:
+        n = g.numel()
+        self.g.append(g)
+        self.g_rest.append(g_rest)
         self.lbg.append(np.broadcast_to(lb, (n,)) / scale)
         self.ubg.append(np.broadcast_to(ub, (n,)) / scale)
         self.blocks.append(Block(name, self._n_g, self._n_g + n, scale))
         self._n_g += n
+
+    def node_con(self, name: str, expr, fn: ca.Function, idx: np.ndarray, data: np.ndarray,
+                 lb, ub, scale) -> None:
+        """Constraint lb <= expr + [fn(w[idx[:, j]], data[:, j]) for each node j] <= ub, the
+        nodes' outputs stacked as the columns of ``expr``; ``scale`` per node row (ny,). ``expr``
+        is the block's smooth remainder (zero, or linear in w)."""
+        ny, n = fn.size1_out(0), idx.shape[1]
+        scale = np.broadcast_to(np.asarray(scale, dtype=float), (ny,)).copy()
+        z, d = ca.SX.sym("z", idx.shape[0]), ca.SX.sym("d", data.shape[0])
+        scaled = ca.Function("node_term", [z, d], [fn(z, d) / scale])
+        w = ca.vertcat(*self.w)
+        inputs = ca.reshape(w[idx.ravel(order="F").tolist()], idx.shape[0], n)
+        rest = ca.vec(expr) / np.tile(scale, n)
+        rows = self._n_g + np.arange(ny * n).reshape(n, ny).T
+        self._block(name, rest + ca.vec(scaled.map(n)(inputs, ca.DM(data))), rest,
+                    np.tile(np.broadcast_to(lb, (ny,)), n), np.tile(np.broadcast_to(ub, (ny,)), n),
+                    np.tile(scale, n))
+        self.terms.append(NodeTerm(scaled, np.asarray(idx), np.asarray(data, dtype=float), rows))
 
     def arrays(self) -> dict[str, np.ndarray]:
         cat = lambda parts: np.concatenate([np.ravel(p) for p in parts]) if parts else np.zeros(0)  # noqa: E731

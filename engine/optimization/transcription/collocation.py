@@ -8,7 +8,7 @@ import casadi as ca
 import numpy as np
 
 from ..ocp import OCP, Endpoint, Phase
-from .base import NLP, PhaseSolution, Transcription, path_constraints, rate_constraints
+from .base import NLP, PhaseSolution, Transcription, rate_constraints
 from .lifting import interval_copies, spread
 
 
@@ -58,15 +58,19 @@ class RadauCollocation(Transcription):
                         ug[1:].ravel(), np.tile(ph.u_scale, n_u))
         U = ca.reshape(U, ph.nu, n_u)
         # t0, T and pv at every collocation point, from its interval's copy (``lifting``)
-        C = spread(interval_copies(nlp, ph.name, ca.vertcat(t0, T, pv), N), d)
+        Z, zs, z_scale = interval_copies(nlp, ph.name, ca.vertcat(t0, T, pv), N)
+        C = spread(Z, d)
         tc = C[0, :] + C[1, :] * ca.DM(frac[1:]).T
-        h = C[1, :] / N
-        pvc = C[2:, :]
+        nodes = _Nodes(ph, ocp.x_scale, z_scale, d, frac, (xs.start, us.start, zs.start))
         D = ca.sparsify(ca.DM(self._differentiation(N)))
-        F = ph.dynamics.map(n_u)(tc, X[:, 1:], U, pvc)
-        nlp.con(f"{ph.name}.collocation", X @ D - ca.repmat(h, ph.nx, 1) * F, 0, 0,
-                np.tile(ocp.x_scale, n_u))
-        path_constraints(nlp, ph, tc, X[:, 1:], U, pvc)
+        dyn = ph.dynamics
+        nlp.node_con(f"{ph.name}.collocation", X @ D,
+                     nodes.term(lambda t, x, u, pv, T: -T / N * dyn(t, x, u, pv)),
+                     nodes.idx, nodes.data, 0, 0, ocp.x_scale)
+        for pc in ph.path:
+            nlp.node_con(f"{ph.name}.{pc.name}", ca.DM.zeros(pc.fn.size1_out(0), n_u),
+                         nodes.term(lambda t, x, u, pv, T, fn=pc.fn: fn(t, x, u, pv)),
+                         nodes.idx, nodes.data, pc.lb, pc.ub, pc.scale)
         rate_constraints(nlp, ph, tc, U)
         end = Endpoint(t0=t0, tf=t0 + T, x0=X[:, 0], xf=X[:, -1], uf=U[:, -1], p=p)
 
@@ -77,3 +81,30 @@ class RadauCollocation(Transcription):
             return PhaseSolution(ph.name, tv, xv, tv[1:], uv)
 
         return end, read
+
+
+class _Nodes:
+    """The decision variables one collocation point's functions see, as they are in w: its
+    state, its control and its interval's copy of (t0, T, pv); the point's place in the phase
+    (its fraction of the duration) is data."""
+
+    def __init__(self, ph: Phase, x_scale, z_scale, degree: int, frac, starts):
+        nx, nu, m = ph.nx, ph.nu, len(z_scale)
+        x0, u0, z0 = starts
+        j = np.arange(len(frac) - 1)
+        self.idx = np.vstack([x0 + (j + 1) * nx + np.arange(nx)[:, None],
+                              u0 + j * nu + np.arange(nu)[:, None],
+                              z0 + (j // degree) * m + np.arange(m)[:, None]])
+        self.data = np.asarray(frac[1:], dtype=float)[None, :]
+        self.scales = (np.asarray(x_scale, float), np.asarray(ph.u_scale, float),
+                       np.asarray(z_scale, float))
+
+    def term(self, body) -> ca.Function:
+        """fn(z, d) = body(t, x, u, pv, T) at the point, in physical units."""
+        xs, us, zsc = self.scales
+        nx, nu = len(xs), len(us)
+        z, d = ca.SX.sym("z", self.idx.shape[0]), ca.SX.sym("d")
+        x = z[:nx] * xs
+        u = z[nx:nx + nu] * us
+        c = z[nx + nu:] * zsc
+        return ca.Function("node", [z, d], [body(c[0] + c[1] * d, x, u, c[2:], c[1])])

@@ -25,23 +25,22 @@ import numpy as np
 from .base import NLP
 
 
-def interval_copies(nlp: NLP, name: str, value: ca.MX, n: int) -> ca.MX:
+def interval_copies(nlp: NLP, name: str, value: ca.MX, n: int
+                    ) -> tuple[ca.MX, slice, np.ndarray]:
     """n chained copies of the column ``value`` (a function of earlier decision variables), as
-    an (m x n) matrix whose column k interval k uses. Each entry is scaled by its magnitude at
-    the initial guess (at least 1)."""
+    an (m x n) matrix whose column k interval k uses, with their slice of w and scale (m,).
+    Each entry is scaled by its magnitude at the initial guess (at least 1)."""
     m = value.numel()
-    if m == 0:
-        return ca.MX(0, n)
     w0 = np.concatenate([np.ravel(g) for g in nlp.w0])
     guess = np.array(ca.Function("copy_guess", [ca.vertcat(*nlp.w)], [value])(w0)).ravel()
     scale = np.maximum(np.abs(guess), 1.0)
-    Z, _ = nlp.var(f"{name}.copies", m * n, -np.inf, np.inf, np.tile(guess, n),
-                   np.tile(scale, n))
+    Z, sl = nlp.var(f"{name}.copies", m * n, -np.inf, np.inf, np.tile(guess, n),
+                    np.tile(scale, n))
     Z = ca.reshape(Z, m, n)
     nlp.con(f"{name}.copy", Z[:, 0] - value, 0, 0, scale)
     if n > 1:
         nlp.con(f"{name}.copy_chain", Z[:, 1:] - Z[:, :-1], 0, 0, np.tile(scale, n - 1))
-    return Z
+    return Z, sl, scale
 
 
 def spread(Z: ca.MX, per_interval: int) -> ca.MX:
