@@ -73,12 +73,9 @@ def test_jacobian_columns_match_central_differences(nlp):
     wv, _ = _point(nlp, 2)
     _, J = node_derivatives(nlp)["jac_g"](wv, np.zeros(0))
     J = J.sparse().toarray()
-    starts = {name: b for name, b in zip([str(s) for s in nlp.w], range(len(nlp.w)))}
     offsets = np.cumsum([0] + [s.numel() for s in nlp.w])
-    picks = []
-    for name, k in starts.items():
-        if name.endswith(("stage 2.x", "stage 2.u", "stage 2.copies")):
-            picks.append(int(offsets[k]) + 5)
+    picks = [int(offsets[k]) + 5 for k, s in enumerate(nlp.w)
+             if str(s).endswith(("stage 2.x", "stage 2.u", "stage 2.copies"))]
     assert len(picks) == 3
     for col in picks:
         h = 1e-6 * max(1.0, abs(wv[col]))
