@@ -15,6 +15,7 @@ are reported.
 from __future__ import annotations
 
 import copy
+import dataclasses
 import logging
 from dataclasses import dataclass, field
 
@@ -184,7 +185,9 @@ def retarget(scn: Scenario, inj: int, cut_on: str | None) -> tuple[
     before = dict(start[1].summary.get("target_errors") or {})
     final = scenario_from_dict(_apply(data, knobs, delta))
     if np.any(delta != 0):
-        res = Simulator(final, compiled=False).run()  # the corrected scenario, as written
+        # the corrected scenario, flown by the same functions with the corrections as
+        # parameters (with its samples); the written scenario flies it to rounding (tests)
+        res = dataclasses.replace(_run(simulator, p0, knobs, delta), scenario=final)
         count += 1
     info = Retarget([k[0] for k in knobs], delta.tolist(), before,
                     dict(res.summary.get("target_errors") or {}), count)

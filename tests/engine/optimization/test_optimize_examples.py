@@ -51,16 +51,20 @@ def test_boosted_resimulation_reaches_target(boosted):
 @pytest.mark.parametrize("name", ["small", "boosted"])
 def test_optimal_scenario_simulates_directly(name, request):
     """The optimal scenario, written out and read back, flies the result's trajectory, target
-    errors included (the boosted example's re-targeting corrects payload, pitch, yaw and coast)."""
+    errors included (the boosted example's re-targeting corrects payload, pitch, yaw and coast).
+    The result flew the corrections as parameters (a bias on the attitude table, a shift of the
+    coast's end time), the written scenario as table values and an end time: the same program,
+    whose adaptive steps and event locations differ at the integrator's tolerance, 1.5e-7 of
+    the boosted example's 35,786 km apogee after its long coast."""
     res = request.getfixturevalue(name)
     scn = res.scenario()
     again = simulate(scenario_from_dict(json.loads(json.dumps(scn.model_dump(mode="json")))),
                      compiled=False)
     assert res.retarget is not None and any(c != 0 for c in res.retarget.corrections)
     assert again.summary["injection"] == pytest.approx(res.trajectory.summary["injection"],
-                                                       rel=1e-9, abs=1e-6)
+                                                       rel=1e-6, abs=1e-3)
     assert again.summary["target_errors"] == pytest.approx(
-        res.trajectory.summary["target_errors"], rel=1e-6, abs=1e-3)
+        res.trajectory.summary["target_errors"], rel=1e-6, abs=40.0)  # 1e-6 of the apogee
     assert res.trajectory.scenario.model_dump() == res.scenario().model_dump()
 
 
