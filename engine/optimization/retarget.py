@@ -133,9 +133,10 @@ def correct(errors, steps: np.ndarray, start: tuple, max_iter: int = 8):
     Gauss-Newton: a finite-difference Jacobian first, then Broyden's rank-one update from each
     accepted step (J += (de - J dx) dx^T / dx^T dx; Dennis & Schnabel, Numerical Methods for
     Unconstrained Optimization, SIAM 1996, sec. 8.1), one evaluation per iteration instead of
-    one per knob; a fresh Jacobian only when an updated one gives no descent. Stops when every
-    error is within 1, or when a step gains less than 20 % (the knobs can do no better, e.g.
-    one knob against two errors). Returns (delta, errors, result, evaluations after start)."""
+    one per knob; a fresh Jacobian when an updated one gives no descent, or gains less than 20 %
+    (the errors are far from linear in a coast length). Stops when every error is within 1, or
+    when a step from a fresh Jacobian gains less than 20 % (the knobs can do no better, e.g. one
+    knob against two errors). Returns (delta, errors, result, evaluations after start)."""
     delta = np.zeros(len(steps))
     e, out = start
     count, J, fresh = 0, None, False
@@ -156,11 +157,14 @@ def correct(errors, steps: np.ndarray, start: tuple, max_iter: int = 8):
             J = None  # the updated Jacobian misleads: measure it again
             continue
         dx = new - delta
-        J, fresh = J + np.outer(e_new - e - J @ dx, dx) / (dx @ dx), False
         stalled = np.linalg.norm(e_new) > 0.8 * np.linalg.norm(e)
-        delta, e, out = new, e_new, out_new
-        if stalled:
+        if stalled and fresh:
+            delta, e, out = new, e_new, out_new
             break
+        # Broyden's update; a stall on an updated Jacobian measures it again instead
+        J = None if stalled else J + np.outer(e_new - e - J @ dx, dx) / (dx @ dx)
+        fresh = False
+        delta, e, out = new, e_new, out_new
     return delta, e, out, count
 
 
