@@ -115,7 +115,7 @@ class AirState:
     v_air_I: ca.SX
 
 
-def air_state(scn: Scenario, model: VehicleModel, t, x, p, tables: str = "interpolant"
+def air_state(scn: Scenario, model: VehicleModel, t, x, p, tables: str = "auto"
               ) -> AirState:
     """Geodetic position, atmosphere and air-relative velocity (Earth rotation and wind);
     ``tables``: the form of the wind table's lookup (``engine.tables``). Built once per
@@ -147,7 +147,7 @@ def _air_function(scn: Scenario, tables: str) -> ca.Function:
 
 def forces(scn: Scenario, model: VehicleModel, ph: PhaseStructure, t, x, u, p,
            air: AirState | None = None, smooth: bool = False,
-           tables: str = "interpolant") -> Forces:
+           tables: str = "auto") -> Forces:
     """Evaluate the translational dynamics and their intermediate quantities; ``tables``: the
     form of the aerodynamic tables' lookup (``engine.tables``)."""
     env, L = scn.environment, model.layout

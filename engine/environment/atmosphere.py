@@ -8,8 +8,8 @@ Three models share one output, :class:`AtmosphereState` ``(T, p, rho, a, mu)``:
 * :func:`table_symbolic`: user table of temperature, pressure and density against altitude.
 
 The expressions use only operations that CasADi can differentiate and generate C code for
-(``if_else``, ``fmin``/``fmax``, ``exp``, ``log``, ``sqrt`` and ``'linear'`` interpolants), so
-the same function serves the simulator, the optimizer and the linearizer. :func:`us76`,
+(``if_else``, ``fmin``/``fmax``, ``exp``, ``log``, ``sqrt``, clipped ramps and ``'linear'``
+interpolants), so the same function serves the simulator, the optimizer and the linearizer. :func:`us76`,
 :func:`exponential`, :func:`tabulated` and :func:`atmosphere` evaluate them on numpy arrays.
 
 Scale factors (Monte Carlo dispersions), for every model: density is multiplied by
@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import functools
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, NamedTuple
 
@@ -29,6 +30,7 @@ import numpy as np
 
 from engine.environment import us76_upper_table as _up
 from engine.environment.us76_upper_table import G0, M0, R0, R_STAR
+from engine.tables import table
 
 GAMMA = 1.40  # ratio of specific heats of air (NOAA-S/T 76-1562, Table 2)
 SUTHERLAND_BETA = 1.458e-6  # kg / (s m K^1/2), eq. 51
@@ -93,20 +95,19 @@ def _finish(T, p, rho, molar_mass, density_scale, temperature_scale) -> Atmosphe
 
 @dataclass(frozen=True)
 class _Table1D:
-    """Linear interpolant of m columns on a grid, with per-column tail slopes outside it.
+    """Piecewise-linear table of m columns on a grid (``engine.tables``: ramps for a short grid,
+    CasADi's ``'linear'`` interpolant for a long one), with per-column tail slopes outside it:
+    below (above) the grid each column continues along ``slope_lo`` (``slope_hi``), 0 meaning
+    held."""
 
-    Inside the grid it is CasADi's ``'linear'`` interpolant; below (above) the grid each column
-    continues along ``slope_lo`` (``slope_hi``), 0 meaning held.
-    """
-
-    fn: ca.Function
+    look: Callable[[object], list]
     lo: float
     hi: float
     slope_lo: tuple[float, ...]
     slope_hi: tuple[float, ...]
 
     def __call__(self, x):
-        y = self.fn(ca.fmin(ca.fmax(x, self.lo), self.hi))
+        y = self.look(x)
         below, above = ca.fmin(x - self.lo, 0.0), ca.fmax(x - self.hi, 0.0)
         return [y[j] + s_lo * below + s_hi * above
                 for j, (s_lo, s_hi) in enumerate(zip(self.slope_lo, self.slope_hi, strict=True))]
@@ -116,12 +117,12 @@ def _table_1d(name, grid, columns, extrapolate_lo, extrapolate_hi) -> _Table1D:
     """Build a :class:`_Table1D`; ``extrapolate_*`` say per column whether the tail slopes."""
     grid = np.asarray(grid, dtype=float)
     cols = np.column_stack([np.asarray(c, dtype=float) for c in columns])
-    fn = ca.interpolant(name, "linear", [grid], cols.ravel())
     d_lo = (cols[1] - cols[0]) / (grid[1] - grid[0])
     d_hi = (cols[-1] - cols[-2]) / (grid[-1] - grid[-2])
     slope_lo = tuple(float(s) if e else 0.0 for s, e in zip(d_lo, extrapolate_lo, strict=True))
     slope_hi = tuple(float(s) if e else 0.0 for s, e in zip(d_hi, extrapolate_hi, strict=True))
-    return _Table1D(fn, float(grid[0]), float(grid[-1]), slope_lo, slope_hi)
+    return _Table1D(table(name, grid, cols.T), float(grid[0]), float(grid[-1]), slope_lo,
+                    slope_hi)
 
 
 # --------------------------------------------------------------------------------------------

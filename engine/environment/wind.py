@@ -45,7 +45,7 @@ def wind_ned(
     speed_m_s: Sequence[float],
     direction_deg: Sequence[float],
     scale: Any = 1.0,
-    form: str = "interpolant",
+    form: str = "auto",
 ) -> Any:
     """Wind velocity in N [m/s] (3x1: north, east, down = 0) at geometric altitude h [m].
 
@@ -62,7 +62,7 @@ def wind_ned(
     return ca.vertcat(scale * north, scale * east, 0.0 * h)
 
 
-def wind_from_spec(h: Any, wind_spec: Any, scale: Any = None, form: str = "interpolant") -> Any:
+def wind_from_spec(h: Any, wind_spec: Any, scale: Any = None, form: str = "auto") -> Any:
     """``wind_ned`` for an ``engine.spec.environment.Wind``; ``scale`` defaults to its scale."""
     return wind_ned(
         h,

@@ -36,7 +36,7 @@ def alpha_over_sin(s2, cos_a, alpha):
     return ca.if_else(ca.logic_and(s2 < 0.25, cos_a > 0), series, exact)
 
 
-def coefficients(model: Aerodynamics, mach, s2, cos_a, alpha, form: str = "interpolant"):
+def coefficients(model: Aerodynamics, mach, s2, cos_a, alpha, form: str = "auto"):
     """(C_A, C_N / sin(alpha)) at Mach ``mach``; s2 = sin^2(alpha), cos_a = cos(alpha),
     alpha the total angle of attack (rad); ``form`` of the slope tables' lookup."""
     tag = _ident(model.name)

@@ -10,6 +10,7 @@ import casadi as ca
 import numpy as np
 
 from engine.spec.vehicle import Element
+from engine.tables import lookup
 
 G0 = 9.80665  # standard gravity, m/s^2 (CGPM 1901)
 
@@ -41,9 +42,8 @@ def thrust_shape(el: Element, tau: ca.SX | ca.MX) -> ca.SX | ca.MX:
         return 1.0
     t = np.asarray(el.solid_motor.time_s, dtype=float)
     f = np.asarray(el.solid_motor.thrust_vac_N, dtype=float)
-    table = ca.interpolant(f"thrust_{_ident(el.name)}", "linear", [t], f)
-    inside = ca.logic_and(tau >= 0, tau <= t[-1])
-    return ca.if_else(inside, table(ca.fmin(ca.fmax(tau, 0), t[-1])), 0.0)
+    thrust = lookup(f"thrust_{_ident(el.name)}", t, [f], tau)[0]
+    return ca.if_else(ca.logic_and(tau >= 0, tau <= t[-1]), thrust, 0.0)
 
 
 def burn_time(el: Element) -> float | None:
