@@ -150,11 +150,25 @@ def _state_lower_bounds(model: VehicleModel, mi: int) -> np.ndarray:
     return lb
 
 
-def _intervals(opt: Optimization, mph, g: Guess, ctrl: bool) -> int:
-    """Enough intervals that none is longer than the transcription's limits."""
+VACUUM_Q_PA = 10.0  # dynamic pressure under which a powered phase counts as in vacuum
+
+
+def _intervals(scn: Scenario, opt: Optimization, mph, g: Guess, ctrl: bool,
+               q_max: float) -> int:
+    """Enough intervals that none is longer than the transcription's limits: the burn limit
+    where kinks of the atmosphere's or the thrust's tables make the accuracy first order in
+    the interval, the vacuum one where the dynamics are smooth: the dynamic pressure stays
+    under VACUUM_Q_PA along the guess (drag below 1e-3 of a small upper stage's thrust) and
+    no burning element follows a thrust table (a solid motor)."""
     T = float(g.t[-1] - g.t[0])
     ts = opt.transcription
-    longest = ts.max_interval_burn_s if mph.burning else ts.max_interval_coast_s
+    tabled = {e.name for e in scn.vehicle.elements if e.solid_motor is not None}
+    if not mph.burning:
+        longest = ts.max_interval_coast_s
+    elif q_max < VACUUM_Q_PA and not tabled.intersection(mph.burning):
+        longest = ts.max_interval_vacuum_s
+    else:
+        longest = ts.max_interval_burn_s
     base = opt.transcription.intervals if ctrl else 2
     return max(base, math.ceil(T / longest))
 
@@ -250,13 +264,14 @@ def _ocp_phase(scn: Scenario, model: VehicleModel, opt: Optimization, fr: PhaseF
     ch = channels_function(scn, model, mi, ctrl)
     g = _guess(guess, mi, ctrl, az)
     bounds, cons = phase_ending(scn, model, opt, fr, mi, j, injection, g, ch)
-    n_int = fr.intervals or _intervals(opt, mph, g, ctrl)
+    sel = guess.phase_index == mi
+    q_max = float(np.max(guess.channel("q_Pa")[sel]))
+    n_int = fr.intervals or _intervals(scn, opt, mph, g, ctrl, q_max)
     rate = None
     if ctrl and fr.pitch_rate_max_deg_s:
         rate = np.full(2, math.radians(fr.pitch_rate_max_deg_s))
     u_lb = np.array([-math.pi / 2, az - math.pi]) if ctrl else np.zeros(0)
     u_ub = np.array([math.pi / 2, az + math.pi]) if ctrl else np.zeros(0)
-    sel = guess.phase_index == mi
     path, left_out = screen(_path(scn, opt, ch, mi),
                             (lambda c: guess.channel(c)[sel]) if screen_paths else None, j)
     phase = Phase(mph.name, f, n_int, bounds, g, _state_lower_bounds(model, mi),

@@ -74,6 +74,10 @@ class TranscriptionSettings(SpecModel):
         5.0, unit="s", description="Longest interval in a powered phase (more intervals are "
         "used when needed); the table and atmosphere kinks make accuracy first order in it",
         gt=0)
+    max_interval_vacuum_s: float = quantity(
+        20.0, unit="s", description="Longest interval in a powered phase flown outside the "
+        "sensible atmosphere (dynamic pressure under 10 Pa along the initial guess), where the "
+        "dynamics are smooth", gt=0)
     max_interval_coast_s: float = quantity(
         60.0, unit="s", description="Longest interval in a phase where nothing burns", gt=0)
 
