@@ -61,6 +61,14 @@ class Phase:
     u_scale: np.ndarray
     u_rate_max: np.ndarray | None = None
     path: list[PathConstraint] = field(default_factory=list)
+    mesh: np.ndarray | None = None  # interval boundaries in (0..1) of the duration; uniform if None
+
+    @property
+    def boundaries(self) -> np.ndarray:
+        """Interval boundaries as fractions of the phase duration (n_intervals + 1 of them)."""
+        if self.mesh is None:
+            return np.linspace(0.0, 1.0, self.n_intervals + 1)
+        return np.asarray(self.mesh, dtype=float)
 
     @property
     def nx(self) -> int:

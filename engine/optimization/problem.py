@@ -24,6 +24,7 @@ from engine.spec.optimization import Optimization, PhaseFreedom
 from engine.vehicle.model import N_KINEMATIC, VehicleModel
 
 from .endings import phase_ending
+from .mesh import phase_mesh, thrust_kinks
 from .ocp import OCP, FreeParameter, Guess, PathConstraint, Phase
 from .screening import Screened, screen
 from .targets import objective, terminal_constraints
@@ -150,29 +151,6 @@ def _state_lower_bounds(model: VehicleModel, mi: int) -> np.ndarray:
     return lb
 
 
-VACUUM_Q_PA = 10.0  # dynamic pressure under which a powered phase counts as in vacuum
-
-
-def _intervals(scn: Scenario, opt: Optimization, mph, g: Guess, ctrl: bool,
-               q_max: float) -> int:
-    """Enough intervals that none is longer than the transcription's limits: the burn limit
-    where kinks of the atmosphere's or the thrust's tables make the accuracy first order in
-    the interval, the vacuum one where the dynamics are smooth: the dynamic pressure stays
-    under VACUUM_Q_PA along the guess (drag below 1e-3 of a small upper stage's thrust) and
-    no burning element follows a thrust table (a solid motor)."""
-    T = float(g.t[-1] - g.t[0])
-    ts = opt.transcription
-    tabled = {e.name for e in scn.vehicle.elements if e.solid_motor is not None}
-    if not mph.burning:
-        longest = ts.max_interval_coast_s
-    elif q_max < VACUUM_Q_PA and not tabled.intersection(mph.burning):
-        longest = ts.max_interval_vacuum_s
-    else:
-        longest = ts.max_interval_burn_s
-    base = opt.transcription.intervals if ctrl else 2
-    return max(base, math.ceil(T / longest))
-
-
 def _kick_rate(ph, kick, free: bool):
     """A free kick in a time-ended phase pitches over at kick / duration, so the angle is
     reached exactly at the phase end and the law stays smooth in the kick angle."""
@@ -265,8 +243,12 @@ def _ocp_phase(scn: Scenario, model: VehicleModel, opt: Optimization, fr: PhaseF
     g = _guess(guess, mi, ctrl, az)
     bounds, cons = phase_ending(scn, model, opt, fr, mi, j, injection, g, ch)
     sel = guess.phase_index == mi
-    q_max = float(np.max(guess.channel("q_Pa")[sel]))
-    n_int = fr.intervals or _intervals(scn, opt, mph, g, ctrl, q_max)
+    if fr.intervals:
+        mesh = np.linspace(0.0, 1.0, fr.intervals + 1)
+    else:
+        mesh = phase_mesh(opt.transcription, float(g.t[0]), float(g.t[-1]), bool(mph.burning),
+                          float(np.max(guess.channel("q_Pa")[sel])), thrust_kinks(scn, guess, mi),
+                          opt.transcription.intervals if ctrl else 2)
     rate = None
     if ctrl and fr.pitch_rate_max_deg_s:
         rate = np.full(2, math.radians(fr.pitch_rate_max_deg_s))
@@ -274,9 +256,9 @@ def _ocp_phase(scn: Scenario, model: VehicleModel, opt: Optimization, fr: PhaseF
     u_ub = np.array([math.pi / 2, az + math.pi]) if ctrl else np.zeros(0)
     path, left_out = screen(_path(scn, opt, ch, mi),
                             (lambda c: guess.channel(c)[sel]) if screen_paths else None, j)
-    phase = Phase(mph.name, f, n_int, bounds, g, _state_lower_bounds(model, mi),
+    phase = Phase(mph.name, f, len(mesh) - 1, bounds, g, _state_lower_bounds(model, mi),
                   np.full(model.n_states, np.inf), u_lb, u_ub, np.ones(2 if ctrl else 0), rate,
-                  path)
+                  path, mesh)
     return phase, ch, ctrl, cons, left_out
 
 

@@ -12,6 +12,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from .blas import single_threaded_blas
 from .transcription.base import NLP, Built
 from .transcription.derivatives import node_derivatives
 
@@ -126,8 +127,9 @@ def solve(built: Built, options: dict | None = None, progress: Callable | None =
                         "error_on_fail": False, **node_derivatives(nlp)})
     setup_s += time.perf_counter() - t0
     t1 = time.perf_counter()
-    sol = solver(x0=arrays["x0"], lbx=arrays["lbx"], ubx=arrays["ubx"],
-                 lbg=arrays["lbg"], ubg=arrays["ubg"])
+    with single_threaded_blas():
+        sol = solver(x0=arrays["x0"], lbx=arrays["lbx"], ubx=arrays["ubx"],
+                     lbg=arrays["lbg"], ubg=arrays["ubg"])
     solve_s = time.perf_counter() - t1
     stats = solver.stats()
     wopt = np.array(sol["x"]).ravel()

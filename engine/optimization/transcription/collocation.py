@@ -47,7 +47,9 @@ class RadauCollocation(Transcription):
 
     def phase(self, nlp: NLP, ocp: OCP, ph: Phase, t0, T, p, pv) -> tuple[Endpoint, callable]:
         d, N = self.degree, ph.n_intervals
-        frac = np.concatenate([[0.0]] + [(k + self.tau[1:]) / N for k in range(N)])
+        b = ph.boundaries
+        width = np.diff(b)
+        frac = np.concatenate([[0.0]] + [b[k] + self.tau[1:] * width[k] for k in range(N)])
         t_guess = ph.guess.t[0] + frac * (ph.guess.t[-1] - ph.guess.t[0])
         xg, ug = ph.guess.at(t_guess)
         X, xs = nlp.var(f"{ph.name}.x", ph.nx * len(frac), np.tile(ph.x_lb, len(frac)),
@@ -61,15 +63,16 @@ class RadauCollocation(Transcription):
         Z, zs, z_scale = interval_copies(nlp, ph.name, ca.vertcat(t0, T, pv), N)
         C = spread(Z, d)
         tc = C[0, :] + C[1, :] * ca.DM(frac[1:]).T
-        nodes = _Nodes(ph, ocp.x_scale, z_scale, d, frac, (xs.start, us.start, zs.start))
+        nodes = _Nodes(ph, ocp.x_scale, z_scale, d, frac, np.repeat(width, d),
+                       (xs.start, us.start, zs.start))
         D = ca.sparsify(ca.DM(self._differentiation(N)))
         dyn = ph.dynamics
         nlp.node_con(f"{ph.name}.collocation", X @ D,
-                     nodes.term(lambda t, x, u, pv, T: -T / N * dyn(t, x, u, pv)),
+                     nodes.term(lambda t, x, u, pv, h: -h * dyn(t, x, u, pv)),
                      nodes.idx, nodes.data, 0, 0, ocp.x_scale)
         for pc in ph.path:
             nlp.node_con(f"{ph.name}.{pc.name}", ca.DM.zeros(pc.fn.size1_out(0), n_u),
-                         nodes.term(lambda t, x, u, pv, T, fn=pc.fn: fn(t, x, u, pv)),
+                         nodes.term(lambda t, x, u, pv, h, fn=pc.fn: fn(t, x, u, pv)),
                          nodes.idx, nodes.data, pc.lb, pc.ub, pc.scale)
         rate_constraints(nlp, ph, tc, U)
         end = Endpoint(t0=t0, tf=t0 + T, x0=X[:, 0], xf=X[:, -1], uf=U[:, -1], p=p)
@@ -86,25 +89,26 @@ class RadauCollocation(Transcription):
 class _Nodes:
     """The decision variables one collocation point's functions see, as they are in w: its
     state, its control and its interval's copy of (t0, T, pv); the point's place in the phase
-    (its fraction of the duration) is data."""
+    and its interval's width (fractions of the duration) are data."""
 
-    def __init__(self, ph: Phase, x_scale, z_scale, degree: int, frac, starts):
+    def __init__(self, ph: Phase, x_scale, z_scale, degree: int, frac, width, starts):
         nx, nu, m = ph.nx, ph.nu, len(z_scale)
         x0, u0, z0 = starts
         j = np.arange(len(frac) - 1)
         self.idx = np.vstack([x0 + (j + 1) * nx + np.arange(nx)[:, None],
                               u0 + j * nu + np.arange(nu)[:, None],
                               z0 + (j // degree) * m + np.arange(m)[:, None]])
-        self.data = np.asarray(frac[1:], dtype=float)[None, :]
+        self.data = np.vstack([np.asarray(frac[1:], dtype=float), np.asarray(width, float)])
         self.scales = (np.asarray(x_scale, float), np.asarray(ph.u_scale, float),
                        np.asarray(z_scale, float))
 
     def term(self, body) -> ca.Function:
-        """fn(z, d) = body(t, x, u, pv, T) at the point, in physical units."""
+        """fn(z, d) = body(t, x, u, pv, h) at the point, in physical units, h being the length
+        of its interval."""
         xs, us, zsc = self.scales
         nx, nu = len(xs), len(us)
-        z, d = ca.SX.sym("z", self.idx.shape[0]), ca.SX.sym("d")
+        z, d = ca.SX.sym("z", self.idx.shape[0]), ca.SX.sym("d", 2)
         x = z[:nx] * xs
         u = z[nx:nx + nu] * us
         c = z[nx + nu:] * zsc
-        return ca.Function("node", [z, d], [body(c[0] + c[1] * d, x, u, c[2:], c[1])])
+        return ca.Function("node", [z, d], [body(c[0] + c[1] * d[0], x, u, c[2:], c[1] * d[1])])

@@ -42,7 +42,7 @@ class MultipleShooting(Transcription):
 
     def phase(self, nlp: NLP, ocp: OCP, ph: Phase, t0, T, p, pv) -> tuple[Endpoint, callable]:
         N = ph.n_intervals
-        frac = np.arange(N + 1) / N
+        frac = ph.boundaries
         t_guess = ph.guess.t[0] + frac * (ph.guess.t[-1] - ph.guess.t[0])
         xg, ug = ph.guess.at(t_guess)
         X, xs = nlp.var(f"{ph.name}.x", ph.nx * (N + 1), np.tile(ph.x_lb, N + 1),
@@ -52,9 +52,9 @@ class MultipleShooting(Transcription):
                         ug[:-1].ravel(), np.tile(ph.u_scale, N))
         U = ca.reshape(U, ph.nu, N)
         t = t0 + T * ca.DM(frac).T
-        h = T / N
+        h = T * ca.DM(np.diff(frac)).T
         phi = rk4_interval(ph.dynamics, self.steps).map(N)
-        X_next = phi(t[:-1], X[:, :-1], U, ca.repmat(h, 1, N), ca.repmat(pv, 1, N))
+        X_next = phi(t[:-1], X[:, :-1], U, h, ca.repmat(pv, 1, N))
         nlp.con(f"{ph.name}.continuity", X[:, 1:] - X_next, 0, 0, np.tile(ocp.x_scale, N))
         U_nodes = ca.horzcat(U, U[:, -1])
         path_constraints(nlp, ph, t, X, U_nodes, ca.repmat(pv, 1, N + 1))
