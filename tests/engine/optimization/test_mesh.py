@@ -1,11 +1,13 @@
-"""The transcription grid: 5 s intervals where atmosphere or thrust-table kinks make the
-accuracy first order, 20 s where the dynamics are smooth (``problem._intervals``)."""
+"""The transcription grid (``optimization.mesh``): 5 s intervals where the atmosphere's kinks
+make the accuracy first order, 20 s in vacuum, and a boundary on every solid-motor thrust-table
+breakpoint."""
 
 from __future__ import annotations
 
 import math
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from engine.optimization.problem import build_problem
@@ -15,24 +17,35 @@ from engine.spec import load_scenario
 EXAMPLES = Path(__file__).resolve().parents[3] / "examples"
 
 
-def _grid(name: str) -> dict[str, tuple[int, float]]:
+def _grid(name: str) -> dict[str, tuple[np.ndarray, float]]:
     prob = build_problem(load_scenario(EXAMPLES / name))
-    return {ph.name: (ph.n_intervals, float(ph.guess.t[-1] - ph.guess.t[0]))
+    return {ph.name: (ph.boundaries, float(ph.guess.t[-1] - ph.guess.t[0]))
             for ph in prob.ocp.phases}
 
 
-def test_vacuum_burns_take_longer_intervals_than_atmospheric_and_solid_ones():
+def test_vacuum_burns_take_longer_intervals_than_atmospheric_ones():
     small = _grid("small_launcher_2stage.json")
-    for name in ("stage 2", "circularization"):  # liquid, dynamic pressure under 10 Pa
-        n, T = small[name]
-        assert n == math.ceil(T / 20.0), name
-    n, T = small["gravity turn"]  # through max q
-    assert n == math.ceil(T / 5.0)
+    for name in ("stage 2", "circularization"):  # dynamic pressure under 10 Pa
+        b, T = small[name]
+        assert len(b) - 1 == math.ceil(T / 20.0), name
+    b, T = small["gravity turn"]  # through max q
+    assert len(b) - 1 == math.ceil(T / 5.0)
+    assert np.allclose(np.diff(b), np.diff(b)[0])  # liquid engines: no kinks, a uniform grid
+
+
+def test_solid_motor_breakpoints_are_interval_boundaries():
+    """The boosted example's stage 3 (a solid motor igniting at the phase start, table times
+    0, 2, 30, 60, 80, 87, 90 s) and its ground-lit boosters (igniting at lift-off, table times
+    20, 40, 55 and 63.3 s falling in the 14-66 s ground-lit phase)."""
     boosted = _grid("boosted_3stage.json")
-    n, T = boosted["stage 3 burn"]  # in vacuum, but a solid motor's thrust table has kinks
-    assert n == math.ceil(T / 5.0)
-    n, T = boosted["stage 2 to parking orbit"]
-    assert n == math.ceil(T / 20.0)
+    b, T = boosted["stage 3 burn"]
+    for t in (2, 30, 60, 80, 87):
+        assert np.min(np.abs(b * T - t)) < 1e-9, t
+    assert np.max(np.diff(b)) * T <= 20.0 + 1e-9  # in vacuum
+    b, T = boosted["ground-lit burn"]
+    for t in (20, 40, 55, 63.3):
+        assert np.min(np.abs(14.0 + b * T - t)) < 1e-9, t
+    assert np.max(np.diff(b)) * T <= 5.0 + 1e-9  # in the atmosphere
 
 
 def _with_vacuum_interval(seconds: float):

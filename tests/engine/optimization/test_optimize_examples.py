@@ -6,11 +6,13 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from engine.optimization.run import optimize
 from engine.simulation.run import simulate
 from engine.spec import load_scenario, scenario_from_dict
+from engine.vehicle.model import N_KINEMATIC
 
 EXAMPLES = Path(__file__).resolve().parents[3] / "examples"
 
@@ -46,6 +48,19 @@ def test_small_launcher_resimulation_reaches_target(small):
 def test_boosted_resimulation_reaches_target(boosted):
     _check_target(boosted)
     assert 500 < boosted.parameters["payload_mass_kg"] < 5000
+
+
+def test_solid_motor_propellant_agrees_with_the_simulator(boosted):
+    """A solid motor burns its table whatever the trajectory, so the collocation's propellant
+    at the end of each boost phase must match the simulator's adaptive Dormand-Prince
+    integration. With the grid off the thrust-table breakpoints it was 10 kg off (``mesh``)."""
+    traj = boosted.trajectory
+    for sol, mi in zip(boosted.phases, boosted.phase_index, strict=True):
+        if sol.name not in ("ground-lit burn", "air-lit burn"):
+            continue
+        last = np.nonzero(traj.phase_index == mi)[0][-1]
+        sim_prop = traj.states[last, N_KINEMATIC:]
+        assert abs(float(np.sum(sim_prop - sol.x[-1, N_KINEMATIC:]))) < 0.5, sol.name
 
 
 @pytest.mark.parametrize("name", ["small", "boosted"])
