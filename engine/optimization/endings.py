@@ -80,6 +80,11 @@ def _condition(model: VehicleModel, c, j: int, ch, fixed: list, name: str) -> li
     return out
 
 
+def _solid_burnout(model: VehicleModel, c) -> bool:
+    return (isinstance(c, Condition) and c.kind == "burnout"
+            and burn_time(model.elements[model.index(c.element)]) is not None)
+
+
 def _solid_limit(scn: Scenario, model: VehicleModel, mi: int, j: int) -> list[BoundaryConstraint]:
     """A solid motor cannot burn past its table."""
     out = []
@@ -101,7 +106,14 @@ def phase_ending(scn: Scenario, model: VehicleModel, opt: Optimization, fr: Phas
     cons: list[BoundaryConstraint] = []
     if not injection:
         cons = _condition(model, ph.end.condition, j, ch, fixed, ph.name)
-    cons += _solid_limit(scn, model, mi, j)
+        cons += _solid_limit(scn, model, mi, j)
+    elif _solid_burnout(model, ph.end.condition):
+        # a solid injection stage burns to its end (it cannot be cut off): as a bound, the
+        # burn time would be active with a zero multiplier (the thrust tails off to 0 there),
+        # a degenerate constraint on which IPOPT converged slowly (8 more iterations)
+        cons = _leaf(model, ph.end.condition, j, ch, fixed, ph.name)
+    else:
+        cons = _solid_limit(scn, model, mi, j)
     if fixed and not fr.free_duration:
         return (fixed[0], fixed[0]), cons
     lo = fr.duration_min_s if fr.duration_min_s is not None else max(0.5, 0.2 * T_guess)

@@ -63,23 +63,24 @@ def test_solid_motor_propellant_agrees_with_the_simulator(boosted):
         assert abs(float(np.sum(sim_prop - sol.x[-1, N_KINEMATIC:]))) < 0.5, sol.name
 
 
-@pytest.mark.parametrize("name", ["small", "boosted"])
-def test_optimal_scenario_simulates_directly(name, request):
+@pytest.mark.parametrize(("name", "rel"), [("small", 1e-7), ("boosted", 1e-5)])
+def test_optimal_scenario_simulates_directly(name, rel, request):
     """The optimal scenario, written out and read back, flies the result's trajectory, target
     errors included (the boosted example's re-targeting corrects payload, pitch, yaw and coast).
     The result flew the corrections as parameters (a bias on the attitude table, a shift of the
     coast's end time), the written scenario as table values and an end time: the same program,
-    whose adaptive steps and event locations differ at the integrator's tolerance, 1.5e-7 of
-    the boosted example's 35,786 km apogee after its long coast."""
+    whose adaptive steps and event locations differ at the integrator's tolerance (rtol 1e-9).
+    A transfer orbit's apogee magnifies that: 0.15-2 ppm of the boosted example's 35,786 km
+    (5-75 m) after its long coast, against 0.01 ppm on the two-stage's circular orbit."""
     res = request.getfixturevalue(name)
     scn = res.scenario()
     again = simulate(scenario_from_dict(json.loads(json.dumps(scn.model_dump(mode="json")))),
                      compiled=False)
     assert res.retarget is not None and any(c != 0 for c in res.retarget.corrections)
-    assert again.summary["injection"] == pytest.approx(res.trajectory.summary["injection"],
-                                                       rel=1e-6, abs=1e-3)
+    inj = res.trajectory.summary["injection"]
+    assert again.summary["injection"] == pytest.approx(inj, rel=rel, abs=1e-3)
     assert again.summary["target_errors"] == pytest.approx(
-        res.trajectory.summary["target_errors"], rel=1e-6, abs=40.0)  # 1e-6 of the apogee
+        res.trajectory.summary["target_errors"], abs=rel * inj["apogee_alt_m"])
     assert res.trajectory.scenario.model_dump() == res.scenario().model_dump()
 
 
