@@ -56,13 +56,11 @@ def table(name: str, grid: Sequence[float], columns: Sequence[Sequence[float]],
 
 def _ramps(grid: np.ndarray, cols: np.ndarray, arg) -> list:
     slopes = np.diff(cols, axis=0) / np.diff(grid)[:, None]
-    zero = 0 * arg  # a constant of the argument's type
-    out = [zero + cols[0, j] for j in range(cols.shape[1])]
-    for k in range(len(grid) - 1):
-        if not np.any(slopes[k]):
-            continue
-        clip = ca.fmin(ca.fmax(arg, grid[k]), grid[k + 1]) - grid[k]
-        for j in range(cols.shape[1]):
-            if slopes[k, j]:
-                out[j] = out[j] + slopes[k, j] * clip
-    return out
+    live = np.nonzero(np.any(slopes != 0, axis=1))[0]  # intervals where some column slopes
+    if len(live) == 0:
+        return [0 * arg + cols[0, j] for j in range(cols.shape[1])]
+    lo, hi = grid[live], grid[live + 1]
+    # every interval's clip at once (one vector expression), then one sparse product
+    clip = ca.fmin(ca.fmax(arg, ca.DM(lo)), ca.DM(hi)) - ca.DM(lo)
+    out = ca.mtimes(ca.sparsify(ca.DM(slopes[live].T)), clip) + ca.DM(cols[0])
+    return [out[j] for j in range(cols.shape[1])]

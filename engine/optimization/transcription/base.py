@@ -197,9 +197,8 @@ def specialize(ph: Phase, p: ca.MX, w: ca.MX) -> tuple[Phase, ca.MX]:
     launcher's parameters are constants in an optimization, and folding them into the
     functions shrinks both the functions and the mapped inputs their derivatives carry. Returns
     the phase and the entries of p that depend on the decision variables."""
-    dep = np.asarray(ca.DM(ca.jacobian_sparsity(p, w), 1)).any(axis=1) if w.numel() else \
-        np.zeros(p.numel(), dtype=bool)
-    var = np.nonzero(dep)[0]
+    rows = ca.jacobian_sparsity(p, w).get_triplet()[0] if w.numel() else []
+    var = np.unique(np.asarray(rows, dtype=int))
     p_const = np.array(ca.Function("p_const", [w], [p])(np.zeros(w.numel()))).ravel()
     p_const[var] = 0.0
     bound = replace(ph, dynamics=_bind(ph.dynamics, p_const, var),
