@@ -181,7 +181,10 @@ def outputs_function(scn: Scenario, model: VehicleModel, i: int, loop=None) -> c
     """All output channels (``channels.NAMES`` order) of phase i at (t, x, p)."""
     t, x, p, built = loop or _phase_loop(scn, model, i)
     values = _channel_values(scn, model, i, t, x, p, None, built=built)
-    return ca.Function(f"out_{i}", [t, x, p], [ca.cse(values)], ["t", "x", "p"], ["y"])
+    # no cse: the channels are evaluated at samples only, and eliminating their common
+    # subexpressions cost a fifth of a simulator's build (0.06 s of 0.31 s for the two-stage
+    # example) for no measurable gain in a run
+    return ca.Function(f"out_{i}", [t, x, p], [values], ["t", "x", "p"], ["y"])
 
 
 def _channel_values(scn: Scenario, model: VehicleModel, i: int, t, x, p, angles,
