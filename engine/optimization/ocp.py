@@ -62,6 +62,9 @@ class Phase:
     u_rate_max: np.ndarray | None = None
     path: list[PathConstraint] = field(default_factory=list)
     mesh: np.ndarray | None = None  # interval boundaries in (0..1) of the duration; uniform if None
+    # the control at the phase's last node has no effect (a solid motor's thrust ends at 0
+    # there): collocation ties it to the node before, so that no direction of the NLP is flat
+    idle_final_control: bool = False
 
     @property
     def boundaries(self) -> np.ndarray:

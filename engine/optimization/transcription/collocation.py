@@ -75,6 +75,8 @@ class RadauCollocation(Transcription):
                          nodes.term(lambda t, x, u, pv, h, fn=pc.fn: fn(t, x, u, pv)),
                          nodes.idx, nodes.data, pc.lb, pc.ub, pc.scale)
         rate_constraints(nlp, ph, tc, U)
+        if ph.idle_final_control and ph.nu and n_u > 1:
+            nlp.con(f"{ph.name}.control_rate.final", U[:, -1] - U[:, -2], 0, 0, ph.u_scale)
         end = Endpoint(t0=t0, tf=t0 + T, x0=X[:, 0], xf=X[:, -1], uf=U[:, -1], p=p)
 
         def read(wopt: np.ndarray, t_num: tuple[float, float]) -> PhaseSolution:

@@ -63,6 +63,19 @@ def test_solid_motor_propellant_agrees_with_the_simulator(boosted):
         assert abs(float(np.sum(sim_prop - sol.x[-1, N_KINEMATIC:]))) < 0.5, sol.name
 
 
+def test_a_solid_injection_stage_burns_to_its_end_with_its_last_control_tied(boosted):
+    """Stage 3 is a solid motor whose table ends at zero thrust: the optimum burns it to the
+    end (90 s), and the steering at that instant, which moves nothing, takes the value of the
+    node before (``_thrust_ends_at_zero``)."""
+    k = [s.name for s in boosted.phases].index("stage 3 burn")
+    sol = boosted.phases[k]
+    assert sol.t[-1] - sol.t[0] == pytest.approx(90.0, abs=1e-6)
+    thrust = boosted.trajectory.channel("thrust_N")
+    sel = boosted.trajectory.phase_index == boosted.phase_index[k]
+    assert thrust[sel][-1] == pytest.approx(0.0, abs=1e-6)
+    assert np.allclose(sol.u[-1], sol.u[-2], rtol=0, atol=1e-9)
+
+
 @pytest.mark.parametrize(("name", "rel"), [("small", 1e-7), ("boosted", 1e-5)])
 def test_optimal_scenario_simulates_directly(name, rel, request):
     """The optimal scenario, written out and read back, flies the result's trajectory, target
