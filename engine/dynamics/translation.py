@@ -145,13 +145,27 @@ def _air_function(scn: Scenario, tables: str) -> ca.Function:
                        [lat, lon, alt, atm[0], atm[1], atm[2], atm[3], v_air])
 
 
+def _gravity(scn: Scenario, model: VehicleModel) -> ca.Function:
+    """g(r_I) of the scenario's gravity model, built once per vehicle model and inlined into
+    each phase (``VehicleModel.shared``; one call instead of a hundred Python-level
+    operations per phase)."""
+    env = scn.environment
+    pl = env.planet
+
+    def build() -> ca.Function:
+        r = ca.SX.sym("r", 3)
+        return ca.Function("gravity", [r], [gravity_accel(
+            r, pl.mu_m3_s2, pl.equatorial_radius_m, pl.j2, pl.j3, pl.j4, env.gravity.model)])
+
+    return model.shared(("gravity", env.model_dump_json()), build)
+
+
 def forces(scn: Scenario, model: VehicleModel, ph: PhaseStructure, t, x, u, p,
            air: AirState | None = None, smooth: bool = False,
            tables: str = "auto") -> Forces:
     """Evaluate the translational dynamics and their intermediate quantities; ``tables``: the
     form of the aerodynamic tables' lookup (``engine.tables``)."""
-    env, L = scn.environment, model.layout
-    pl = env.planet
+    L = model.layout
     air = air if air is not None else air_state(scn, model, t, x, p)
     r, v = x[0:3], x[3:6]
     b, throttle = u[0:3], u[3]
@@ -175,9 +189,7 @@ def forces(scn: Scenario, model: VehicleModel, ph: PhaseStructure, t, x, u, p,
         f_normal = -qs * cn_over_sin * p[L.g("cn_scale")] * (v_hat - cos_a * b)
         f_aero = f_axial + f_normal
     a_ng = (thrust * b + f_aero) / mass
-    g_I = gravity_accel(
-        r, pl.mu_m3_s2, pl.equatorial_radius_m, pl.j2, pl.j3, pl.j4, env.gravity.model
-    )
+    g_I = _gravity(scn, model)(r)
     # |a_ng|; its curvature at a_ng = 0 (coasting in vacuum) is bounded by 1/eps
     eps = 1e-3 if smooth else 1e-6
     v_ng_rate = ca.sqrt(ca.dot(a_ng, a_ng) + eps**2) - eps

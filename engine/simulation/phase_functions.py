@@ -190,37 +190,57 @@ def outputs_function(scn: Scenario, model: VehicleModel, i: int, loop=None) -> c
 def _channel_values(scn: Scenario, model: VehicleModel, i: int, t, x, p, angles,
                     smooth: bool = False, built=None):
     fr, u, c_il = built or _closed_loop(scn, model, i, t, x, p, angles, smooth)
-    pl, L = scn.environment.planet, model.layout
+    L = model.layout
     r, v, b = x[0:3], x[3:6], u[0:3]
-    el = orbital_elements(r, v, pl.mu_m3_s2)
-    rp, ra = _apsides(r, v, pl.mu_m3_s2)
-    omega = ca.vertcat(0, 0, pl.rotation_rate_rad_s)
-    v_rel = v - ca.cross(omega, r)
-    c, s = ca.cos(pl.rotation_rate_rad_s * t), ca.sin(pl.rotation_rate_rad_s * t)
-    c_ie = ca.vertcat(ca.horzcat(c, -s, 0), ca.horzcat(s, c, 0), ca.horzcat(0, 0, 1))
-    ned_I = c_ie @ ned_rotation(fr.lat, fr.lon).T  # columns: north, east, down in I
-    vn, ve, vd = ca.dot(v_rel, ned_I[:, 0]), ca.dot(v_rel, ned_I[:, 1]), ca.dot(v_rel, ned_I[:, 2])
-    speed_e = ca.sqrt(vn**2 + ve**2 + vd**2 + 1e-12)
-    rn = ca.norm_2(r)
-    vr = ca.dot(r, v) / rn
+    kin = _kinematic_channels(scn, model)(t, r, v, fr.lat, fr.lon, p[L.g("launch_lat_rad")],
+                                          p[L.g("launch_lon_rad")])
     a_ng = fr.a_ng_I
     n_ax = ca.dot(a_ng, b)
     n_no = ca.sqrt(ca.fmax(ca.dot(a_ng, a_ng) - n_ax**2, 0) + 1e-30)
     pitch, yaw = angles_from_axis(c_il, b)
-    lat0, lon0 = p[L.g("launch_lat_rad")], p[L.g("launch_lon_rad")]
     values = [
-        fr.alt, fr.lat * RAD, fr.lon * RAD,
-        great_circle_distance(lat0, lon0, fr.lat, fr.lon, pl.equatorial_radius_m),
-        r[0], r[1], r[2], v[0], v[1], v[2], ca.norm_2(v), speed_e,
-        ca.asin(-vd / speed_e) * RAD, ca.atan2(ve, vn) * RAD,
-        ca.asin(ca.fmin(ca.fmax(vr / ca.norm_2(v), -1), 1)) * RAD, vr,
+        fr.alt, fr.lat * RAD, fr.lon * RAD, *(kin[k] for k in range(13)),
         fr.mach, fr.q, fr.alpha * RAD, fr.q * fr.alpha * RAD, n_ax / G0, n_no / G0,
         fr.mass, fr.thrust, fr.drag, pitch * RAD, yaw * RAD, x[6],
-        _el(el, "a"), _el(el, "e"), _el(el, "i") * RAD, _el(el, "raan") * RAD,
-        _el(el, "argp") * RAD, rp - pl.equatorial_radius_m, ra - pl.equatorial_radius_m,
+        *(kin[k] for k in range(13, 20)),
         fr.density, fr.pressure, b[0], b[1], b[2], 0.5 * fr.density * ca.norm_2(fr.v_air_I) ** 3,
     ]
     return ca.vertcat(*values)
+
+
+def _kinematic_channels(scn: Scenario, model: VehicleModel) -> ca.Function:
+    """The channels of position and velocity alone (t, r_I, v_I, lat, lon, launch lat and
+    lon) -> [downrange, r_I, v_I, |v_I|, |v_E|, flight-path angle and heading (E), inertial
+    flight-path angle, radial speed, a, e, i, RAAN, argument of perigee, perigee and apogee
+    altitudes], in ``channels.NAMES`` order: built once per vehicle model and inlined into
+    each phase (``VehicleModel.shared``)."""
+    pl = scn.environment.planet
+
+    def build() -> ca.Function:
+        t, r, v = ca.SX.sym("t"), ca.SX.sym("r", 3), ca.SX.sym("v", 3)
+        lat, lon, lat0, lon0 = (ca.SX.sym(n) for n in ("lat", "lon", "lat0", "lon0"))
+        el = orbital_elements(r, v, pl.mu_m3_s2)
+        rp, ra = _apsides(r, v, pl.mu_m3_s2)
+        omega = ca.vertcat(0, 0, pl.rotation_rate_rad_s)
+        v_rel = v - ca.cross(omega, r)
+        c, s = ca.cos(pl.rotation_rate_rad_s * t), ca.sin(pl.rotation_rate_rad_s * t)
+        c_ie = ca.vertcat(ca.horzcat(c, -s, 0), ca.horzcat(s, c, 0), ca.horzcat(0, 0, 1))
+        ned_I = c_ie @ ned_rotation(lat, lon).T  # columns: north, east, down in I
+        vn, ve, vd = (ca.dot(v_rel, ned_I[:, k]) for k in range(3))
+        speed_e = ca.sqrt(vn**2 + ve**2 + vd**2 + 1e-12)
+        vr = ca.dot(r, v) / ca.norm_2(r)
+        out = [
+            great_circle_distance(lat0, lon0, lat, lon, pl.equatorial_radius_m),
+            r[0], r[1], r[2], v[0], v[1], v[2], ca.norm_2(v), speed_e,
+            ca.asin(-vd / speed_e) * RAD, ca.atan2(ve, vn) * RAD,
+            ca.asin(ca.fmin(ca.fmax(vr / ca.norm_2(v), -1), 1)) * RAD, vr,
+            _el(el, "a"), _el(el, "e"), _el(el, "i") * RAD, _el(el, "raan") * RAD,
+            _el(el, "argp") * RAD, rp - pl.equatorial_radius_m, ra - pl.equatorial_radius_m,
+        ]
+        return ca.Function("kinematic_channels", [t, r, v, lat, lon, lat0, lon0],
+                           [ca.vertcat(*out)])
+
+    return model.shared(("kinematic_channels", scn.environment.model_dump_json()), build)
 
 
 def _el(el, key):
