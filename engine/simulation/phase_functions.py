@@ -91,7 +91,8 @@ def channels_function(scn: Scenario, model: VehicleModel, i: int, controlled: bo
     t, x, p = _symbols(model)
     u = ca.SX.sym("u", 2 if controlled else 0)
     values = _channel_values(scn, model, i, t, x, p, u if controlled else None, smooth=True)
-    return ca.Function(f"ch_{i}", [t, x, u, p], [ca.cse(values)], ["t", "x", "u", "p"], ["y"])
+    # no cse (as in ``outputs_function``): read at a solution's nodes and at phase ends only
+    return ca.Function(f"ch_{i}", [t, x, u, p], [values], ["t", "x", "u", "p"], ["y"])
 
 
 def step_function(rhs: ca.Function, n_states: int, n_params: int, i: int) -> ca.Function:
