@@ -112,18 +112,18 @@ def _jacobian(errors, delta: np.ndarray, e: np.ndarray, steps: np.ndarray) -> np
     return J
 
 
-def _line_search(errors, delta, step, e, floor):
-    """The first of step, step/4, ... (up to 6 tries, none with every knob moving less than
+def _line_search(errors, delta, step, e, floor, tries: int = 6):
+    """The first of step, step/4, ... (up to ``tries``, none with every knob moving less than
     ``floor``, a tenth of its finite-difference step) that reduces the residual: (delta,
     errors, result, evaluations); delta None when none does."""
-    for k in range(6):
+    for k in range(tries):
         if k and np.all(np.abs(step) < floor):
             return None, e, None, k
         e_trial, out = errors(delta + step)
         if np.all(np.isfinite(e_trial)) and np.linalg.norm(e_trial) < np.linalg.norm(e):
             return delta + step, e_trial, out, k + 1
         step = step / 4
-    return None, e, None, 6
+    return None, e, None, tries
 
 
 def correct(errors, steps: np.ndarray, start: tuple, max_iter: int = 8):
@@ -148,8 +148,11 @@ def correct(errors, steps: np.ndarray, start: tuple, max_iter: int = 8):
             count += len(steps)
             if not np.all(np.isfinite(J)):
                 break
+        # an updated Jacobian gets two tries: when it misleads, measuring it again is cheaper
+        # than backtracking along its step (the two-stage's coast: 4 trials saved)
         new, e_new, out_new, spent = _line_search(
-            errors, delta, np.linalg.lstsq(J, -e, rcond=None)[0], e, 0.1 * steps)
+            errors, delta, np.linalg.lstsq(J, -e, rcond=None)[0], e, 0.1 * steps,
+            6 if fresh else 2)
         count += spent
         if new is None:
             if fresh:
