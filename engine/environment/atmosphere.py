@@ -9,8 +9,9 @@ Three models share one output, :class:`AtmosphereState` ``(T, p, rho, a, mu)``:
 
 The expressions use only operations that CasADi can differentiate and generate C code for
 (``if_else``, ``fmin``/``fmax``, ``exp``, ``log``, ``sqrt``, clipped ramps and ``'linear'``
-interpolants), so the same function serves the simulator, the optimizer and the linearizer. :func:`us76`,
-:func:`exponential`, :func:`tabulated` and :func:`atmosphere` evaluate them on numpy arrays.
+interpolants), so the same function serves the simulator, the optimizer and the linearizer.
+:func:`us76`, :func:`exponential`, :func:`tabulated` and :func:`atmosphere` evaluate them on
+numpy arrays.
 
 Scale factors (Monte Carlo dispersions), for every model: density is multiplied by
 ``density_scale`` and temperature by ``temperature_scale``; the speed of sound and viscosity
