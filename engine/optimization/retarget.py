@@ -186,14 +186,16 @@ def retarget(scn: Scenario, inj: int, cut_on: str | None) -> tuple[
         return _errors(res, keys), res
 
     steps = np.array([{"coast": 0.5, "payload": 1.0}.get(k[2], 0.01) for k in knobs])
-    start = errors(np.zeros(len(knobs)), samples=True)  # the trajectory when nothing changes
+    # the orbit when nothing changes (with samples only if nothing can change)
+    start = errors(np.zeros(len(knobs)), samples=not knobs)
     delta, _, res, count = correct(errors, steps, start)
     count += 1
     before = dict(start[1].summary.get("target_errors") or {})
     final = scenario_from_dict(_apply(data, knobs, delta))
-    if np.any(delta != 0):
-        # the corrected scenario, flown by the same functions with the corrections as
-        # parameters (with its samples); the written scenario flies it to rounding (tests)
+    if knobs:
+        # the corrected scenario with its samples, flown by the same functions with the
+        # corrections as parameters; the written scenario flies it to the integrator's
+        # tolerance (tests)
         res = dataclasses.replace(_run(simulator, p0, knobs, delta), scenario=final)
         count += 1
     info = Retarget([k[0] for k in knobs], delta.tolist(), before,
