@@ -83,25 +83,29 @@ def _guess(res: SimulationResult, i: int, controlled: bool, azimuth: float) -> G
     return Guess(t, x, np.column_stack([pitch, yaw]))
 
 
-def _path(scn: Scenario, opt: Optimization, ch: ca.Function,
-          i: int) -> list[tuple[PathConstraint, str]]:
-    """The path constraints of mission phase i, each with the channel it bounds."""
+def _path(scn: Scenario, opt: Optimization, ch, i: int) -> list[tuple[PathConstraint, str]]:
+    """The path constraints of mission phase i, each with the channel it bounds (their
+    functions are built when first used: a screened-out one never is)."""
     limits = [("q_Pa", opt.path.max_q_Pa, "max_q", 1e4), ("qalpha_Pa_deg", opt.path.max_qalpha_Pa_deg,
                "max_qalpha", 1e5), ("n_axial_g", opt.path.max_axial_g, "max_axial_g", 1.0)]
     out = []
-    t, x, u, p = (ca.SX.sym("t"), ca.SX.sym("x", ch.size1_in(1)), ca.SX.sym("u", ch.size1_in(2)),
-                  ca.SX.sym("p", ch.size1_in(3)))
-    y = ch(t, x, u, p)
     for chan, bound, name, scale in limits:
         if bound is not None:
-            fn = ca.Function(name, [t, x, u, p], [y[NAMES.index(chan)]])
-            out.append((PathConstraint(name, fn, np.array([-np.inf]), np.array([bound]),
+            out.append((PathConstraint(name, _Lazy(lambda n=name, c=chan: _channel_fn(ch, n, c)),
+                                       np.array([-np.inf]), np.array([bound]),
                                        np.array([scale])), chan))
     if opt.path.min_altitude_m is not None and i > 0:
-        fn = ca.Function("min_alt", [t, x, u, p], [y[NAMES.index("alt_m")]])
+        fn = _Lazy(lambda: _channel_fn(ch, "min_alt", "alt_m"))
         out.append((PathConstraint("min_altitude", fn, np.array([opt.path.min_altitude_m]),
                                    np.array([np.inf]), np.array([1e4])), "alt_m"))
     return out
+
+
+def _channel_fn(ch, name: str, channel: str) -> ca.Function:
+    """One channel of a phase's channels function, as a function of (t, x, u, p)."""
+    t, x, u, p = (ca.SX.sym("t"), ca.SX.sym("x", ch.size1_in(1)), ca.SX.sym("u", ch.size1_in(2)),
+                  ca.SX.sym("p", ch.size1_in(3)))
+    return ca.Function(name, [t, x, u, p], [ch(t, x, u, p)[NAMES.index(channel)]])
 
 
 def _phase_params_hook(scn: Scenario, model: VehicleModel, phase_index, hold, kick_slot):
@@ -239,7 +243,7 @@ def _ocp_phase(scn: Scenario, model: VehicleModel, opt: Optimization, fr: PhaseF
     az = math.radians(scn.mission.launch_azimuth_deg)
     ctrl = _is_controlled(scn, mi, fr)
     f = controlled_rhs_function(scn, model, mi, ctrl)
-    ch = channels_function(scn, model, mi, ctrl)
+    ch = _Lazy(lambda: channels_function(scn, model, mi, ctrl))
     g = _guess(guess, mi, ctrl, az)
     bounds, cons = phase_ending(scn, model, opt, fr, mi, j, injection, g, ch)
     sel = guess.phase_index == mi
@@ -271,6 +275,27 @@ def _thrust_ends_at_zero(scn: Scenario, mph) -> bool:
         return False
     el = next(e for e in scn.vehicle.elements if e.name == c.element)
     return el.solid_motor is not None and el.solid_motor.thrust_vac_N[-1] == 0
+
+
+class _Lazy:
+    """A CasADi function built on first use: most phases' channels are never read (their end
+    conditions are times or burnouts, and no path limit applies), and each costs a build of
+    the phase's closed-loop model."""
+
+    def __init__(self, build):
+        self._build, self._fn = build, None
+
+    @property
+    def function(self) -> ca.Function:
+        if self._fn is None:
+            self._fn = self._build()
+        return self._fn
+
+    def __call__(self, *args):
+        return self.function(*args)
+
+    def __getattr__(self, name):
+        return getattr(self.function, name)
 
 
 def _global_free(scn: Scenario, opt: Optimization, model: VehicleModel) -> list[FreeParameter]:
