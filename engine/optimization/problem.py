@@ -126,7 +126,7 @@ def _phase_params_hook(scn: Scenario, model: VehicleModel, phase_index, hold, ki
             p[L.ph(name)] = hold[j][c]
         if ph.attitude.law == "kick":
             kick = p_ext[kick_slot[mi]] if mi in kick_slot else math.radians(ph.attitude.kick_deg)
-            p[L.ph("kick_rad")] = kick
+            p[L.ph("kick_rad")] = _kick_cap(ph, kick, mi in kick_slot)
             p[L.ph("kick_rate_rad_s")] = _kick_rate(ph, kick, mi in kick_slot)
         for k, jb in first_burn.items():
             if jb <= j:
@@ -161,6 +161,17 @@ def _kick_rate(ph, kick, free: bool):
     if free and getattr(ph.end.condition, "kind", None) == "time":
         return kick / ph.end.condition.value
     return math.radians(ph.attitude.rate_deg_s)
+
+
+def _kick_cap(ph, kick, free: bool):
+    """The angle the kick law saturates at, min(rate * tau, cap). A free kick in a time-ended
+    phase reaches its angle exactly at the phase end (``_kick_rate``), so the saturation never
+    acts inside the phase, but its kink sat on the last collocation node: IPOPT's dual
+    infeasibility stalled there (5.8e-5) until the step computation failed (two-stage at
+    degree 4). Its cap is set beyond reach; the law is the same on the phase."""
+    if free and getattr(ph.end.condition, "kind", None) == "time":
+        return 2 * kick
+    return kick
 
 
 def _kick_limit(mph, guess: SimulationResult, mi: int) -> float:

@@ -104,15 +104,15 @@ def step_function(rhs: ca.Function, n_states: int, n_params: int, i: int) -> ca.
     t, h = ca.MX.sym("t"), ca.MX.sym("h")
     x, p = ca.MX.sym("x", n_states), ca.MX.sym("p", n_params)
     rtol, atol = ca.MX.sym("rtol"), ca.MX.sym("atol", n_states)
+    # the stages as matrix products of the slopes so far (a third fewer Python-level
+    # operations to build than one sum per coefficient, which the build's time is made of)
     k = []
     for s in range(7):
-        xs = x
-        for j, a in enumerate(_A[s]):
-            if a != 0.0:
-                xs = xs + h * a * k[j]
+        xs = x if s == 0 else x + ca.mtimes(ca.horzcat(*k), h * ca.DM(list(_A[s][:s])))
         k.append(rhs(t + _C[s] * h, xs, p))
-    x5 = x + h * sum(b * kk for b, kk in zip(_B5, k, strict=True) if b != 0.0)
-    err = h * sum((b5 - b4) * kk for b5, b4, kk in zip(_B5, _B4, k, strict=True) if b5 != b4)
+    slopes = ca.horzcat(*k)
+    x5 = x + ca.mtimes(slopes, h * ca.DM(list(_B5)))
+    err = ca.mtimes(slopes, h * ca.DM([b5 - b4 for b5, b4 in zip(_B5, _B4, strict=True)]))
     scale = atol + rtol * ca.fmax(ca.fabs(x), ca.fabs(x5))
     ratio = ca.sqrt(ca.sumsqr(err / scale) / n_states)
     return ca.Function(
