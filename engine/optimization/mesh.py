@@ -7,8 +7,8 @@ are smooth. Two kinds of kinks break that:
   order in their length;
 - the breakpoints of a solid motor's thrust table, at known times after its ignition: the grid
   puts an interval boundary on each, so its thrust and mass flow are linear inside every
-  interval. Off the grid, the two-stage boosters' kinks had cost the transcription 10 kg of
-  propellant against the simulator by the end of the ground-lit burn.
+  interval. Off the grid, the kinks of the three-stage example's boosters had cost the
+  transcription 10 kg of propellant against the simulator by the end of the ground-lit burn.
 
 In vacuum (dynamic pressure under ``VACUUM_Q_PA`` along the initial guess) the intervals may be
 longer (``max_interval_vacuum_s``); a coast has its own limit (``max_interval_coast_s``).
