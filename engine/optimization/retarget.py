@@ -89,10 +89,16 @@ def _run(sim: Simulator, p0: np.ndarray, knobs, delta: np.ndarray,
     for (_, i, kind), dv in zip(knobs, delta, strict=True):
         if kind == "payload":
             p[lay.e(i, "dry_mass_kg")] += dv
-        else:
+        elif dv != 0:
             name = {"pitch": "pitch_bias_rad", "yaw": "yaw_bias_rad", "coast": "time_shift_s"}[kind]
             phase.setdefault(i, {})[name] = np.radians(dv) if kind != "coast" else dv
-    return sim.run(params=p, phase_params=phase, samples=samples)
+    # a trial that moves no payload differs from the uncorrected flight only from the first
+    # phase it corrects: it resumes there (the ascent before it is the same, to the last bit)
+    try:
+        return sim.run(params=p, phase_params=phase, samples=samples,
+                       resume_at=min(phase) if phase and np.array_equal(p, p0) else None)
+    except ValueError:  # the last run was not the uncorrected one up to there
+        return sim.run(params=p, phase_params=phase, samples=samples)
 
 
 def _errors(res: SimulationResult, keys: list[str]) -> np.ndarray:

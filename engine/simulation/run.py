@@ -47,6 +47,8 @@ class Simulator:
     scenario: Scenario
     compiled: bool | None = None
     _prep: _Prepared | None = field(default=None, init=False, repr=False)
+    # the last run's state at each phase start, with its initial parameters and state
+    _starts: dict = field(default_factory=dict, init=False, repr=False)
 
     @property
     def model(self) -> VehicleModel:
@@ -86,7 +88,7 @@ class Simulator:
     def run(self, params: np.ndarray | None = None, progress: Progress | None = None,
             should_cancel: Cancel | None = None, x0: np.ndarray | None = None,
             phase_params: dict[int, dict[str, float]] | None = None,
-            samples: bool = True) -> SimulationResult:
+            samples: bool = True, resume_at: int | None = None) -> SimulationResult:
         """Fly the mission's phases in order and collect the time series and events.
 
         ``params`` overrides the nominal parameter vector (``engine.dynamics.params``), ``x0``
@@ -95,60 +97,116 @@ class Simulator:
         ``samples`` only the phase ends are recorded, for a caller that needs the end states
         only (the same integration: a sample is a step taken off it, which it does not follow); the
         summary's peaks then see those rows only.
+
+        Every run keeps its state at each phase start. ``resume_at=i`` starts from the last
+        run's state at phase i, for a run that differs from it only from phase i on: the same
+        ``params``, ``x0``, ``samples`` and ``phase_params`` of the phases before, or a
+        ValueError. The phases before are not flown again, and the result is the one a full
+        run gives, to the last bit.
         """
         prep = self.prepare()
         scn, model = self.scenario, self.model
-        L = model.layout
         p = model.nominal_params() if params is None else np.array(params, dtype=float)
         x = self.initial_state(p) if x0 is None else np.array(x0, dtype=float)
         if x.shape != (model.n_states,):
             raise ValueError(f"x0: expected {model.n_states} states, got shape {x.shape}")
-        tol = _tolerances(scn, model)
-        t, h = 0.0, 0.05
-        rows_t, rows_x, rows_ph = [0.0], [x.copy()], [0]
-        events = [{"name": "lift-off", "time_s": 0.0, "phase": scn.mission.phases[0].name,
-                   "kind": "liftoff", "reason": ""}]
-        ignited: set[int] = set()
-        stats = {"steps": 0, "rejected": 0, "rhs_evaluations": 0}
+        p0, x0_ = p.copy(), x.copy()
+        if resume_at is None:
+            fl = _Flight(0.0, x0_.copy(), p, set(), [0.0], [x.copy()], [0],
+                         [{"name": "lift-off", "time_s": 0.0, "phase": scn.mission.phases[0].name,
+                           "kind": "liftoff", "reason": ""}],
+                         {"steps": 0, "rejected": 0, "rhs_evaluations": 0}, [])
+            self._starts = {}
+        else:
+            fl = self._resumed(resume_at, p0, x0_, phase_params, samples)
         outs = [FastCall(f) for f in prep.out]
+        for k, pk in enumerate(fl.out_p):
+            outs[k].args[2][:] = pk
         t_wall = time.perf_counter()
         status = "completed"
-        for i, ph in enumerate(scn.mission.phases):
-            struct = model.phase(i)
-            for k in struct.burning:
-                if k not in ignited:
-                    ignited.add(k)
-                    p[L.e(k, "t_ignition_s")] = t
-            _set_phase_params(p, L, ph, t, x, outs[max(i - 1, 0)], i)
-            for name, value in (phase_params or {}).get(i, {}).items():
-                p[L.ph(name)] = value
-            if i > 0:
-                rows_t.append(t)
-                rows_x.append(x.copy())
-                rows_ph.append(i)
-            fn = PhaseFunctions(FastCall(prep.step[i]), FastCall(prep.cond[i]),
-                                ph.end.condition, len(flatten(ph.end.condition)))
-            step = tol.output_step if ph.burning else max(tol.output_step,
-                                                          scn.simulation.coast_output_step_s)
-            step = step if samples else math.inf
-            run = PhaseIntegrator(fn, p.copy(), replace(tol, output_step=step)).run(
-                t, x, scn.mission.max_duration_s, h, should_cancel)
-            outs[i].args[2][:] = p
-            rows_t += run.samples_t + [run.t_end]
-            rows_x += run.samples_x + [run.x_end]
-            rows_ph += [i] * (len(run.samples_t) + 1)
-            stats["steps"] += run.steps
-            stats["rejected"] += run.rejected
-            stats["rhs_evaluations"] += 7 * fn.step.calls
-            t, x = run.t_end, run.x_end
-            events.append(_end_event(ph, run.reason, t, i))
+        for i in range(len(fl.out_p), len(scn.mission.phases)):
+            before = {k: v for k, v in (phase_params or {}).items() if k < i}
+            self._starts[i] = (fl.copy(), p0, x0_, before, samples)
+            reason = self._fly_phase(prep, model, fl, outs, i, phase_params, samples,
+                                     should_cancel)
             if progress is not None:
-                progress((i + 1) / len(scn.mission.phases), f"phase {ph.name} ended at {t:.1f} s")
-            if run.reason in ("impact", "max_duration"):
-                status = run.reason
+                progress((i + 1) / len(scn.mission.phases),
+                         f"phase {scn.mission.phases[i].name} ended at {fl.t:.1f} s")
+            if reason in ("impact", "max_duration"):
+                status = reason
                 break
-        stats["integration_s"] = time.perf_counter() - t_wall
-        return _result(self, prep, outs, p, rows_t, rows_x, rows_ph, events, stats, status)
+        fl.stats["integration_s"] = time.perf_counter() - t_wall
+        return _result(self, prep, outs, fl.p, fl.rows_t, fl.rows_x, fl.rows_ph, fl.events,
+                       fl.stats, status)
+
+    def _resumed(self, i: int, p: np.ndarray, x: np.ndarray, phase_params,
+                 samples: bool) -> _Flight:
+        kept = self._starts.get(i)
+        if kept is None:
+            raise ValueError(f"resume_at: no run reached phase {i} before")
+        flight, p_then, x_then, before, sampled = kept
+        now = {k: v for k, v in (phase_params or {}).items() if k < i}
+        if (not (np.array_equal(p, p_then) and np.array_equal(x, x_then)) or now != before
+                or sampled != samples):
+            raise ValueError(f"resume_at: the run differs from the last one before phase {i}")
+        return flight.copy()
+
+    def _fly_phase(self, prep: _Prepared, model: VehicleModel, fl: _Flight, outs, i: int,
+                   phase_params, samples, should_cancel) -> str:
+        """Phase i from the flight's state; the flight moves to the phase's end."""
+        scn = self.scenario
+        L, ph, p = model.layout, scn.mission.phases[i], fl.p
+        for k in model.phase(i).burning:
+            if k not in fl.ignited:
+                fl.ignited.add(k)
+                p[L.e(k, "t_ignition_s")] = fl.t
+        _set_phase_params(p, L, ph, fl.t, fl.x, outs[max(i - 1, 0)], i)
+        for name, value in (phase_params or {}).get(i, {}).items():
+            p[L.ph(name)] = value
+        if i > 0:
+            fl.rows_t.append(fl.t)
+            fl.rows_x.append(fl.x.copy())
+            fl.rows_ph.append(i)
+        fn = PhaseFunctions(FastCall(prep.step[i]), FastCall(prep.cond[i]),
+                            ph.end.condition, len(flatten(ph.end.condition)))
+        tol = _tolerances(scn, model)
+        step = tol.output_step if ph.burning else max(tol.output_step,
+                                                      scn.simulation.coast_output_step_s)
+        step = step if samples else math.inf
+        run = PhaseIntegrator(fn, p.copy(), replace(tol, output_step=step)).run(
+            fl.t, fl.x, scn.mission.max_duration_s, 0.05, should_cancel)
+        outs[i].args[2][:] = p
+        fl.out_p.append(p.copy())
+        fl.rows_t += run.samples_t + [run.t_end]
+        fl.rows_x += run.samples_x + [run.x_end]
+        fl.rows_ph += [i] * (len(run.samples_t) + 1)
+        fl.stats["steps"] += run.steps
+        fl.stats["rejected"] += run.rejected
+        fl.stats["rhs_evaluations"] += 7 * fn.step.calls
+        fl.t, fl.x = run.t_end, run.x_end
+        fl.events.append(_end_event(ph, run.reason, fl.t, i))
+        return run.reason
+
+
+@dataclass
+class _Flight:
+    """A run between two phases: what resuming at a phase needs."""
+
+    t: float
+    x: np.ndarray
+    p: np.ndarray
+    ignited: set
+    rows_t: list
+    rows_x: list
+    rows_ph: list
+    events: list
+    stats: dict
+    out_p: list  # the parameters each flown phase ran with (its outputs' inputs)
+
+    def copy(self) -> _Flight:
+        return _Flight(self.t, self.x.copy(), self.p.copy(), set(self.ignited),
+                       list(self.rows_t), list(self.rows_x), list(self.rows_ph),
+                       [dict(e) for e in self.events], dict(self.stats), list(self.out_p))
 
 
 def _tolerances(scn: Scenario, model: VehicleModel) -> Tolerances:
