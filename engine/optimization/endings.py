@@ -80,7 +80,8 @@ def _condition(model: VehicleModel, c, j: int, ch, fixed: list, name: str) -> li
     return out
 
 
-def _solid_burnout(model: VehicleModel, c) -> bool:
+def solid_burnout(model: VehicleModel, c) -> bool:
+    """The condition is the burnout of a solid motor (an element with a thrust table)."""
     return (isinstance(c, Condition) and c.kind == "burnout"
             and burn_time(model.elements[model.index(c.element)]) is not None)
 
@@ -107,7 +108,7 @@ def phase_ending(scn: Scenario, model: VehicleModel, opt: Optimization, fr: Phas
     if not injection:
         cons = _condition(model, ph.end.condition, j, ch, fixed, ph.name)
         cons += _solid_limit(scn, model, mi, j)
-    elif _solid_burnout(model, ph.end.condition):
+    elif solid_burnout(model, ph.end.condition):
         # a solid injection stage burns to its end (it cannot be cut off): as a bound, the
         # burn time would be active with a zero multiplier (the thrust tails off to 0 there),
         # a degenerate constraint on which IPOPT converged slowly (8 more iterations)

@@ -23,7 +23,7 @@ from engine.spec import Scenario
 from engine.spec.optimization import Optimization, PhaseFreedom
 from engine.vehicle.model import N_KINEMATIC, VehicleModel
 
-from .endings import phase_ending
+from .endings import phase_ending, solid_burnout
 from .mesh import phase_mesh, thrust_kinks
 from .ocp import OCP, FreeParameter, Guess, PathConstraint, Phase
 from .screening import Screened, screen
@@ -273,19 +273,18 @@ def _ocp_phase(scn: Scenario, model: VehicleModel, opt: Optimization, fr: PhaseF
                             (lambda c: guess.channel(c)[sel]) if screen_paths else None, j)
     phase = Phase(mph.name, f, len(mesh) - 1, bounds, g, _state_lower_bounds(model, mi),
                   np.full(model.n_states, np.inf), u_lb, u_ub, np.ones(2 if ctrl else 0), rate,
-                  path, mesh, ctrl and _thrust_ends_at_zero(scn, mph))
+                  path, mesh, ctrl and _thrust_ends_at_zero(model, mph))
     return phase, ch, ctrl, cons, left_out
 
 
-def _thrust_ends_at_zero(scn: Scenario, mph) -> bool:
+def _thrust_ends_at_zero(model: VehicleModel, mph) -> bool:
     """The phase ends at the burnout of a solid motor whose table ends at zero thrust: steering
     at its last instant moves nothing (with a free last control, IPOPT wandered along it for
     6 iterations on the three-stage example)."""
     c = mph.end.condition
-    if getattr(c, "kind", None) != "burnout":
+    if not solid_burnout(model, c):
         return False
-    el = next(e for e in scn.vehicle.elements if e.name == c.element)
-    return el.solid_motor is not None and el.solid_motor.thrust_vac_N[-1] == 0
+    return model.elements[model.index(c.element)].solid_motor.thrust_vac_N[-1] == 0
 
 
 class _Lazy:

@@ -33,6 +33,11 @@ class NodeTerm:
     rows: np.ndarray
 
 
+def columns(v: ca.MX, idx: np.ndarray) -> ca.MX:
+    """The entries idx[:, j] of the column v, as column j of a matrix (one gather)."""
+    return ca.reshape(v[idx.ravel(order="F").tolist()], idx.shape[0], idx.shape[1])
+
+
 @dataclass
 class NLP:
     """Decision variables (scaled), constraints (scaled), objective and their bounds. ``g_rest``
@@ -89,8 +94,7 @@ class NLP:
         scale = np.broadcast_to(np.asarray(scale, dtype=float), (ny,)).copy()
         z, d = ca.SX.sym("z", idx.shape[0]), ca.SX.sym("d", data.shape[0])
         scaled = ca.Function("node_term", [z, d], [fn(z, d) / scale])
-        w = ca.vertcat(*self.w)
-        inputs = ca.reshape(w[idx.ravel(order="F").tolist()], idx.shape[0], n)
+        inputs = columns(ca.vertcat(*self.w), idx)
         rest = ca.vec(expr) / np.tile(scale, n)
         rows = self._n_g + np.arange(ny * n).reshape(n, ny).T
         self._block(name, rest + ca.vec(scaled.map(n)(inputs, ca.DM(data))), rest,

@@ -21,7 +21,7 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from .base import NLP, NodeTerm
+from .base import NLP, NodeTerm, columns
 
 
 def node_derivatives(nlp: NLP) -> dict[str, ca.Function]:
@@ -44,17 +44,13 @@ def node_derivatives(nlp: NLP) -> dict[str, ca.Function]:
     }
 
 
-def _inputs(t: NodeTerm, w: ca.MX) -> ca.MX:
-    return ca.reshape(w[t.idx.ravel(order="F").tolist()], t.idx.shape[0], t.idx.shape[1])
-
-
 def _jacobian(t: NodeTerm, w: ca.MX) -> tuple[np.ndarray, np.ndarray, ca.MX]:
     """(rows, columns, values) of the term's entries of d g / d w."""
     z, d = ca.SX.sym("z", t.idx.shape[0]), ca.SX.sym("d", t.data.shape[0])
     fn = ca.Function(f"jac_{t.fn.name()}", [z, d], [ca.jacobian(t.fn(z, d), z)])
     r, c = fn.sparsity_out(0).get_triplet()
     n = t.idx.shape[1]
-    values = fn.map(n)(_inputs(t, w), ca.DM(t.data))
+    values = fn.map(n)(columns(w, t.idx), ca.DM(t.data))
     return (t.rows[np.asarray(r, dtype=int), :].ravel(order="F"),
             t.idx[np.asarray(c, dtype=int), :].ravel(order="F"), ca.vec(values.nz[:]))
 
@@ -68,8 +64,7 @@ def _hessian(t: NodeTerm, w: ca.MX, lam_g: ca.MX) -> tuple[np.ndarray, np.ndarra
     fn = ca.Function(f"hess_{t.fn.name()}", [z, d, lam], [h])
     a, b = (np.asarray(v, dtype=int) for v in fn.sparsity_out(0).get_triplet())
     n = t.idx.shape[1]
-    lam_nodes = ca.reshape(lam_g[t.rows.ravel(order="F").tolist()], t.rows.shape[0], n)
-    values = fn.map(n)(_inputs(t, w), ca.DM(t.data), lam_nodes)
+    values = fn.map(n)(columns(w, t.idx), ca.DM(t.data), columns(lam_g, t.rows))
     ga, gb = t.idx[a, :].ravel(order="F"), t.idx[b, :].ravel(order="F")
     return np.minimum(ga, gb), np.maximum(ga, gb), ca.vec(values.nz[:])
 
