@@ -24,6 +24,10 @@ DEFAULT_IPOPT = {
     # on the three-stage ascent it keeps MUMPS from delaying pivots, and a factorization costs
     # a sixth of IPOPT's default automatic choice (benchmarks/optimize.py).
     "mumps_scaling": 8,
+    # MUMPS ICNTL(7) = 0, approximate minimum degree ordering of the KKT matrix: the same
+    # iterates as MUMPS's automatic choice, a fifth less time in the linear algebra on the
+    # three-stage ascent (benchmarks/optimize.py)
+    "mumps_pivot_order": 0,
     "tol": 1e-8,
     "acceptable_tol": 1e-6,
     "max_iter": 500,
