@@ -27,7 +27,10 @@ from engine.spec import Scenario, scenario_from_dict
 
 log = logging.getLogger(__name__)
 
-SCALE = {"perigee_alt_m": 100.0, "apogee_alt_m": 100.0, "inclination_deg": 0.001}
+SCALE = {"perigee_alt_m": 100.0, "apogee_alt_m": 100.0, "inclination_deg": 0.001,
+         "ecc_x_m": 50.0, "ecc_y_m": 50.0}
+# a target whose apsides differ by no more than this is circular: its eccentricity vector is 0
+CIRCULAR_M = 100.0
 
 
 @dataclass
@@ -52,6 +55,14 @@ def _knobs(data: dict, inj: int, cut_on: str | None) -> list[tuple[str, int, str
         out.append(("payload mass (kg)", names.index(opt["payload_element"]), "payload"))
     if phases[inj]["attitude"]["law"] == "table":
         out += [("pitch offset (deg)", inj, "pitch"), ("yaw offset (deg)", inj, "yaw")]
+    elif cut_on == "sma_m":
+        # an injection burn that flies its own law (along the velocity, say) and is cut on the
+        # semi-major axis leaves the eccentricity vector to place: the coast sets where the burn
+        # starts, and the last steered burn's pitch the height of the orbit it starts from
+        steered = [i for i in range(inj) if phases[i]["attitude"]["law"] == "table"]
+        if steered:
+            out.append((f"pitch offset of {phases[steered[-1]]['name']} (deg)", steered[-1],
+                        "pitch"))
     prev = inj - 1
     cond = phases[prev]["end"]["condition"] if prev >= 0 else {}
     if prev >= 0 and phases[prev]["attitude"]["law"] == "coast" and cond.get("kind") == "time":
@@ -101,8 +112,25 @@ def _run(sim: Simulator, p0: np.ndarray, knobs, delta: np.ndarray,
         return sim.run(params=p, phase_params=phase, samples=samples)
 
 
+def _keys(scn: Scenario, cut_on: str | None) -> list[str]:
+    """The errors to null. A cut on the semi-major axis of a circular target fixes a, so the
+    apsides' errors are -a|e| and +a|e|: a V in the knobs, whose floor a single knob meets where
+    its line passes nearest the origin (the two-stage example's coast stalled at 290 m). The
+    in-plane components of a times the eccentricity vector (``ecc_x_m``, ``ecc_y_m``, from the
+    longitude of periapsis) are smooth and cross zero, as Gauss-Newton needs."""
+    tgt = scn.mission.target_orbit
+    if cut_on == "sma_m" and abs(tgt.apogee_alt_m - tgt.perigee_alt_m) <= CIRCULAR_M:
+        return ["ecc_x_m", "ecc_y_m", "inclination_deg"]
+    return [k for k in ("perigee_alt_m", "apogee_alt_m", "inclination_deg") if k != cut_on]
+
+
 def _errors(res: SimulationResult, keys: list[str]) -> np.ndarray:
-    err = res.summary.get("target_errors") or {}
+    err = dict(res.summary.get("target_errors") or {})
+    inj = res.summary.get("injection") or {}
+    if all(inj.get(k) is not None for k in ("sma_m", "ecc", "raan_deg", "argp_deg")):
+        ae = inj["sma_m"] * inj["ecc"]
+        varpi = np.radians(inj["raan_deg"] + inj["argp_deg"])
+        err |= {"ecc_x_m": ae * np.cos(varpi), "ecc_y_m": ae * np.sin(varpi)}
     if res.status != "completed" or any(err.get(k) is None for k in keys):
         return np.full(len(keys), np.nan)
     return np.array([err[k] / SCALE[k] for k in keys])
@@ -182,7 +210,7 @@ def retarget(scn: Scenario, inj: int, cut_on: str | None) -> tuple[
     """Correct ``scn`` (already optimal) so its simulation meets the target orbit (see
     ``correct``)."""
     data = scn.model_dump(mode="json")
-    keys = [k for k in SCALE if k != cut_on]
+    keys = _keys(scn, cut_on)
     knobs = _knobs(data, inj, cut_on)
     simulator = Simulator(scn, compiled=False)
     p0 = simulator.model.nominal_params()

@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from engine.optimization.retarget import SCALE, _errors
 from engine.optimization.run import optimize
 from engine.simulation.run import simulate
 from engine.spec import load_scenario, scenario_from_dict
@@ -84,14 +85,21 @@ def test_optimal_scenario_simulates_directly(name, rel, request):
     coast's end time), the written scenario as table values and an end time: the same program,
     whose adaptive steps and event locations differ at the integrator's tolerance (rtol 1e-9).
     A transfer orbit's apogee magnifies that: 0.15-2 ppm of the boosted example's 35,786 km
-    (5-75 m) after its long coast, against 0.01 ppm on the two-stage's circular orbit."""
+    (5-75 m) after its long coast, against 0.01 ppm on the two-stage's circular orbit. The
+    argument of perigee of that orbit (e 3e-6) is ill-conditioned, so its eccentricity vector
+    is compared instead."""
     res = request.getfixturevalue(name)
     scn = res.scenario()
     again = simulate(scenario_from_dict(json.loads(json.dumps(scn.model_dump(mode="json")))),
                      compiled=False)
     assert res.retarget is not None and any(c != 0 for c in res.retarget.corrections)
     inj = res.trajectory.summary["injection"]
-    assert again.summary["injection"] == pytest.approx(inj, rel=rel, abs=1e-3)
+    got = again.summary["injection"]
+    assert {k: v for k, v in got.items() if k != "argp_deg"} == pytest.approx(
+        {k: v for k, v in inj.items() if k != "argp_deg"}, rel=rel, abs=1e-3)
+    keys = ["ecc_x_m", "ecc_y_m"]
+    assert _errors(again, keys) * SCALE["ecc_x_m"] == pytest.approx(
+        _errors(res.trajectory, keys) * SCALE["ecc_x_m"], abs=rel * inj["apogee_alt_m"])
     assert again.summary["target_errors"] == pytest.approx(
         res.trajectory.summary["target_errors"], abs=rel * inj["apogee_alt_m"])
     assert res.trajectory.scenario.model_dump() == res.scenario().model_dump()
@@ -109,6 +117,18 @@ def test_even_collocation_degrees_resimulate_to_a_circular_target(degree):
     cut = res.optimal.mission.phases[res.phase_index[-1]].end.condition
     assert cut.any[0].kind == "semi_major_axis"
     _check_target(res)
+
+
+def test_a_circular_target_is_re_targeted_on_its_eccentricity_vector(small):
+    """The two-stage injection is cut on the semi-major axis of its circular target, so the
+    replay's apsis errors are -a|e| and +a|e|. Re-targeting nulls a e's in-plane components
+    with the coast and the pitch of the last steered burn (``retarget._keys``); on the apsis
+    errors with the coast alone it had stalled at 290 m of the first replay's 505 m."""
+    info = small.retarget
+    assert info.knobs == ["pitch offset of stage 2 (deg)", "coast length (s)"]
+    assert abs(info.errors_before["apogee_alt_m"]) > 200.0
+    err = small.trajectory.summary["target_errors"]
+    assert abs(err["perigee_alt_m"]) < 100.0 and abs(err["apogee_alt_m"]) < 100.0
 
 
 def test_transcriptions_agree_on_the_objective(small, small_shooting):

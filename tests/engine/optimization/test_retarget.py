@@ -4,6 +4,7 @@ systems whose solutions are known in closed form."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from engine.optimization.retarget import correct
 
@@ -77,3 +78,27 @@ def test_a_mass_correction_is_written_as_the_element_mass_it_was_flown_with():
     after = VehicleModel(scenario_from_dict(_apply(data, [("mass", k, "payload")],
                                                    np.array([12.0])))).nominal_params()[slot]
     assert abs(after - before - 12.0) < 1e-9
+
+
+def test_the_eccentricity_errors_measure_the_apsides_of_a_simulated_orbit():
+    """A cut on the semi-major axis of a circular target leaves the eccentricity vector to
+    null (``retarget._keys``). Its in-plane components, a e (cos, sin) of the longitude of
+    periapsis, have the length (r_a - r_p) / 2 by the definition of the apsides,
+    r_a,p = a (1 +- e) (Vallado, Fundamentals of Astrodynamics and Applications, 4th ed.,
+    eq. 2-4 and 2-5), which the simulator computes from the semi-latus rectum instead."""
+    from pathlib import Path
+
+    from engine.optimization.retarget import SCALE, _errors, _keys
+    from engine.simulation.run import simulate
+    from engine.spec import load_scenario
+
+    scn = load_scenario(Path(__file__).resolve().parents[3] / "examples"
+                        / "small_launcher_2stage.json")
+    assert _keys(scn, "sma_m") == ["ecc_x_m", "ecc_y_m", "inclination_deg"]
+    assert _keys(scn, "apogee_alt_m") == ["perigee_alt_m", "inclination_deg"]
+    res = simulate(scn, compiled=False)
+    inj = res.summary["injection"]
+    ex, ey = _errors(res, ["ecc_x_m", "ecc_y_m"]) * np.array([SCALE["ecc_x_m"], SCALE["ecc_y_m"]])
+    assert inj["apogee_alt_m"] - inj["perigee_alt_m"] > 1e4  # a far from circular orbit
+    assert np.hypot(ex, ey) == pytest.approx(
+        (inj["apogee_alt_m"] - inj["perigee_alt_m"]) / 2, rel=1e-9)
