@@ -32,9 +32,23 @@ _CHANNEL = {
 }
 
 
-def _end_channel(ch: ca.Function, j: int, name: str):
-    idx = NAMES.index(name)
-    return lambda ends, p: ch(ends[j].tf, ends[j].xf, ends[j].uf, ends[j].p)[idx]
+def single_channel(ch, name: str, channel: str) -> ca.Function:
+    """One channel of a phase's channels function, as a function of (t, x, u, p): the SX
+    graph of that channel alone (the altitude needs the geodetic position, not the orbit or
+    the aerodynamics), whose derivatives CasADi builds for the NLP in a fraction of the time
+    those of all the channels take."""
+    t, x, u, p = (ca.SX.sym("t"), ca.SX.sym("x", ch.size1_in(1)), ca.SX.sym("u", ch.size1_in(2)),
+                  ca.SX.sym("p", ch.size1_in(3)))
+    return ca.Function(name, [t, x, u, p], [ch(t, x, u, p)[NAMES.index(channel)]])
+
+
+def end_channel(ch, j: int, channel: str):
+    """boundary expression (ends, p) -> the channel at the end of OCP phase j."""
+    def expr(ends, p):
+        fn = single_channel(ch, f"end_{channel}", channel)
+        return fn(ends[j].tf, ends[j].xf, ends[j].uf, ends[j].p)
+
+    return expr
 
 
 def _leaf(model: VehicleModel, c: Condition, j: int, ch, fixed: list, name: str) -> list[BoundaryConstraint]:
@@ -57,7 +71,7 @@ def _leaf(model: VehicleModel, c: Condition, j: int, ch, fixed: list, name: str)
         # length freely instead (the optimum burns near the apsis anyway).
         return []
     name, scale = _CHANNEL[c.kind]
-    return [BoundaryConstraint(tag, _end_channel(ch, j, name), c.value, c.value, scale)]
+    return [BoundaryConstraint(tag, end_channel(ch, j, name), c.value, c.value, scale)]
 
 
 def _has_liquid_burnout(model: VehicleModel, c) -> bool:

@@ -23,7 +23,7 @@ from engine.spec import Scenario
 from engine.spec.optimization import Optimization, PhaseFreedom
 from engine.vehicle.model import N_KINEMATIC, VehicleModel
 
-from .endings import phase_ending, solid_burnout
+from .endings import phase_ending, single_channel, solid_burnout
 from .mesh import phase_mesh, thrust_kinks
 from .ocp import OCP, FreeParameter, Guess, PathConstraint, Phase
 from .screening import Screened, screen
@@ -91,21 +91,14 @@ def _path(scn: Scenario, opt: Optimization, ch, i: int) -> list[tuple[PathConstr
     out = []
     for chan, bound, name, scale in limits:
         if bound is not None:
-            out.append((PathConstraint(name, _Lazy(lambda n=name, c=chan: _channel_fn(ch, n, c)),
+            out.append((PathConstraint(name, _Lazy(lambda n=name, c=chan: single_channel(ch, n, c)),
                                        np.array([-np.inf]), np.array([bound]),
                                        np.array([scale])), chan))
     if opt.path.min_altitude_m is not None and i > 0:
-        fn = _Lazy(lambda: _channel_fn(ch, "min_alt", "alt_m"))
+        fn = _Lazy(lambda: single_channel(ch, "min_alt", "alt_m"))
         out.append((PathConstraint("min_altitude", fn, np.array([opt.path.min_altitude_m]),
                                    np.array([np.inf]), np.array([1e4])), "alt_m"))
     return out
-
-
-def _channel_fn(ch, name: str, channel: str) -> ca.Function:
-    """One channel of a phase's channels function, as a function of (t, x, u, p)."""
-    t, x, u, p = (ca.SX.sym("t"), ca.SX.sym("x", ch.size1_in(1)), ca.SX.sym("u", ch.size1_in(2)),
-                  ca.SX.sym("p", ch.size1_in(3)))
-    return ca.Function(name, [t, x, u, p], [ch(t, x, u, p)[NAMES.index(channel)]])
 
 
 def _phase_params_hook(scn: Scenario, model: VehicleModel, phase_index, hold, kick_slot):

@@ -13,11 +13,11 @@ import math
 import casadi as ca
 import numpy as np
 
-from engine.simulation.channels import NAMES
 from engine.spec import Scenario
 from engine.spec.optimization import Optimization
 from engine.vehicle.model import N_KINEMATIC, VehicleModel
 
+from .endings import end_channel
 from .ocp import BoundaryConstraint
 
 
@@ -87,10 +87,8 @@ def terminal_constraints(scn: Scenario, opt: Optimization, model: VehicleModel, 
         return orbit_constraints(scn, j)
     out = []
     for t in opt.terminal:
-        idx = NAMES.index(t.channel)
-        fn = lambda e, p, idx=idx: ch(e[j].tf, e[j].xf, e[j].uf, e[j].p)[idx]  # noqa: E731
-        out.append(BoundaryConstraint(f"target.{t.channel}", fn, t.value, t.value,
-                                      max(abs(t.value), 1.0) * 1e-3))
+        out.append(BoundaryConstraint(f"target.{t.channel}", end_channel(ch, j, t.channel),
+                                      t.value, t.value, max(abs(t.value), 1.0) * 1e-3))
     return out
 
 
