@@ -34,6 +34,9 @@ from engine.vehicle.aerodynamics import coefficients
 from engine.vehicle.model import N_KINEMATIC, PhaseStructure, VehicleModel
 from engine.vehicle.propulsion import G0, thrust_shape
 
+# an empty liquid element's flow stops this far past empty (``_propulsion``): 1 g, a window of
+# 1e-3 s at 1 kg/s and 1e-6 s at 1 t/s, against the event locator's 1e-7 s
+BURNOUT_OVERRUN_KG = 1e-3
 
 @dataclass
 class Forces:
@@ -82,8 +85,13 @@ def _propulsion(model: VehicleModel, ph: PhaseStructure, t, x, throttle, p, p_am
                 guard: bool = True):
     """Total delivered thrust (N) and per-element propellant flow (kg/s, list of E).
 
-    With ``guard``, an empty element stops thrusting (the simulator's safety net); without it
-    the expressions stay smooth for the optimizer, which bounds propellant >= 0 instead.
+    With ``guard``, an empty element stops thrusting (the simulator's safety net), once it is
+    ``BURNOUT_OVERRUN_KG`` past empty: its propellant crosses zero at full flow, so a burnout
+    event (propellant <= 0) has a root the event locator converges on. Cut at zero, the
+    propellant stayed at exactly 0 past the burnout and the locator took any point of that
+    plateau, up to the end of the step (3e-6 to 1.5e-5 s late on the two-stage example).
+    Without ``guard`` the expressions stay smooth for the optimizer, which bounds propellant
+    >= 0 instead.
     """
     L = model.layout
     thrust = 0
@@ -95,7 +103,7 @@ def _propulsion(model: VehicleModel, ph: PhaseStructure, t, x, throttle, p, p_am
         if el.solid_motor is None:
             f_vac = f_vac * throttle
         if guard:
-            f_vac = ca.if_else(x[N_KINEMATIC + k] > 0, f_vac, 0)
+            f_vac = ca.if_else(x[N_KINEMATIC + k] > -BURNOUT_OVERRUN_KG, f_vac, 0)
         mdot[k] = f_vac / (p[L.e(k, "isp_vac_s")] * G0)
         thrust = thrust + ca.fmax(f_vac - p_amb * p[L.e(k, "exit_area_m2")], 0)
     return thrust, mdot
