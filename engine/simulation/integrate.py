@@ -88,14 +88,24 @@ class PhaseIntegrator:
         return value, reason
 
     def run(self, t0: float, x0: np.ndarray, t_max: float, h0: float,
-            should_cancel: Callable[[], bool] | None = None) -> PhaseRun:
+            should_cancel: Callable[[], bool] | None = None, stops=()) -> PhaseRun:
+        """Integrate from (t0, x0) until the end condition or t_max. ``stops``: times where
+        the right-hand side has a kink (a thrust table's breakpoint, say), each of which a step
+        ends on exactly: a Runge-Kutta step across a kink is only first-order there, and its
+        error estimate misjudges it."""
         t, x, h = t0, x0.copy(), h0
         armed = self._g(t, x) < 0
         out = PhaseRun(t_end=t, x_end=x, reason="max_duration")
         dt_out = self.tol.output_step
         next_out = (math.floor(t0 / dt_out + 1e-9) + 1) * dt_out
+        pending = sorted(s for s in stops if t0 + 1e-9 < s < t_max)
         while t < t_max - 1e-12:
             h = min(h, self.tol.max_step, t_max - t)
+            h_free = h
+            while pending and pending[0] <= t + 1e-9:
+                pending.pop(0)
+            if pending and t + h > pending[0] - 1e-9:
+                h = pending[0] - t
             x1, err = self._step(t, x, h)
             if not err <= 1.0:  # also catches NaN
                 out.rejected += 1
@@ -113,8 +123,11 @@ class PhaseIntegrator:
                 return out
             next_out = self._sample(out, t, x, t + h, next_out)
             armed |= g1 < 0
+            clipped = h < h_free
             t, x = t + h, x1
             h *= min(5.0, max(0.2, 0.9 * max(err, 1e-10) ** -0.2))
+            if clipped:  # a step cut short to land on a stop says little of the next one
+                h = max(h, h_free)
             if should_cancel is not None and out.steps % 64 == 0 and should_cancel():
                 raise InterruptedError("cancelled")
         out.t_end, out.x_end = t, x

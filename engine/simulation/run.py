@@ -20,6 +20,7 @@ from .compiled import compile_functions
 from .conditions import describe, flatten
 from .fastcall import FastCall
 from .integrate import PhaseFunctions, PhaseIntegrator, Tolerances
+from .kinks import time_kinks
 from .phase_functions import phase_functions, step_function
 
 log = logging.getLogger(__name__)
@@ -174,7 +175,8 @@ class Simulator:
                                                       scn.simulation.coast_output_step_s)
         step = step if samples else math.inf
         run = PhaseIntegrator(fn, p.copy(), replace(tol, output_step=step)).run(
-            fl.t, fl.x, scn.mission.max_duration_s, 0.05, should_cancel)
+            fl.t, fl.x, scn.mission.max_duration_s, 0.05, should_cancel,
+            time_kinks(scn, model, i, p))
         outs[i].args[2][:] = p
         fl.out_p.append(p.copy())
         fl.rows_t += run.samples_t + [run.t_end]
