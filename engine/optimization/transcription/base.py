@@ -159,7 +159,8 @@ class Transcription:
             if ph.fixed_duration:
                 T = ca.MX(lo)
             else:
-                T, _ = nlp.var(f"{ph.name}.duration", 1, lo, hi, guess_T, ocp.t_scale)
+                T, _ = nlp.var(f"{ph.name}.duration", 1, lo, hi, guess_T,
+                               self.duration_scale(guess_T, ocp.t_scale))
             starts.append(t0)
             p_i = ocp.params(i, p, starts)
             ph_r, pv = specialize(ph, p_i, ca.vertcat(*nlp.w))
@@ -178,6 +179,10 @@ class Transcription:
         w = ca.vertcat(*nlp.w)
         return Built(nlp, readers, ca.Function("p_of_w", [w], [p]),
                      ca.Function("times_of_w", [w], [ca.vertcat(*times)]))
+
+    def duration_scale(self, guess_s: float, t_scale: float) -> float:
+        """The scale of a phase's free duration: the problem's time unit."""
+        return t_scale
 
     def phase(self, nlp: NLP, ocp: OCP, ph: Phase, t0, T, p, pv) -> tuple[Endpoint, callable]:
         """Transcribe phase ``ph`` (its functions take ``pv``, see ``specialize``); ``p`` is the

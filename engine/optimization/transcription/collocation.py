@@ -4,6 +4,8 @@ and d Radau points, the last of which is the next interval's start."""
 
 from __future__ import annotations
 
+import math
+
 import casadi as ca
 import numpy as np
 
@@ -35,6 +37,14 @@ class RadauCollocation(Transcription):
     def __init__(self, degree: int = 3):
         self.degree = degree
         self.tau, self.C = radau_matrices(degree)
+
+    def duration_scale(self, guess_s: float, t_scale: float) -> float:
+        """Between the phase's own length and the time unit (their geometric mean). With the
+        time unit alone, a 2,470 s coast weighed 15 times a 166 s circularization burn in the
+        two-stage example's scaled durations; at degree 4 IPOPT's third step cut the coast
+        by 500 s and the burn to 34 s, and it ended in a failed restoration. With the phase's
+        own length alone, degree 3 took 10 iterations instead of 8."""
+        return math.sqrt(max(guess_s, 1.0) * t_scale)
 
     def _differentiation(self, N: int) -> np.ndarray:
         """D with X @ D = the derivative-times-h of every interval's polynomial at its Radau

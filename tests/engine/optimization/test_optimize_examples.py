@@ -11,7 +11,7 @@ import pytest
 
 from engine.optimization.retarget import SCALE, _errors
 from engine.optimization.run import optimize
-from engine.simulation.run import simulate
+from engine.simulation.run import Simulator, simulate
 from engine.spec import load_scenario, scenario_from_dict
 from engine.vehicle.model import N_KINEMATIC
 
@@ -117,6 +117,21 @@ def test_even_collocation_degrees_resimulate_to_a_circular_target(degree):
     cut = res.optimal.mission.phases[res.phase_index[-1]].end.condition
     assert cut.any[0].kind == "semi_major_axis"
     _check_target(res)
+
+
+def test_the_transfer_apogee_is_a_smooth_function_of_the_injection_pitch(boosted):
+    """Re-targeting differentiates the replay by finite differences, so the replay must be a
+    smooth function of its knobs. A 1e-7 deg pitch offset of the GTO injection burn moves the
+    apogee by about 9 mm (87 m per 1e-3 deg); with steps across the solid motors' thrust
+    breakpoints and the attitude table's, it moved by 77 m, and re-targeting wandered for 17
+    simulations (``engine.simulation.kinks``)."""
+    sim = Simulator(boosted.optimal, compiled=False)
+    inj = boosted.phase_index[-1]
+    apogee = [sim.run(samples=False, phase_params={inj: {"pitch_bias_rad": np.radians(d)}})
+              .summary["injection"]["apogee_alt_m"] for d in (0.0, 1e-7, 1e-3)]
+    assert abs(apogee[1] - apogee[0]) < 1.0
+    assert abs(apogee[2] - apogee[0]) > 10.0  # the knob acts
+    assert boosted.retarget.simulations <= 8
 
 
 def test_a_circular_target_is_re_targeted_on_its_eccentricity_vector(small):
