@@ -38,6 +38,7 @@ from engine.vehicle.propulsion import G0, thrust_shape
 # 1e-3 s at 1 kg/s and 1e-6 s at 1 t/s, against the event locator's 1e-7 s
 BURNOUT_OVERRUN_KG = 1e-3
 
+
 @dataclass
 class Forces:
     """Intermediate quantities of one evaluation, kept for the output channels."""

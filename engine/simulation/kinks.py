@@ -3,7 +3,7 @@
 A Runge-Kutta step across a kink is only first-order accurate there, and its embedded error
 estimate misjudges that: on the three-stage example the GTO apogee moved by +-150 m when a
 knob moved by 1e-7 (the step sequence shifted across the solid motors' thrust breakpoints),
-against +-2 m with the steps ending on them. The integrator ends a step on each of these
+against +-0.05 m with the steps ending on them. The integrator ends a step on each of these
 times (``PhaseIntegrator.run(stops=...)``). Kinks in the state (a Mach table's breakpoints,
 say) are not known in advance and are left to the step-size control.
 """

@@ -85,7 +85,7 @@ def test_the_eccentricity_errors_measure_the_apsides_of_a_simulated_orbit():
     null (``retarget._keys``). Its in-plane components, a e (cos, sin) of the longitude of
     periapsis, have the length (r_a - r_p) / 2 by the definition of the apsides,
     r_a,p = a (1 +- e) (Vallado, Fundamentals of Astrodynamics and Applications, 4th ed.,
-    eq. 2-4 and 2-5), which the simulator computes from the semi-latus rectum instead."""
+    ch. 2, conic sections), which the simulator computes from the semi-latus rectum instead."""
     from pathlib import Path
 
     from engine.optimization.retarget import SCALE, _errors, _keys

@@ -1,8 +1,8 @@
 """A liquid stage's burnout event against its closed-form time.
 
 A liquid engine at constant throttle draws a constant mass flow, mdot = F_vac / (Isp_vac g0)
-(Sutton & Biblarz, Rocket Propulsion Elements, 9th ed., eq. 2-5 and 3-29: the vacuum thrust
-is mdot v_e plus the exit pressure term, Isp_vac g0 = F_vac / mdot), whatever the ambient
+(Sutton & Biblarz, Rocket Propulsion Elements, 9th ed., ch. 2 and 3: the vacuum thrust is
+mdot v_e plus the exit pressure term, and Isp_vac g0 = F_vac / mdot), whatever the ambient
 pressure does to the delivered thrust. Its propellant therefore runs out at
 t_ignition + m_prop Isp_vac g0 / F_vac.
 """

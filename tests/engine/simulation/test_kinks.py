@@ -2,7 +2,7 @@
 
 A solid motor's thrust table is piecewise linear in time, so the propellant it burns over its
 table is the trapezoidal integral of its vacuum thrust over Isp_vac g0, exactly (the flow is
-F_vac / (Isp_vac g0): Sutton & Biblarz, Rocket Propulsion Elements, 9th ed., eq. 2-5). A
+F_vac / (Isp_vac g0): Sutton & Biblarz, Rocket Propulsion Elements, 9th ed., ch. 2). A
 Dormand-Prince step whose interval holds no breakpoint integrates a linear flow exactly; a
 step across one does not.
 """
