@@ -9,7 +9,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from engine.optimization.retarget import SCALE, _errors
 from engine.optimization.run import optimize
 from engine.simulation.run import Simulator, simulate
 from engine.spec import load_scenario, scenario_from_dict
@@ -77,31 +76,24 @@ def test_a_solid_injection_stage_burns_to_its_end_with_its_last_control_tied(boo
     assert np.allclose(sol.u[-1], sol.u[-2], rtol=0, atol=1e-9)
 
 
-@pytest.mark.parametrize(("name", "rel"), [("small", 1e-7), ("boosted", 1e-5)])
-def test_optimal_scenario_simulates_directly(name, rel, request):
+@pytest.mark.parametrize("name", ["small", "boosted"])
+def test_optimal_scenario_simulates_directly(name, request):
     """The optimal scenario, written out and read back, flies the result's trajectory, target
     errors included (the boosted example's re-targeting corrects payload, pitch, yaw and coast).
     The result flew the corrections as parameters (a bias on the attitude table, a shift of the
-    coast's end time), the written scenario as table values and an end time: the same program,
-    whose adaptive steps and event locations differ at the integrator's tolerance (rtol 1e-9).
-    A transfer orbit's apogee magnifies that: 0.15-2 ppm of the boosted example's 35,786 km
-    (5-75 m) after its long coast, against 0.01 ppm on the two-stage's circular orbit. The
-    argument of perigee of that orbit (e 3e-6) is ill-conditioned, so its eccentricity vector
-    is compared instead."""
+    coast's end time), the written scenario as table values and an end time: the same program.
+    With the steps ending on the tables' breakpoints (``engine.simulation.kinks``) and burnouts
+    located at their crossing, both fly the same steps: they agree to 1e-14. Before, their step
+    sequences differed, and the boosted example's apogee by 0.15-2 ppm (5-75 m)."""
     res = request.getfixturevalue(name)
     scn = res.scenario()
     again = simulate(scenario_from_dict(json.loads(json.dumps(scn.model_dump(mode="json")))),
                      compiled=False)
     assert res.retarget is not None and any(c != 0 for c in res.retarget.corrections)
     inj = res.trajectory.summary["injection"]
-    got = again.summary["injection"]
-    assert {k: v for k, v in got.items() if k != "argp_deg"} == pytest.approx(
-        {k: v for k, v in inj.items() if k != "argp_deg"}, rel=rel, abs=1e-3)
-    keys = ["ecc_x_m", "ecc_y_m"]
-    assert _errors(again, keys) * SCALE["ecc_x_m"] == pytest.approx(
-        _errors(res.trajectory, keys) * SCALE["ecc_x_m"], abs=rel * inj["apogee_alt_m"])
+    assert again.summary["injection"] == pytest.approx(inj, rel=1e-9, abs=1e-6)
     assert again.summary["target_errors"] == pytest.approx(
-        res.trajectory.summary["target_errors"], abs=rel * inj["apogee_alt_m"])
+        res.trajectory.summary["target_errors"], abs=1e-6)
     assert res.trajectory.scenario.model_dump() == res.scenario().model_dump()
 
 
