@@ -38,6 +38,7 @@ _KNOWN_TOP = {
     "engine_version",
     "version",
     "limits",
+    "audit",
 }
 _KNOWN_INJECTION = {"perigee_alt_m", "apogee_alt_m", "inclination_deg", "time_s"}
 
@@ -62,6 +63,12 @@ th { color: var(--muted); font-weight: 600; }
 td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
 nav a { color: var(--accent); text-decoration: none; margin-right: 14px; white-space: nowrap; }
 pre.extra { white-space: pre-wrap; font: 13px/1.45 Menlo, Consolas, monospace; margin: 0; }
+.badge { display: inline-block; padding: 1px 8px; border-radius: 10px; font-size: 12px;
+  font-weight: 600; }
+.sev-error { background: #fdecea; color: #b42318; }
+.sev-warning { background: #fff4e5; color: #b54708; }
+.sev-info { background: #eef4ff; color: #1849a9; }
+.audit-clean { color: #027a48; font-weight: 600; }
 @media print { body { background: #fff; } .figure { break-inside: avoid; } nav { display: none; } }
 """
 
@@ -161,6 +168,29 @@ def _header(title: str, summary: Mapping[str, Any]) -> str:
     return f'<header><h1>{_esc(title)}</h1><p class="meta">{"".join(meta)}</p></header>'
 
 
+_SEVERITY_ORDER = {"error": 0, "warning": 1, "info": 2}
+
+
+def audit_html(findings: Sequence[Mapping[str, Any]] | None) -> str:
+    """The flight audit as a table with a severity badge per finding, errors first; a clean
+    audit says so (``engine.audit`` writes the findings into ``summary["audit"]``)."""
+    if findings is None:
+        return ""
+    if not findings:
+        return ('<section class="card" id="audit"><h2>Flight audit</h2>'
+                '<p class="audit-clean">Clean: no findings.</p></section>')
+    rows = sorted(findings, key=lambda f: _SEVERITY_ORDER.get(str(f.get("severity")), 3))
+    body = "".join(
+        f'<tr><td><span class="badge sev-{_esc(f.get("severity"))}">{_esc(f.get("severity"))}'
+        f'</span></td><td>{_esc(f.get("code"))}</td><td>{_esc(f.get("message"))}</td>'
+        f'<td class="num">{_number(f.get("time_s"), fmt=".1f")}</td>'
+        f'<td>{_esc(f.get("channel") or _MISSING)}</td></tr>' for f in rows)
+    head = "".join(f"<th>{h}</th>" for h in ("Severity", "Code", "Finding", "Time [s]",
+                                               "Channel"))
+    return (f'<section class="card" id="audit"><h2>Flight audit</h2><table><thead><tr>{head}'
+            f"</tr></thead><tbody>{body}</tbody></table></section>")
+
+
 def _figures_html(figures: Sequence[tuple[str, dict[str, Any]]]) -> str:
     if not figures:
         return "<h2>Plots</h2><p>No plottable channels in this result.</p>"
@@ -217,6 +247,7 @@ def render_report(
             f'<section class="card"><h2>Summary</h2>{summary_table}</section>',
             f'<section class="card"><h2>Events</h2>{events_table}</section>',
             "</div>",
+            audit_html(summary.get("audit")),
             _figures_html(figures),
             _extra_html(extra_sections),
         )

@@ -140,13 +140,20 @@ def _peak(res: SimulationResult, name: str, key: str) -> dict[str, float]:
 
 
 def summarize(res: SimulationResult) -> dict[str, Any]:
-    """The summary a GNC engineer reads first (keys documented in the README)."""
-    from engine import __version__
+    """The summary a GNC engineer reads first (keys documented in the README).
 
+    Orbital elements that do not exist (apogee of an unbound orbit, the plane of a vertical
+    flight) are null, never a sentinel; ``audit`` holds the flight audit's findings
+    (``engine.audit``), errors first."""
+    from engine import __version__
+    from engine.audit import audit_dicts, with_defined_elements
+
+    s = res.scenario
+    radius = s.environment.planet.equatorial_radius_m
     inj = _injection_index(res)
     injection = _at(res, inj)
     injection["orbit_closed"] = bool(injection["perigee_alt_m"] > 0 and injection["ecc"] < 1)
-    s = res.scenario
+    injection = with_defined_elements(injection, radius)
     summary: dict[str, Any] = {
         "scenario": s.name,
         "scenario_hash": s.content_hash(),
@@ -154,7 +161,7 @@ def summarize(res: SimulationResult) -> dict[str, Any]:
         "status": res.status,
         "dof": res.dof,
         "injection": injection,
-        "final": _at(res, len(res.time_s) - 1),
+        "final": with_defined_elements(_at(res, len(res.time_s) - 1), radius),
         "max_q": _peak(res, "q_Pa", "value_Pa"),
         "max_qalpha": _peak(res, "qalpha_Pa_deg", "value_Pa_deg"),
         "max_axial_load_g": float(np.max(res.channel("n_axial_g"))),
@@ -169,10 +176,9 @@ def summarize(res: SimulationResult) -> dict[str, Any]:
     tgt = s.mission.target_orbit
     if tgt is not None:
         summary["target_errors"] = {
-            "perigee_alt_m": injection["perigee_alt_m"] - tgt.perigee_alt_m,
-            "apogee_alt_m": injection["apogee_alt_m"] - tgt.apogee_alt_m,
-            "inclination_deg": injection["inclination_deg"] - tgt.inclination_deg,
-        }
+            k: None if injection[k] is None else injection[k] - getattr(tgt, k)
+            for k in ("perigee_alt_m", "apogee_alt_m", "inclination_deg")}
+    summary["audit"] = audit_dicts(res)
     return _finite(summary)
 
 

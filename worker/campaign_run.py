@@ -78,7 +78,7 @@ def aggregate(engine: Engine, settings: Settings, job_id: int) -> str:
     """Merge the parts of a fully counted campaign, store the result once, end the parent."""
     from engine.montecarlo import merge
     from engine.spec import scenario_from_dict
-    from worker.execute import store_result
+    from worker.execute import final_state, store_result
 
     parent = mc.load_parent(engine, job_id)
     reason = _stop_reason(parent)
@@ -101,5 +101,7 @@ def aggregate(engine: Engine, settings: Settings, job_id: int) -> str:
         store_result(engine, settings, job_id, output)
     except Exception as err:
         return mc.fail(engine, job_id, "aggregation", err)
-    mc.end(engine, job_id, JobState.succeeded, f"done: {n} samples", progress=1.0)
-    return "succeeded"
+    state, message = final_state(output.summary)
+    mc.end(engine, job_id, state, f"{message.replace('done', f'done: {n} samples', 1)}",
+           progress=1.0)
+    return state.value

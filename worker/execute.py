@@ -51,8 +51,30 @@ def execute_job(engine: Engine, settings: Settings, job_id: int, send=None) -> s
                          error=f"{type(err).__name__}: {err}\n{traceback.format_exc(limit=5)}")
         return "failed"
     store_result(engine, settings, job_id, output)
-    lifecycle.finish(engine, job_id, attempt, JobState.succeeded, message="done", progress=1.0)
-    return "succeeded"
+    state, message = final_state(output.summary)
+    lifecycle.finish(engine, job_id, attempt, state, message=message, progress=1.0)
+    return state.value
+
+
+def error_codes(summary: dict) -> list[str]:
+    """Codes of the flight audit's error findings in a result summary: its own ``audit``
+    list (simulate, optimize replay, loads trajectory) or a campaign's per-code sample counts
+    of the samples with an error (``engine.montecarlo`` summary ``audit``)."""
+    audit = summary.get("audit")
+    if isinstance(audit, list):
+        return sorted({f.get("code", "") for f in audit if f.get("severity") == "error"})
+    if isinstance(audit, dict) and audit.get("samples_with_errors"):
+        return [f"{audit['samples_with_errors']} of {audit.get('samples')} samples"]
+    return []
+
+
+def final_state(summary: dict) -> tuple[JobState, str]:
+    """succeeded, or succeeded_with_findings (and which) when the audit found an error: a job
+    that ended is not yet a physical result."""
+    codes = error_codes(summary or {})
+    if not codes:
+        return JobState.succeeded, "done"
+    return JobState.succeeded_with_findings, f"done; audit errors: {', '.join(codes)}"
 
 
 def _fan_out(engine: Engine, job_id: int, attempt: int, send) -> str:

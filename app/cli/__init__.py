@@ -44,6 +44,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
 
 
 def _simulate_to(scn, out: Path, quiet: bool = False, dof: int = 3) -> int:
+    from app.cli.audit import audit_lines, km
     from app.report import write_report
     from engine.simulation.run import simulate
     from engine.simulation.sixdof.run import simulate6
@@ -61,13 +62,16 @@ def _simulate_to(scn, out: Path, quiet: bool = False, dof: int = 3) -> int:
     write_report(out / "report.html", f"{scn.name}: {dof}-DoF simulation", series, res.units,
                  res.events, res.summary)
     inj = res.summary["injection"]
+    inc = inj["inclination_deg"]
     print(f"status {res.status}; injection at {inj['time_s']:.1f} s: perigee "
-          f"{inj['perigee_alt_m'] / 1e3:.1f} km, apogee {inj['apogee_alt_m'] / 1e3:.1f} km, "
-          f"inclination {inj['inclination_deg']:.3f} deg")
+          f"{km(inj['perigee_alt_m'])}, apogee {km(inj['apogee_alt_m'])}, inclination "
+          f"{'undefined' if inc is None else f'{inc:.3f} deg'}")
     if dof == 6:
+        margin = res.summary["guidance_margin_s"]
         print(f"max TVC deflection {res.summary['max_tvc_deflection_deg']:.2f} deg, rate "
               f"{res.summary['max_tvc_rate_deg_s']:.1f} deg/s; guidance margin "
-              f"{res.summary['guidance_margin_s'] or 0:.1f} s")
+              f"{'none (nothing guides)' if margin is None else f'{margin:.1f} s'}")
+    print("\n".join(audit_lines(res.summary.get("audit"))))
     for key in ("parquet", "csv", "summary"):
         print(f"wrote {paths[key]}")
     print(f"wrote {out / 'report.html'}")

@@ -1,12 +1,12 @@
 """SQL tables (SQLModel). Importing this package registers every table on ``SQLModel.metadata``."""
 
 from app.models.auth import ApiKey, Membership, Role, Team, User, UserSession
-from app.models.jobs import TERMINAL_STATES, Job, JobState
+from app.models.jobs import RESULT_STATES, TERMINAL_STATES, Job, JobState
 from app.models.montecarlo import McCampaign, McChunk
 from app.models.results import Artifact, Result
 from app.models.scenarios import Scenario, ScenarioVersion
 
 __all__ = [
     "ApiKey", "Artifact", "Job", "JobState", "McCampaign", "McChunk", "Membership", "Result",
-    "Role", "Scenario", "ScenarioVersion", "TERMINAL_STATES", "Team", "User", "UserSession",
+    "RESULT_STATES", "Role", "Scenario", "ScenarioVersion", "TERMINAL_STATES", "Team", "User", "UserSession",
 ]

@@ -16,11 +16,17 @@ class JobState(StrEnum):
     queued = "queued"
     running = "running"
     succeeded = "succeeded"
+    # ended and stored its result, but the flight audit found an error in it (engine.audit):
+    # a finished job is not yet a physical result
+    succeeded_with_findings = "succeeded_with_findings"
     failed = "failed"
     cancelled = "cancelled"
 
 
-TERMINAL_STATES = frozenset({JobState.succeeded, JobState.failed, JobState.cancelled})
+TERMINAL_STATES = frozenset({JobState.succeeded, JobState.succeeded_with_findings,
+                             JobState.failed, JobState.cancelled})
+# the states of a job whose result is stored
+RESULT_STATES = frozenset({JobState.succeeded, JobState.succeeded_with_findings})
 
 
 class Job(SQLModel, table=True):
@@ -28,7 +34,7 @@ class Job(SQLModel, table=True):
     id: int | None = Field(default=None, primary_key=True)
     team_id: int = Field(foreign_key="teams.id", index=True)
     type: str = Field(max_length=40, index=True)
-    state: str = Field(default=JobState.queued.value, max_length=20, index=True)
+    state: str = Field(default=JobState.queued.value, max_length=32, index=True)
     progress: float = 0.0
     message: str = Field(default="", max_length=500)
     heartbeat_at: datetime | None = None

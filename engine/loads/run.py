@@ -203,6 +203,7 @@ def _with_summary(res: LoadsResult, scn, traj, gusts) -> LoadsResult:
         "qalpha_indicator": (qa / loads.qalpha_allowable_Pa_deg
                              if loads.qalpha_allowable_Pa_deg else None),
         "max_tvc_deflection_deg": float(np.max(np.abs(res.tvc_deflection_deg))),
+        "audit": list(traj.summary.get("audit", [])),  # the flight audit of the trajectory
         "equilibrium_residual": {"shear": float(np.max(res.residual_shear)),
                                  "moment": float(np.max(res.residual_moment))},
         "gust_cases": [{"name": c.name, "kind": c.kind,

@@ -58,9 +58,35 @@ def event_names(scn: Scenario) -> list[str]:
     return out
 
 
+AUDIT_PREFIX = "audit."
+
+
+def audit_names(scn: Scenario) -> list[str]:
+    """Per sample, the flight audit's error and warning counts and the count of each code
+    (``engine.audit.CODES``): columns of samples.parquet, summed in the campaign summary."""
+    from engine.audit import CODES
+
+    return [f"{AUDIT_PREFIX}errors", f"{AUDIT_PREFIX}warnings"] + [
+        f"{AUDIT_PREFIX}{c}" for c in CODES]
+
+
+def audit_scalars(findings: list[dict] | None) -> dict[str, float]:
+    """The audit columns of one sample from its summary's findings (0 for a code it lacks)."""
+    from engine.audit import CODES
+
+    out = {f"{AUDIT_PREFIX}{c}": 0.0 for c in CODES}
+    out[f"{AUDIT_PREFIX}errors"] = float(sum(f["severity"] == "error" for f in findings or []))
+    out[f"{AUDIT_PREFIX}warnings"] = float(sum(f["severity"] == "warning"
+                                               for f in findings or []))
+    for f in findings or []:
+        key = f"{AUDIT_PREFIX}{f['code']}"
+        out[key] = out.get(key, 0.0) + 1.0
+    return out
+
+
 # Each extractor lists output names for a scenario (see the module docstring).
 EXTRACTORS: tuple[Callable[[Scenario], list[str]], ...] = (
-    injection_names, peak_names, propellant_names, event_names,
+    injection_names, peak_names, propellant_names, event_names, audit_names,
 )
 
 
@@ -88,6 +114,8 @@ def unit_of(name: str) -> str:
 
 def scalar_row(summary: dict, names: list[str]) -> np.ndarray:
     flat = flatten_summary(summary)
+    if "audit" in summary:
+        flat |= audit_scalars(summary["audit"])
     return np.array([flat.get(n, math.nan) for n in names], dtype=float)
 
 

@@ -14,7 +14,7 @@ import numpy as np
 from engine.requirements.probability import RequirementProbability, requirement_probability
 from engine.spec import Scenario
 
-from .outputs import unit_of
+from .outputs import AUDIT_PREFIX, unit_of
 from .statistics import describe, envelope_percentiles, spearman, tornado
 
 
@@ -129,6 +129,29 @@ class CampaignResult:
                                    "indicator": float(p99[s])}
         return out
 
+    def audit_summary(self) -> dict[str, Any] | None:
+        """The samples' flight audits (``engine.audit``): how many samples have an error
+        finding (and which, the first 100), and per code the samples that have it and its
+        findings in all; None for a result without audit columns."""
+        col = {n[len(AUDIT_PREFIX):]: j for j, n in enumerate(self.output_names)
+               if n.startswith(AUDIT_PREFIX)}
+        if "errors" not in col:
+            return None
+
+        def column(name: str) -> np.ndarray:
+            return np.nan_to_num(self.outputs[:, col[name]], nan=0.0)
+
+        errors = column("errors")
+        codes = [c for c in col if c not in ("errors", "warnings")]
+        return {
+            "samples": self.n,
+            "samples_with_errors": int(np.count_nonzero(errors > 0)),
+            "samples_with_warnings": int(np.count_nonzero(column("warnings") > 0)),
+            "error_samples": [int(k) for k in self.sample[errors > 0]][:100],
+            "samples_by_code": {c: int(np.count_nonzero(column(c) > 0)) for c in codes},
+            "findings_by_code": {c: int(column(c).sum()) for c in codes},
+        }
+
     def _percentiles(self) -> list[float]:
         disp = self.scenario.dispersions
         qs = list(disp.envelopes.percentiles) if disp else [1.0, 50.0, 99.0]
@@ -138,8 +161,11 @@ class CampaignResult:
         """Statistics, requirement probabilities, worst samples and tornado data (JSON-ready)."""
         qs = self._percentiles()
         ok = np.array([s == "completed" for s in self.status], dtype=bool)
-        rho = spearman(self.inputs[ok], self.outputs[ok]) if ok.any() else np.full(
-            (len(self.input_names), len(self.output_names)), np.nan)
+        cols = [j for j, n in enumerate(self.output_names) if not n.startswith(AUDIT_PREFIX)]
+        names = [self.output_names[j] for j in cols]
+        outputs = self.outputs[:, cols]
+        rho = spearman(self.inputs[ok], outputs[ok]) if ok.any() else np.full(
+            (len(self.input_names), len(names)), np.nan)
         counts: dict[str, int] = {}
         for s in self.status:
             counts[s] = counts.get(s, 0) + 1
@@ -152,12 +178,13 @@ class CampaignResult:
             "inputs": {n: describe(self.inputs[:, j], self.sample, qs) | {"unit": u}
                        for j, (n, u) in enumerate(zip(self.input_names, self.input_units,
                                                       strict=True))},
-            "outputs": {n: describe(self.outputs[ok, j], self.sample[ok], qs) | {"unit": unit_of(n)}
-                        for j, n in enumerate(self.output_names)},
+            "outputs": {n: describe(outputs[ok, j], self.sample[ok], qs) | {"unit": unit_of(n)}
+                        for j, n in enumerate(names)},
+            "audit": self.audit_summary(),
             "requirements": [p.as_dict() for p in self.probabilities()],
             "failed_samples": [int(k) for k, s in zip(self.sample, self.status, strict=True)
                                if s != "completed"][:100],
-            "tornado": tornado(rho, self.input_names, self.output_names),
+            "tornado": tornado(rho, self.input_names, names),
             "stats": {k: v for k, v in self.stats.items() if k != "requirement_units"},
         }
         loads = self._loads_summary()

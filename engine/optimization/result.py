@@ -85,7 +85,7 @@ class OptimizationResult:
         if self.trajectory is not None:
             ts = self.trajectory.summary
             for key in ("injection", "max_q", "max_qalpha", "max_axial_load_g", "events",
-                        "target_errors"):
+                        "target_errors", "audit"):
                 if key in ts:
                     s[key] = ts[key]
         return s

@@ -56,7 +56,10 @@ function overlay(channel, label, unit, scale, jobs, series) {
 }
 
 async function picker(root, ctx) {
-  const page = await api("/jobs", { query: { state: "succeeded", limit: 100 } });
+  // runs with a stored result: succeeded, or succeeded with audit findings
+  const pages = await Promise.all(["succeeded", "succeeded_with_findings"].map((state) =>
+    api("/jobs", { query: { state, limit: 100 } })));
+  const page = { items: pages.flatMap((p) => p.items).sort((a, b) => b.id - a.id).slice(0, 100) };
   const selected = new Set();
   const go = h("button", { type: "button", class: "primary", id: "compare-go", disabled: true,
     onclick: () => ctx.navigate(`/compare?jobs=${[...selected].join(",")}`) }, "Compare");

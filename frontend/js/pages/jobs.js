@@ -4,20 +4,26 @@ import { card, clear, fmtDate, h, notice, table } from "../dom.js";
 import { plotly } from "../plots.js";
 
 const ACTIVE = new Set(["queued", "running"]);
+// The states of a job whose result is stored: succeeded, or succeeded with an error finding
+// of the flight audit (the result exists but is not physical).
+export const DONE = new Set(["succeeded", "succeeded_with_findings"]);
+const STATE_TEXT = { succeeded_with_findings: "succeeded with findings" };
 
 function pct(progress) { return `${Math.round((progress || 0) * 100)} %`; }
 
 export function stateBadge(state) {
-  return h("span", { class: `badge state-${state}`, "data-state": state }, state);
+  return h("span", { class: `badge state-${state}`, "data-state": state,
+    title: state === "succeeded_with_findings" ? "The job ended, but the flight audit found an error in its result" : null },
+  STATE_TEXT[state] || state);
 }
 
 export function jobRows(items, { pick } = {}) {
   const rows = items.map((j) => [
-    pick && j.state === "succeeded" ? h("input", { type: "checkbox", "aria-label": `select job ${j.id}`,
+    pick && DONE.has(j.state) ? h("input", { type: "checkbox", "aria-label": `select job ${j.id}`,
       dataset: { job: j.id }, onchange: (e) => pick(j, e.target.checked) }) : "",
     h("a", { href: `#/jobs/${j.id}` }, `#${j.id}`), j.type, stateBadge(j.state), pct(j.progress),
     fmtDate(j.created_at),
-    j.state === "succeeded" ? h("a", { href: `#/results/${j.id}` }, "result") : ""]);
+    DONE.has(j.state) ? h("a", { href: `#/results/${j.id}` }, "result") : ""]);
   return table(["", "Job", "Type", "State", "Progress", "Submitted", ""], rows, { class: "table jobs" });
 }
 
@@ -35,8 +41,8 @@ export async function jobList(root, { query, ctx }) {
     const st = e.target.elements.state.value;
     ctx.navigate(st ? `/jobs?state=${st}` : "/jobs");
   } }, h("select", { name: "state", "aria-label": "State", onchange: (e) => e.target.form.requestSubmit() },
-    ["", "queued", "running", "succeeded", "failed", "cancelled"].map((st) => h("option", { value: st,
-      selected: (query.state || "") === st }, st || "any state"))), compare);
+    ["", "queued", "running", "succeeded", "succeeded_with_findings", "failed", "cancelled"].map((st) => h("option", { value: st,
+      selected: (query.state || "") === st }, STATE_TEXT[st] || st || "any state"))), compare);
   clear(root, h("h1", {}, "Jobs"), filter,
     page.items.length ? jobRows(page.items, { pick }) : notice("No jobs."),
     h("p", { class: "muted" }, `${page.total} job${page.total === 1 ? "" : "s"}`));
@@ -74,8 +80,8 @@ function render(view, job, ctx) {
       scenarioLink(view.place, job.scenario_version_id), optionsText(job.options)]]));
   // The result is the likely next page: load plotly.js while the user reads this one, or
   // while the job runs (evaluating it takes about a second on a slow machine).
-  if (job.state === "succeeded" || ACTIVE.has(job.state)) plotly().catch(() => {});
-  clear(view.result, job.state === "succeeded"
+  if (DONE.has(job.state) || ACTIVE.has(job.state)) plotly().catch(() => {});
+  clear(view.result, DONE.has(job.state)
     ? h("a", { class: "button primary", id: "open-result", href: `#/results/${job.id}` }, "Open the result")
     : null);
 }

@@ -4,6 +4,7 @@
 import { api, artifactUrl } from "../api.js";
 import { card, clear, fmtNumber, h, notice, table } from "../dom.js";
 import { drawFigure } from "../plots.js";
+import { campaignAuditTable } from "./audit.js";
 
 const VERDICT_CLASS = { met: "state-succeeded", "not met": "state-failed" };
 const num = (v, digits = 6) => h("span", { class: "num" }, fmtNumber(v, digits));
@@ -77,6 +78,7 @@ export function montecarloView(root, id, result, downloads, ctx) {
         ["Compiled", String(s.compiled)]])),
       card("Downloads", downloads(result.artifacts))),
     card("Requirement probabilities", requirementsTable(s.requirements)),
+    card("Flight audit of the samples", campaignAuditTable(s.audit)),
     ctx && ctx.canEdit ? card("Re-run one sample", rerunForm(ctx, id)) : null,
     card("Campaign plots", plots),
     card("Output statistics", statsTable(s.outputs)),

@@ -1,8 +1,9 @@
-// Result dashboard: figures from /results/{job}/figures, injection orbit, events, requirement
-// checks, downloads, and for an optimize job its solve, parameters and constraints. Zooming a time axis re-queries the series for the window.
+// Result dashboard: figures from /results/{job}/figures, the flight audit, injection orbit,
+// events, requirement checks, downloads, and for an optimize job its solve, parameters and constraints. Zooming a time axis re-queries the series for the window.
 import { api, artifactUrl } from "../api.js";
 import { card, clear, fmtBytes, fmtNumber, h, notice, table } from "../dom.js";
 import { attachZoom, drawFigure, plotly, purgeAll } from "../plots.js";
+import { auditErrors, auditTable } from "./audit.js";
 import { isCampaign, montecarloView } from "./montecarlo.js";
 import { isOptimization, optimizationView, succeeded } from "./optimization.js";
 
@@ -114,9 +115,12 @@ export async function resultPage(root, { params, ctx, isCurrent, show }) {
     h("div", { class: "editor-head" }, h("h1", {}, `Result of job #${id}`),
       h("span", { class: "badge" }, s.scenario || ""), h("span", { class: "badge" }, `${s.dof || 3}-DoF`),
       h("span", { class: `badge ${succeeded(s) ? "state-succeeded" : "state-failed"}` }, s.status || ""),
+      auditErrors(s.audit) ? h("span", { class: "badge sev-error", id: "audit-badge" },
+        `audit: ${auditErrors(s.audit)} error${auditErrors(s.audit) === 1 ? "" : "s"}`) : null,
       h("a", { class: "button", href: `#/compare?jobs=${id}` }, "Compare with…"),
       h("a", { class: "button", id: "result-job", href: `#/jobs/${id}` }, "Job")),
     h("div", { class: "cards" },
+      wideCard("Flight audit", auditTable(s.audit)),
       isOptimization(s) ? wideCard("Optimization", optimizationView(s)) : null,
       card("Orbit at injection", orbitTable(s.injection)),
       card("Peaks", peaks(s)),

@@ -1,0 +1,38 @@
+"""The flight audit's findings as terminal lines: one a finding, errors first."""
+
+from __future__ import annotations
+
+from typing import Any
+
+_ORDER = {"error": 0, "warning": 1, "info": 2}
+
+
+def finding_line(f: dict[str, Any]) -> str:
+    at = f" at {f['time_s']:.1f} s" if f.get("time_s") is not None else ""
+    channel = f" [{f['channel']}]" if f.get("channel") else ""
+    return f"  {f['severity'].upper():7} {f['code']}{at}{channel}: {f['message']}"
+
+
+def audit_lines(findings: list[dict[str, Any]] | None) -> list[str]:
+    """'audit: clean' or a header and one line per finding (errors, warnings, information)."""
+    if not findings:
+        return ["audit: clean (no findings)"]
+    rows = sorted(findings, key=lambda f: _ORDER.get(f["severity"], 3))
+    n_err = sum(f["severity"] == "error" for f in rows)
+    n_warn = sum(f["severity"] == "warning" for f in rows)
+    return [f"audit: {n_err} error(s), {n_warn} warning(s), {len(rows) - n_err - n_warn} "
+            "note(s)"] + [finding_line(f) for f in rows]
+
+
+def campaign_lines(audit: dict[str, Any] | None) -> list[str]:
+    """A campaign's audit counts: samples with an error, and samples per code."""
+    if not audit:
+        return []
+    rows = [f"audit: {audit['samples_with_errors']} of {audit['samples']} samples with an "
+            "error finding"]
+    rows += [f"  {code}: {n} sample(s)" for code, n in audit["samples_by_code"].items() if n]
+    return rows
+
+
+def km(v: float | None) -> str:
+    return "undefined" if v is None else f"{v / 1e3:.1f} km"

@@ -1,0 +1,166 @@
+"""Audit checks of guidance and control: guidance margin and TVC saturation."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from engine.vehicle.model import N_KINEMATIC
+from engine.vehicle.propulsion import G0
+
+from .finding import Finding
+
+MIN_GUIDANCE_MARGIN_S = 2.0
+"""Burn time a guided stage must keep at its cutoff. Reference 001 §14 designs for about 3 s:
+dispersions in thrust, Isp and mass must not deplete the stage before guidance cuts it off,
+or the orbit is missed. Below 2 s a 3-sigma dispersion of a few tenths of a percent of a
+stage's propellant already reaches it."""
+
+SATURATION_FRACTION = 0.05
+"""Longest share of a powered phase an actuator may spend at its position or rate limit.
+Saturated, the loop is no longer the linear one whose margins the linearization measured
+(reference 000 §4): short transients (lift-off, staging) are normal, 5 % of a burn is not."""
+
+AT_LIMIT = 0.999
+"""A deflection or rate counts as at its limit above 99.9 % of it (the actuator's own
+saturation is exact; the recorded sample may sit just under it)."""
+
+CUTOFF = "guidance cutoff"
+_UNIT = {"deflection": "deg", "rate": "deg/s"}
+
+
+def guided(res) -> bool:
+    """True when closed-loop guidance flew: a 6-DoF result of a scenario with a PEG phase, or
+    any result with a guidance cutoff event (the 3-DoF simulator's guided runs)."""
+    peg = [g for g in res.scenario.gnc.guidance.phases if g.mode == "peg"]
+    return bool(peg) and res.dof == 6 or any(e.get("reason") == CUTOFF for e in res.events)
+
+
+def margin_at(res, event: dict) -> float | None:
+    """Burn time left at a cutoff event: the propellant left in the phase's burning liquid
+    elements over their nominal flow (the largest of them); None without liquid flow."""
+    scn = res.scenario
+    names = [ph.name for ph in scn.mission.phases]
+    i = names.index(event["phase"])
+    rows = np.nonzero(res.phase_index == i)[0]
+    row = int(rows[-1]) if rows.size else len(res.time_s) - 1
+    ph, elements = scn.mission.phases[i], [e.name for e in scn.vehicle.elements]
+    margin = None
+    for name in ph.burning:
+        el = scn.vehicle.element(name)
+        flow = sum(e.thrust_vac_N * e.count / (e.isp_vac_s * G0) for e in el.engines) * el.count
+        if flow <= 0:
+            continue
+        left = max(float(res.states[row, N_KINEMATIC + elements.index(name)]), 0.0)
+        m = left / (flow * ph.throttle)
+        margin = m if margin is None else max(margin, m)
+    return margin
+
+
+def guidance_margin_s(res) -> float | None:
+    """The guidance margin of a result: burn time left at its last guidance cutoff
+    (reference 001 §14); None where nothing guides or guidance never cut off, since the
+    propellant an unguided stage leaves is not a guidance margin."""
+    cuts = [e for e in res.events if e.get("reason") == CUTOFF]
+    return margin_at(res, cuts[-1]) if cuts else None
+
+
+def guidance_margin(res) -> list[Finding]:
+    """Error: a guidance cutoff with less than MIN_GUIDANCE_MARGIN_S of burn time left; a
+    guided flight whose guidance never cut off (the stage burned out or a back-up timer ended
+    it: the orbit is whatever the propellant gave); a margin reported where nothing guides."""
+    out: list[Finding] = []
+    if not guided(res):
+        reported = res.summary.get("guidance_margin_s") if res.summary else None
+        if reported is not None:
+            out.append(Finding("error", "guidance_margin_unguided",
+                               f"a guidance margin of {reported:.1f} s is reported but nothing "
+                               "guides (unburned propellant is not a guidance margin)",
+                               None, "guidance_margin_s"))
+        return out
+    cuts = [e for e in res.events if e.get("reason") == CUTOFF]
+    if not cuts:
+        last = max((e for e in res.events if e.get("kind") == "phase_end"),
+                   key=lambda e: e["time_s"], default=None)
+        out.append(Finding("error", "guidance_no_cutoff",
+                           "closed-loop guidance flies but never cut the engine off",
+                           None if last is None else float(last["time_s"]),
+                           "guidance_margin_s"))
+    for ev in cuts:
+        m = margin_at(res, ev)
+        if m is not None and m < MIN_GUIDANCE_MARGIN_S:
+            out.append(Finding(
+                "error", "guidance_margin_low",
+                f"guidance cuts '{ev['phase']}' off with {m:.2f} s of burn time left "
+                f"(< {MIN_GUIDANCE_MARGIN_S:g} s, reference 001 §14)", float(ev["time_s"]),
+                "guidance_margin_s"))
+    return out
+
+
+def _phase_limit_deg(scn, ph) -> float | None:
+    """Deflection limit of a phase's TVC: the first gimbal of its burning engines (as
+    ``engine.dynamics.tvc.phase_tvc`` lumps them); None without a gimbal."""
+    for name in ph.burning:
+        el = scn.vehicle.element(name)
+        if el.solid_motor is not None and el.gimbal is not None:
+            return el.gimbal.max_deflection_deg
+        for eng in el.engines:
+            if eng.gimbal is not None:
+                return eng.gimbal.max_deflection_deg
+    return None
+
+
+def _time_share(t: np.ndarray, flags: np.ndarray) -> float:
+    """Share of [t0, t_end] where a flag holds, each sample standing for the interval after
+    it (samples are uniform inside a 6-DoF phase)."""
+    if t.size < 2 or t[-1] <= t[0]:
+        return 0.0
+    dt = np.diff(t)
+    return float(np.sum(dt[flags[:-1]]) / (t[-1] - t[0]))
+
+
+def tvc_saturation(res) -> list[Finding]:
+    """Error (6-DoF): a TVC axis at its deflection limit or its rate limit for more than
+    SATURATION_FRACTION of a powered phase."""
+    if res.dof != 6 or "tvc_pitch_deg" not in res.channels:
+        return []
+    scn, out = res.scenario, []
+    rate_limit = scn.gnc.actuator.rate_limit_deg_s
+    for i, ph in enumerate(scn.mission.phases):
+        limit = _phase_limit_deg(scn, ph) if ph.burning else None
+        rows = np.nonzero(res.phase_index == i)[0]
+        if limit is None or rows.size < 2:
+            continue
+        t = res.time_s[rows]
+        for axis in ("pitch", "yaw", "roll"):
+            for channel, lim, what in ((f"tvc_{axis}_deg", limit, "deflection"),
+                                       (f"tvc_rate_{axis}_deg_s", rate_limit, "rate")):
+                v = np.abs(res.channel(channel)[rows])
+                share = _time_share(t, v >= AT_LIMIT * lim)
+                if share > SATURATION_FRACTION:
+                    j = rows[int(np.argmax(v >= AT_LIMIT * lim))]
+                    out.append(Finding(
+                        "error", f"tvc_{what}_saturation",
+                        f"TVC {axis} {what} at its limit ({lim:g} {_UNIT[what]}) "
+                        f"for {100 * share:.1f} % of '{ph.name}' (> {100 * SATURATION_FRACTION:g} %)",
+                        float(res.time_s[j]), channel))
+    return out
+
+
+BEYOND_STOP = 1.001
+"""A deflection more than 0.1 % past its stop is past the mechanical limit: the stop is hard,
+so the actuator model let the engine swing further than the hardware can."""
+
+
+def tvc_beyond_stop(res) -> list[Finding]:
+    """Error (6-DoF): the largest TVC deflection of the flight (``max_tvc_deflection_deg``,
+    the peak over every control period) beyond the largest stop of its gimbals (issue 18:
+    6.04 deg against a 6 deg stop)."""
+    peak = (res.summary or {}).get("max_tvc_deflection_deg")
+    scn = res.scenario
+    limits = [lim for ph in scn.mission.phases if ph.burning
+              and (lim := _phase_limit_deg(scn, ph)) is not None]
+    if res.dof != 6 or peak is None or not limits or peak <= BEYOND_STOP * max(limits):
+        return []
+    return [Finding("error", "tvc_beyond_stop",
+                    f"TVC deflection reaches {peak:.3f} deg, past the {max(limits):g} deg stop",
+                    None, "max_tvc_deflection_deg")]
