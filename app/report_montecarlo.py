@@ -43,6 +43,19 @@ def _stat_rows(summary: Mapping[str, Any], names: Sequence[str]) -> list[tuple[s
     return rows
 
 
+def _audit_html(audit: Mapping[str, Any] | None) -> str:
+    """The samples' flight audits: samples with an error, then samples and findings per code."""
+    if not audit:
+        return ""
+    rows = [(code, str(n), str((audit.get("findings_by_code") or {}).get(code, "")))
+            for code, n in (audit.get("samples_by_code") or {}).items() if n]
+    head = (f'<p><span class="badge sev-{"error" if audit.get("samples_with_errors") else "info"}">'
+            f'{_esc(audit.get("samples_with_errors"))} of {_esc(audit.get("samples"))} samples '
+            "with an error finding</span></p>")
+    table = _table(("Code", "Samples", "Findings"), rows, {1, 2}) if rows else ""
+    return f'<section class="card" id="audit"><h2>Flight audit of the samples</h2>{head}{table}</section>'
+
+
 def render_montecarlo_report(title: str, table: Mapping[str, Any], units: Mapping[str, str],
                              summary: Mapping[str, Any], envelopes: Mapping[str, Any] | None,
                              outputs: Sequence[str] | None = None) -> str:
@@ -54,6 +67,7 @@ def render_montecarlo_report(title: str, table: Mapping[str, Any], units: Mappin
     body = "\n".join((
         _header(title, summary),
         f'<section class="card"><h2>Campaign</h2>{overview}</section>',
+        _audit_html(summary.get("audit")),
         _figures_html(figures),
         f'<h2>Statistics</h2><section class="card">{stats}</section>',
     ))

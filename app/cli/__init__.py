@@ -169,6 +169,7 @@ def cmd_montecarlo(args: argparse.Namespace) -> int:
     if scn.dispersions is None:
         print(f"{args.file}: no 'dispersions' section; nothing to disperse", file=sys.stderr)
         return 2
+    from app.cli.audit import campaign_lines
     from engine.montecarlo import run_campaign
 
     bar = TerminalProgress(f"montecarlo {scn.name}", enabled=not args.quiet)
@@ -191,6 +192,7 @@ def cmd_montecarlo(args: argparse.Namespace) -> int:
         print(f"  {r['name']}: P = {r['probability']:.4f} [{low:.4f}, {high:.4f}] "
               f"(required {r['required']}) {r['verdict']}")
     _print_loads(summary)
+    print("\n".join(campaign_lines(summary.get("audit"))))
     for key in ("samples", "envelopes", "summary", "campaign", "scenario", "loads_envelope"):
         if key in paths:
             print(f"wrote {paths[key]}")
@@ -244,6 +246,7 @@ def _montecarlo_rerun(campaign_dir: Path, k: int | None, out: Path) -> int:
     except (ValueError, FloatingPointError) as err:
         print(f"re-run of sample {k} failed: {err}", file=sys.stderr)
         return 1
+    from app.cli.audit import audit_lines
     from app.report import write_report
 
     paths = res.save(out)
@@ -251,6 +254,7 @@ def _montecarlo_rerun(campaign_dir: Path, k: int | None, out: Path) -> int:
     write_report(out / "report.html", f"{scn.name}: Monte Carlo sample {k}", series, res.units,
                  res.events, res.summary)
     print(f"sample {k}: status {res.status}; wrote {paths['summary']} and {out / 'report.html'}")
+    print("\n".join(audit_lines(res.summary.get("audit"))))
     return 0
 
 

@@ -64,6 +64,7 @@ def _simulate(scn, dof: int, bar):
 
 def cmd_loads(args: argparse.Namespace) -> int:
     from app.cli import _load
+    from app.cli.audit import audit_lines
     from engine.loads.run import compute_loads
 
     scn = _load(args.file)
@@ -84,6 +85,7 @@ def cmd_loads(args: argparse.Namespace) -> int:
     print(f"trajectory status {traj.status}, {res.summary['n_times']} analysis times x "
           f"{res.summary['n_stations']} stations")
     print(_text(res.summary))
+    print("\n".join(audit_lines(res.summary.get("audit"))))
     for p in written:
         print(f"wrote {p}")
     failed = [v for v in res.summary.get("verdicts", []) if not v["passed"]]

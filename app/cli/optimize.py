@@ -29,6 +29,7 @@ def _tables_text(summary: dict) -> str:
 
 def cmd_optimize(args: argparse.Namespace) -> int:
     from app.cli import _load
+    from app.cli.audit import audit_lines
     from app.report import write_report
     from engine.optimization.run import optimize
 
@@ -50,6 +51,8 @@ def cmd_optimize(args: argparse.Namespace) -> int:
                      {k: v.tolist() for k, v in tr.series().items()}, tr.units, tr.events,
                      tr.summary, extra_sections=[("Optimization", _tables_text(summary))])
     print(html.unescape(_tables_text(summary)))
+    if "audit" in summary:
+        print("\n".join(audit_lines(summary["audit"])))
     print(f"wrote {out / 'optimal_scenario.json'}, {out / 'summary.json'}"
           + (f", {out / 'trajectory.parquet'}, {out / 'report.html'}" if tr is not None else ""))
     return 0 if res.converged else 1

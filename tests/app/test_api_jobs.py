@@ -57,3 +57,26 @@ def test_jobs_name_their_scenario_and_version_number(client, member):
     assert (read["scenario_id"], read["scenario_version"]) == (s["id"], 2)
     listed = client.get("/api/v1/jobs", headers=m.headers).json()["items"]
     assert [(j["scenario_id"], j["scenario_version"]) for j in listed] == [(s["id"], 2)]
+
+
+def test_jobs_filter_by_succeeded_with_findings(client, member, db_engine):
+    """The state succeeded_with_findings (the audit found an error) is a state filter like the
+    others, and a plain succeeded filter leaves it out; GET /jobs/types still answers."""
+    from sqlmodel import Session
+
+    from app.models import Job
+
+    m = member()
+    s = client.post("/api/v1/scenarios", json={"content": small()}, headers=m.headers).json()
+    with Session(db_engine) as db:
+        for state in ("succeeded", "succeeded_with_findings"):
+            db.add(Job(team_id=m.team_id, type="simulate", state=state,
+                       scenario_version_id=s["version"]["id"]))
+        db.commit()
+    got = client.get("/api/v1/jobs", params={"state": "succeeded_with_findings"},
+                     headers=m.headers)
+    assert got.status_code == 200, got.text
+    assert [j["state"] for j in got.json()["items"]] == ["succeeded_with_findings"]
+    plain = client.get("/api/v1/jobs", params={"state": "succeeded"}, headers=m.headers).json()
+    assert [j["state"] for j in plain["items"]] == ["succeeded"]
+    assert client.get("/api/v1/jobs/types", headers=m.headers).status_code == 200

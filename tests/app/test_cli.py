@@ -41,7 +41,9 @@ def test_schema_prints_units(capsys):
     assert schema["$defs"]["Engine"]["properties"]["isp_vac_s"]["unit"] == "s"
 
 
-def test_simulate_writes_files(tmp_path):
+def test_simulate_writes_files(tmp_path, capsys):
+    """The README's simulate command on the small example: its files, and the flight audit
+    (``engine.audit``) in summary.json, printed one line a finding and shown in report.html."""
     out = tmp_path / "run"
     scn = json.loads((EXAMPLES / "small_launcher_2stage.json").read_text())
     scn["simulation"] = {"compiled": False}
@@ -49,6 +51,14 @@ def test_simulate_writes_files(tmp_path):
     f.write_text(json.dumps(scn))
     assert main(["simulate", str(f), "--out", str(out), "--quiet"]) == 0
     summary = json.loads((out / "summary.json").read_text())
+    assert isinstance(summary["audit"], list)
+    for finding in summary["audit"]:
+        assert set(finding) == {"severity", "code", "message", "time_s", "channel"}
+        assert finding["severity"] in ("error", "warning", "info")
+    printed = capsys.readouterr().out
+    assert "audit: " in printed
+    assert all(f["code"] in printed for f in summary["audit"])
+    assert 'id="audit"' in (out / "report.html").read_text()
     for key in ("perigee_alt_m", "apogee_alt_m", "inclination_deg", "time_s"):
         assert key in summary["injection"]
     assert set(summary["max_q"]) == {"value_Pa", "time_s"}
