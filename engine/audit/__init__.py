@@ -20,17 +20,24 @@ from .flight import (
     scenario_limits,
 )
 from .gnc import guidance_margin, guidance_margin_s, tvc_beyond_stop, tvc_saturation
-from .orbit import impact, no_orbit, target_missed, undefined_elements, with_defined_elements
+from .orbit import (
+    impact,
+    no_orbit,
+    target_missed,
+    truncated,
+    undefined_elements,
+    with_defined_elements,
+)
 
 CHECKS = (no_aero_q, negative_propellant, jettison_with_propellant, reentry_between_burns,
           scenario_limits, guidance_margin, tvc_saturation, tvc_beyond_stop, impact, no_orbit,
-          target_missed, undefined_elements)
+          target_missed, truncated, undefined_elements)
 
 CODES = ("no_aero_q", "negative_propellant", "jettison_with_propellant",
          "reentry_between_burns", "limit_exceeded", "guidance_margin_low",
          "guidance_no_cutoff", "guidance_margin_unguided", "tvc_deflection_saturation",
          "tvc_rate_saturation", "tvc_beyond_stop", "impact", "no_orbit", "target_missed",
-         "orbit_undefined")
+         "truncated", "orbit_undefined")
 """Every code a finding can carry (Monte Carlo counts each per sample)."""
 
 

@@ -66,10 +66,22 @@ def impact(res) -> list[Finding]:
                     float(res.time_s[-1]), "alt_m")]
 
 
+def truncated(res) -> list[Finding]:
+    """Warning: the run stopped at ``mission.max_duration_s`` before its phases ended, so it
+    is a slice of the flight, not the whole mission, and the orbit checks (which need the
+    injection) are left out."""
+    if res.status != "max_duration":
+        return []
+    return [Finding("warning", "truncated",
+                    f"the run stopped at the maximum mission duration ({res.time_s[-1]:.1f} s) "
+                    "before the mission's last phase ended; no injection to check",
+                    float(res.time_s[-1]), None)]
+
+
 def no_orbit(res) -> list[Finding]:
     """Error: the mission targets an orbit and the injection orbit's perigee is below
     SPACE_ALT_M (or the orbit is undefined): the payload re-enters within a revolution."""
-    if res.scenario.mission.target_orbit is None or res.status == "impact":
+    if res.scenario.mission.target_orbit is None or res.status in ("impact", "max_duration"):
         return []
     j = injection_row(res)
     row = _row(res, j)
@@ -99,7 +111,7 @@ def target_missed(res) -> list[Finding]:
     """Warning: the injection orbit is farther from the mission's target orbit than
     TARGET_APSIS_FRACTION / TARGET_INCLINATION_DEG (no_orbit covers no orbit at all)."""
     tgt = res.scenario.mission.target_orbit
-    if tgt is None or res.status == "impact":
+    if tgt is None or res.status in ("impact", "max_duration"):
         return []
     j = injection_row(res)
     row = _row(res, j)

@@ -11,6 +11,7 @@ import pandas as pd
 
 from app.cli import build_parser, main
 from app.figures.montecarlo import montecarlo_figures
+from engine.audit import CODES
 from engine.requirements.evaluate import flatten_summary
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
@@ -39,6 +40,14 @@ def test_montecarlo_writes_table_summary_report_and_reruns_a_sample(tmp_path, ca
     assert summary["seed"] == 7 and summary["samples"] == 12
     for r in summary["requirements"]:
         assert len(r["interval_95"]) == 2 and r["verdict"] in ("met", "not met", "undetermined")
+    # each sample's flight audit: counts in samples.parquet, per code in the campaign summary
+    audit = summary["audit"]
+    assert set(audit["samples_by_code"]) == set(CODES) and audit["samples"] == 12
+    assert audit["samples_with_errors"] == int((df["audit.errors"] > 0).sum())
+    for code in CODES:
+        assert audit["findings_by_code"][code] == int(df[f"audit.{code}"].sum()), code
+    assert not any(k.startswith("audit.") for k in summary["outputs"])
+    assert f"audit: {audit['samples_with_errors']} of 12 samples" in text
     html = (out / "report.html").read_text()
     assert "Plotly" in html and not re.search(r"<script[^>]*\bsrc\s*=", html, re.IGNORECASE)
     for title in ("Requirements", "Histograms", "Scatter matrix", "Injection dispersion",
@@ -53,6 +62,8 @@ def test_montecarlo_writes_table_summary_report_and_reruns_a_sample(tmp_path, ca
     assert len(compared) > 20
     for c in compared:
         assert row[c] == flat[c] or (math.isnan(row[c]) and math.isnan(flat[c])), c
+    rerun_audit = json.loads((rerun / "summary.json").read_text())["audit"]
+    assert row["audit.errors"] == sum(f["severity"] == "error" for f in rerun_audit)
     assert (rerun / "trajectory.parquet").exists() and (rerun / "report.html").exists()
 
 

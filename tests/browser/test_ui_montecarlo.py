@@ -15,7 +15,7 @@ except ImportError:  # a laptop without the test extras; CI has them and must no
         raise
     pytest.skip("playwright is not installed (pip install -e '.[test]')", allow_module_level=True)
 
-from ui_steps import login  # noqa: E402
+from ui_steps import DONE_TEXT, login  # noqa: E402
 
 
 def test_montecarlo_result_view(page, server, http, editor, shots):
@@ -29,7 +29,7 @@ def test_montecarlo_result_view(page, server, http, editor, shots):
     job_id = job.json()["id"]
     login(page, server, editor)
     page.goto(f"{server}/ui/#/jobs/{job_id}")
-    expect(page.locator("#job-state [data-state]")).to_have_text("succeeded", timeout=90_000)
+    expect(page.locator("#job-state [data-state]")).to_have_text(DONE_TEXT, timeout=90_000)
     page.click("#open-result")
     expect(page.locator("#mc-stats")).to_contain_text("injection.perigee_alt_m")
     expect(page.locator("#mc-requirements tbody tr")).not_to_have_count(0)
@@ -51,7 +51,7 @@ def _rerun_sample(page, http, editor, job_id, shots):
     page.fill("#rerun-sample", "5")
     page.click("#rerun-button")
     page.wait_for_url("**/#/jobs/*")
-    expect(page.locator("#job-state [data-state]")).to_have_text("succeeded", timeout=90_000)
+    expect(page.locator("#job-state [data-state]")).to_have_text(DONE_TEXT, timeout=90_000)
     rerun_id = int(page.url.rsplit("/", 1)[1].split("?")[0])
     assert rerun_id != job_id
     summary = http.get(f"/api/v1/results/{rerun_id}", headers=editor.headers).json()["summary"]

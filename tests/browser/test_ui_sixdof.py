@@ -22,7 +22,7 @@ except ImportError:  # a laptop without the test extras; CI has them and must no
         raise
     pytest.skip("playwright is not installed (pip install -e '.[test]')", allow_module_level=True)
 
-from ui_steps import login, open_dashboard, submitted_job  # noqa: E402
+from ui_steps import DONE_TEXT, login, open_dashboard, submitted_job  # noqa: E402
 
 SIXDOF_FIGURES = ("TVC", "Body rates and attitude errors", "Slosh", "Bending")
 
@@ -45,7 +45,7 @@ def test_sixdof_dashboard(page, server, http, editor, shots, capsys, chromium):
     scenario_id, job_id = _sixdof_job(http, editor)
     login(page, server, editor)
     page.goto(f"{server}/ui/#/jobs/{job_id}")
-    expect(page.locator("#job-state [data-state]")).to_have_text("succeeded")
+    expect(page.locator("#job-state [data-state]")).to_have_text(DONE_TEXT)
     expect(page.locator("#job-options")).to_contain_text("6-DoF")
     link = page.locator("#job-scenario")
     expect(link).to_have_attribute("href", f"#/scenarios/{scenario_id}?v=1")
@@ -56,6 +56,13 @@ def test_sixdof_dashboard(page, server, http, editor, shots, capsys, chromium):
     expect(page.locator("#open-result")).to_be_visible()
     warm = open_dashboard(page)
     expect(page.locator(".editor-head")).to_contain_text("6-DoF")
+    # the flight audit: its findings with severity badges, or a clean note
+    expect(page.locator("#audit, #audit-clean")).to_be_visible()
+    summary = http.get(f"/api/v1/results/{job_id}", headers=editor.headers).json()["summary"]
+    errors = [f for f in summary["audit"] if f["severity"] == "error"]
+    if errors:
+        expect(page.locator("#audit-badge")).to_contain_text(f"audit: {len(errors)} error")
+        expect(page.locator('#audit [data-severity="error"]')).to_have_count(len(errors))
     for title in SIXDOF_FIGURES:
         points = _points(page, title)
         assert points and all(p > 10 for p in points), (title, points)

@@ -2,11 +2,15 @@
 
 from __future__ import annotations
 
+import re
 import time
 
 from playwright.sync_api import Page, expect
 
 from support.accounts import Member
+
+DONE = ("succeeded", "succeeded_with_findings")  # the states of a job with a stored result
+DONE_TEXT = re.compile(r"^succeeded( with findings)?$")  # their badges
 
 
 def submitted_job(http, member: Member, content: dict, name: str, job: dict,
@@ -26,7 +30,8 @@ def submitted_job(http, member: Member, content: dict, name: str, job: dict,
         if state not in ("queued", "running") or time.monotonic() > deadline:
             break
         time.sleep(0.2)
-    assert state == "succeeded", state
+    # a result with an error finding of the flight audit ends succeeded_with_findings
+    assert state in DONE, state
     return s.json()["id"], job_id
 
 
@@ -62,7 +67,7 @@ def run_simulation(page: Page) -> int:
     page.click('#run-menu .menu-item[data-type="simulate"]')
     page.wait_for_url("**/#/jobs/*")
     expect(page.locator("#job-percent")).to_have_text("100 %", timeout=120_000)
-    expect(page.locator("#job-state [data-state]")).to_have_text("succeeded")
+    expect(page.locator("#job-state [data-state]")).to_have_text(DONE_TEXT)
     return int(page.url.rsplit("/", 1)[1].split("?")[0])
 
 

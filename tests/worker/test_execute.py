@@ -51,7 +51,9 @@ def test_engine_failure_fails_the_job(fs_settings, engine_of):
     outcome = execute_job(engine, fs_settings, job_id)
     with Session(engine) as db:
         job = db.get(Job, job_id)
-    assert outcome in ("failed", "succeeded") and job.state == outcome
+    # a vehicle that cannot lift off is never a plain success: the engine fails it, or the
+    # flight audit finds it never reached orbit (engine.audit)
+    assert outcome in ("failed", "succeeded_with_findings") and job.state == outcome
 
 
 def test_reaper_requeues_then_fails(fs_settings, engine_of):

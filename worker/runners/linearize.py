@@ -9,10 +9,9 @@ from pathlib import Path
 from typing import Any
 
 from engine.linearization.pipeline import linearize
-from engine.results import write_parquet
+from engine.results import write_mat, write_parquet
 from engine.spec import scenario_from_dict
 from worker.runners import RunOutput
-from worker.runners.simulate import write_mat
 
 
 def run(content: dict[str, Any], options: dict[str, Any], out_dir: Path, *, progress,
@@ -36,8 +35,7 @@ def run(content: dict[str, Any], options: dict[str, Any], out_dir: Path, *, prog
                "min_phase_margin_deg": _min(p["phase_margin_deg"] for p in summary["points"]),
                "all_stable": all(p["stable"] for p in summary["points"]),
                "ltv": summary["ltv"], "notes": summary["notes"],
-               "events": traj.summary.get("events", []) if traj is not None else [],
-               "audit": traj.summary.get("audit", []) if traj is not None else []}
+               "events": traj.summary.get("events", []) if traj is not None else []}
     return RunOutput(summary=compact, verdicts=[], files=files)
 
 

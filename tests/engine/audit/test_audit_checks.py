@@ -266,3 +266,11 @@ def test_findings_are_json_errors_first_with_known_codes():
     assert {f["code"] for f in found} <= set(CODES) and has_errors(found)
     assert counts(found)["by_code"]["no_aero_q"] == 1
     assert Finding("info", "x", "y", float("nan")).as_dict()["time_s"] is None
+
+
+def test_a_run_stopped_at_max_duration_is_a_slice_not_a_missed_orbit():
+    """Stopped by mission.max_duration_s during stage 1, the flight has no injection: the audit
+    says the run is truncated (a warning) rather than 'no orbit' (an error)."""
+    res = flight(scenario(), [(0, 0, 10), (1, 10, 16), (2, 16, 60)], status="max_duration",
+                 channels={"perigee_alt_m": lambda t: -R_EQ + 1e5 + 0 * t})
+    assert codes(res) == ["truncated"] and codes(res, "warning") == ["truncated"]
