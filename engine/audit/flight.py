@@ -119,8 +119,9 @@ def jettison_with_propellant(res) -> list[Finding]:
     scn, names, out = res.scenario, _names(res), []
     idx = {e.name: k for k, e in enumerate(scn.vehicle.elements)}
     for ev in res.events:
-        if not ev.get("drop") or ev.get("phase") not in names:
-            continue
+        if (not ev.get("drop") or ev.get("phase") not in names
+                or ev.get("reason") in ("impact", "maximum mission duration")):
+            continue  # a run that stopped there separated nothing
         rows = _phase_rows(res, names.index(ev["phase"]))
         if rows.size == 0:
             continue

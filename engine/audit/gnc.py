@@ -32,7 +32,7 @@ def guided(res) -> bool:
     """True when closed-loop guidance flew: a 6-DoF result of a scenario with a PEG phase, or
     any result with a guidance cutoff event (the 3-DoF simulator's guided runs)."""
     peg = [g for g in res.scenario.gnc.guidance.phases if g.mode == "peg"]
-    return bool(peg) and res.dof == 6 or any(e.get("reason") == CUTOFF for e in res.events)
+    return (bool(peg) and res.dof == 6) or any(e.get("reason") == CUTOFF for e in res.events)
 
 
 def margin_at(res, event: dict) -> float | None:
@@ -78,7 +78,7 @@ def guidance_margin(res) -> list[Finding]:
                                None, "guidance_margin_s"))
         return out
     cuts = [e for e in res.events if e.get("reason") == CUTOFF]
-    if not cuts:
+    if not cuts and res.status == "completed":  # a truncated run may end before guidance
         last = max((e for e in res.events if e.get("kind") == "phase_end"),
                    key=lambda e: e["time_s"], default=None)
         out.append(Finding("error", "guidance_no_cutoff",

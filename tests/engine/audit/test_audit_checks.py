@@ -274,3 +274,14 @@ def test_a_run_stopped_at_max_duration_is_a_slice_not_a_missed_orbit():
     res = flight(scenario(), [(0, 0, 10), (1, 10, 16), (2, 16, 60)], status="max_duration",
                  channels={"perigee_alt_m": lambda t: -R_EQ + 1e5 + 0 * t})
     assert codes(res) == ["truncated"] and codes(res, "warning") == ["truncated"]
+
+
+def test_a_run_stopped_mid_phase_separates_nothing():
+    """The end event of a phase stopped by the mission's time limit lists the phase's drops,
+    but nothing separated: no jettison finding, and no 'guidance never cut off' for a guided
+    phase the run never reached."""
+    res = flight(scenario(), [(0, 0, 10), (1, 10, 16), (2, 16, 60)], status="max_duration",
+                 dof=6, reasons={2: "maximum mission duration"},
+                 propellant={"stage1": lambda t: np.full_like(t, 5000.0)})
+    res.summary = {}
+    assert codes(res) == ["truncated"]
