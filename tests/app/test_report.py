@@ -120,3 +120,26 @@ def test_extra_sections_and_write_report(tmp_path, inputs):
     text = target.read_text(encoding="utf-8")
     assert target.name == "r.html"
     assert "<h2>Notes</h2>" in text and "a &lt; b\nline 2" in text
+
+
+def test_audit_table_errors_first_with_badges_and_escaped(inputs):
+    """The flight audit (summary["audit"], engine.audit) is a table with a severity badge per
+    finding, errors first; its messages are escaped; a clean audit says so; a summary without
+    an audit shows none."""
+    series, units, events, summary = inputs
+    findings = [
+        {"severity": "warning", "code": "target_missed", "message": "apogee 525 km",
+         "time_s": 3047.7, "channel": "apogee_alt_m"},
+        {"severity": "error", "code": "guidance_margin_low", "message": EVIL, "time_s": 411.8,
+         "channel": "guidance_margin_s"},
+        {"severity": "info", "code": "orbit_undefined", "message": "final: apogee undefined",
+         "time_s": None, "channel": None},
+    ]
+    page = render_report("r", series, units, events, dict(summary, audit=findings))
+    table = page.split('id="audit"', 1)[1].split("</table>", 1)[0]
+    order = [table.index(f'class="badge sev-{s}"') for s in ("error", "warning", "info")]
+    assert order == sorted(order)
+    assert "guidance_margin_low" in table and "3047.7" in table and EVIL not in page
+    clean = render_report("r", series, units, events, dict(summary, audit=[]))
+    assert "Clean: no findings." in clean
+    assert 'id="audit"' not in render_report("r", series, units, events, summary)

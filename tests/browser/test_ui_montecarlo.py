@@ -33,6 +33,7 @@ def test_montecarlo_result_view(page, server, http, editor, shots):
     page.click("#open-result")
     expect(page.locator("#mc-stats")).to_contain_text("injection.perigee_alt_m")
     expect(page.locator("#mc-requirements tbody tr")).not_to_have_count(0)
+    expect(page.locator("#audit-campaign")).to_contain_text("of 12 samples with an error finding")
     expect(page.locator("#downloads")).to_contain_text("samples.parquet")
     expect(page.locator("#mc-report")).to_be_visible()
     expect(page.locator('#mc-plots[data-ready="1"]')).to_be_attached(timeout=60_000)
