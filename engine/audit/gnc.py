@@ -78,13 +78,8 @@ def guidance_margin(res) -> list[Finding]:
                                None, "guidance_margin_s"))
         return out
     cuts = [e for e in res.events if e.get("reason") == CUTOFF]
-    if not cuts and res.status == "completed":  # a truncated run may end before guidance
-        last = max((e for e in res.events if e.get("kind") == "phase_end"),
-                   key=lambda e: e["time_s"], default=None)
-        out.append(Finding("error", "guidance_no_cutoff",
-                           "closed-loop guidance flies but never cut the engine off",
-                           None if last is None else float(last["time_s"]),
-                           "guidance_margin_s"))
+    if res.status == "completed":  # a truncated run may end before guidance
+        out += _uncut_burns(res)
     for ev in cuts:
         m = margin_at(res, ev)
         if m is not None and m < MIN_GUIDANCE_MARGIN_S:
@@ -93,6 +88,26 @@ def guidance_margin(res) -> list[Finding]:
                 f"guidance cuts '{ev['phase']}' off with {m:.2f} s of burn time left "
                 f"(< {MIN_GUIDANCE_MARGIN_S:g} s, reference 001 §14)", float(ev["time_s"]),
                 "guidance_margin_s"))
+    return out
+
+
+def _uncut_burns(res) -> list[Finding]:
+    """guidance_no_cutoff findings: the last phase of each run of consecutive PEG phases must
+    end on a guidance cutoff (reference 001 §14); ended otherwise (burnout, back-up timer),
+    the orbit is whatever the propellant gave, not what guidance aimed at."""
+    scn = res.scenario
+    names = [ph.name for ph in scn.mission.phases]
+    peg = {g.phase for g in scn.gnc.guidance.phases if g.mode == "peg"}
+    ends = {e.get("phase"): e for e in res.events if e.get("kind") == "phase_end"}
+    out = []
+    for i, name in enumerate(names):
+        chain_end = name in peg and (i + 1 == len(names) or names[i + 1] not in peg)
+        ev = ends.get(name)
+        if chain_end and ev is not None and ev.get("reason") != CUTOFF:
+            out.append(Finding("error", "guidance_no_cutoff",
+                               f"PEG flies '{name}' but guidance never cut it off (it ended on "
+                               f"{ev.get('reason') or 'its end condition'})",
+                               float(ev["time_s"]), "guidance_margin_s"))
     return out
 
 
