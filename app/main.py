@@ -6,7 +6,7 @@ from contextlib import asynccontextmanager
 
 from fastapi import FastAPI
 
-from app import problems, web
+from app import api_docs, problems, web
 from app.api.deps import editor_in_team
 from app.api.fast_submit import FastSubmit
 from app.api.routes import include_api
@@ -31,7 +31,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         yield
         engine.dispose()
 
-    app = FastAPI(title="Ascent", version="0.1.0", lifespan=lifespan,
+    app = FastAPI(title="Ascent", version="0.1.0", lifespan=lifespan, docs_url=None,
+                  redoc_url=None,
                   description="Launch-vehicle trajectory and GNC workbench: scenarios, jobs, "
                               "results. Errors are RFC 9457 application/problem+json.")
     app.state.settings = settings
@@ -47,6 +48,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     problems.install(app)
     include_api(app)
     web.install(app)
+    api_docs.install(app)
     app.add_middleware(FastSubmit)  # inside the body limit
     app.add_middleware(BodyLimit, max_bytes=settings.max_request_bytes)
     return app

@@ -244,3 +244,25 @@ def test_shared_link_opens_in_its_team(page, server, db_engine_ui, editor, http)
     expect(page.locator("#version-badge")).to_have_text("version 1")
     expect(page.locator("#page")).not_to_contain_text("not found")
     assert f"team={target}" in page.url
+
+
+@pytest.mark.parametrize("path,ready", [("/docs", ".swagger-ui .info .title"),
+                                        ("/redoc", "redoc h1")])
+def test_api_docs_render_offline(page, server, shots, path, ready):
+    """/docs and /redoc draw the API from the vendored assets: a request to any other host is
+    aborted and recorded, and none may be made (issue: /docs was blank offline)."""
+    foreign: list[str] = []
+    local = server.rsplit(":", 1)[0]
+
+    def route(r):
+        if r.request.url.startswith(local):
+            r.continue_()
+        else:
+            foreign.append(r.request.url)
+            r.abort()
+
+    page.route("**/*", route)
+    page.goto(f"{server}{path}")
+    expect(page.locator(ready).first).to_contain_text("Ascent", timeout=30_000)
+    shots(page, f"40-api{path.replace('/', '-')}")
+    assert foreign == [], f"{path} requested other hosts: {foreign}"
