@@ -20,6 +20,16 @@ _MEDIA = {".parquet": "application/vnd.apache.parquet", ".csv": "text/csv",
           ".mat": "application/x-matlab-data", ".json": "application/json",
           ".gz": "application/gzip"}
 SERIES_FILE = "trajectory.parquet"
+# An HTML report is self-contained (plotly.js and its data inline). Served inline, it runs in a
+# sandbox of its own origin that may load nothing, so it can neither reach the API with the
+# viewer's session nor call another host.
+REPORT_CSP = ("sandbox allow-scripts; default-src 'none'; script-src 'unsafe-inline'; "
+              "style-src 'unsafe-inline'; img-src data: blob:; font-src data:; "
+              "base-uri 'none'; form-action 'none'; frame-ancestors 'self'")
+
+
+def is_report(name: str) -> bool:
+    return Path(name).suffix == ".html"
 
 
 def media_type(name: str) -> str:

@@ -104,3 +104,18 @@ def test_scenario_read_is_the_stored_version_as_scenario_out(client, member, db_
     assert latest.json()["content"]["simulation"]["output_step_s"] == 2.0
     assert client.get(url, params={"version": 1}, headers=m.headers).content == \
         expected(1).encode()
+
+
+def test_post_a_bare_scenario_document(client, member):
+    """A scenario file posted as it is becomes the content, named by its own name (a user
+    posting `examples/*.json` got 422 "content: Field required")."""
+    m = member()
+    doc = small()
+    r = client.post("/api/v1/scenarios", json=doc, headers=m.headers)
+    assert r.status_code == 201, r.text
+    assert r.json()["name"] == doc["name"] and r.json()["content"] == doc
+    r = client.put(f"/api/v1/scenarios/{r.json()['id']}", json={**doc, "description": "b"},
+                   headers=m.headers)
+    assert r.status_code == 200 and r.json()["version"]["number"] == 2
+    bad = client.post("/api/v1/scenarios", json={"nonsense": 1}, headers=m.headers)
+    assert bad.status_code == 422

@@ -157,3 +157,39 @@ def test_token_login_bootstrap(tmp_path):
         client.cookies.clear()
         again = client.get(f"/api/v1/auth/token-login?token={token}", follow_redirects=False)
         assert again.status_code == 401
+
+
+def test_report_opens_in_the_browser_sandboxed(client, member, db_engine, settings):
+    """report.html is served as HTML, inline, with a CSP that sandboxes it and lets it load
+    nothing (it was an application/octet-stream attachment); other artifacts stay downloads."""
+    import hashlib
+
+    from sqlmodel import select
+
+    from app.models import Artifact
+
+    m = member()
+    s = _scenario(client, m)
+    job_id = _fake_result(db_engine, m.team_id, s["version"]["id"])
+    body = b"<!doctype html><title>r</title><script>1</script>"
+    rel = f"{m.team_id}/{job_id}/report.html"
+    (settings.artifact_root / rel).parent.mkdir(parents=True, exist_ok=True)
+    (settings.artifact_root / rel).write_bytes(body)
+    (settings.artifact_root / rel).with_name("summary.json").write_bytes(b"{}")
+    with Session(db_engine) as db:
+        res = db.exec(select(Result).where(Result.job_id == job_id)).one()
+        for name in ("report.html", "summary.json"):
+            data = (settings.artifact_root / rel).with_name(name).read_bytes()
+            db.add(Artifact(result_id=res.id, name=name, kind=name.split(".")[1],
+                            path=str(Path(rel).with_name(name)), size=len(data),
+                            sha256=hashlib.sha256(data).hexdigest()))
+        db.commit()
+    r = client.get(f"/api/v1/results/{job_id}/artifacts/report.html", headers=m.headers)
+    assert r.status_code == 200 and r.content == body
+    assert r.headers["content-type"].startswith("text/html")
+    assert r.headers["content-disposition"].startswith("inline")
+    csp = r.headers["content-security-policy"]
+    assert "sandbox" in csp and "default-src 'none'" in csp and "connect-src" not in csp
+    j = client.get(f"/api/v1/results/{job_id}/artifacts/summary.json", headers=m.headers)
+    assert j.headers["content-disposition"].startswith("attachment")
+    assert "content-security-policy" not in j.headers

@@ -48,10 +48,16 @@ def artifacts(job_id: Id, db: DB, c: CallerDep) -> list[ArtifactOut]:
 
 
 @router.get("/{job_id}/artifacts/{name}", response_class=FileResponse,
-            responses={200: {"content": {"application/octet-stream": {}}}})
+            responses={200: {"content": {"application/octet-stream": {}, "text/html": {}}}})
 def download(job_id: Id, name: Annotated[str, PathParam(max_length=100)], db: DB,
              c: CallerDep, settings: SettingsDep) -> FileResponse:
     art = svc.artifact(db, c.team_id, job_id, name)
     path = svc.artifact_path(settings, art)
+    if svc.is_report(art.name):  # opens in the browser, sandboxed: it reaches nothing
+        return FileResponse(path, filename=art.name, media_type="text/html",
+                            content_disposition_type="inline",
+                            headers={"X-Content-SHA256": art.sha256,
+                                     "Content-Security-Policy": svc.REPORT_CSP,
+                                     "X-Content-Type-Options": "nosniff"})
     return FileResponse(path, filename=art.name, media_type=svc.media_type(art.name),
                         headers={"X-Content-SHA256": art.sha256})
