@@ -72,13 +72,16 @@ class SimulationResult:
         return df
 
     def save(self, directory: str | Path) -> dict[str, Path]:
-        """Write trajectory.parquet (units in the column metadata), trajectory.csv, summary.json."""
+        """Write trajectory.parquet (units in the column metadata), trajectory.csv,
+        trajectory.mat (MATLAB: one variable per channel and a ``units`` struct) and
+        summary.json."""
         d = Path(directory)
         d.mkdir(parents=True, exist_ok=True)
         paths = {
             "parquet": write_parquet(self.series(), self.units, d / "trajectory.parquet",
                                      self.descriptions),
             "csv": d / "trajectory.csv",
+            "mat": write_mat(self.series(), self.units, d / "trajectory.mat"),
             "summary": d / "summary.json",
         }
         self.to_pandas().to_csv(paths["csv"], index=False)
@@ -87,6 +90,22 @@ class SimulationResult:
             np.savez(paths["states6"], **self.full_states)
         paths["summary"].write_text(json.dumps(self.summary, indent=2, default=_json_default))
         return paths
+
+
+def _mat_name(name: str) -> str:
+    out = "".join(c if c.isalnum() or c == "_" else "_" for c in name)
+    return out if out[:1].isalpha() else f"x_{out}"
+
+
+def write_mat(series: dict[str, np.ndarray], units: dict[str, str], path: Path) -> Path:
+    """A MATLAB .mat file with one variable per channel (names made valid MATLAB identifiers)
+    and a ``units`` struct of the same names."""
+    import scipy.io
+
+    data: dict[str, Any] = {_mat_name(k): np.asarray(v, dtype=float) for k, v in series.items()}
+    data["units"] = {_mat_name(k): units.get(k, "") for k in series}
+    scipy.io.savemat(path, data, do_compression=True)
+    return path
 
 
 def write_parquet(series: dict[str, np.ndarray], units: dict[str, str], path: Path,

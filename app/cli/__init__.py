@@ -24,6 +24,17 @@ def _load(path: str):
         raise SystemExit(2) from None
 
 
+OUT_HELP = "output directory (default out/<scenario name>)"
+
+
+def out_dir(args: argparse.Namespace, scn, suffix: str = "") -> Path:
+    """``--out``, or ``out/<scenario name><suffix>`` (the name made a safe folder name)."""
+    if args.out:
+        return Path(args.out)
+    safe = "".join(c if c.isalnum() or c in "-_." else "_" for c in scn.name).strip(".")
+    return Path("out") / f"{safe or 'scenario'}{suffix}"
+
+
 def cmd_validate(args: argparse.Namespace) -> int:
     scn = _load(args.file)
     print(f"{args.file}: valid scenario '{scn.name}' ({len(scn.mission.phases)} phases, "
@@ -40,7 +51,8 @@ def cmd_schema(args: argparse.Namespace) -> int:
 
 def cmd_simulate(args: argparse.Namespace) -> int:
     scn = _load(args.file)
-    return _simulate_to(scn, Path(args.out), quiet=args.quiet, dof=args.dof)
+    return _simulate_to(scn, out_dir(args, scn, "" if args.dof == 3 else "-6dof"),
+                        quiet=args.quiet, dof=args.dof)
 
 
 def _simulate_to(scn, out: Path, quiet: bool = False, dof: int = 3) -> int:
@@ -156,7 +168,8 @@ def cmd_reaper(args: argparse.Namespace) -> int:
 def cmd_montecarlo(args: argparse.Namespace) -> int:
     """``montecarlo FILE --samples N --out DIR`` or ``montecarlo rerun DIR --sample k --out D2``."""
     if args.file == "rerun" and args.dir is not None:
-        return _montecarlo_rerun(Path(args.dir), args.sample, Path(args.out))
+        out = Path(args.out) if args.out else Path(args.dir) / f"sample-{args.sample}"
+        return _montecarlo_rerun(Path(args.dir), args.sample, out)
     if args.dir is not None:
         print("usage: ascent montecarlo FILE --out DIR | ascent montecarlo rerun DIR --sample k "
               "--out D2", file=sys.stderr)
@@ -177,7 +190,7 @@ def cmd_montecarlo(args: argparse.Namespace) -> int:
         print(f"campaign of '{scn.name}' failed: {err}", file=sys.stderr)
         return 1
     bar.close()
-    out = Path(args.out)
+    out = out_dir(args, scn, "-montecarlo")
     paths = res.save(out)
     _montecarlo_report(out, scn)
     summary = res.summary()
@@ -265,7 +278,8 @@ def _add_montecarlo_command(sub) -> None:
                    help="3-DoF, or 6-DoF closed loop (batched)")
     p.add_argument("--no-loads", action="store_true",
                    help="skip the samples' loads (default: computed with a loads section)")
-    p.add_argument("--out", required=True, help="output directory")
+    p.add_argument("--out", default=None,
+                   help=f"{OUT_HELP[:-1]}-montecarlo; rerun: DIR/sample-k)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_montecarlo)
 
@@ -298,7 +312,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_schema)
     p = sub.add_parser("simulate", help="simulate a scenario and write its files")
     p.add_argument("file")
-    p.add_argument("--out", required=True, help="output directory")
+    p.add_argument("--out", default=None, help=f"{OUT_HELP[:-1]}, -6dof for --dof 6)")
     p.add_argument("--dof", type=int, default=3, choices=(3, 6))
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_simulate)

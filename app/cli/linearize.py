@@ -34,11 +34,11 @@ def _text(summary: dict) -> str:
 
 
 def cmd_linearize(args: argparse.Namespace) -> int:
-    from app.cli import _load
+    from app.cli import _load, out_dir
     from engine.linearization.pipeline import linearize
 
     scn = _load(args.file)
-    out = Path(args.out)
+    out = out_dir(args, scn, "-linearize")
     times = [float(v) for v in args.times.split(",")] if args.times else None
     bar = TerminalProgress(f"linearize {scn.name}", enabled=not args.quiet)
     try:
@@ -78,10 +78,12 @@ def _report(path: Path, name: str, res) -> None:
 
 
 def add_linearize_command(sub) -> None:
+    from app.cli import OUT_HELP
+
     p = sub.add_parser("linearize", help="linear models, margins and their verification along "
                        "the 6-DoF trajectory")
     p.add_argument("file")
-    p.add_argument("--out", required=True, help="output directory")
+    p.add_argument("--out", default=None, help=f"{OUT_HELP[:-1]}-linearize)")
     p.add_argument("--step", type=float, default=5.0, help="points every STEP s (default 5)")
     p.add_argument("--times", default=None, help="comma-separated times instead (s)")
     p.add_argument("--events", action="store_true", help="add the event times")

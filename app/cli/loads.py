@@ -63,14 +63,14 @@ def _simulate(scn, dof: int, bar):
 
 
 def cmd_loads(args: argparse.Namespace) -> int:
-    from app.cli import _load
+    from app.cli import _load, out_dir
     from engine.loads.run import compute_loads
 
     scn = _load(args.file)
     if scn.loads is None:
         print(f"{args.file}: no 'loads' section; nothing to compute", file=sys.stderr)
         return 2
-    out = Path(args.out)
+    out = out_dir(args, scn, "-loads")
     bar = TerminalProgress(f"loads {scn.name} ({args.dof}-DoF)", enabled=not args.quiet)
     try:
         traj = _simulate(scn, args.dof, bar)
@@ -121,10 +121,12 @@ def _write(out: Path, scn, traj, res, dof: int) -> list[Path]:
 
 
 def add_loads_command(sub) -> None:
+    from app.cli import OUT_HELP
+
     p = sub.add_parser("loads", help="station loads, gust cases, combined loads and load "
                        "indicators along the simulated ascent")
     p.add_argument("file", help="scenario file with a 'loads' section")
-    p.add_argument("--out", required=True, help="output directory")
+    p.add_argument("--out", default=None, help=f"{OUT_HELP[:-1]}-loads)")
     p.add_argument("--dof", type=int, default=3, choices=(3, 6),
                    help="trajectory: 3-DoF (default) or 6-DoF closed loop (the side force "
                    "still follows loads.trim, not the 6-DoF TVC history)")

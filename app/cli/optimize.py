@@ -6,7 +6,6 @@ import argparse
 import html
 import json
 import sys
-from pathlib import Path
 
 from app.progress import TerminalProgress
 
@@ -28,12 +27,12 @@ def _tables_text(summary: dict) -> str:
 
 
 def cmd_optimize(args: argparse.Namespace) -> int:
-    from app.cli import _load
+    from app.cli import _load, out_dir
     from app.report import write_report
     from engine.optimization.run import optimize
 
     scn = _load(args.file)
-    out = Path(args.out)
+    out = out_dir(args, scn, "-optimize")
     bar = TerminalProgress(f"optimize {scn.name}", enabled=not args.quiet)
     try:
         res = optimize(scn, method=args.method, progress=bar)
@@ -56,9 +55,11 @@ def cmd_optimize(args: argparse.Namespace) -> int:
 
 
 def add_optimize_command(sub) -> None:
+    from app.cli import OUT_HELP
+
     p = sub.add_parser("optimize", help="optimize the ascent and re-simulate it")
     p.add_argument("file")
-    p.add_argument("--out", required=True, help="output directory")
+    p.add_argument("--out", default=None, help=f"{OUT_HELP[:-1]}-optimize)")
     p.add_argument("--method", choices=("collocation", "multiple_shooting"), default=None,
                    help="default: optimization.transcription.method")
     p.add_argument("--quiet", action="store_true", help="no progress bar")

@@ -78,3 +78,22 @@ def test_engine_imports_no_app_layer():
             "print(bad); sys.exit(1 if bad else 0)")
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert proc.returncode == 0, proc.stdout + proc.stderr
+
+
+def test_simulate_default_out_and_mat(tmp_path, monkeypatch):
+    """Without --out the files go to out/<scenario name>, .mat included (the service wrote a
+    .mat and the CLI did not; `ascent simulate FILE` alone was an argparse error)."""
+    import scipy.io
+
+    scn = json.loads((EXAMPLES / "small_launcher_2stage.json").read_text())
+    scn["simulation"] = {"compiled": False}
+    scn["name"] = "my launcher/v2"
+    f = tmp_path / "s.json"
+    f.write_text(json.dumps(scn))
+    monkeypatch.chdir(tmp_path)
+    assert main(["simulate", str(f), "--quiet"]) == 0
+    out = tmp_path / "out" / "my_launcher_v2"
+    mat = scipy.io.loadmat(out / "trajectory.mat", squeeze_me=True)
+    table = pq.read_table(out / "trajectory.parquet")
+    assert len(mat["alt_m"]) == table.num_rows
+    assert mat["units"]["q_Pa"].item() == "Pa"

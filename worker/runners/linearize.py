@@ -9,10 +9,9 @@ from pathlib import Path
 from typing import Any
 
 from engine.linearization.pipeline import linearize
-from engine.results import write_parquet
+from engine.results import write_mat, write_parquet
 from engine.spec import scenario_from_dict
 from worker.runners import RunOutput
-from worker.runners.simulate import write_mat
 
 
 def run(content: dict[str, Any], options: dict[str, Any], out_dir: Path, *, progress,

@@ -9,7 +9,6 @@ from typing import Any
 from engine.optimization.run import optimize
 from engine.spec import scenario_from_dict
 from worker.runners import RunOutput
-from worker.runners.simulate import write_mat
 
 
 def run(content: dict[str, Any], options: dict[str, Any], out_dir: Path, *, progress,
@@ -20,9 +19,7 @@ def run(content: dict[str, Any], options: dict[str, Any], out_dir: Path, *, prog
     paths = res.save(out_dir)
     files = [(paths["scenario"], "scenario"), (paths["summary"], "summary")]
     if res.trajectory is not None:
-        mat = write_mat(res.trajectory.series(), res.trajectory.units, out_dir / "trajectory.mat")
-        files += [(paths["parquet"], "timeseries"), (paths["csv"], "timeseries"),
-                  (mat, "timeseries")]
+        files += [(paths[k], "timeseries") for k in ("parquet", "csv", "mat")]
     summary = json.loads(paths["summary"].read_text())
     if res.report.status == "cancelled":
         raise InterruptedError("cancelled")

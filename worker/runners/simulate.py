@@ -8,27 +8,11 @@ import logging
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-import scipy.io
-
 from engine.simulation.run import simulate
 from engine.spec import scenario_from_dict
 from worker.runners import RunOutput
 
 log = logging.getLogger(__name__)
-
-
-def _mat_name(name: str) -> str:
-    out = "".join(c if c.isalnum() or c == "_" else "_" for c in name)
-    return out if out[:1].isalpha() else f"x_{out}"
-
-
-def write_mat(series: dict[str, np.ndarray], units: dict[str, str], path: Path) -> Path:
-    """A .mat file with one variable per channel and a ``units`` struct."""
-    data: dict[str, Any] = {_mat_name(k): np.asarray(v, dtype=float) for k, v in series.items()}
-    data["units"] = {_mat_name(k): units.get(k, "") for k in series}
-    scipy.io.savemat(path, data, do_compression=True)
-    return path
 
 
 def run(content: dict[str, Any], options: dict[str, Any], out_dir: Path, *, progress,
@@ -46,9 +30,8 @@ def run(content: dict[str, Any], options: dict[str, Any], out_dir: Path, *, prog
     else:
         res = simulate(scn, progress=progress, should_cancel=should_cancel)
     paths = res.save(out_dir)
-    mat = write_mat(res.series(), res.units, out_dir / "trajectory.mat")
     summary = json.loads(paths["summary"].read_text())
-    files = [(paths["parquet"], "timeseries"), (paths["csv"], "timeseries"), (mat, "timeseries"),
+    files = [(paths["parquet"], "timeseries"), (paths["csv"], "timeseries"), (paths["mat"], "timeseries"),
              (paths["summary"], "summary")]
     if "states6" in paths:  # the full 6-DoF states, for a linearization along this run
         files.append((paths["states6"], "timeseries"))
