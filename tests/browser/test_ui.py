@@ -58,6 +58,14 @@ def _edit_as_json(page):
     content = json.loads(raw.input_value())
     raw.fill(raw.input_value() + "}")
     expect(page.locator("#raw-status")).to_contain_text("JSON syntax error")
+    expect(page.locator(".notice-ok")).to_have_text("Saved version 1.")
+    content["vehicle"]["elements"][4]["dry_mass_kg"] = -1
+    raw.fill(json.dumps(content, indent=2))
+    page.click("#save")  # refused: the last save's message goes, the refusal stays
+    expect(page.locator("#raw-errors")).to_contain_text("vehicle.elements[4].dry_mass_kg")
+    expect(page.locator(".notice-ok")).to_have_count(0)
+    expect(page.locator("#save-status")).to_contain_text("Not saved")
+    page.click("#tab-json")  # the refusal opened the form at the field
     content["vehicle"]["elements"][4]["dry_mass_kg"] = 170
     raw.fill(json.dumps(content, indent=2))
     expect(page.locator("#raw-status")).to_have_text("JSON syntax OK")

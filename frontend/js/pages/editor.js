@@ -48,7 +48,7 @@ function rawPanel(readOnly) {
   const text = h("textarea", { id: "raw-json", class: "mono raw", spellcheck: "false",
     readonly: readOnly, oninput: () => check() });
   const status = h("div", { class: "status-line", id: "raw-status" });
-  const errors = h("div", {});
+  const errors = h("div", { id: "raw-errors" });
   const check = () => {
     try {
       JSON.parse(text.value);
@@ -75,7 +75,7 @@ class Editor {
     this.dirtyBadge = h("span", { class: "badge warn", hidden: true }, "unsaved changes");
     this.form = buildForm(schema, this.model, { readOnly: this.readOnly,
       onChange: () => this.onChange() }, SECTIONS);
-    this.status = h("div", { class: "status-line" });
+    this.status = h("div", { class: "status-line", id: "save-status" });
     this.summary = h("div", { id: "error-summary" });
     this.sectionTabs = tabBar(Object.keys(SECTIONS).map((k) => [`section-${k}`, k]),
       (key) => this.showSection(key.replace("section-", "")));
@@ -146,6 +146,9 @@ class Editor {
   }
 
   async save() {
+    this.flashed?.remove();  // the last save's "Saved version n." no longer describes the page
+    this.flashed = null;
+    clear(this.status);
     if (!this.syncFromRaw()) return;
     const body = { name: this.nameInput.value.trim() || undefined, content: this.model };
     try {
@@ -182,7 +185,8 @@ class Editor {
 export function openEditor(root, ctx, { scenario, content, schema, tab }) {
   const editor = new Editor(ctx, { scenario, content, schema });
   const flashed = flash();
-  clear(root, ...editor.header(content), flashed ? notice(flashed, "ok") : null, editor.status,
+  editor.flashed = flashed ? notice(flashed, "ok") : null;
+  clear(root, ...editor.header(content), editor.flashed, editor.status,
     editor.summary, editor.mainTabs.el, ...Object.values(editor.panels));
   editor.showSection("vehicle");
   editor.showTab(tab && editor.panels[tab] ? tab : "form");
