@@ -16,7 +16,10 @@ Phase entries (set by the simulator at each phase start):
     0 throttle (1), 1 phase start time (s), 2-4 held body axis in I (unit vector),
     5 kick angle (rad), 6 kick rate (rad/s), 7 pitch bias and 8 yaw bias added to attitude
     tables (rad), 9 shift added to a phase-duration end condition (s); 7-9 are corrections
-    (re-targeting, dispersions) and are 0 unless a caller sets them
+    (re-targeting, dispersions) and are 0 unless a caller sets them; 10 closed-loop guidance
+    on (1) or off (0), 11-13 its steering vector lambda (I), 14-16 lambda_dot (I, 1/s) and
+    17 its reference time (s): in a 3-DoF phase guided by PEG the axis is
+    unit(lambda + lambda_dot (t - t_ref)), which the simulator updates every guidance period
 """
 
 from __future__ import annotations
@@ -33,6 +36,8 @@ ELEMENT_NAMES = ("dry_mass_kg", "thrust_mult", "isp_vac_s", "exit_area_m2", "t_i
 PHASE_NAMES = (
     "throttle", "t_start_s", "hold_x", "hold_y", "hold_z", "kick_rad", "kick_rate_rad_s",
     "pitch_bias_rad", "yaw_bias_rad", "time_shift_s",
+    "peg_on", "peg_lambda_x", "peg_lambda_y", "peg_lambda_z", "peg_lambda_dot_x",
+    "peg_lambda_dot_y", "peg_lambda_dot_z", "peg_t_ref_s",
 )
 
 N_GLOBAL = len(GLOBAL_NAMES)

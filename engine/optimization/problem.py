@@ -188,7 +188,7 @@ def build_problem(scn: Scenario, guess: SimulationResult | None = None,
                          "optimization.terminal targets)")
     model = VehicleModel(scn)
     L = model.layout
-    guess = guess if guess is not None else Simulator(scn, compiled=False).run()
+    guess = guess if guess is not None else Simulator(scn, compiled=False, guidance=False).run()
     if guess.status != "completed":
         raise ValueError(f"mission: the nominal program does not complete ({guess.status}); "
                          "the initial guess needs a trajectory through every phase")

@@ -212,7 +212,7 @@ def retarget(scn: Scenario, inj: int, cut_on: str | None) -> tuple[
     data = scn.model_dump(mode="json")
     keys = _keys(scn, cut_on)
     knobs = _knobs(data, inj, cut_on)
-    simulator = Simulator(scn, compiled=False)
+    simulator = Simulator(scn, compiled=False, guidance=False)
     p0 = simulator.model.nominal_params()
 
     def errors(delta, samples=False):

@@ -167,7 +167,7 @@ def _resimulate(res: OptimizationResult, prob: LauncherProblem) -> None:
     """Fly the optimal scenario; re-target it when a target orbit is given and converged."""
     inj = prob.phase_index[-1]
     if res.input_scenario.mission.target_orbit is None or not res.converged:
-        res.trajectory = Simulator(res.optimal, compiled=False).run()
+        res.trajectory = Simulator(res.optimal, compiled=False, guidance=False).run()
         return
     fixed, traj, info = retarget(res.optimal, inj, _cut_on(res.optimal, inj))
     res.optimal, res.trajectory, res.retarget = fixed, traj, info

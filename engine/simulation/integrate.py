@@ -42,6 +42,8 @@ class PhaseRun:
     samples_x: list[np.ndarray] = field(default_factory=list)
     steps: int = 0
     rejected: int = 0
+    armed: np.ndarray | None = None  # the end condition's armed leaves at t_end
+    h_next: float = 0.0  # the step size the control would try next
 
 
 @dataclass(frozen=True)
@@ -88,13 +90,16 @@ class PhaseIntegrator:
         return value, reason
 
     def run(self, t0: float, x0: np.ndarray, t_max: float, h0: float,
-            should_cancel: Callable[[], bool] | None = None, stops=()) -> PhaseRun:
+            should_cancel: Callable[[], bool] | None = None, stops=(),
+            armed: np.ndarray | None = None) -> PhaseRun:
         """Integrate from (t0, x0) until the end condition or t_max. ``stops``: times where
         the right-hand side has a kink (a thrust table's breakpoint, say), each of which a step
         ends on exactly: a Runge-Kutta step across a kink is only first-order there, and its
-        error estimate misjudges it."""
+        error estimate misjudges it. ``armed``: the leaves armed so far when the phase goes on
+        from an earlier run (one guidance period after another), else those that do not hold
+        at t0."""
         t, x, h = t0, x0.copy(), h0
-        armed = self._g(t, x) < 0
+        armed = self._g(t, x) < 0 if armed is None else armed.copy()
         out = PhaseRun(t_end=t, x_end=x, reason="max_duration")
         dt_out = self.tol.output_step
         next_out = (math.floor(t0 / dt_out + 1e-9) + 1) * dt_out
@@ -120,6 +125,7 @@ class PhaseIntegrator:
                 tau = self._locate(t, x, h, armed)
                 next_out = self._sample(out, t, x, t + tau, next_out)
                 out.t_end, out.x_end, out.reason = t + tau, self._step(t, x, tau)[0], reason
+                out.armed, out.h_next = armed, h
                 return out
             next_out = self._sample(out, t, x, t + h, next_out)
             armed |= g1 < 0
@@ -130,7 +136,7 @@ class PhaseIntegrator:
                 h = max(h, h_free)
             if should_cancel is not None and out.steps % 64 == 0 and should_cancel():
                 raise InterruptedError("cancelled")
-        out.t_end, out.x_end = t, x
+        out.t_end, out.x_end, out.armed, out.h_next = t, x, armed, h
         return out
 
     def _locate(self, t: float, x: np.ndarray, h: float, armed: np.ndarray) -> float:

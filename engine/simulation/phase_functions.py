@@ -14,6 +14,7 @@ from engine.dynamics.translation import air_state, forces, launch_frame
 from engine.environment.frames import great_circle_distance, ned_rotation
 from engine.environment.orbit import orbital_elements
 from engine.gnc.attitude_laws import angles_from_axis, attitude_law, axis_from_angles
+from engine.gnc.peg_onboard import peg_phases
 from engine.spec import Scenario
 from engine.spec.mission import Condition
 from engine.vehicle.model import N_KINEMATIC, VehicleModel
@@ -50,10 +51,25 @@ def _closed_loop(scn: Scenario, model: VehicleModel, i: int, t, x, p, angles=Non
     c_il = launch_frame(scn, p, model)
     if angles is None:
         u = attitude_law(scn, model, i, t, x, p, c_il, air.v_air_I, air.alt)
+        if i in peg_phases(scn):
+            u = _guided(model, t, p, u)
     else:
         b = axis_from_angles(c_il, angles[0], angles[1])
         u = ca.vertcat(b, p[model.layout.ph("throttle")])
     return forces(scn, model, ph, t, x, u, p, air, smooth=smooth), u, c_il
+
+
+def _guided(model: VehicleModel, t, p, u_law):
+    """The attitude of a phase PEG may fly: with p's ``peg_on`` set, the linear-tangent
+    command unit(lambda + lambda_dot (t - t_ref)) of its last guidance update (the 6-DoF's
+    guidance vector g, ``engine.gnc.autopilot``), else the phase's own law. Off, the
+    expression equals the law's exactly (an open-loop replay of the phase)."""
+    L = model.layout
+    lam = ca.vertcat(*(p[L.ph(f"peg_lambda_{c}")] for c in "xyz"))
+    lam_dot = ca.vertcat(*(p[L.ph(f"peg_lambda_dot_{c}")] for c in "xyz"))
+    w = lam + lam_dot * (t - p[L.ph("peg_t_ref_s")])
+    b = w / ca.sqrt(ca.dot(w, w) + 1e-30)
+    return ca.vertcat(ca.if_else(p[L.ph("peg_on")] > 0.5, b, u_law[0:3]), u_law[3])
 
 
 def _phase_loop(scn: Scenario, model: VehicleModel, i: int) -> tuple:

@@ -11,6 +11,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from engine.dynamics.translation import launch_position
+from engine.gnc.peg_onboard import PhasePeg, peg_phases
 from engine.results import SimulationResult, summarize
 from engine.spec import Scenario
 from engine.vehicle.model import VehicleModel
@@ -19,8 +20,10 @@ from .channels import NAMES
 from .compiled import compile_functions
 from .conditions import describe, flatten
 from .fastcall import FastCall
+from .guided import fly_guided, guidance_slice
 from .integrate import PhaseFunctions, PhaseIntegrator, Tolerances
 from .kinks import time_kinks
+from .margin import guidance_margin_s
 from .phase_functions import phase_functions, step_function
 
 log = logging.getLogger(__name__)
@@ -43,10 +46,14 @@ class Simulator:
     """Builds the phase functions of a scenario once and runs them (possibly many times).
 
     The constructor computes nothing; the functions are built (and compiled) on first use.
+    The phases that ``gnc.guidance.phases`` flies in mode "peg" are guided by PEG, as in 6-DoF
+    (``guided``); ``guidance=False`` flies every phase on its own attitude law instead (an
+    open-loop replay: the optimizer's guess and its replay of the optimal program).
     """
 
     scenario: Scenario
     compiled: bool | None = None
+    guidance: bool = True
     _prep: _Prepared | None = field(default=None, init=False, repr=False)
     # the last run's state at each phase start, with its initial parameters and state
     _starts: dict = field(default_factory=dict, init=False, repr=False)
@@ -116,7 +123,7 @@ class Simulator:
             fl = _Flight(0.0, x0_.copy(), p, set(), [0.0], [x.copy()], [0],
                          [{"name": "lift-off", "time_s": 0.0, "phase": scn.mission.phases[0].name,
                            "kind": "liftoff", "reason": ""}],
-                         {"steps": 0, "rejected": 0, "rhs_evaluations": 0}, [])
+                         {"steps": 0, "rejected": 0, "rhs_evaluations": 0}, [], [None])
             self._starts = {}
         else:
             fl = self._resumed(resume_at, p0, x0_, phase_params, samples)
@@ -137,8 +144,9 @@ class Simulator:
                 status = reason
                 break
         fl.stats["integration_s"] = time.perf_counter() - t_wall
-        return _result(self, prep, outs, fl.p, fl.rows_t, fl.rows_x, fl.rows_ph, fl.events,
-                       fl.stats, status)
+        res = _result(self, prep, outs, fl, status)
+        res.summary["guidance_margin_s"] = guidance_margin_s(scn, res)
+        return res
 
     def _resumed(self, i: int, p: np.ndarray, x: np.ndarray, phase_params,
                  samples: bool) -> _Flight:
@@ -168,20 +176,35 @@ class Simulator:
             fl.rows_t.append(fl.t)
             fl.rows_x.append(fl.x.copy())
             fl.rows_ph.append(i)
+            fl.rows_g.append(None)
         fn = PhaseFunctions(FastCall(prep.step[i]), FastCall(prep.cond[i]),
                             ph.end.condition, len(flatten(ph.end.condition)))
         tol = _tolerances(scn, model)
         step = tol.output_step if ph.burning else max(tol.output_step,
                                                       scn.simulation.coast_output_step_s)
-        step = step if samples else math.inf
-        run = PhaseIntegrator(fn, p.copy(), replace(tol, output_step=step)).run(
-            fl.t, fl.x, scn.mission.max_duration_s, 0.05, should_cancel,
-            time_kinks(scn, model, i, p))
-        outs[i].args[2][:] = p
-        fl.out_p.append(p.copy())
+        tol = replace(tol, output_step=step if samples else math.inf)
+        kinks = time_kinks(scn, model, i, p)
+        pg = peg_phases(scn).get(i) if self.guidance else None
+        if pg is None:
+            run = PhaseIntegrator(fn, p.copy(), tol).run(
+                fl.t, fl.x, scn.mission.max_duration_s, 0.05, should_cancel, kinks)
+            gs = [None] * (len(run.samples_t) + 1)
+            p_out = p.copy()
+        else:
+            p_out = p.copy()
+            run = fly_guided(fn, p_out, tol, PhasePeg(scn, model, i, pg), model,
+                             1.0 / scn.gnc.guidance.rate_hz, fl.t, fl.x,
+                             scn.mission.max_duration_s, kinks, should_cancel)
+            gs = run.samples_g + [run.g_end]
+            if i > 0:
+                fl.rows_g[-1] = run.g_start
+            fl.stats["guidance_updates"] = fl.stats.get("guidance_updates", 0) + run.updates
+        outs[i].args[2][:] = p_out
+        fl.out_p.append(p_out)
         fl.rows_t += run.samples_t + [run.t_end]
         fl.rows_x += run.samples_x + [run.x_end]
         fl.rows_ph += [i] * (len(run.samples_t) + 1)
+        fl.rows_g += gs
         fl.stats["steps"] += run.steps
         fl.stats["rejected"] += run.rejected
         fl.stats["rhs_evaluations"] += 7 * fn.step.calls
@@ -204,11 +227,13 @@ class _Flight:
     events: list
     stats: dict
     out_p: list  # the parameters each flown phase ran with (its outputs' inputs)
+    rows_g: list  # per row: p's guidance entries in a PEG phase, else None
 
     def copy(self) -> _Flight:
         return _Flight(self.t, self.x.copy(), self.p.copy(), set(self.ignited),
                        list(self.rows_t), list(self.rows_x), list(self.rows_ph),
-                       [dict(e) for e in self.events], dict(self.stats), list(self.out_p))
+                       [dict(e) for e in self.events], dict(self.stats), list(self.out_p),
+                       list(self.rows_g))
 
 
 def _tolerances(scn: Scenario, model: VehicleModel) -> Tolerances:
@@ -224,6 +249,7 @@ def _set_phase_params(p, L, ph, t, x, prev_out: FastCall, i: int) -> None:
     p[L.ph("t_start_s")] = t
     for name in ("pitch_bias_rad", "yaw_bias_rad", "time_shift_s"):
         p[L.ph(name)] = 0.0
+    p[L.ph("peg_on"):L.ph("peg_t_ref_s") + 1] = 0.0
     if i > 0:
         prev_out.args[0][0] = t
         prev_out.args[1][:] = x
@@ -241,26 +267,32 @@ def _set_phase_params(p, L, ph, t, x, prev_out: FastCall, i: int) -> None:
 def _end_event(ph, reason: str, t: float, i: int) -> dict:
     name = ph.event.name if ph.event else f"end of {ph.name}"
     why = {"condition": describe(ph.end.condition), "backup": "back-up timer",
-           "impact": "impact", "max_duration": "maximum mission duration"}[reason]
+           "impact": "impact", "max_duration": "maximum mission duration",
+           "guidance": "guidance cutoff"}[reason]
     return {"name": name, "time_s": t, "phase": ph.name, "kind": "phase_end", "reason": why,
             "drop": list(ph.event.drop) if ph.event else []}
 
 
-def _result(sim: Simulator, prep: _Prepared, outs, p, rows_t, rows_x, rows_ph, events, stats,
-            status) -> SimulationResult:
+def _result(sim: Simulator, prep: _Prepared, outs, fl: _Flight, status) -> SimulationResult:
+    rows_t, rows_x, rows_ph, stats = fl.rows_t, fl.rows_x, fl.rows_ph, fl.stats
     n = len(rows_t)
     y = np.empty((n, len(NAMES)))
+    sl = guidance_slice(sim.model)
     for j in range(n):
         o = outs[rows_ph[j]]
         o.args[0][0] = rows_t[j]
         o.args[1][:] = rows_x[j]
+        if fl.rows_g[j] is not None:
+            o.args[2][sl] = fl.rows_g[j]
         o()
         y[j] = o.res[0]
+    for k, pk in enumerate(fl.out_p):
+        outs[k].args[2][:] = pk
     stats["compiled"] = prep.compiled
     stats["build_s"] = prep.build_s
     res = SimulationResult(
         time_s=np.array(rows_t), phase_index=np.array(rows_ph), states=np.array(rows_x),
-        outputs=y, events=events, params=p.copy(), scenario=sim.scenario, status=status,
+        outputs=y, events=fl.events, params=fl.p.copy(), scenario=sim.scenario, status=status,
         stats=stats,
     )
     res.summary = summarize(res)
@@ -269,5 +301,5 @@ def _result(sim: Simulator, prep: _Prepared, outs, p, rows_t, rows_x, rows_ph, e
 
 def simulate(scenario: Scenario, *, progress: Progress | None = None,
              should_cancel: Cancel | None = None, compiled: bool | None = None) -> SimulationResult:
-    """Simulate a scenario in 3-DoF from lift-off through its phases."""
+    """Simulate a scenario in 3-DoF from lift-off through its phases, PEG phases guided."""
     return Simulator(scenario, compiled=compiled).run(progress=progress, should_cancel=should_cancel)

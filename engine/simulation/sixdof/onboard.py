@@ -20,9 +20,9 @@ import numpy as np
 
 from engine.gnc.autopilot import NAV_ATTITUDE, NAV_POSITION, NAV_VELOCITY
 from engine.gnc.navigation.rotations import quat_conj, quat_mul, quat_to_dcm, rotvec_from_quat
+from engine.gnc.peg_onboard import PhasePeg, peg_phases
 from engine.spec import Scenario
-from engine.vehicle.model import N_KINEMATIC, VehicleModel
-from engine.vehicle.propulsion import G0
+from engine.vehicle.model import VehicleModel
 
 from .phase_loop import BatchState
 from .prepare import Prepared6
@@ -36,10 +36,8 @@ class Onboard:
     def __init__(self, scn: Scenario, prep: Prepared6, st: BatchState, seed: int = 0):
         self.scn, self.prep, self.model = scn, prep, VehicleModel(scn)
         self.lay = prep.sizes.lay
-        self.peg = {scn.mission.phases.index(ph): pg for pg in scn.gnc.guidance.phases
-                    for ph in scn.mission.phases if ph.name == pg.phase and pg.mode == "peg"}
-        self._solutions: dict[int, object] = {}
-        self._targets: dict[int, object] = {}
+        self.peg = peg_phases(scn)
+        self._guides: dict[int, PhasePeg] = {}  # the guidance of each PEG phase (peg_onboard)
         self._members: dict[int, np.ndarray] = {}
         self.margins: dict[int, dict[str, np.ndarray]] = {}
         self._g_fn = None
@@ -122,17 +120,12 @@ class Onboard:
         pg = self.peg.get(i)
         if pg is None:
             return cut
-        from engine.gnc.peg import PegConfig, peg_update
-
         members = self._members.setdefault(i, active.copy())
-        r, v, t, vehicle = self._peg_inputs(i, members, st)
-        tgt = self._target(i, pg, r, v)
-        pl = self.scn.environment.planet
-        cfg = PegConfig(mu_m3_s2=pl.mu_m3_s2, equatorial_radius_m=pl.equatorial_radius_m,
-                        j2=pl.j2)
+        r, v, t, x, p = self._peg_inputs(members, st)
+        if i not in self._guides:
+            self._guides[i] = PhasePeg(self.scn, self.model, i, pg)
         dt = self.prep.rates.dt_ctrl * self.prep.rates.per_block(self.scn, i)
-        sol = peg_update(r, v, t, vehicle, tgt, cfg, dt, self._solutions.get(i))
-        self._solutions[i] = sol
+        sol = self._guides[i].update(r, v, t, x, p, dt)
         where = {s: j for j, s in enumerate(members)}
         for c, s in enumerate(active):
             j = where[s]
@@ -142,35 +135,11 @@ class Onboard:
                 cut[c] = sol.t_cutoff_s[j]
         return cut
 
-    def _target(self, i, pg, r, v):
-        if i not in self._targets:
-            from engine.gnc.peg_target import target_from_orbit
-
-            orbit = pg.target or self.scn.mission.target_orbit
-            pl = self.scn.environment.planet
-            self._targets[i] = target_from_orbit(
-                orbit.perigee_alt_m, orbit.apogee_alt_m, orbit.inclination_deg, pl.mu_m3_s2,
-                pl.equatorial_radius_m, r, v, orbit.raan_deg, pg.cutoff)
-        return self._targets[i]
-
-    def _peg_inputs(self, i: int, members: np.ndarray, st: BatchState):
-        """Navigated (or true) r, v; time; the burning stage as PEG sees it."""
-        from engine.gnc.peg_vehicle import PegStage, PegVehicle
-
-        lay, model, L = self.lay, self.model, self.model.layout
-        ph = model.phase(i)
-        x = st.a[1:1 + lay.n3, members]
+    def _peg_inputs(self, members: np.ndarray, st: BatchState):
+        """Navigated (or true) r, v; time; the 3-DoF states and parameters of the members."""
+        x = st.a[1:1 + self.lay.n3, members]
         r, v = x[0:3].T.copy(), x[3:6].T.copy()
         if self.navigators is not None:
             for j, s in enumerate(members):
                 r[j], v[j] = self.navigators[s].ins.r_I, self.navigators[s].ins.v_I
-        p = st.p[:, members]
-        mass = sum(p[L.e(k, "dry_mass_kg")] + np.maximum(x[N_KINEMATIC + k], 0)
-                   for k in ph.attached)
-        stages = []
-        for k in ph.burning:
-            thrust = p[L.e(k, "thrust_mult")] * p[L.ph("throttle")]
-            isp = p[L.e(k, "isp_vac_s")]
-            prop = np.maximum(x[N_KINEMATIC + k], 1e-6)
-            stages.append(PegStage(thrust, isp * G0, mass, prop * isp * G0 / thrust))
-        return r, v, st.a[0, members], PegVehicle.from_stages(stages[:1], n=len(members))
+        return r, v, st.a[0, members], x, st.p[:, members]

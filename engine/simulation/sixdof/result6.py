@@ -9,8 +9,7 @@ import numpy as np
 from engine.results import SimulationResult, summarize
 from engine.simulation.conditions import describe
 from engine.simulation.fastcall import FastCall
-from engine.vehicle.model import N_KINEMATIC
-from engine.vehicle.propulsion import G0
+from engine.simulation.margin import guidance_margin_s
 
 from .channels6 import extra_channels
 
@@ -28,33 +27,6 @@ def _events(scn, outcomes):
                        "reason": _WHY.get(oc.reason, describe(ph.end.condition)),
                        "drop": list(ph.event.drop) if ph.event else []})
     return events
-
-
-def guidance_margin_s(scn, res: SimulationResult) -> float | None:
-    """Burn time left at the last guidance cutoff (reference 001 §14), or at injection when no
-    phase is cut by guidance: the propellant left in the phase's burning elements over their
-    nominal flow."""
-    cut = [e for e in res.events if e.get("reason") == "guidance cutoff"]
-    if cut:
-        i = [ph.name for ph in scn.mission.phases].index(cut[-1]["phase"])
-        row = int(np.nonzero(np.isclose(res.time_s, cut[-1]["time_s"]))[0][-1])
-    else:
-        powered = [k for k, ph in enumerate(scn.mission.phases) if ph.burning]
-        if not powered:
-            return None
-        i = powered[-1]
-        rows = np.nonzero(res.phase_index == i)[0]
-        row = int(rows[-1]) if rows.size else len(res.time_s) - 1
-    ph = scn.mission.phases[i]
-    names = [e.name for e in scn.vehicle.elements]
-    margin = 0.0
-    for name in ph.burning:
-        el = scn.vehicle.element(name)
-        flow = sum(e.thrust_vac_N * e.count / (e.isp_vac_s * G0) for e in el.engines) * el.count
-        left = max(float(res.states[row, N_KINEMATIC + names.index(name)]), 0.0)
-        if flow > 0:
-            margin = max(margin, left / (flow * ph.throttle))
-    return margin
 
 
 def _full_states(rows, phase_p: dict, p) -> dict[str, np.ndarray]:

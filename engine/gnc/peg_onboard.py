@@ -1,0 +1,81 @@
+"""Powered Explicit Guidance of a simulated phase, shared by the 3-DoF and 6-DoF simulators.
+
+A simulator calls ``PhasePeg.update`` at every guidance period of a phase that
+``gnc.guidance.phases`` flies in mode "peg", with the (navigated or true) position and velocity
+and the vehicle's 3-DoF state and parameters. One object serves one phase of one batch: the
+phase's first update is a cold start, each later one starts from the previous solution
+(``engine.gnc.peg.peg_update``), and the target is fixed at the first update (its plane through
+the position then when no RAAN is given). Writing this once keeps the two simulators' guidance
+the same by construction.
+
+What PEG sees of the vehicle: the first element burning in the phase, its vacuum thrust
+(``thrust_mult`` times the phase's throttle) and Isp from p, the mass of every attached element
+and the propellant left from the state; the burn time left is that propellant over the flow.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from engine.gnc.peg import PegConfig, PegSolution, peg_update
+from engine.gnc.peg_target import PegTarget, target_from_orbit
+from engine.gnc.peg_vehicle import PegStage, PegVehicle
+from engine.spec import Scenario
+from engine.vehicle.model import N_KINEMATIC, VehicleModel
+from engine.vehicle.propulsion import G0
+
+
+def peg_phases(scn: Scenario) -> dict:
+    """Phase index -> its ``PhaseGuidance`` entry, for the phases PEG flies."""
+    return {scn.mission.phases.index(ph): pg for pg in scn.gnc.guidance.phases
+            for ph in scn.mission.phases if ph.name == pg.phase and pg.mode == "peg"}
+
+
+def peg_config(scn: Scenario) -> PegConfig:
+    """The guidance's planet constants (its predictor: central gravity plus J2)."""
+    pl = scn.environment.planet
+    return PegConfig(mu_m3_s2=pl.mu_m3_s2, equatorial_radius_m=pl.equatorial_radius_m, j2=pl.j2)
+
+
+def peg_vehicle(model: VehicleModel, i: int, x: np.ndarray, p: np.ndarray) -> PegVehicle:
+    """The burning stage of phase i as PEG sees it (module docstring), over a batch:
+    x (n3, M) 3-DoF states, p (n_p, M) parameters."""
+    L, ph = model.layout, model.phase(i)
+    mass = sum(p[L.e(k, "dry_mass_kg")] + np.maximum(x[N_KINEMATIC + k], 0)
+               for k in ph.attached)
+    stages = []
+    for k in ph.burning:
+        thrust = p[L.e(k, "thrust_mult")] * p[L.ph("throttle")]
+        isp = p[L.e(k, "isp_vac_s")]
+        prop = np.maximum(x[N_KINEMATIC + k], 1e-6)
+        stages.append(PegStage(thrust, isp * G0, mass, prop * isp * G0 / thrust))
+    return PegVehicle.from_stages(stages[:1], n=x.shape[1])
+
+
+class PhasePeg:
+    """The guidance of one PEG phase of one batch (its state carried between updates)."""
+
+    def __init__(self, scn: Scenario, model: VehicleModel, i: int, pg):
+        self.scn, self.model, self.i, self.pg = scn, model, i, pg
+        self.config = peg_config(scn)
+        self.solution: PegSolution | None = None
+        self.target: PegTarget | None = None
+
+    def _target(self, r: np.ndarray, v: np.ndarray) -> PegTarget:
+        if self.target is None:
+            orbit = self.pg.target or self.scn.mission.target_orbit
+            pl = self.scn.environment.planet
+            self.target = target_from_orbit(
+                orbit.perigee_alt_m, orbit.apogee_alt_m, orbit.inclination_deg, pl.mu_m3_s2,
+                pl.equatorial_radius_m, r, v, orbit.raan_deg, self.pg.cutoff)
+        return self.target
+
+    def update(self, r: np.ndarray, v: np.ndarray, t: np.ndarray, x: np.ndarray,
+               p: np.ndarray, dt_s: float) -> PegSolution:
+        """One guidance update: r, v (M, 3) [m, m/s] in I, t (M,) [s], x (n3, M), p (n_p, M);
+        dt_s the time to the next update (a cutoff is flagged when the time to go is
+        shorter)."""
+        vehicle = peg_vehicle(self.model, self.i, x, p)
+        tgt = self._target(r, v)
+        self.solution = peg_update(r, v, t, vehicle, tgt, self.config, dt_s, self.solution)
+        return self.solution
