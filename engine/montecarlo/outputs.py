@@ -68,16 +68,16 @@ SIXDOF_NAMES = ("guidance_margin_s", "max_tvc_deflection_deg", "max_tvc_rate_deg
 
 
 def output_names(scn: Scenario, dof: int = 3, loads: bool | None = None) -> list[str]:
-    """Scalars collected per sample; 6-DoF adds guidance margin and TVC peaks, loads (by
-    default when the scenario has a ``loads`` section) the load indicators
-    (``engine.montecarlo.loads``)."""
+    """Scalars collected per sample, with the guidance margin (both simulators report it);
+    6-DoF adds the TVC peaks, loads (by default when the scenario has a ``loads`` section) the
+    load indicators (``engine.montecarlo.loads``)."""
     from .loads import LOADS_NAMES
 
     out: list[str] = []
     for extract in EXTRACTORS:
         out += [n for n in extract(scn) if n not in out]
     with_loads = scn.loads is not None if loads is None else loads
-    return out + (list(SIXDOF_NAMES) if dof == 6 else []) + (
+    return out + (list(SIXDOF_NAMES) if dof == 6 else [SIXDOF_NAMES[0]]) + (
         list(LOADS_NAMES) if with_loads else [])
 
 

@@ -16,7 +16,9 @@ EXAMPLES = Path(__file__).resolve().parents[3] / "examples"
 
 @pytest.fixture(scope="module")
 def sim():
-    return Simulator(load_scenario(EXAMPLES / "small_launcher_2stage.json"), compiled=False)
+    """Open loop, as the optimizer's re-targeting flies it (PEG would undo a pitch bias)."""
+    return Simulator(load_scenario(EXAMPLES / "small_launcher_2stage.json"), compiled=False,
+                     guidance=False)
 
 
 def _same(a, b):
@@ -33,9 +35,22 @@ def test_a_resumed_run_equals_a_full_one(sim, samples):
     bias = {k: {"pitch_bias_rad": 1e-3}}
     sim.run(samples=samples)  # the uncorrected flight, kept at each phase start
     resumed = sim.run(phase_params=bias, samples=samples, resume_at=k)
-    fresh = Simulator(sim.scenario, compiled=False).run(phase_params=bias, samples=samples)
+    fresh = Simulator(sim.scenario, compiled=False, guidance=False).run(
+        phase_params=bias, samples=samples)
     _same(resumed, fresh)
     assert resumed.summary["injection"] != sim.run(samples=samples).summary["injection"]
+
+
+def test_a_guided_run_resumed_at_its_peg_phase_equals_a_full_one():
+    """PEG's state is the phase's own (a cold start at the phase start), so resuming at the
+    guided phase, or after it, flies what a full guided run flies."""
+    scn = load_scenario(EXAMPLES / "small_launcher_2stage.json")
+    names = [ph.name for ph in scn.mission.phases]
+    guided = Simulator(scn, compiled=False)
+    full = guided.run(samples=False)
+    assert any(e["reason"] == "guidance cutoff" for e in full.events)
+    for k in (names.index("stage 2"), names.index("coast to apogee")):
+        _same(guided.run(samples=False, resume_at=k), full)
 
 
 def test_resuming_a_different_flight_is_refused(sim):
