@@ -3,6 +3,13 @@
 Target (issue 2): <= 50 ms median at the default tolerance. Prints the figure, the number of
 right-hand-side evaluations and the ratio against the interpreted CasADi path, run in the same
 process. Setup (building and compiling the functions) is measured and printed separately.
+The runs fly the scenario as written, PEG phases guided; the open-loop run of the same
+scenario (``Simulator(guidance=False)``, the laws as written) is the baseline of the guided
+ratio (issue 18: PEG in 3-DoF).
+
+Measured (two-stage, compiled, this machine shared with other jobs): open loop 35 ms, guided
+200 ms (119 guidance updates at 0.5 Hz, about 1.3 ms each in PEG's numpy code, 80 % of the
+guided run); three-stage: open loop 39 ms, guided 416 ms (182 updates).
 """
 
 from __future__ import annotations
@@ -31,8 +38,9 @@ def measure(sim: Simulator, repeats: int) -> tuple[float, dict]:
 def main(example: str = "small_launcher_2stage.json", repeats: int = 21) -> None:
     scn = load_scenario(ROOT / "examples" / example)
     rows = {}
-    for label, compiled in (("compiled", True), ("interpreted", False)):
-        sim = Simulator(scn, compiled=compiled)
+    for label, compiled, guided in (("compiled", True, True), ("interpreted", False, True),
+                                    ("open loop", True, False)):
+        sim = Simulator(scn, compiled=compiled, guidance=guided)
         t0 = time.perf_counter()
         prep = sim.prepare()
         setup = time.perf_counter() - t0
@@ -40,10 +48,12 @@ def main(example: str = "small_launcher_2stage.json", repeats: int = 21) -> None
         rows[label] = med
         print(f"{label:12s} median {1e3 * med:7.2f} ms  setup {setup:6.2f} s  "
               f"steps {stats['steps']} (+{stats['rejected']} rejected)  "
-              f"rhs evaluations {stats['rhs_evaluations']}  compiled={prep.compiled}")
+              f"rhs evaluations {stats['rhs_evaluations']}  compiled={prep.compiled}  "
+              f"guidance updates {stats.get('guidance_updates', 0)}")
     print(f"target <= 50 ms: compiled median {1e3 * rows['compiled']:.2f} ms "
           f"({'met' if rows['compiled'] <= 0.050 else 'NOT met'})")
     print(f"ratio interpreted/compiled: {rows['interpreted'] / rows['compiled']:.2f}x")
+    print(f"ratio guided/open loop (compiled): {rows['compiled'] / rows['open loop']:.2f}x")
 
 
 if __name__ == "__main__":

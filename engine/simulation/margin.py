@@ -9,12 +9,24 @@ from engine.vehicle.model import N_KINEMATIC
 from engine.vehicle.propulsion import G0
 
 
-def guidance_margin_s(scn, res: SimulationResult) -> float | None:
+def guidance_margin_s(scn, res: SimulationResult, guided: list[int] | None = None
+                      ) -> float | None:
     """Burn time left at the last guidance cutoff (reference 001 §14), or at injection when no
     phase is cut by guidance: the propellant left in the phase's burning elements over their
-    nominal flow."""
+    nominal flow.
+
+    ``guided`` (the 3-DoF's rule): the indices of the phases guidance flew; the margin is then
+    taken at the end of the last of them, however it ended (a back-up condition may end a
+    guided burn before its cutoff), and is None when guidance flew none: an unguided stage's
+    unburned propellant is no guidance margin."""
     cut = [e for e in res.events if e.get("reason") == "guidance cutoff"]
-    if cut:
+    if guided is not None:
+        if not guided:
+            return None
+        i = max(guided)
+        rows = np.nonzero(res.phase_index == i)[0]
+        row = int(rows[-1]) if rows.size else len(res.time_s) - 1
+    elif cut:
         i = [ph.name for ph in scn.mission.phases].index(cut[-1]["phase"])
         row = int(np.nonzero(np.isclose(res.time_s, cut[-1]["time_s"]))[0][-1])
     else:

@@ -145,7 +145,8 @@ class Simulator:
                 break
         fl.stats["integration_s"] = time.perf_counter() - t_wall
         res = _result(self, prep, outs, fl, status)
-        res.summary["guidance_margin_s"] = guidance_margin_s(scn, res)
+        flown = [k for k in peg_phases(scn) if self.guidance and k < len(fl.out_p)]
+        res.summary["guidance_margin_s"] = guidance_margin_s(scn, res, flown)
         return res
 
     def _resumed(self, i: int, p: np.ndarray, x: np.ndarray, phase_params,

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from engine.optimization.run import optimize
-from engine.simulation.run import Simulator, simulate
+from engine.simulation.run import Simulator
 from engine.spec import load_scenario, scenario_from_dict
 from engine.vehicle.model import N_KINEMATIC
 
@@ -87,8 +87,9 @@ def test_optimal_scenario_simulates_directly(name, request):
     sequences differed, and the boosted example's apogee by 0.15-2 ppm (5-75 m)."""
     res = request.getfixturevalue(name)
     scn = res.scenario()
-    again = simulate(scenario_from_dict(json.loads(json.dumps(scn.model_dump(mode="json")))),
-                     compiled=False)
+    # open loop, as the replay flies it (its PEG phases would steer the simulator otherwise)
+    again = Simulator(scenario_from_dict(json.loads(json.dumps(scn.model_dump(mode="json")))),
+                      compiled=False, guidance=False).run()
     assert res.retarget is not None and any(c != 0 for c in res.retarget.corrections)
     inj = res.trajectory.summary["injection"]
     assert again.summary["injection"] == pytest.approx(inj, rel=1e-9, abs=1e-6)
@@ -117,7 +118,7 @@ def test_the_transfer_apogee_is_a_smooth_function_of_the_injection_pitch(boosted
     apogee by about 9 mm (87 m per 1e-3 deg); with steps across the solid motors' thrust
     breakpoints and the attitude table's, it moved by 77 m, and re-targeting wandered for 17
     simulations (``engine.simulation.kinks``)."""
-    sim = Simulator(boosted.optimal, compiled=False)
+    sim = Simulator(boosted.optimal, compiled=False, guidance=False)
     inj = boosted.phase_index[-1]
     apogee = [sim.run(samples=False, phase_params={inj: {"pitch_bias_rad": np.radians(d)}})
               .summary["injection"]["apogee_alt_m"] for d in (0.0, 1e-7, 1e-3)]
