@@ -35,6 +35,7 @@ class SimulationResult:
     dof: int = 3
     extra_channels: tuple[tuple[str, str, str], ...] = ()  # (name, unit, description) after NAMES
     full_states: dict[str, np.ndarray] | None = None  # 6-DoF: x, z, g per sample, p per phase
+    guided_phases: tuple[int, ...] = ()  # the phases closed-loop guidance (PEG) flew
 
     @property
     def channels(self) -> tuple[str, ...]:
@@ -159,13 +160,21 @@ def _peak(res: SimulationResult, name: str, key: str) -> dict[str, float]:
 
 
 def summarize(res: SimulationResult) -> dict[str, Any]:
-    """The summary a GNC engineer reads first (keys documented in the README)."""
-    from engine import __version__
+    """The summary a GNC engineer reads first (keys documented in the README).
 
+    Orbital elements that do not exist (apogee of an unbound orbit, the plane of a vertical
+    flight) are null, never a sentinel; ``audit`` holds the flight audit's findings
+    (``engine.audit``), errors first."""
+    from engine import __version__
+    from engine.audit import audit_dicts, with_defined_elements
+    from engine.simulation.margin import guidance_margin_s
+
+    s = res.scenario
+    radius = s.environment.planet.equatorial_radius_m
     inj = _injection_index(res)
     injection = _at(res, inj)
     injection["orbit_closed"] = bool(injection["perigee_alt_m"] > 0 and injection["ecc"] < 1)
-    s = res.scenario
+    injection = with_defined_elements(injection, radius)
     summary: dict[str, Any] = {
         "scenario": s.name,
         "scenario_hash": s.content_hash(),
@@ -173,7 +182,7 @@ def summarize(res: SimulationResult) -> dict[str, Any]:
         "status": res.status,
         "dof": res.dof,
         "injection": injection,
-        "final": _at(res, len(res.time_s) - 1),
+        "final": with_defined_elements(_at(res, len(res.time_s) - 1), radius),
         "max_q": _peak(res, "q_Pa", "value_Pa"),
         "max_qalpha": _peak(res, "qalpha_Pa_deg", "value_Pa_deg"),
         "max_axial_load_g": float(np.max(res.channel("n_axial_g"))),
@@ -184,14 +193,14 @@ def summarize(res: SimulationResult) -> dict[str, Any]:
             for k, el in enumerate(s.vehicle.elements) if el.has_propulsion
         },
         "stats": {k: v for k, v in res.stats.items()},
+        "guidance_margin_s": guidance_margin_s(res),
     }
     tgt = s.mission.target_orbit
     if tgt is not None:
         summary["target_errors"] = {
-            "perigee_alt_m": injection["perigee_alt_m"] - tgt.perigee_alt_m,
-            "apogee_alt_m": injection["apogee_alt_m"] - tgt.apogee_alt_m,
-            "inclination_deg": injection["inclination_deg"] - tgt.inclination_deg,
-        }
+            k: None if injection[k] is None else injection[k] - getattr(tgt, k)
+            for k in ("perigee_alt_m", "apogee_alt_m", "inclination_deg")}
+    summary["audit"] = audit_dicts(res)
     return _finite(summary)
 
 

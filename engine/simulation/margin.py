@@ -2,47 +2,47 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
-from engine.results import SimulationResult
 from engine.vehicle.model import N_KINEMATIC
 from engine.vehicle.propulsion import G0
 
+if TYPE_CHECKING:
+    from engine.results import SimulationResult
 
-def guidance_margin_s(scn, res: SimulationResult, guided: list[int] | None = None
-                      ) -> float | None:
-    """Burn time left at the last guidance cutoff (reference 001 §14), or at injection when no
-    phase is cut by guidance: the propellant left in the phase's burning elements over their
-    nominal flow.
 
-    ``guided`` (the 3-DoF's rule): the indices of the phases guidance flew; the margin is then
-    taken at the end of the last of them, however it ended (a back-up condition may end a
-    guided burn before its cutoff), and is None when guidance flew none: an unguided stage's
-    unburned propellant is no guidance margin."""
-    cut = [e for e in res.events if e.get("reason") == "guidance cutoff"]
-    if guided is not None:
-        if not guided:
-            return None
-        i = max(guided)
-        rows = np.nonzero(res.phase_index == i)[0]
-        row = int(rows[-1]) if rows.size else len(res.time_s) - 1
-    elif cut:
-        i = [ph.name for ph in scn.mission.phases].index(cut[-1]["phase"])
-        row = int(np.nonzero(np.isclose(res.time_s, cut[-1]["time_s"]))[0][-1])
-    else:
-        powered = [k for k, ph in enumerate(scn.mission.phases) if ph.burning]
-        if not powered:
-            return None
-        i = powered[-1]
-        rows = np.nonzero(res.phase_index == i)[0]
-        row = int(rows[-1]) if rows.size else len(res.time_s) - 1
+def burn_time_left(res: SimulationResult, i: int, row: int) -> float | None:
+    """Burn time left in phase i at sample ``row``: the propellant left in the phase's burning
+    liquid elements over their nominal flow (the largest of them); None without liquid flow."""
+    scn = res.scenario
     ph = scn.mission.phases[i]
     names = [e.name for e in scn.vehicle.elements]
-    margin = 0.0
+    margin = None
     for name in ph.burning:
         el = scn.vehicle.element(name)
         flow = sum(e.thrust_vac_N * e.count / (e.isp_vac_s * G0) for e in el.engines) * el.count
+        if flow <= 0:
+            continue
         left = max(float(res.states[row, N_KINEMATIC + names.index(name)]), 0.0)
-        if flow > 0:
-            margin = max(margin, left / (flow * ph.throttle))
+        m = left / (flow * ph.throttle)
+        margin = m if margin is None else max(margin, m)
     return margin
+
+
+def last_row(res: SimulationResult, i: int) -> int:
+    """The last sample of phase i (the last sample of the run if it never flew)."""
+    rows = np.nonzero(res.phase_index == i)[0]
+    return int(rows[-1]) if rows.size else len(res.time_s) - 1
+
+
+def guidance_margin_s(res: SimulationResult) -> float | None:
+    """Burn time left at the end of the last phase closed-loop guidance flew
+    (``res.guided_phases``; reference 001 §14), however it ended (a back-up condition may end
+    a guided burn before its cutoff); None when guidance flew none: an unguided stage's
+    unburned propellant is no guidance margin."""
+    if not res.guided_phases:
+        return None
+    i = max(res.guided_phases)
+    return burn_time_left(res, i, last_row(res, i))

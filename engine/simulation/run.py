@@ -23,7 +23,6 @@ from .fastcall import FastCall
 from .guided import fly_guided, guidance_slice
 from .integrate import PhaseFunctions, PhaseIntegrator, Tolerances
 from .kinks import time_kinks
-from .margin import guidance_margin_s
 from .phase_functions import phase_functions, step_function
 
 log = logging.getLogger(__name__)
@@ -144,10 +143,7 @@ class Simulator:
                 status = reason
                 break
         fl.stats["integration_s"] = time.perf_counter() - t_wall
-        res = _result(self, prep, outs, fl, status)
-        flown = [k for k in peg_phases(scn) if self.guidance and k < len(fl.out_p)]
-        res.summary["guidance_margin_s"] = guidance_margin_s(scn, res, flown)
-        return res
+        return _result(self, prep, outs, fl, status)
 
     def _resumed(self, i: int, p: np.ndarray, x: np.ndarray, phase_params,
                  samples: bool) -> _Flight:
@@ -294,7 +290,8 @@ def _result(sim: Simulator, prep: _Prepared, outs, fl: _Flight, status) -> Simul
     res = SimulationResult(
         time_s=np.array(rows_t), phase_index=np.array(rows_ph), states=np.array(rows_x),
         outputs=y, events=fl.events, params=fl.p.copy(), scenario=sim.scenario, status=status,
-        stats=stats,
+        stats=stats, guided_phases=tuple(k for k in peg_phases(sim.scenario)
+                                         if sim.guidance and k < len(fl.out_p)),
     )
     res.summary = summarize(res)
     return res

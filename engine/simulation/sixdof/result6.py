@@ -6,10 +6,11 @@ import math
 
 import numpy as np
 
+from engine.audit import audit_dicts
+from engine.gnc.peg_onboard import peg_phases
 from engine.results import SimulationResult, summarize
 from engine.simulation.conditions import describe
 from engine.simulation.fastcall import FastCall
-from engine.simulation.margin import guidance_margin_s
 
 from .channels6 import extra_channels
 
@@ -63,10 +64,11 @@ def assemble(sim, batch, s: int) -> SimulationResult:
     res = SimulationResult(
         time_s=np.array([r[0] for r in rows]), phase_index=np.array([r[4] for r in rows]),
         states=states, outputs=y, events=_events(scn, outcomes), params=p.copy(), scenario=scn,
-        status=status, stats=dict(batch.stats), dof=6, extra_channels=extra_channels(scn, lay))
+        status=status, stats=dict(batch.stats), dof=6, extra_channels=extra_channels(scn, lay),
+        guided_phases=tuple(k for k in peg_phases(scn) if k < len(outcomes)))
     res.full_states = _full_states(rows, st.phase_p[s], p)
     res.summary = summarize(res)
-    res.summary["guidance_margin_s"] = guidance_margin_s(scn, res)
     res.summary["max_tvc_deflection_deg"] = math.degrees(float(st.peaks["tvc_deflection"][s]))
     res.summary["max_tvc_rate_deg_s"] = math.degrees(float(st.peaks["tvc_rate"][s]))
+    res.summary["audit"] = audit_dicts(res)  # again: it checks the TVC peaks just reported
     return res
