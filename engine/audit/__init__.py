@@ -19,7 +19,7 @@ from .flight import (
     reentry_between_burns,
     scenario_limits,
 )
-from .gnc import guidance_margin, guidance_margin_s, tvc_beyond_stop, tvc_saturation
+from .gnc import guidance_margin, tvc_beyond_stop, tvc_saturation
 from .orbit import (
     impact,
     no_orbit,

@@ -4,8 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from engine.vehicle.model import N_KINEMATIC
-from engine.vehicle.propulsion import G0
+from engine.simulation.margin import burn_time_left, last_row
 
 from .finding import Finding
 
@@ -29,39 +28,15 @@ _UNIT = {"deflection": "deg", "rate": "deg/s"}
 
 
 def guided(res) -> bool:
-    """True when closed-loop guidance flew: a 6-DoF result of a scenario with a PEG phase, or
-    any result with a guidance cutoff event (the 3-DoF simulator's guided runs)."""
-    peg = [g for g in res.scenario.gnc.guidance.phases if g.mode == "peg"]
-    return (bool(peg) and res.dof == 6) or any(e.get("reason") == CUTOFF for e in res.events)
+    """True when closed-loop guidance flew (``res.guided_phases``, set by both simulators),
+    or a guidance cutoff happened."""
+    return bool(res.guided_phases) or any(e.get("reason") == CUTOFF for e in res.events)
 
 
 def margin_at(res, event: dict) -> float | None:
-    """Burn time left at a cutoff event: the propellant left in the phase's burning liquid
-    elements over their nominal flow (the largest of them); None without liquid flow."""
-    scn = res.scenario
-    names = [ph.name for ph in scn.mission.phases]
-    i = names.index(event["phase"])
-    rows = np.nonzero(res.phase_index == i)[0]
-    row = int(rows[-1]) if rows.size else len(res.time_s) - 1
-    ph, elements = scn.mission.phases[i], [e.name for e in scn.vehicle.elements]
-    margin = None
-    for name in ph.burning:
-        el = scn.vehicle.element(name)
-        flow = sum(e.thrust_vac_N * e.count / (e.isp_vac_s * G0) for e in el.engines) * el.count
-        if flow <= 0:
-            continue
-        left = max(float(res.states[row, N_KINEMATIC + elements.index(name)]), 0.0)
-        m = left / (flow * ph.throttle)
-        margin = m if margin is None else max(margin, m)
-    return margin
-
-
-def guidance_margin_s(res) -> float | None:
-    """The guidance margin of a result: burn time left at its last guidance cutoff
-    (reference 001 §14); None where nothing guides or guidance never cut off, since the
-    propellant an unguided stage leaves is not a guidance margin."""
-    cuts = [e for e in res.events if e.get("reason") == CUTOFF]
-    return margin_at(res, cuts[-1]) if cuts else None
+    """Burn time left at a cutoff event (``engine.simulation.margin``)."""
+    i = [ph.name for ph in res.scenario.mission.phases].index(event["phase"])
+    return burn_time_left(res, i, last_row(res, i))
 
 
 def guidance_margin(res) -> list[Finding]:
