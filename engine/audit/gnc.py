@@ -67,12 +67,12 @@ def guidance_margin(res) -> list[Finding]:
 
 
 def _uncut_burns(res) -> list[Finding]:
-    """guidance_no_cutoff findings: the last phase of each run of consecutive PEG phases must
-    end on a guidance cutoff (reference 001 §14); ended otherwise (burnout, back-up timer),
-    the orbit is whatever the propellant gave, not what guidance aimed at."""
-    scn = res.scenario
-    names = [ph.name for ph in scn.mission.phases]
-    peg = {g.phase for g in scn.gnc.guidance.phases if g.mode == "peg"}
+    """guidance_no_cutoff findings: the last phase of each run of consecutive phases that
+    guidance flew (``res.guided_phases``) must end on a guidance cutoff (reference 001 §14);
+    ended otherwise (burnout, back-up timer), the orbit is whatever the propellant gave, not
+    what guidance aimed at."""
+    names = [ph.name for ph in res.scenario.mission.phases]
+    peg = {names[i] for i in res.guided_phases}
     ends = {e.get("phase"): e for e in res.events if e.get("kind") == "phase_end"}
     out = []
     for i, name in enumerate(names):

@@ -184,6 +184,7 @@ def _guided(left_kg: float, reason: str = "guidance cutoff", summary=None):
     data = small_data()
     res = flight(scenario(data), whole_flight(), dof=6, reasons={STAGE2: reason},
                  propellant={"stage2": lambda t: np.full_like(t, left_kg)})
+    res.guided_phases = (STAGE2,)  # PEG flew stage 2, as the example's gnc section says
     res.summary = summary or {}
     return res
 
