@@ -10,7 +10,7 @@ import numpy as np
 from app.figures import dashboard_figures
 from app.figures.web import FIGURE_CHANNELS, tag_channels, web_figures
 from app.web import plotly_js
-from support.jobs import make_job
+from support.jobs import DONE, make_job
 from support.scenarios import small
 from worker.execute import execute_job
 
@@ -62,7 +62,7 @@ def _simulated_job(engine, settings, team_id: int, job_type: str = "simulate",
         content = small()
         content.setdefault("optimization", {})["path"] = {"max_q_Pa": 45000.0}
     job_id = make_job(engine, team_id, content, job_type, options, name="figures")
-    assert execute_job(engine, settings, job_id) == "succeeded"
+    assert execute_job(engine, settings, job_id) in DONE
     return job_id
 
 

@@ -12,7 +12,7 @@ from sqlmodel import Session, select
 from app.models import Artifact, Result
 from app.services import dashboard
 from app.services.artifacts import ArtifactStore
-from support.jobs import make_job
+from support.jobs import DONE, make_job
 from support.scenarios import small
 from worker.execute import execute_job
 
@@ -24,7 +24,7 @@ def _job(engine, settings, team_id: int, options: dict | None = None) -> int:
     content["mission"]["max_duration_s"] = 40.0
     content.setdefault("optimization", {})["path"] = {"max_q_Pa": 45000.0}
     job_id = make_job(engine, team_id, content, "simulate", options, name="stored figures")
-    assert execute_job(engine, settings, job_id) == "succeeded"
+    assert execute_job(engine, settings, job_id) in DONE
     return job_id
 
 

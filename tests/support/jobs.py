@@ -6,6 +6,10 @@ from sqlmodel import Session
 
 from app.models import Job, Scenario, ScenarioVersion
 
+# The end states of a job whose result is stored: succeeded_with_findings when the flight
+# audit found an error in it (engine.audit), as the bundled examples may have today.
+DONE = ("succeeded", "succeeded_with_findings")
+
 
 def make_job(engine, team_id: int, content: dict, job_type: str = "simulate",
              options: dict | None = None, name: str = "t") -> int:

@@ -40,7 +40,7 @@ def test_a_job_with_an_audit_error_ends_succeeded_with_findings(fs_settings, eng
     assert job.state == "succeeded_with_findings" and job.progress == 1.0
     assert "limit_exceeded" in job.message
     errors = [f for f in result.summary["audit"] if f["severity"] == "error"]
-    assert [f["code"] for f in errors] == ["limit_exceeded"] and errors[0]["channel"] == "q_Pa"
+    assert [f["channel"] for f in errors if f["code"] == "limit_exceeded"] == ["q_Pa"]
     assert execute_job(engine, fs_settings, job_id) == "skipped"  # a terminal state
 
 

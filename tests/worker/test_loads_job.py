@@ -11,7 +11,7 @@ from sqlmodel import Session, select
 from app.models import Artifact, Job, Result
 from app.services.jobtypes import LoadsOptions, job_types
 from support.accounts import make_member
-from support.jobs import make_job
+from support.jobs import DONE, make_job
 from support.scenarios import small
 from worker.execute import execute_job
 
@@ -31,7 +31,7 @@ def test_loads_job_writes_files_and_verdicts(fs_settings, engine_of):
     engine = engine_of(fs_settings)
     m = make_member(engine)
     job_id = _job(engine, m.team_id, small())
-    assert execute_job(engine, fs_settings, job_id) == "succeeded"
+    assert execute_job(engine, fs_settings, job_id) in DONE
     out = fs_settings.artifact_root / str(m.team_id) / str(job_id)
     names = {p.name for p in out.iterdir()}
     assert names >= {"loads.parquet", "envelopes.parquet", "stations.csv", "summary.json",

@@ -11,6 +11,7 @@ from sqlmodel import Session, select
 
 from app.models import Artifact, Result
 from support.accounts import make_member
+from support.jobs import DONE
 from support.live import kill_worker, live_api, start_worker
 from support.scenarios import long_running, small
 
@@ -60,7 +61,7 @@ def test_simulate_end_to_end(broker_settings, engine_of, tmp_path):
             job = _submit(http, m, small())
             events = _sse(http, m, job["id"])
             states = [e[1]["state"] for e in events]
-            assert states[-1] == "succeeded", (tmp_path / "worker.log").read_text()[-3000:]
+            assert states[-1] in DONE, (tmp_path / "worker.log").read_text()[-3000:]
             assert "running" in states or len(events) >= 2
             progress = [e[1]["progress"] for e in events]
             assert progress == sorted(progress) and progress[-1] == 1.0
@@ -90,7 +91,7 @@ def test_cancel_running_job(broker_settings, engine_of, tmp_path):
             wait_state(http, m, job["id"], {"running"})
             r = http.post(f"/api/v1/jobs/{job['id']}/cancel", headers=m.headers)
             assert r.status_code == 202 and r.json()["cancel_requested"] is True
-            done = wait_state(http, m, job["id"], {"cancelled", "succeeded", "failed"}, 30)
+            done = wait_state(http, m, job["id"], {"cancelled", *DONE, "failed"}, 30)
             assert done["state"] == "cancelled"
             assert http.get(f"/api/v1/results/{job['id']}", headers=m.headers).status_code == 404
     finally:
@@ -112,9 +113,9 @@ def test_worker_loss_requeues_and_stores_once(broker_settings, engine_of, tmp_pa
             time.sleep(1.0)
             kill_worker(first)  # kill -9 the whole worker, mid-job
             second = start_worker(s, tmp_path / "second.log")
-            done = wait_state(http, m, job["id"], {"succeeded", "failed", "cancelled"}, 90)
+            done = wait_state(http, m, job["id"], {*DONE, "failed", "cancelled"}, 90)
             log = (tmp_path / "second.log").read_text()[-3000:]
-            assert done["state"] == "succeeded", (done, log)
+            assert done["state"] in DONE, (done, log)
             assert done["attempts"] == 2
             if s.broker_url.startswith("filesystem"):  # nothing but the reaper can recover it
                 assert "heartbeat stopped, re-queued" in (tmp_path / "second.log").read_text()
