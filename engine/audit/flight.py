@@ -140,32 +140,27 @@ def jettison_with_propellant(res) -> list[Finding]:
 
 
 def reentry_between_burns(res) -> list[Finding]:
-    """Error: altitude below SPACE_ALT_M between orbit insertion (the first cutoff above it
-    into a coast) and the start of the last burn: the coast re-entered the atmosphere, where
-    an upper stage without aerodynamics flies drag-free (issue 18's boosted optimum)."""
+    """Error: altitude below SPACE_ALT_M after the flight first reached it and before its last
+    burn starts: the vehicle went back into the atmosphere between insertion and its last
+    burn, where an upper stage without aerodynamics flies drag-free (issue 18's boosted
+    optimum: SECO-1 at q 150 kPa, a parking coast down to 22.6 km at 8.7 km/s)."""
     phases = res.scenario.mission.phases
     powered = [i for i, ph in enumerate(phases) if ph.burning]
     alt = res.channel("alt_m")
     if not powered:
         return []
-    insertion = None
-    for i in range(powered[-1]):
-        rows = _phase_rows(res, i)
-        if (phases[i].burning and not phases[i + 1].burning and rows.size
-                and alt[rows[-1]] >= SPACE_ALT_M):
-            insertion = rows[-1]
-            break
     last = _phase_rows(res, powered[-1])
-    if insertion is None or last.size == 0:
+    above = np.nonzero(alt >= SPACE_ALT_M)[0]
+    if last.size == 0 or above.size == 0 or above[0] >= last[0]:
         return []
-    window = np.arange(insertion, last[0] + 1)
+    window = np.arange(above[0], last[0] + 1)
     j = window[int(np.argmin(alt[window]))]
     if alt[j] >= SPACE_ALT_M:
         return []
     return [Finding(
         "error", "reentry_between_burns",
-        f"altitude falls to {alt[j] / 1e3:.1f} km (below {SPACE_ALT_M / 1e3:.0f} km) between "
-        f"insertion at {res.time_s[insertion]:.1f} s and the last burn "
+        f"altitude falls to {alt[j] / 1e3:.1f} km (below {SPACE_ALT_M / 1e3:.0f} km) after "
+        f"reaching space at {res.time_s[above[0]]:.1f} s and before the last burn "
         f"('{phases[powered[-1]].name}' at {res.time_s[last[0]]:.1f} s)",
         float(res.time_s[j]), "alt_m")]
 

@@ -83,19 +83,23 @@ def test_propellant_left_at_a_cutoff_on_target_is_not_waste():
 
 def test_reentry_between_burns_is_an_error():
     """Stage 2 cuts off at 200 km; a coast that falls to 80 km before the kick burn has
-    re-entered (below the 100 km Karman line no orbit survives a revolution)."""
+    re-entered (below the 100 km Karman line no orbit survives a revolution). So has a stage
+    that dives back under 100 km while it burns (the boosted optimum's SECO-1 at 150 kPa)."""
     scn = scenario()
     coast_alt = {"alt_m": lambda t: np.where((t > 412) & (t < 2717), 80e3 + 0 * t, 200e3)}
     found = [f for f in audit_flight(flight(scn, whole_flight(), channels=coast_alt))
              if f.code == "reentry_between_burns"]
     assert len(found) == 1 and found[0].severity == "error" and found[0].channel == "alt_m"
+    dive = {"alt_m": lambda t: np.where(t < 175, 50e3 + t * 500, np.where(t < 412, 40e3,
+                                                                            200e3))}
+    assert "reentry_between_burns" in codes(flight(scn, whole_flight(), channels=dive))
     high = {"alt_m": lambda t: np.where((t > 412) & (t < 2717), 150e3, 200e3)}
     assert "reentry_between_burns" not in codes(flight(scn, whole_flight(), channels=high))
 
 
-def test_reentry_window_opens_at_the_first_cutoff_in_space():
-    """Stage 1's flight below 100 km comes before any insertion: it is the ascent, not a
-    re-entry."""
+def test_reentry_window_opens_when_the_flight_first_reaches_space():
+    """Stage 1's flight below 100 km comes before the vehicle ever reached space: it is the
+    ascent, not a re-entry."""
     alt = {"alt_m": lambda t: np.where(t < 175, 50e3, 200e3)}
     assert "reentry_between_burns" not in codes(flight(scenario(), whole_flight(), channels=alt))
 
