@@ -58,9 +58,14 @@ def flight(scn, phases: list[tuple[int, float, float]], *, per_phase: int = 21,
                        "phase": p.name, "kind": "phase_end",
                        "reason": (reasons or {}).get(i, describe(p.end.condition)),
                        "drop": list(p.event.drop) if p.event else []})
+    flown = {i for i, _, _ in phases}  # guided: a 6-DoF flight, or one guidance cut off
+    guided = dof == 6 or "guidance cutoff" in (reasons or {}).values()
+    peg = [k for k, p in enumerate(scn.mission.phases)
+           if guided and k in flown and any(g.phase == p.name and g.mode == "peg"
+                                            for g in scn.gnc.guidance.phases)]
     return SimulationResult(time_s=t, phase_index=ph, states=x, outputs=y, events=events,
                             params=np.zeros(1), scenario=scn, status=status, stats={},
-                            dof=dof, extra_channels=tuple(extra))
+                            dof=dof, extra_channels=tuple(extra), guided_phases=tuple(peg))
 
 
 def whole_flight() -> list[tuple[int, float, float]]:
