@@ -32,9 +32,14 @@ class Settings(BaseSettings):
     heartbeat_timeout_s: float = 30.0
     reaper_interval_s: float = 5.0
     max_attempts: int = 3
+    shutdown_grace_s: float = 8.0
 
     secret: str = "change-me"
     session_max_age_s: int = 14 * 24 * 3600
+    # who may create teams (POST /teams) and accounts (POST /teams/{id}/members with a
+    # password): site admins only, unless opened to every user (teams) or team admin (accounts)
+    open_team_creation: bool = False
+    open_account_creation: bool = False
 
     @model_validator(mode="after")
     def _defaults(self) -> Settings:

@@ -25,6 +25,8 @@ class User(SQLModel, table=True):
     id: int | None = Field(default=None, primary_key=True)
     username: str = Field(max_length=100, unique=True, index=True)
     password_hash: str = Field(default="", max_length=300)
+    # a site admin may create teams and accounts (closed to others unless the settings open them)
+    site_admin: bool = Field(default=False)
     created_at: datetime = Field(default_factory=utcnow)
 
 

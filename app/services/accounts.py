@@ -7,15 +7,17 @@ from datetime import timedelta
 from functools import cache
 
 from sqlalchemy import Connection, Select, bindparam
-from sqlmodel import Session, select
+from sqlmodel import Session, delete, select
 
 from app.models import ApiKey, Membership, Role, Team, User, UserSession
 from app.models.base import utcnow
 from app.security import hash_password, new_api_key, new_token, sha256_hex, token_hash
 
 
-def create_user(db: Session, username: str, password: str | None = None) -> User:
-    user = User(username=username, password_hash=hash_password(password) if password else "")
+def create_user(db: Session, username: str, password: str | None = None,
+                site_admin: bool = False) -> User:
+    user = User(username=username, password_hash=hash_password(password) if password else "",
+                site_admin=site_admin)
     db.add(user)
     db.flush()
     return user
@@ -64,12 +66,15 @@ def create_session(db: Session, secret: str, user_id: int, max_age_s: float,
     return token
 
 
-def session_row(db: Session, secret: str, token: str, kind: str = "session") -> UserSession | None:
-    row = db.exec(select(UserSession).where(UserSession.token_hash == token_hash(secret, token),
-                                            UserSession.kind == kind)).first()
-    if row is None or row.expires_at <= utcnow():
-        return None
-    return row
+def redeem_signin(db: Session, secret: str, token: str) -> int | None:
+    """Spend a one-time sign-in token: the id of its user, or None when it is unknown, used or
+    expired. One ``DELETE ... RETURNING`` statement, so of concurrent redemptions exactly one
+    gets the row (a read then a delete would let each reader of the live row sign in)."""
+    stmt = (delete(UserSession)
+            .where(UserSession.token_hash == token_hash(secret, token),
+                   UserSession.kind == "signin", UserSession.expires_at > utcnow())
+            .returning(UserSession.user_id))
+    return db.exec(stmt).scalar_one_or_none()
 
 
 def memberships(db: Session, user_id: int) -> list[tuple[Membership, Team]]:
@@ -92,6 +97,7 @@ class Principal:
     id: int
     username: str
     teams: tuple[TeamRole, ...]
+    site_admin: bool = False
 
 
 @cache
@@ -104,7 +110,8 @@ def _principal_stmt(by_session: bool) -> Select:
                  UserSession.expires_at > bindparam("now"))
     else:
         where = (ApiKey.key_hash == bindparam("hash"), ApiKey.revoked_at.is_(None))
-    return (select(User.id, User.username, Team.id, Team.name, Membership.role)
+    return (select(User.id, User.username, Team.id, Team.name, Membership.role,
+                   User.site_admin)
             .select_from(cred).join(User, User.id == cred.user_id)
             .outerjoin(Membership, Membership.user_id == User.id)
             .outerjoin(Team, Team.id == Membership.team_id)
@@ -114,8 +121,9 @@ def _principal_stmt(by_session: bool) -> Select:
 def _principal(rows) -> Principal | None:
     if not rows:
         return None
-    teams = tuple(TeamRole(tid, name, role) for _, _, tid, name, role in rows if tid is not None)
-    return Principal(rows[0][0], rows[0][1], teams)
+    teams = tuple(TeamRole(tid, name, role) for _, _, tid, name, role, _ in rows
+                  if tid is not None)
+    return Principal(rows[0][0], rows[0][1], teams, bool(rows[0][5]))
 
 
 def principal_for_api_key(db: Session | Connection, key: str) -> Principal | None:

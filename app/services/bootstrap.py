@@ -36,7 +36,7 @@ def ensure_admin(engine: Engine, secret: str) -> str | None:
     with Session(engine, expire_on_commit=False) as db:
         if db.exec(select(func.count()).select_from(User)).one() > 0:
             return None
-        user = accounts.create_user(db, ADMIN)
+        user = accounts.create_user(db, ADMIN, site_admin=True)
         team = accounts.create_team(db, "local")
         accounts.set_membership(db, user.id, team.id, Role.admin)
         n = load_examples(db, team.id, user.id)

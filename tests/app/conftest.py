@@ -46,7 +46,9 @@ def db_engine(database_url):
 
 @pytest.fixture
 def member(db_engine):
-    """Factory: ``member(role="editor", team_id=None)`` -> a Member with an API key."""
+    """Factory: ``member(role="editor", team_id=None, site_admin=False)`` -> a Member with an
+    API key."""
     from support.accounts import make_member
 
-    return lambda role="editor", team_id=None: make_member(db_engine, role, team_id)
+    return lambda role="editor", team_id=None, site_admin=False: make_member(
+        db_engine, role, team_id, site_admin=site_admin)

@@ -119,7 +119,7 @@ def test_several_teams_choose_with_header(client, member, db_engine):
 
 
 def test_member_management(client, member):
-    adm = member("admin")
+    adm = member("admin", site_admin=True)
     r = client.post(f"/api/v1/teams/{adm.team_id}/members",
                     json={"username": "newcomer-" + adm.username, "role": "viewer",
                           "password": "long enough"}, headers=adm.headers)

@@ -26,12 +26,13 @@ class Member:
 
 
 def make_member(engine: Engine, role: Role | str = Role.editor, team_id: int | None = None,
-                team_name: str | None = None) -> Member:
-    """A new user (random name, a password, an API key) in a new or given team."""
+                team_name: str | None = None, site_admin: bool = False) -> Member:
+    """A new user (random name, a password, an API key) in a new or given team; a site admin
+    may create teams and accounts."""
     name = f"user-{secrets.token_hex(4)}"
     password = secrets.token_urlsafe(12)
     with Session(engine, expire_on_commit=False) as db:
-        user = accounts.create_user(db, name, password)
+        user = accounts.create_user(db, name, password, site_admin=site_admin)
         if team_id is None:
             team_id = accounts.create_team(db, team_name or f"team-{secrets.token_hex(4)}").id
         accounts.set_membership(db, user.id, team_id, role)

@@ -1,15 +1,15 @@
-"""Teams and their members."""
+"""Teams and their members; every membership change goes through ``services.teams``."""
 
 from __future__ import annotations
 
 from fastapi import APIRouter
 from sqlmodel import select
 
-from app.api.deps import DB, AdminDep, CallerDep, Id, UserDep
+from app.api.deps import DB, AdminDep, CallerDep, Id, SettingsDep, UserDep
 from app.api.schemas.teams import MemberAdd, MemberOut, MemberUpdate, TeamCreate, TeamOut
-from app.models import Membership, Role, Team, User
+from app.models import Membership, Role, User
 from app.problems import Problem
-from app.services import accounts
+from app.services import accounts, teams
 
 router = APIRouter(prefix="/teams", tags=["teams"])
 
@@ -20,11 +20,9 @@ def list_teams(db: DB, user: UserDep) -> list[TeamOut]:
 
 
 @router.post("", status_code=201)
-def create_team(body: TeamCreate, db: DB, user: UserDep) -> TeamOut:
-    if db.exec(select(Team).where(Team.name == body.name)).first() is not None:
-        raise Problem(409, f"a team named {body.name!r} exists")
-    team = accounts.create_team(db, body.name)
-    accounts.set_membership(db, user.id, team.id, Role.admin)
+def create_team(body: TeamCreate, db: DB, user: UserDep, settings: SettingsDep) -> TeamOut:
+    """A site admin's (or, with ``OPEN_TEAM_CREATION``, anyone's) new team; they are its admin."""
+    team = teams.create_team(db, settings, user, body.name)
     db.commit()
     return TeamOut(id=team.id, name=team.name, role=Role.admin.value)
 
@@ -48,41 +46,24 @@ def list_members(team_id: Id, db: DB, c: CallerDep) -> list[MemberOut]:
 
 
 @router.post("/{team_id}/members", status_code=201)
-def add_member(team_id: Id, body: MemberAdd, db: DB, c: AdminDep) -> MemberOut:
+def add_member(team_id: Id, body: MemberAdd, db: DB, c: AdminDep,
+               settings: SettingsDep) -> MemberOut:
+    """Add a user by name (a site admin may create them with a password); re-adding a member
+    sets their role. 409 when the team would be left without an admin."""
     _own_team(c, team_id)
-    user = db.exec(select(User).where(User.username == body.username)).first()
-    if user is None:
-        if body.password is None:
-            raise Problem(404, f"no user {body.username!r}; give a password to create them")
-        user = accounts.create_user(db, body.username, body.password)
-    m = accounts.set_membership(db, user.id, team_id, body.role)
+    m, user = teams.add_member(db, settings, c.user, team_id, body.username, body.role,
+                               body.password)
     db.commit()
     return MemberOut(user_id=user.id, username=user.username, role=m.role, since=m.created_at)
-
-
-def _membership(db, team_id: int, user_id: int) -> Membership:
-    m = db.exec(select(Membership).where(Membership.team_id == team_id,
-                                         Membership.user_id == user_id)).first()
-    if m is None:
-        raise Problem(404, "no such member")
-    return m
-
-
-def _keep_an_admin(db, team_id: int, user_id: int) -> None:
-    admins = db.exec(select(Membership.user_id).where(Membership.team_id == team_id,
-                                                      Membership.role == Role.admin.value)).all()
-    if list(admins) == [user_id]:
-        raise Problem(409, "a team keeps at least one admin")
 
 
 @router.patch("/{team_id}/members/{user_id}")
 def change_role(team_id: Id, user_id: Id, body: MemberUpdate, db: DB, c: AdminDep) -> MemberOut:
     _own_team(c, team_id)
-    m = _membership(db, team_id, user_id)
-    if m.role == Role.admin.value and body.role != Role.admin:
-        _keep_an_admin(db, team_id, user_id)
-    m.role = body.role.value
-    db.add(m)
+    if db.exec(select(Membership.id).where(Membership.team_id == team_id,
+                                           Membership.user_id == user_id)).first() is None:
+        raise Problem(404, "no such member")
+    m = teams.change_membership(db, team_id, user_id, body.role)
     db.commit()
     return MemberOut(user_id=user_id, username=db.get(User, user_id).username, role=m.role,
                      since=m.created_at)
@@ -91,8 +72,5 @@ def change_role(team_id: Id, user_id: Id, body: MemberUpdate, db: DB, c: AdminDe
 @router.delete("/{team_id}/members/{user_id}", status_code=204)
 def remove_member(team_id: Id, user_id: Id, db: DB, c: AdminDep) -> None:
     _own_team(c, team_id)
-    m = _membership(db, team_id, user_id)
-    if m.role == Role.admin.value:
-        _keep_an_admin(db, team_id, user_id)
-    db.delete(m)
+    teams.change_membership(db, team_id, user_id, None)
     db.commit()
