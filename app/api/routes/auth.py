@@ -42,12 +42,10 @@ def login(body: Login, response: Response, db: DB, settings: SettingsDep) -> Me:
 def token_login(db: DB, settings: SettingsDep,
                 token: str = Query(min_length=1, max_length=200)) -> RedirectResponse:
     """One-time sign-in link (printed by ``ascent serve``); sets the session, then redirects."""
-    row = accounts.session_row(db, settings.secret, token, kind="signin")
-    if row is None:
+    user_id = accounts.redeem_signin(db, settings.secret, token)
+    if user_id is None:
         raise Problem(401, "this sign-in link is invalid, used or expired")
-    db.delete(row)
-    session = accounts.create_session(db, settings.secret, row.user_id,
-                                      settings.session_max_age_s)
+    session = accounts.create_session(db, settings.secret, user_id, settings.session_max_age_s)
     db.commit()
     resp = RedirectResponse("/ui/", status_code=303)
     _set_cookie(resp, session, settings.session_max_age_s)
