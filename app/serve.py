@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import os
 import signal
@@ -56,14 +57,19 @@ def start_worker(settings: Settings, concurrency: int | None = None) -> subproce
                             start_new_session=True)
 
 
-def stop_worker(proc: subprocess.Popen, timeout: float = 20.0) -> None:
-    if proc.poll() is not None:
-        return
-    proc.terminate()  # warm shutdown: the main process stops its pool children itself
+def stop_worker(proc: subprocess.Popen, grace_s: float = 20.0) -> None:
+    """Warm shutdown (SIGTERM: the worker finishes or re-queues its tasks and stops its pool),
+    then SIGKILL to the whole process group after ``grace_s`` or at a second Ctrl-C. The group
+    is killed in any case, so no pool child outlives its worker."""
     try:
-        proc.wait(timeout)
-    except subprocess.TimeoutExpired:
-        os.killpg(proc.pid, signal.SIGKILL)
+        if proc.poll() is None:
+            proc.terminate()
+            proc.wait(grace_s)
+    except (subprocess.TimeoutExpired, KeyboardInterrupt):
+        log.warning("worker %s did not stop within %.0f s; killing it", proc.pid, grace_s)
+    finally:
+        with contextlib.suppress(ProcessLookupError, PermissionError):
+            os.killpg(proc.pid, signal.SIGKILL)
         proc.wait()
 
 

@@ -1,5 +1,5 @@
 """The ``ascent`` command line: validate, schema, simulate, demo, montecarlo, serve, api, worker,
-reaper; optimize, linearize and loads live in their own modules."""
+reaper; optimize, linearize, loads and admin live in their own modules."""
 
 from __future__ import annotations
 
@@ -81,7 +81,11 @@ def cmd_demo(args: argparse.Namespace) -> int:
 
 
 def cmd_serve(args: argparse.Namespace) -> int:
-    """Embedded mode: migrate, bootstrap, uvicorn plus one Celery worker subprocess."""
+    """Embedded mode: migrate, bootstrap, uvicorn plus one Celery worker subprocess. SIGTERM
+    stops it as Ctrl-C does (uvicorn re-raises the signal once it has shut down): the worker
+    is stopped before the command returns, so no process outlives it."""
+    import signal
+
     from app.serve import prepare, run_api, start_worker, stop_worker
     from app.services.bootstrap import ensure_admin
     from app.settings import get_settings
@@ -93,17 +97,20 @@ def cmd_serve(args: argparse.Namespace) -> int:
     engine = make_engine(settings.database_url)
     token = ensure_admin(engine, settings.secret)
     engine.dispose()
+    signal.signal(signal.SIGTERM, signal.default_int_handler)
     worker = start_worker(settings)
-    if token:
-        print("Created the local admin and loaded the example scenarios. Sign in (once) at:")
-        print(f"    http://{args.host}:{args.port}/api/v1/auth/token-login?token={token}")
-    print(f"Ascent API on http://{args.host}:{args.port}/api/v1 (docs at /docs); Ctrl-C stops.")
     try:
+        if token:
+            print("Created the local admin and loaded the example scenarios. Sign in (once) at:")
+            print(f"    http://{args.host}:{args.port}/api/v1/auth/token-login?token={token}")
+        # flushed at once: a pipe (a service manager, a log collector) buffers until exit
+        print(f"Ascent API on http://{args.host}:{args.port}/api/v1 (docs at /docs); Ctrl-C "
+              "stops.", flush=True)
         run_api(settings, args.host, args.port)
     except KeyboardInterrupt:
         pass
     finally:
-        stop_worker(worker)
+        stop_worker(worker, settings.shutdown_grace_s)
     return 0
 
 
@@ -317,6 +324,9 @@ def build_parser() -> argparse.ArgumentParser:
     from app.cli.loads import add_loads_command
 
     add_loads_command(sub)
+    from app.cli.admin import add_admin_command
+
+    add_admin_command(sub)
     return ap
 
 
