@@ -9,6 +9,7 @@ from fastapi import FastAPI
 from app import problems, web
 from app.api.deps import editor_in_team
 from app.api.fast_submit import FastSubmit
+from app.api.finite_json import FiniteJSON
 from app.api.routes import include_api
 from app.db import WriteGate, make_engine
 from app.limits import BodyLimit
@@ -48,5 +49,6 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     include_api(app)
     web.install(app)
     app.add_middleware(FastSubmit)  # inside the body limit
+    app.add_middleware(FiniteJSON)  # NaN and Infinity bounce before any route reads the body
     app.add_middleware(BodyLimit, max_bytes=settings.max_request_bytes)
     return app
