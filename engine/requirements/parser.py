@@ -18,6 +18,7 @@ length, tokens and nesting depth.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from .units import UNITS
@@ -260,10 +261,15 @@ class _Parser:
         raise self.error("expected a number, a name, a function or '('")
 
     def number(self, t: Token) -> Number:
+        """A literal and its unit, in SI. A literal beyond the float range (``1e999``, or
+        ``1e306 kPa`` once in pascals) is an error: it would be compared as infinity."""
         try:
             value = float(t.text)
         except ValueError:
             raise RequirementSyntaxError(f"malformed number {t.text!r}") from None
+        if not math.isfinite(value):
+            raise RequirementSyntaxError(f"number {t.text!r} at character {t.pos + 1} is out "
+                                         "of range (not a finite number)")
         if self.tok.kind != "NAME":
             return Number(value, None, None)
         unit = self.tok.text
@@ -276,6 +282,9 @@ class _Parser:
             unit = f"{unit}{nxt.text}{after.text}"
             self.i += 2
         factor, dim = UNITS[unit]
+        if not math.isfinite(value * factor):
+            raise RequirementSyntaxError(
+                f"number {t.text} {unit} is out of range (not a finite number in SI units)")
         return Number(value * factor, dim, unit)
 
     def call(self, t: Token) -> Call:

@@ -64,6 +64,7 @@ _MESSAGES = {
     "less_than_equal": "must be <= {le}",
     "missing": "field required",
     "extra_forbidden": "unknown field",
+    "finite_number": "must be a finite number",
 }
 
 

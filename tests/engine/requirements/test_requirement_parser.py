@@ -53,6 +53,8 @@ def ns() -> Namespace:
     ("x" * 501 + " < 1", "expression too long"),
     ("(" * 30 + "x" + ")" * 30 + " < 1", "nested too deeply"),
     ("1 +" * 120 + " 1 < 2", "more than 200 tokens"),
+    ("max(q) <= 1e999", "'1e999' at character 11 is out of range (not a finite number)"),
+    ("max(q) <= 1e306 kPa", "1e306 kPa is out of range"),
 ])
 def test_parser_rejects_with_a_clear_message(text, fragment):
     with pytest.raises(RequirementSyntaxError) as err:
