@@ -30,10 +30,19 @@ QueueDepth = Callable[[], "int | None"]
 
 
 def queue_depth(app, queue: str) -> int | None:
-    """Messages waiting in the broker's ``queue`` (None when the broker cannot tell)."""
+    """Messages waiting in the broker's ``queue`` (None when the broker cannot tell). On Redis
+    an empty queue is no key at all, and the passive declare answers NOT_FOUND: that is a
+    depth of 0, not an error (it was logged with a traceback at every reaper pass)."""
+    from kombu.exceptions import ChannelError
+
     try:
         with app.connection_for_write() as conn:
             return int(conn.default_channel.queue_declare(queue=queue, passive=True)[1])
+    except ChannelError as err:
+        if "NOT_FOUND" in str(err):
+            return 0
+        log.warning("reaper: cannot read the depth of queue %r: %s", queue, err)
+        return None
     except Exception:  # noqa: BLE001 - an unknown depth only disables the wait
         log.warning("reaper: cannot read the depth of queue %r", queue, exc_info=True)
         return None

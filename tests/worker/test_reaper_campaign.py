@@ -7,6 +7,7 @@ re-queue that re-sends them is the recovery.
 
 from __future__ import annotations
 
+import logging
 from datetime import timedelta
 
 from sqlmodel import Session
@@ -67,9 +68,13 @@ def test_unknown_depth_and_finished_chunks_reap_as_before(fs_settings, engine_of
     assert reap_once(engine, fs_settings, [].append, lambda: 5) == [all_done]
 
 
-def test_queue_depth_counts_waiting_messages(broker_settings):
+def test_queue_depth_counts_waiting_messages(broker_settings, caplog):
+    """An empty queue has depth 0 and logs nothing (on Redis it logged 'cannot read the depth
+    of queue' with a traceback at every pass)."""
     app = create_celery(broker_settings)
-    assert queue_depth(app, broker_settings.queue) in (0, None)
+    with caplog.at_level(logging.WARNING, logger="worker.reaper"):
+        assert queue_depth(app, broker_settings.queue) == 0
+    assert caplog.records == []
     for a in range(3):
         app.send_task(MC_CHUNK, args=[0, a, a + 1], queue=broker_settings.queue)
     try:
