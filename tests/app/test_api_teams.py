@@ -68,3 +68,43 @@ def test_account_creation_is_for_site_admins(client, member, settings, db_engine
         body["username"] = name + "-open"
         r = c.post(f"/api/v1/teams/{plain.team_id}/members", json=body, headers=plain.headers)
         assert r.status_code == 201, r.text
+
+
+def test_two_admins_demoting_each_other_at_once_leave_one(settings, member):
+    """Two admins demote each other at the same moment (a barrier releases them together):
+    one change wins, the other is refused, and the team keeps an admin. The team's row is locked
+    for the change (on PostgreSQL; SQLite takes one writer at a time)."""
+    import threading
+    from concurrent.futures import ThreadPoolExecutor
+
+    import httpx
+
+    from support.live import live_api
+
+    a = member("admin")
+    b = member("admin", a.team_id)
+    barrier = threading.Barrier(2)
+    with live_api(settings) as base:
+        def demote(pair) -> int:
+            me, other = pair
+            with httpx.Client(base_url=base, headers=me.headers) as c:
+                barrier.wait(10)
+                return c.patch(f"/api/v1/teams/{a.team_id}/members/{other.user_id}",
+                               json={"role": "viewer"}).status_code
+
+        for _ in range(5):
+            with ThreadPoolExecutor(2) as pool:
+                codes = sorted(pool.map(demote, [(a, b), (b, a)]))
+            # the loser is refused: 409 by the team rule, or 403 when the winner's change
+            # was committed before the loser's request was authenticated
+            assert codes in ([200, 403], [200, 409]), codes
+            with httpx.Client(base_url=base, headers=a.headers) as c:
+                rows = c.get(f"/api/v1/teams/{a.team_id}/members").json()
+                roles = sorted(m["role"] for m in rows)
+                assert roles == ["admin", "viewer"], roles
+                winner = next(m for m in rows if m["role"] == "admin")
+                loser = b if winner["user_id"] == a.user_id else a
+                boss = a if loser is b else b
+                assert c.patch(f"/api/v1/teams/{a.team_id}/members/{loser.user_id}",
+                               json={"role": "admin"},
+                               headers=boss.headers).status_code == 200
