@@ -32,6 +32,7 @@ class Settings(BaseSettings):
     heartbeat_timeout_s: float = 30.0
     reaper_interval_s: float = 5.0
     max_attempts: int = 3
+    # ascent serve: the worker's warm shutdown, then a kill (within docker stop's 10 s)
     shutdown_grace_s: float = 8.0
 
     secret: str = "change-me"

@@ -105,7 +105,7 @@ def cmd_serve(args: argparse.Namespace) -> int:
             print(f"    http://{args.host}:{args.port}/api/v1/auth/token-login?token={token}")
         # flushed at once: a pipe (a service manager, a log collector) buffers until exit
         print(f"Ascent API on http://{args.host}:{args.port}/api/v1 (docs at /docs); Ctrl-C "
-              "stops.", flush=True)
+              "or SIGTERM stops.", flush=True)
         run_api(settings, args.host, args.port)
     except KeyboardInterrupt:
         pass
