@@ -53,12 +53,15 @@ class SpecModel(BaseModel):
 
 def _largest(value: Any) -> float:
     """The largest magnitude among the numbers of ``value`` (nested lists), 0 for none."""
-    if isinstance(value, bool):
+    if value is None or isinstance(value, bool):
         return 0.0
     if isinstance(value, int | float):
         return abs(value)
     if isinstance(value, list | tuple):
-        return max((_largest(v) for v in value), default=0.0)
+        try:
+            return max(map(abs, value), default=0.0)  # a flat list, in one C loop
+        except TypeError:
+            return max((_largest(v) for v in value), default=0.0)
     return 0.0
 
 
