@@ -27,7 +27,7 @@ def test_down_and_up(tmp_path):
 
 
 def test_embedded_admin_becomes_site_admin(tmp_path):
-    """Migration 0004_site_admins: the embedded mode's first user 'admin' keeps adding
+    """Migration 0005 (site admins): the embedded mode's first user 'admin' keeps adding
     accounts (a site admin); any other user is none."""
     from sqlalchemy import text
 

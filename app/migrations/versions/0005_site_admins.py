@@ -1,7 +1,7 @@
 """users.site_admin: who may create teams and accounts; the embedded admin is one
 
-Revision ID: 0004_site_admins
-Revises: 0003
+Revision ID: 0005
+Revises: 0004
 Create Date: 2026-12-23 17:00:00
 """
 
@@ -10,8 +10,8 @@ from __future__ import annotations
 import sqlalchemy as sa
 from alembic import op
 
-revision = "0004_site_admins"
-down_revision = "0003"
+revision = "0005"
+down_revision = "0004"
 branch_labels = None
 depends_on = None
 
