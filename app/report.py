@@ -39,6 +39,7 @@ _KNOWN_TOP = {
     "version",
     "limits",
     "audit",
+    "requirements",
 }
 _KNOWN_INJECTION = {"perigee_alt_m", "apogee_alt_m", "inclination_deg", "time_s"}
 
@@ -191,6 +192,37 @@ def audit_html(findings: Sequence[Mapping[str, Any]] | None) -> str:
             f"</tr></thead><tbody>{body}</tbody></table></section>")
 
 
+def _bound(v: Any, unit: str) -> str:
+    if v is None:
+        return _MISSING
+    text = (f"{_number(v[0])} … {_number(v[1])}" if isinstance(v, (list, tuple))
+            else _number(v))
+    return f"{text} {_esc(unit)}" if unit and unit != "1" else text
+
+
+def requirements_html(verdicts: Sequence[Mapping[str, Any]] | None) -> str:
+    """The scenario's requirements on this run: expression, value, limit, margin, verdict
+    (``SimulationResult.check_requirements`` writes ``summary["requirements"]``)."""
+    if not verdicts:
+        return ""
+    rows = []
+    for v in verdicts:
+        unit = str(v.get("unit") or "")
+        word = v.get("verdict") or ("met" if v.get("passed") else "not met")
+        sev = "info" if word == "met" else "error"
+        rows.append(
+            f'<tr><td>{_esc(v.get("name"))}<br><code>{_esc(v.get("expression"))}</code>'
+            f'{"<br>" + _esc(v["message"]) if v.get("message") else ""}</td>'
+            f'<td class="num">{_bound(v.get("value"), unit)}</td>'
+            f'<td class="num">{_bound(v.get("limit"), unit)}</td>'
+            f'<td class="num">{_bound(v.get("margin"), unit)}</td>'
+            f'<td><span class="badge sev-{sev}">{_esc(word)}</span></td></tr>')
+    head = "".join(f"<th>{h}</th>" for h in ("Requirement", "Value", "Limit", "Margin",
+                                               "Verdict"))
+    return (f'<section class="card" id="requirements"><h2>Requirement checks</h2><table>'
+            f'<thead><tr>{head}</tr></thead><tbody>{"".join(rows)}</tbody></table></section>')
+
+
 def _figures_html(figures: Sequence[tuple[str, dict[str, Any]]]) -> str:
     if not figures:
         return "<h2>Plots</h2><p>No plottable channels in this result.</p>"
@@ -248,6 +280,7 @@ def render_report(
             f'<section class="card"><h2>Events</h2>{events_table}</section>',
             "</div>",
             audit_html(summary.get("audit")),
+            requirements_html(summary.get("requirements")),
             _figures_html(figures),
             _extra_html(extra_sections),
         )

@@ -37,6 +37,14 @@ class SimulationResult:
     full_states: dict[str, np.ndarray] | None = None  # 6-DoF: x, z, g per sample, p per phase
     guided_phases: tuple[int, ...] = ()  # the phases closed-loop guidance (PEG) flew
 
+    def check_requirements(self) -> list[dict[str, Any]]:
+        """Evaluate the scenario's ``requirements`` on this run (``engine.requirements``) into
+        ``summary["requirements"]``: name, expression, value, limit, margin, verdict."""
+        from engine.requirements.evaluate import check_all
+
+        self.summary["requirements"] = check_all(self.scenario.requirements or [], self)
+        return self.summary["requirements"]
+
     @property
     def channels(self) -> tuple[str, ...]:
         return NAMES + tuple(c[0] for c in self.extra_channels)

@@ -56,7 +56,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
 
 
 def _simulate_to(scn, out: Path, quiet: bool = False, dof: int = 3) -> int:
-    from app.cli.audit import audit_lines, km
+    from app.cli.audit import audit_lines, km, requirement_lines
     from app.report import write_report
     from engine.simulation.run import simulate
     from engine.simulation.sixdof.run import simulate6
@@ -83,8 +83,9 @@ def _simulate_to(scn, out: Path, quiet: bool = False, dof: int = 3) -> int:
         print(f"max TVC deflection {res.summary['max_tvc_deflection_deg']:.2f} deg, rate "
               f"{res.summary['max_tvc_rate_deg_s']:.1f} deg/s; guidance margin "
               f"{'none (nothing guides)' if margin is None else f'{margin:.1f} s'}")
-    print("\n".join(audit_lines(res.summary.get("audit"))))
-    for key in ("parquet", "csv", "summary"):
+    print("\n".join(audit_lines(res.summary.get("audit"))
+                    + requirement_lines(res.summary.get("requirements"))))
+    for key in ("parquet", "csv", "mat", "summary"):
         print(f"wrote {paths[key]}")
     print(f"wrote {out / 'report.html'}")
     return 0 if res.status == "completed" else 1

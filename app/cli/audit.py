@@ -1,4 +1,4 @@
-"""The flight audit's findings as terminal lines: one a finding, errors first."""
+"""The flight audit's findings and the requirement verdicts as terminal lines."""
 
 from __future__ import annotations
 
@@ -36,3 +36,27 @@ def campaign_lines(audit: dict[str, Any] | None) -> list[str]:
 
 def km(v: float | None) -> str:
     return "undefined" if v is None else f"{v / 1e3:.1f} km"
+
+
+def _num(v: Any, unit: str) -> str:
+    if v is None:
+        return "-"
+    text = f"{v[0]:.6g} .. {v[1]:.6g}" if isinstance(v, list) else f"{v:.6g}"
+    return f"{text} {unit}" if unit and unit != "1" else text
+
+
+def requirement_lines(verdicts: list[dict[str, Any]] | None) -> list[str]:
+    """'requirements: n of m met' and one line per requirement (value, limit, margin)."""
+    if not verdicts:
+        return []
+    met = sum(v.get("verdict") == "met" for v in verdicts)
+    rows = [f"requirements: {met} of {len(verdicts)} met"]
+    for v in verdicts:
+        if v.get("verdict") == "error":
+            rows.append(f"  ERROR   {v['name']}: {v.get('message', '')}")
+            continue
+        unit = v.get("unit", "")
+        rows.append(f"  {'met' if v['passed'] else 'NOT MET':7} {v['name']}: "
+                    f"{_num(v.get('value'), unit)} (limit {_num(v.get('limit'), unit)}, "
+                    f"margin {_num(v.get('margin'), unit)}) [{v['expression']}]")
+    return rows

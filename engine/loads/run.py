@@ -226,15 +226,15 @@ def verdicts(summary: dict) -> list[dict]:
     if summary["max_indicator"] is not None:
         mx = summary["max_indicator"]
         out.append(Verdict("load indicator", "max_indicator <= 1", mx <= 1.0, 1.0 - mx, "1",
-                           (mx,)))
+                           (mx, 1.0), (False, True)))
         for r in summary["stations"]:
             li = r["peak_indicator"]
             if li is not None and li > 1.0:
                 out.append(Verdict(f"load indicator at {r['station_m']:.3f} m",
                                    f"indicator(x = {r['station_m']:.3f} m) <= 1", False,
-                                   1.0 - li, "1", (li,)))
+                                   1.0 - li, "1", (li, 1.0), (False, True)))
     qi = summary["qalpha_indicator"]
     if qi is not None:
         out.append(Verdict("Q-alpha indicator", "max_qalpha / qalpha_allowable <= 1", qi <= 1,
-                           1.0 - qi, "1", (qi,)))
+                           1.0 - qi, "1", (qi, 1.0), (False, True)))
     return [v.as_dict() for v in out]

@@ -10,7 +10,7 @@ from typing import Any
 from .parser import RequirementSyntaxError, parse
 
 _LAZY = {
-    "evaluate": "evaluate", "evaluate_all": "evaluate", "evaluate_expression": "evaluate",
+    "evaluate": "evaluate", "evaluate_all": "evaluate", "check_all": "evaluate", "evaluate_expression": "evaluate",
     "Namespace": "evaluate", "RequirementError": "evaluate", "Verdict": "evaluate",
     "flatten_summary": "evaluate", "namespace_from_result": "evaluate",
     "wilson_interval": "probability", "requirement_probability": "probability",

@@ -54,9 +54,27 @@ class Verdict:
     margin: float
     unit: str
     values: tuple[float, ...]
+    limits: tuple[bool, ...] = ()  # per value: a literal of the expression (a limit)
+
+    @property
+    def value(self) -> float | None:
+        """The measured side: the first operand that is not a literal."""
+        measured = [v for v, lim in zip(self.values, self.limits, strict=False) if not lim]
+        return measured[0] if measured else (self.values[0] if self.values else None)
+
+    @property
+    def limit(self) -> float | list[float] | None:
+        """The literal bound, or [low, high] of a range."""
+        bounds = [v for v, lim in zip(self.values, self.limits, strict=False) if lim]
+        return bounds[0] if len(bounds) == 1 else (bounds or None)
 
     def as_dict(self) -> dict[str, Any]:
+        limit = self.limit
         return {"name": self.name, "expression": self.expression, "passed": self.passed,
+                "verdict": "met" if self.passed else "not met",
+                "value": _finite(self.value) if self.value is not None else None,
+                "limit": [_finite(v) for v in limit] if isinstance(limit, list)
+                else (None if limit is None else _finite(limit)),
                 "margin": _finite(self.margin), "unit": self.unit,
                 "values": [_finite(v) for v in self.values]}
 
@@ -203,6 +221,17 @@ def _display(tree: Comparison, dim: str | None) -> tuple[str, float]:
     return BASE_UNIT.get(dim or "1", ""), 1.0
 
 
+def _literal(node: object) -> bool:
+    """A constant of the expression (``45 kPa``, ``-3 km``, ``2 * 45 kPa``): a limit."""
+    if isinstance(node, Number):
+        return True
+    if isinstance(node, Unary):
+        return _literal(node.operand)
+    if isinstance(node, Binary):
+        return _literal(node.left) and _literal(node.right)
+    return False
+
+
 def evaluate_expression(expression: str, ns: Namespace, name: str = "") -> Verdict:
     """Evaluate one expression; RequirementError if it names unknown things or mixes units."""
     tree = parse(expression)
@@ -220,7 +249,8 @@ def evaluate_expression(expression: str, ns: Namespace, name: str = "") -> Verdi
         passed = passed and ok
     margin = min(margins) if all(math.isfinite(m) for m in margins) else math.nan
     return Verdict(name or expression, expression, bool(passed), margin, unit,
-                   tuple(q.value / factor for q in qs))
+                   tuple(q.value / factor for q in qs),
+                   tuple(_literal(o) for o in tree.operands))
 
 
 def evaluate(requirement: Any, source: Any) -> Verdict:
@@ -235,3 +265,19 @@ def evaluate_all(requirements: list, source: Any) -> list[Verdict]:
     """Evaluate every requirement of a scenario on one run."""
     ns = source if isinstance(source, Namespace) else namespace_from_result(source)
     return [evaluate_expression(r.expression, ns, r.name) for r in requirements]
+
+
+def check_all(requirements: list, source: Any) -> list[dict[str, Any]]:
+    """Every requirement's verdict as a dict (``Verdict.as_dict``), for a result's summary; a
+    requirement that cannot be evaluated on this run (it names what the run lacks) is
+    ``verdict: "error"`` with the reason, instead of failing the others."""
+    ns = source if isinstance(source, Namespace) else namespace_from_result(source)
+    out = []
+    for r in requirements:
+        try:
+            out.append(evaluate_expression(r.expression, ns, r.name).as_dict())
+        except RequirementError as err:
+            out.append({"name": r.name, "expression": r.expression, "passed": False,
+                        "verdict": "error", "message": str(err), "value": None,
+                        "limit": None, "margin": None, "unit": ""})
+    return out

@@ -294,6 +294,7 @@ def _result(sim: Simulator, prep: _Prepared, outs, fl: _Flight, status) -> Simul
                                          if sim.guidance and k < len(fl.out_p)),
     )
     res.summary = summarize(res)
+    res.check_requirements()
     return res
 
 

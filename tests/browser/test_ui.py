@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import os
 import re
+from pathlib import Path
 
 import pytest
 
@@ -28,6 +29,7 @@ from ui_steps import (  # noqa: E402
 )
 
 ISP = "vehicle.elements[1].engines[0].isp_vac_s"
+EXAMPLES_DIR = Path(__file__).resolve().parents[2] / "examples"
 
 
 def _create_from_example(page, shots):
@@ -109,7 +111,10 @@ def _dashboard(page, base, shots, job_id, capsys):
     assert len(points) >= 6, points
     assert all(max(p) > 10 for p in points), points
     expect(page.locator("#orbit-table")).to_contain_text("Perigee altitude")
-    expect(page.locator("#requirements")).to_contain_text("No requirements")
+    n_req = len(json.loads((EXAMPLES_DIR / "small_launcher_2stage.json").read_text())
+                           ["requirements"])
+    expect(page.locator("#requirements tbody tr")).to_have_count(n_req)  # checked on this run
+    expect(page.locator("#requirements")).to_contain_text("max(q) <= ")
     expect(page.locator("#events")).to_contain_text("stage 1 separation")
     for name in ("trajectory.csv", "trajectory.parquet", "trajectory.mat"):
         expect(page.locator("#downloads")).to_contain_text(name)

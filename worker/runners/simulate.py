@@ -31,12 +31,12 @@ def run(content: dict[str, Any], options: dict[str, Any], out_dir: Path, *, prog
         res = simulate(scn, progress=progress, should_cancel=should_cancel)
     paths = res.save(out_dir)
     summary = json.loads(paths["summary"].read_text())
-    files = [(paths["parquet"], "timeseries"), (paths["csv"], "timeseries"), (paths["mat"], "timeseries"),
-             (paths["summary"], "summary")]
+    files = [(paths[k], "timeseries") for k in ("parquet", "csv", "mat")]
+    files.append((paths["summary"], "summary"))
     if "states6" in paths:  # the full 6-DoF states, for a linearization along this run
         files.append((paths["states6"], "timeseries"))
     files += _figures(out_dir, paths["parquet"], summary, content)
-    return RunOutput(summary=summary, verdicts=[], files=files)
+    return RunOutput(summary=summary, verdicts=summary.get("requirements", []), files=files)
 
 
 def _figures(out_dir: Path, series: Path, summary: dict[str, Any],

@@ -71,4 +71,5 @@ def assemble(sim, batch, s: int) -> SimulationResult:
     res.summary["max_tvc_deflection_deg"] = math.degrees(float(st.peaks["tvc_deflection"][s]))
     res.summary["max_tvc_rate_deg_s"] = math.degrees(float(st.peaks["tvc_rate"][s]))
     res.summary["audit"] = audit_dicts(res)  # again: it checks the TVC peaks just reported
+    res.check_requirements()
     return res

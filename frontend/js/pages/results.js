@@ -54,11 +54,22 @@ function peaks(summary) {
   return table(["Quantity", "Value", "Unit", "At"], rows);
 }
 
+function withUnit(v, unit) {
+  if (v === null || v === undefined) return "–";
+  const text = Array.isArray(v) ? `${fmtNumber(v[0])} … ${fmtNumber(v[1])}` : fmtNumber(v);
+  return unit && unit !== "1" ? `${text} ${unit}` : text;
+}
+
 export function verdictTable(verdicts) {
-  const rows = (verdicts || []).map((v) => [v.name || v.requirement || v.expression || "–",
-    fmtNumber(v.value), fmtNumber(v.limit), fmtNumber(v.margin),
-    h("span", { class: `badge ${v.passed ?? v.pass ? "state-succeeded" : "state-failed"}` },
-      (v.passed ?? v.pass) ? "pass" : "fail")]);
+  const rows = (verdicts || []).map((v) => {
+    const passed = v.passed ?? v.pass;
+    const word = v.verdict === "error" ? "error" : (passed ? "pass" : "fail");
+    return [h("td", {}, h("div", {}, v.name || v.requirement || v.expression || "–"),
+      v.expression && v.expression !== v.name ? h("code", { class: "muted" }, v.expression) : null,
+      v.message ? h("div", { class: "bad" }, v.message) : null),
+    withUnit(v.value, v.unit), withUnit(v.limit, v.unit), withUnit(v.margin, v.unit),
+    h("span", { class: `badge ${passed ? "state-succeeded" : "state-failed"}` }, word)];
+  });
   if (!rows.length) {
     rows.push([h("td", { colspan: 5, class: "muted" }, "No requirements are defined for this scenario yet.")]);
   }
