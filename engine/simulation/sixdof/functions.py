@@ -36,50 +36,45 @@ N_PERIOD_OUT = 9  # commands, deflections, deflection rates
 BURN_BLOCK_S, COAST_BLOCK_S = 1.0, 10.0  # open-loop phases: Python runs once per block
 
 
-def gimballed_phases(scn: Scenario) -> tuple[bool, ...]:
-    """Per phase: whether a gimballed engine burns in it."""
-    from engine.dynamics.tvc import phase_tvc
-
-    model = VehicleModel(scn)
-    return tuple(phase_tvc(model, model.phase(i)) is not None
-                 for i in range(len(scn.mission.phases)))
-
-
 @dataclass(frozen=True)
 class Rates:
     """dt_ctrl: control period; n_sub: RK4 steps per period; per_guidance: periods per
-    guidance period."""
+    guidance period; burning: per phase, whether anything burns in it."""
 
     dt_ctrl: float
     n_sub: int
     per_guidance: int
-    gimballed: tuple[bool, ...]
+    burning: tuple[bool, ...]
 
     @staticmethod
     def of(scn: Scenario) -> Rates:
         g = scn.gnc
         n_sub = round(g.sixdof.dynamics_rate_hz / g.autopilot.rate_hz)
         per = round(g.autopilot.rate_hz / g.guidance.rate_hz)
-        return Rates(1.0 / g.autopilot.rate_hz, n_sub, per, gimballed_phases(scn))
+        return Rates(1.0 / g.autopilot.rate_hz, n_sub, per,
+                     tuple(bool(ph.burning) for ph in scn.mission.phases))
 
     def phase_step(self, scn: Scenario, i: int) -> tuple[float, int]:
-        """(control period, RK4 steps per period) of phase i: the coast rate where no engine
-        gimbals (coasts, reaction-controlled burns), whose actuator and bending states are
-        held (``engine.dynamics.sixdof``)."""
-        if self.gimballed[i]:
+        """(control period, RK4 steps per period) of phase i. Where anything burns, the
+        controller's rate and the dynamics rate, gimballed or not: the thrust and mass flow
+        change fast there (a solid motor's table), and a coarse step across them integrates
+        the wrong impulse. Where nothing burns, the coast rate (``coast_rate_hz``). A phase
+        without a gimbal holds its actuator and bending states either way
+        (``engine.dynamics.sixdof``)."""
+        if self.burning[i]:
             return self.dt_ctrl, self.n_sub
         return 1.0 / scn.gnc.sixdof.coast_rate_hz, 1
 
     def per_block(self, scn: Scenario, i: int) -> int:
         """Periods per block of phase i: the guidance period in closed-loop phases and with
-        navigation on, else 1 s (powered) or 10 s (coast), in whole guidance periods."""
+        navigation on, else 1 s (burning) or 10 s (coast), in whole guidance periods."""
         name = scn.mission.phases[i].name
         guided = any(pg.phase == name and pg.mode != "open_loop"
                      for pg in scn.gnc.guidance.phases)
         if guided or scn.gnc.sensors.navigation.mode != "ideal":
             dt = self.phase_step(scn, i)[0]
             return max(1, round(self.dt_ctrl * self.per_guidance / dt))
-        if not self.gimballed[i]:
+        if not self.burning[i]:
             return max(1, round(COAST_BLOCK_S * scn.gnc.sixdof.coast_rate_hz))
         return max(1, round(BURN_BLOCK_S / (self.dt_ctrl * self.per_guidance))) * self.per_guidance
 

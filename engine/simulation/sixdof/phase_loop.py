@@ -1,13 +1,16 @@
 """One phase of a batch of 6-DoF trajectories: blocks of control periods until each ends.
 
 Every sample carries its own time, state, controller state, guidance command and parameters.
-After each block the end conditions of all samples are evaluated at every period boundary
-(vectorized); a sample whose condition fires in period k is stepped again from the start of
-that period by a partial RK4 step, its length found by Brent's method, as in 3-DoF.
+After each block, the periods whose RK4 sub-steps straddle a known kink of the right-hand side
+are flown again with their sub-steps ending on it (``kink_steps``). Then the end conditions of
+all samples are evaluated at every period boundary (vectorized); a sample whose condition fires
+in period k is stepped again from the start of that period by partial RK4 steps (ending on the
+kinks too), their length found by Brent's method, as in 3-DoF.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Protocol
@@ -17,9 +20,11 @@ from scipy.optimize import brentq
 
 from engine.simulation.conditions import flatten
 from engine.simulation.fastcall import FastCall
+from engine.vehicle.model import VehicleModel
 
 from .batch import Mapped, columns, totals
 from .functions import N_PERIOD_OUT
+from .kink_steps import KinkSteps, mode_kinks, rhs_kinks
 from .prepare import PhaseSet, Prepared6
 
 REASONS = ("condition", "backup", "impact", "guidance")
@@ -66,6 +71,10 @@ class PhaseRunner:
         self.step, self.ctrl = FastCall(fs.step), FastCall(fs.ctrl)
         self.n_leaves = len(flatten(tree))
         self.lay = prep.sizes.lay
+        scn = prep.scenario
+        dt, n_sub = prep.rates.phase_step(scn, i)
+        self.kinks = KinkSteps(self.step, self.ctrl, self.lay.size, dt, n_sub, self.lay.delta,
+                               self.lay.delta_dot, math.radians(scn.gnc.actuator.rate_limit_deg_s))
 
     def _x(self, a):
         return a[1:1 + self.lay.size]
@@ -79,6 +88,7 @@ class PhaseRunner:
     def run(self, st: BatchState, idx: np.ndarray, onboard: Onboard | None,
             should_cancel: Callable[[], bool] | None, progress=None) -> None:
         K = self.K
+        self._set_kinks(st, idx)
         armed = self._g(st.a[:, idx], st.p[:, idx]) < 0
         active = idx.copy()
         blocks = 0
@@ -87,6 +97,7 @@ class PhaseRunner:
             cutoff = onboard.before_block(self.i, active, st) if onboard else np.full(n, np.inf)
             a0, p, g = st.a[:, active], st.p[:, active], st.g[:, active]
             a_all, y_all, gv = self._block(n, a0, g, p)
+            self.kinks.repair(active, a0, a_all, y_all, gv, g, p, self._block, self._g)
             t_all = a_all[0]
             neg = np.cumsum(gv < 0, axis=2) > 0
             arm_k = armed[:, :, None] | np.concatenate(
@@ -118,6 +129,14 @@ class PhaseRunner:
             blocks += 1
             if should_cancel is not None and blocks % 50 == 0 and should_cancel():
                 raise InterruptedError("cancelled")
+
+    def _set_kinks(self, st: BatchState, idx: np.ndarray) -> None:
+        scn = self.prep.scenario
+        model = VehicleModel(scn)
+        fixed = mode_kinks(scn, model, self.i, self.lay.n_modes)
+        for s in idx:
+            times = rhs_kinks(model, self.i, st.p[:, s], fixed)
+            self.kinks.set(int(s), times, float(st.a[0, s]))
 
     def _block(self, n, a0, g, p):
         """a after each period (n_acc, n, K), outputs (9, n, K) and end-condition leaves
@@ -167,15 +186,9 @@ class PhaseRunner:
         u = y_cols[0:3, k]
         h_full = a_cols[0, k] - t0
         p = st.p[:, s]
-        sa = self.step.args
-        sa[0][0], sa[1][:], sa[2][:], sa[3][:] = t0, x0, u, p
 
         def state(tau: float) -> np.ndarray:
-            if tau <= 0:
-                return x0.copy()
-            sa[4][0] = tau
-            self.step()
-            return self.step.res[0].copy()
+            return self.kinks.advance(int(s), t0, x0, u, p, tau)
 
         if guided and not np.isfinite(cut):
             guided = False
