@@ -89,6 +89,7 @@ class PhaseRunner:
             should_cancel: Callable[[], bool] | None, progress=None) -> None:
         K = self.K
         self._set_kinks(st, idx)
+        self.t_start = st.a[0].copy()  # per sample: where this phase's output grid starts
         armed = self._g(st.a[:, idx], st.p[:, idx]) < 0
         active = idx.copy()
         blocks = 0
@@ -160,11 +161,12 @@ class PhaseRunner:
             st.peaks[name][active] = np.maximum(st.peaks[name][active], v)
 
     def _record_block(self, st, samples, a_cols):
-        """Record the periods of a block that fall on the output grid."""
+        """Record the periods of a block that fall on the phase's output grid: every stride
+        periods from the phase's start (an event's time is off any absolute grid)."""
         if st.records is None:
             return
         dt = self.prep.rates.phase_step(self.prep.scenario, self.i)[0] * self.stride
-        t = a_cols[0] / dt
+        t = (a_cols[0] - self.t_start[samples][:, None]) / dt
         hits = np.abs(t - np.round(t)) < 1e-6 * max(1.0, 1 / dt)
         for k in np.nonzero(hits.any(axis=0))[0]:
             on = hits[:, k]

@@ -68,21 +68,30 @@ def _full_states(rows, phase_p: dict, p) -> dict[str, np.ndarray]:
             "phase_params": np.array([phase_p[i] for i in phases]) if phases else p[None, :]}
 
 
+def _outputs(prep, rows, phase_p: dict, p) -> np.ndarray:
+    """The output channels of every recorded row, phase by phase."""
+    n_ch = prep.phases[0].out.size1_out(0)
+    y = np.empty((len(rows), n_ch))
+    phase = np.array([r[4] for r in rows], dtype=int)
+    for i in np.unique(phase):
+        o = FastCall(prep.phases[i].out)
+        t_in, x_in, z_in, g_in, p_in = o.args
+        p_in[:] = phase_p.get(int(i), p)
+        out = o.res[0]
+        for j in np.nonzero(phase == i)[0]:
+            t_in[0], x_in[:], z_in[:], g_in[:] = rows[j][0:4]
+            o()
+            y[j] = out
+    return y
+
+
 def assemble(sim, batch, s: int) -> SimulationResult:
     prep = sim.prepare()
     scn = prep.scenario
     st = batch.state
     rows = st.records[s]
     p = st.p[:, s]
-    outs = [FastCall(fs.out) for fs in prep.phases]
-    n_ch = outs[0].res[0].size
-    y = np.empty((len(rows), n_ch))
-    for j, (t, x, z, g, i) in enumerate(rows):
-        o = outs[i]
-        o.args[0][0], o.args[1][:], o.args[2][:], o.args[3][:] = t, x, z, g
-        o.args[4][:] = st.phase_p[s].get(i, p)
-        o()
-        y[j] = o.res[0]
+    y = _outputs(prep, rows, st.phase_p[s], p)
     lay = prep.sizes.lay
     states = np.array([r[1][:lay.n3] for r in rows])
     outcomes = st.outcomes[s]

@@ -94,3 +94,19 @@ def test_a_batch_ends_every_sample_on_its_corners(flights):
     prop_end = a_end[1 + N_KINEMATIC, 0]
     assert prop_end == pytest.approx(r6.states[-1, N_KINEMATIC], abs=1e-15)
     assert a_end[0, 0] == pytest.approx(r6.time_s[-1], abs=1e-12)
+
+
+def test_a_phase_that_starts_off_the_output_grid_is_recorded_at_its_output_step():
+    """The coast starts at burnout (2.4235 s, off any 0.1 s grid): its time series has a sample
+    every output step from its start (``simulation.coast_output_step_s``), as the burn has
+    every ``gnc.sixdof.output_step_s``. Counted from mission time 0, it had none but its end."""
+    data_scn = sounding_rocket()
+    scn = data_scn.model_copy(update={"simulation": data_scn.simulation.model_copy(
+        update={"coast_output_step_s": 1.0})})
+    res = Simulator6(scn, compiled=False).run()
+    t_b = _burnout(res)
+    coast = res.time_s[(res.phase_index == 1) & (res.time_s > t_b + 1e-9)]
+    steps = np.diff(np.concatenate([[t_b], coast]))
+    assert coast.size >= 25
+    assert np.allclose(steps[:-1], 1.0, atol=1e-9)  # the last one ends at apogee
+    assert 0 < steps[-1] <= 1.0 + 1e-9
