@@ -168,9 +168,14 @@ class PhaseRunner:
         dt = self.prep.rates.phase_step(self.prep.scenario, self.i)[0] * self.stride
         t = (a_cols[0] - self.t_start[samples][:, None]) / dt
         hits = np.abs(t - np.round(t)) < 1e-6 * max(1.0, 1 / dt)
-        for k in np.nonzero(hits.any(axis=0))[0]:
-            on = hits[:, k]
-            self._record(st, samples[on], a_cols[:, on, k])
+        n_x = self.lay.size
+        for c, s in enumerate(samples):
+            ks = np.nonzero(hits[c])[0]
+            if not ks.size:
+                continue
+            rows = a_cols[:, c, ks].T.copy()  # one copy per sample and block; rows are views
+            g = st.g[:, s].copy()
+            st.records[s].extend((r[0], r[1:1 + n_x], r[1 + n_x:], g, self.i) for r in rows)
 
     def _record(self, st, samples, a_end):
         if st.records is None:
