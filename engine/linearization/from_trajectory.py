@@ -244,6 +244,78 @@ def poi_indices(traj: Trajectory6, times: Sequence[float] | None = None, step_s:
     return out
 
 
+MIN_TIME_S = 0.5  #: no point before: on the pad the airspeed is ~0 and 1/V unbounded
+
+
+def gimballed(scn: Scenario, i: int) -> bool:
+    """Whether a gimballed (TVC) engine burns in phase i: the analytic model and the
+    autopilot's margins exist only there."""
+    from engine.dynamics.tvc import phase_tvc
+    from engine.vehicle.model import VehicleModel
+
+    model = VehicleModel(scn)
+    return phase_tvc(model, model.phase(i)) is not None
+
+
+def poi_requests(traj: Trajectory6, times: Sequence[float] | None = None,
+                 step_s: float = 5.0, events: bool = True) -> tuple[list[tuple[float, int]],
+                                                                     list[str]]:
+    """The points of interest as exact ``(time_s, phase)`` and notes on what was left out.
+
+    The grid runs every ``step_s`` from lift-off to the end of the last phase where a
+    gimballed engine burns (or the given ``times``), plus, with ``events``, every event
+    inside those phases. A time belongs to the gimballed phase with start <= t < end: at an
+    event that ends one phase and starts the next, the point is the vehicle after it (the
+    stage that ignites), never a stage at its burnout. Times in coasts or in burns without a
+    gimbal have no TVC loop and are left out, with a note.
+    """
+    from .poi import points_of_interest
+
+    spans = traj.spans()
+    tvc = {i: sp for i, sp in spans.items() if gimballed(traj.scenario, i)}
+    notes = [f"phase '{traj.scenario.mission.phases[i].name}' ({a:.1f}-{b:.1f} s) burns "
+             "without a gimballed engine: not linearized (no TVC loop)"
+             for i, (a, b) in spans.items()
+             if i not in tvc and traj.scenario.mission.phases[i].burning and b > a]
+    if not tvc:
+        return [], notes + ["no phase with a gimballed engine burning: nothing to linearize"]
+    t_end = max(b for _, b in tvc.values())
+    grid = list(points_of_interest([float(traj.time_s[0]), t_end], step_s, times))
+    if events:
+        grid += [t for t in traj.event_times().values() if t <= t_end]
+    out: list[tuple[float, int]] = []
+    skipped = []
+    for t in sorted(set(round(float(v), 9) for v in grid)):
+        phase = next((i for i, (a, b) in tvc.items() if a <= t < b), None)
+        if t < MIN_TIME_S:
+            continue
+        if phase is None:
+            skipped.append(t)
+        elif not out or t - out[-1][0] > 1e-6:
+            out.append((t, phase))
+    if skipped and times is not None:
+        notes.append(f"{len(skipped)} requested time(s) outside the gimballed burns left out: "
+                     + ", ".join(f"{t:.1f}" for t in skipped[:10]))
+    return out, notes
+
+
+def effects_at(effects: Effects, pt: PlantPoint) -> tuple[Effects, list[str]]:
+    """The effects the point can have, and a note for each one that drops out there: slosh
+    with no tank holding propellant, tail-wags-dog without a gimballed engine, bending
+    without modes."""
+    drop, notes = {}, []
+    if effects.slosh and not pt.slosh:
+        drop["slosh"] = False
+        notes.append("slosh off: no tank with propellant in this configuration")
+    if effects.tail_wags_dog and pt.engine is None:
+        drop["tail_wags_dog"] = False
+        notes.append("tail_wags_dog off: no gimballed engine")
+    if effects.bending and not pt.bending:
+        drop["bending"] = drop["sensor"] = False
+        notes.append("bending off: no bending mode at this point")
+    return (replace(effects, **drop) if drop else effects), notes
+
+
 def _powered(traj: Trajectory6, k: int) -> bool:
     from engine.dynamics.tvc import phase_tvc
     from engine.vehicle.model import VehicleModel

@@ -37,6 +37,7 @@ the perturbation.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import casadi as ca
@@ -56,19 +57,25 @@ class CoordinateMap:
     wind: dict[int, np.ndarray]  #: analytic input column -> direction in I of the wind
 
 
-def _quat_maps(q_ref: np.ndarray, c_ref: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(T_q (3x4): dphi/dq, L_q (4x3): dq/dphi) at q_ref."""
+@functools.cache
+def _quat_maps_function() -> ca.Function:
+    """(q_ref) -> (T_q, L_q), built once per process (a pure function of q_ref)."""
     from engine.dynamics.rotation import dcm_from_quat, quat_mul
 
-    q = ca.SX.sym("q", 4)
-    m = dcm_from_quat(q) @ ca.DM(c_ref).T
+    q, q_ref = ca.SX.sym("q", 4), ca.SX.sym("q_ref", 4)
+    m = dcm_from_quat(q) @ dcm_from_quat(q_ref).T
     asym = 0.5 * (m - m.T)
     phi = -ca.vertcat(asym[2, 1], asym[0, 2], asym[1, 0])
-    t_q = np.array(ca.Function("tq", [q], [ca.jacobian(phi, q)])(q_ref))
+    t_q = ca.substitute(ca.jacobian(phi, q), q, q_ref)
     w = ca.SX.sym("w", 3)
-    dq = -0.5 * quat_mul(ca.vertcat(0, w), ca.DM(q_ref))
-    l_q = np.array(ca.Function("lq", [w], [ca.jacobian(dq, w)])(np.zeros(3)))
-    return t_q, l_q
+    l_q = ca.jacobian(-0.5 * quat_mul(ca.vertcat(0, w), q_ref), w)
+    return ca.Function("quat_maps", [q_ref], [t_q, l_q])
+
+
+def _quat_maps(q_ref: np.ndarray, c_ref: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(T_q (3x4): dphi/dq, L_q (4x3): dq/dphi) at q_ref (C_BI,ref = ``c_ref``)."""
+    t_q, l_q = _quat_maps_function()(q_ref)
+    return np.array(t_q), np.array(l_q)
 
 
 def coordinate_map(model: LinearModel, scn, x_ref: np.ndarray, slosh_masses: list[float],
@@ -163,10 +170,13 @@ class JacobianLinearizer:
         return np.array(f).ravel(), np.array(jx), np.array(ju)
 
     def model(self, k: int, analytic: LinearModel, slosh_masses: list[float],
-              mass: float) -> LinearModel:
-        """The Jacobian model at sample k in the coordinates (and outputs) of ``analytic``."""
+              mass: float, cmap: CoordinateMap | None = None) -> LinearModel:
+        """The Jacobian model at sample k in the coordinates (and outputs) of ``analytic``
+        (``cmap``: its coordinate map, if already made)."""
         _, jx, ju = self.jacobians(k)
-        cmap = coordinate_map(analytic, self.traj.scenario, self.traj.x[k], slosh_masses, mass)
+        if cmap is None:
+            cmap = coordinate_map(analytic, self.traj.scenario, self.traj.x[k], slosh_masses,
+                                  mass)
         return project(jx, ju, cmap, analytic)
 
 

@@ -6,18 +6,20 @@ MATLAB the saved ``.mat`` builds an ``ss`` object in one line::
     m = load('model.mat'); sys = ss(m.A, m.B, m.C, m.D, 'StateName', m.state_names, ...
         'InputName', m.input_names, 'OutputName', m.output_names);
 
-(the names are cell arrays of char). ``save_grid`` writes a whole LTV grid in one file, with
-``A(k, :, :)`` the model at ``time_s(k)``.
+(the names are cell arrays of char). ``save_grid`` writes a whole LTV grid in one file, each
+point with its own names (``points{k}`` in MATLAB, ``A_000``... in the npz); see its docstring.
 """
 
 from __future__ import annotations
 
+import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+_PER_POINT = re.compile(r"_\d{3,}$")  # npz keys of one point (A_000): the .mat has points{k}
 GROUPS = ("actuator", "rigid", "bending", "slosh", "control", "twd", "wind", "aero", "sensor")
 
 
@@ -157,30 +159,48 @@ def grid_json(models: Sequence[LinearModel]) -> list[dict]:
 
 def save_grid(models: Sequence[LinearModel], directory: str | Path,
               stem: str = "linear_models") -> dict[str, Path]:
-    """The whole LTV grid in one npz and one .mat: ``A[k]`` at ``time_s[k]``.
+    """The whole LTV grid in one npz and one .mat, every point with its own signals.
 
-    All models must share their states, inputs and outputs (the same effects and axes).
+    Points whose states differ (a tank emptied, a stage gone, an effect dropped) are saved
+    as they are: per point k the npz holds ``A_k``, ``B_k``, ``C_k``, ``D_k`` and
+    ``state_names_k`` (``_groups_k``, ``_axes_k``, ``_units_k``; the same for inputs and
+    outputs), k written with 3 digits (``A_000``), and ``time_s`` (all points) and
+    ``n_points``; the .mat holds the cell array ``points`` of structs with fields ``time_s``,
+    ``A``, ``B``, ``C``, ``D`` and the name cells. When every point shares its signals the
+    stacked ``A[k]`` (and ``B``, ``C``, ``D``) and one set of names are written as well.
     """
     if not models:
         raise ValueError("models: at least one model is needed")
     first = models[0]
+    payload: dict[str, np.ndarray] = {"time_s": np.array([m.time_s for m in models]),
+                                      "n_points": np.array(len(models))}
+    if all((m.states, m.inputs, m.outputs) == (first.states, first.inputs, first.outputs)
+           for m in models):
+        payload |= first.arrays()
+        for key in ("A", "B", "C", "D"):
+            payload[key] = np.stack([getattr(m, key) for m in models])
+        payload["time_s"] = np.array([m.time_s for m in models])
     for k, m in enumerate(models):
-        if (m.states, m.inputs, m.outputs) != (first.states, first.inputs, first.outputs):
-            raise ValueError(f"models[{k}]: signals differ from models[0]")
-    payload = first.arrays()
-    for key in ("A", "B", "C", "D"):
-        payload[key] = np.stack([getattr(m, key) for m in models])
-    payload["time_s"] = np.array([m.time_s for m in models])
-    return _write(Path(directory), stem, payload)
+        payload |= {f"{name}_{k:03d}": v for name, v in m.arrays().items()}
+    mat_points = np.empty(len(models), dtype=object)
+    for k, m in enumerate(models):
+        mat_points[k] = _mat(m.arrays())
+    return _write(Path(directory), stem, payload, {"points": mat_points})
 
 
-def _write(directory: Path, stem: str, payload: dict[str, np.ndarray]) -> dict[str, Path]:
+def _mat(payload: dict[str, np.ndarray]) -> dict:
+    """Strings as cell arrays of char (MATLAB), numbers as they are."""
+    return {k: (np.array(list(v), dtype=object) if v.dtype.kind == "U" else v)
+            for k, v in payload.items()}
+
+
+def _write(directory: Path, stem: str, payload: dict[str, np.ndarray],
+           mat_extra: dict | None = None) -> dict[str, Path]:
     from scipy.io import savemat
 
     directory.mkdir(parents=True, exist_ok=True)
     paths = {"npz": directory / f"{stem}.npz", "mat": directory / f"{stem}.mat"}
     np.savez(paths["npz"], **payload)
-    mat = {k: (np.array(list(v), dtype=object) if v.dtype.kind == "U" else v)
-           for k, v in payload.items()}
-    savemat(paths["mat"], mat, oned_as="column")
+    mat = {k: v for k, v in _mat(payload).items() if not _PER_POINT.search(k)}
+    savemat(paths["mat"], mat | (mat_extra or {}), oned_as="column")
     return paths

@@ -3,10 +3,12 @@ models -> margins with the autopilot -> frozen-point and LTV verification.
 
 Files (``LinearizationResult.save(dir)``):
 
-- ``linear_models.npz`` / ``.mat``: the analytic LTV grid (``A[k]`` at ``time_s[k]``, names;
-  ``engine.linearization.linear_model`` documents the one-line MATLAB ``ss``);
-- ``jacobian_models.npz`` / ``.mat``: the Jacobian models on the same grid and signals;
-- ``summary.json``: per point ``time_s``, ``poles`` (analytic, and of the Jacobian model),
+- ``linear_models.npz`` / ``.mat`` / ``.json``: the analytic LTV grid, each point with its own
+  states, inputs and outputs (they differ between stages: tanks, modes, effects that drop
+  out; ``engine.linearization.linear_model.save_grid`` gives the keys);
+- ``jacobian_models.npz`` / ``.mat`` / ``.json``: the Jacobian models on the same points;
+- ``summary.json``: per point ``time_s``, ``phase``, ``effects``, ``states``, ``notes`` (why
+  an effect dropped out there), ``poles`` (analytic, and of the Jacobian model),
   ``gain_margin_db`` (low, high), ``phase_margin_deg``, ``delay_margin_s``, bending margins,
   the largest analytic-Jacobian difference; the frozen-point error tables and LTV metrics.
 """
@@ -27,11 +29,17 @@ from engine.spec import Scenario
 from .analysis import MarginsResult, analyze_points
 from .builder import build_linear_model
 from .effects import Effects
-from .from_trajectory import PointBuilder, autopilot_point, effects_for, poi_indices
+from .from_trajectory import (
+    PointBuilder,
+    autopilot_point,
+    effects_at,
+    effects_for,
+    poi_requests,
+)
 from .jacobian import JacobianLinearizer, coordinate_map
 from .linear_model import LinearModel, grid_json, save_grid
-from .trajectory import Trajectory6, fly
-from .verify import FrozenPointResult, LtvResult, frozen_point, ltv_closed_loop, ltv_window
+from .trajectory import Trajectory6, fly, states_at
+from .verify import FrozenPointResult, LtvResult, frozen_points, ltv_closed_loop, ltv_window
 
 log = logging.getLogger(__name__)
 Progress = Callable[[float, str], None]
@@ -91,12 +99,14 @@ class LinearizationResult:
                 "closed_loop_poles_z": _complex(pa.poles_z),
                 "gain_margin_db": pitch.get("gain_margin_db"),
                 "phase_margin_deg": pitch.get("phase_margin_deg"), "axes": axes,
-                "rigid_model_difference": self.model_difference(k)})
+                "rigid_model_difference": self.model_difference(k),
+                "phase": m.info.get("phase"), "effects": list(m.effects),
+                "states": list(m.state_names), "notes": list(m.info.get("notes", []))})
         return _finite({
             "scenario": self.scenario_name, "points": points,
-            "states": list(self.analytic[0].state_names) if self.analytic else [],
-            "inputs": list(self.analytic[0].input_names) if self.analytic else [],
-            "effects": list(self.analytic[0].effects) if self.analytic else [],
+            "states": _union(m.state_names for m in self.analytic),
+            "inputs": _union(m.input_names for m in self.analytic),
+            "effects": _union(m.effects for m in self.analytic),
             "frozen_point": [{"time_s": f.time_s, "model": lab, "table": f.table()}
                              for f, lab in zip(self.frozen, self._frozen_labels(), strict=True)],
             "ltv": ({"t_start_s": float(self.ltv.t_s[0]), "t_end_s": float(self.ltv.t_s[-1]),
@@ -117,6 +127,11 @@ class LinearizationResult:
         paths["summary"] = out / "summary.json"
         paths["summary"].write_text(json.dumps(self.summary(), indent=2))
         return paths
+
+
+def _union(lists) -> list[str]:
+    """Every name of any point, in order of first appearance (per-point lists in points)."""
+    return list(dict.fromkeys(n for names in lists for n in names))
 
 
 def _response(r, n: int = 200) -> dict[str, list[float]]:
@@ -144,14 +159,17 @@ def _finite(o):
 
 def linearize(scenario: Scenario, *, times: Sequence[float] | None = None, step_s: float = 5.0,
               effects: Effects | None = None, axes: Sequence[str] = ("pitch", "yaw"),
-              events: bool = False, verify: bool = True, frozen_every: int = 3,
+              events: bool = True, verify: bool = True, frozen_every: int = 3,
               trajectory: Trajectory6 | None = None, progress: Progress | None = None,
               should_cancel: Callable[[], bool] | None = None) -> LinearizationResult:
     """Linearize a scenario along its 6-DoF closed-loop trajectory (module docstring).
 
-    ``effects`` default to those mirroring the 6-DoF blocks (``effects_for``); the
-    frozen-point check runs at every ``frozen_every``-th point: theta0 = 1 mrad and a 1 mrad
-    step of the pitch deflection command.
+    Points (``poi_requests``): every ``step_s`` from lift-off to the end of the last
+    gimballed burn, plus the events with ``events``, each at its exact time (``states_at``).
+    ``effects`` default to those mirroring the 6-DoF blocks (``effects_for``); an effect a
+    point cannot have drops out there (``effects_at``), with a note in the point's summary.
+    The frozen-point check runs at every ``frozen_every``-th point: theta0 = 1 mrad and a
+    1 mrad step of the pitch deflection command.
     """
     def tick(f: float, msg: str) -> None:
         if progress is not None:
@@ -162,35 +180,40 @@ def linearize(scenario: Scenario, *, times: Sequence[float] | None = None, step_
     traj = trajectory or fly(scenario, progress=lambda f, m: tick(0.3 * f, m),
                              should_cancel=should_cancel)
     effects = effects or effects_for(scenario)
-    idx = poi_indices(traj, times, step_s, events)
-    builder, jac = PointBuilder(traj), JacobianLinearizer(traj)
+    requests, notes = poi_requests(traj, times, step_s, events)
+    pts = states_at(traj, requests)
+    builder, jac = PointBuilder(pts), JacobianLinearizer(pts)
     analytic, jacobian, aps, maps = [], [], [], []
-    for n, k in enumerate(idx):
-        pt = builder.point(k)
-        m = build_linear_model(pt, effects, axes, path=f"points[{n}]")
-        masses = [s.mass_kg for s in pt.slosh]
+    for n in range(len(requests)):
+        pt = builder.point(n)
+        eff, why = effects_at(effects, pt)
+        m = build_linear_model(pt, eff, axes, path=f"points[{n}]")
+        m.info["notes"] = why
+        m.info["phase"] = scenario.mission.phases[int(pts.phase[n])].name
+        masses = [s.mass_kg for s in pt.slosh] if eff.slosh else []
         analytic.append(m)
-        jacobian.append(jac.model(k, m, masses, pt.mass_kg))
-        maps.append(coordinate_map(m, scenario, traj.x[k], masses, pt.mass_kg))
+        maps.append(coordinate_map(m, scenario, pts.x[n], masses, pt.mass_kg))
+        jacobian.append(jac.model(n, m, masses, pt.mass_kg, cmap=maps[-1]))
         aps.append(autopilot_point(scenario, pt.time_s, pt.dynamic_pressure_pa))
-        tick(0.3 + 0.4 * (n + 1) / max(len(idx), 1), f"linearized t={pt.time_s:.1f} s")
+        tick(0.3 + 0.4 * (n + 1) / max(len(requests), 1), f"linearized t={pt.time_s:.1f} s")
     margins = analyze_points(analytic, aps) if analytic else MarginsResult(())
-    notes: list[str] = []
     frozen: list[FrozenPointResult] = []
     ltv = None
     if verify and analytic:
-        frozen = _frozen(traj, idx, analytic, jacobian, maps, frozen_every)
+        ends = traj.spans()
+        limits = [ends[int(i)][1] for _, i in requests]
+        frozen = _frozen(pts, analytic, jacobian, maps, frozen_every, limits)
         tick(0.85, "frozen-point verification done")
-        ltv = _ltv(traj, builder, effects, axes, notes)
+        ltv = _ltv(traj, PointBuilder(traj), effects, axes, notes)
     tick(1.0, "linearization done")
     return LinearizationResult(scenario.name, np.array([m.time_s for m in analytic]),
                                tuple(analytic), tuple(jacobian), margins, tuple(frozen), ltv,
                                tuple(notes), traj)
 
 
-def _frozen(traj, idx, analytic, jacobian, maps, every) -> list[FrozenPointResult]:
+def _frozen(pts, analytic, jacobian, maps, every, limits) -> list[FrozenPointResult]:
     out = []
-    for n in range(0, len(idx), max(every, 1)):
+    for n in range(0, len(analytic), max(every, 1)):
         m = analytic[n]
         if "theta" not in m.state_names:
             continue
@@ -202,9 +225,9 @@ def _frozen(traj, idx, analytic, jacobian, maps, every) -> list[FrozenPointResul
         def du(t, step=step):
             return step
 
-        for label, model in (("analytic", m), ("jacobian", jacobian[n])):
-            res = frozen_point(traj, idx[n], model, maps[n], xi0, du)
-            out.append(replace(res, label=label))
+        res = frozen_points(pts, n, [m, jacobian[n]], maps[n], xi0, du, t_limit=limits[n])
+        out += [replace(r, label=lab) for r, lab in zip(res, ("analytic", "jacobian"),
+                                                        strict=True)]
     return out
 
 
@@ -219,7 +242,7 @@ def _ltv(traj, builder, effects, axes, notes) -> LtvResult | None:
     models, maps = [], []
     for k in grid:
         pt = builder.point(k)
-        models.append(build_linear_model(pt, effects, axes))
+        models.append(build_linear_model(pt, effects_at(effects, pt)[0], axes))
         masses = [s.mass_kg for s in pt.slosh]
         maps.append(coordinate_map(models[-1], traj.scenario, traj.x[k], masses, pt.mass_kg))
     xi0 = np.zeros(len(models[0].states))

@@ -6,6 +6,13 @@ the guidance command g and the phase, plus the parameter vector p of every phase
 simulator sets the phase entries of p at each phase start and keeps them in
 ``BatchState.phase_p``). ``reference_command`` evaluates the
 autopilot at a sample: the TVC command the reference vehicle holds over the next period.
+
+``states_at`` gives the state at exact times (points of interest, events), never the nearest
+sample: from the last sample of the phase at or before the time it flies the phase's own
+control periods (the simulator's controller, then its RK4 steps with the command held, the
+last step cut at the time), with the guidance command in force over that output interval.
+The result is a ``Trajectory6`` of those points that also holds the command of the period
+each point lies in (``u``), which the reference vehicle holds there.
 """
 
 from __future__ import annotations
@@ -32,6 +39,7 @@ class Trajectory6:
     events: list[dict] = field(default_factory=list)
     result: object | None = None  #: the SimulationResult (channels, summary), if kept
     simulator: object | None = field(default=None, repr=False)
+    u: np.ndarray | None = None  #: the TVC command held at each sample (None: evaluate it)
 
     def index_at(self, time_s: float) -> int:
         """The sample nearest ``time_s``; at a phase boundary (two samples at one time) the
@@ -50,6 +58,21 @@ class Trajectory6:
 
     def event_times(self) -> dict[str, float]:
         return {e["name"]: float(e["time_s"]) for e in self.events}
+
+    def start_index(self, i: int) -> int:
+        """The sample whose state starts phase i: the last sample of the phase before (the
+        event that ends it), or the first sample of phase i for the first phase."""
+        ks = np.nonzero(self.phase == i)[0]
+        if not ks.size:
+            raise ValueError(f"phase {i}: not flown")
+        k = int(ks[0])
+        return k - 1 if k > 0 and int(self.phase[k - 1]) != i else k
+
+    def spans(self) -> dict[int, tuple[float, float]]:
+        """Phase -> (start time, end time) of every flown phase."""
+        return {int(i): (float(self.time_s[self.start_index(int(i))]),
+                         float(self.time_s[self.phase == i].max()))
+                for i in np.unique(self.phase)}
 
 
 Progress = Callable[[float, str], None]
@@ -104,8 +127,72 @@ def load_trajectory(scenario: Scenario, directory) -> Trajectory6:
 
 
 def reference_command(traj: Trajectory6, k: int) -> np.ndarray:
-    """The autopilot's TVC command (pitch, yaw, roll; rad, 6-DoF sign) at sample k."""
+    """The autopilot's TVC command (pitch, yaw, roll; rad, 6-DoF sign) at sample k: the one
+    held there (``u``) if known, else the one the autopilot computes from the sample."""
+    if traj.u is not None:
+        return np.asarray(traj.u[k], float).copy()
     prep = traj.simulator.prepare()
     ctrl = prep.phases[int(traj.phase[k])].ctrl
     out = ctrl(traj.time_s[k], traj.x[k], traj.z[k], traj.g[k], traj.p_at(k))
     return np.array(out[1], dtype=float).ravel()
+
+
+def states_at(traj: Trajectory6, requests) -> Trajectory6:
+    """The trajectory at exact ``(time_s, phase)`` requests (module docstring): a
+    ``Trajectory6`` with one sample per request, in the given order."""
+    from engine.simulation.fastcall import FastCall
+
+    prep = traj.simulator.prepare()
+    fast: dict[int, tuple[FastCall, FastCall]] = {}
+    rows = []
+    for t, i in requests:
+        i = int(i)
+        if i not in fast:
+            fast[i] = (FastCall(prep.phases[i].ctrl), FastCall(prep.phases[i].step))
+        dt, n_sub = prep.rates.phase_step(prep.scenario, i)
+        rows.append(_fly_to(traj, float(t), i, fast[i], dt, n_sub))
+    return Trajectory6(
+        scenario=traj.scenario, time_s=np.array([float(t) for t, _ in requests]),
+        phase=np.array([int(i) for _, i in requests], dtype=int),
+        x=np.array([r[0] for r in rows]), z=np.array([r[1] for r in rows]),
+        g=np.array([r[2] for r in rows]), params=traj.params, events=traj.events,
+        result=None, simulator=traj.simulator, u=np.array([r[3] for r in rows]))
+
+
+def _fly_to(traj: Trajectory6, t_goal: float, i: int, fast, dt: float, n_sub: int):
+    """(x, z, g, u) at t_goal in phase i, flown from the last sample at or before it."""
+    ctrl, step = fast
+    ks = np.nonzero(traj.phase == i)[0]
+    cands = np.r_[traj.start_index(i), ks]
+    before = cands[traj.time_s[cands] <= t_goal + 1e-9]
+    if not before.size or t_goal > traj.time_s[ks[-1]] + 1e-9:
+        t0, t1 = traj.spans()[i]
+        raise ValueError(f"time {t_goal:.6g} s: outside phase {i} ({t0:.6g}-{t1:.6g} s)")
+    k = int(before[-1])
+    later = ks[ks > k]
+    g = traj.g[later[0]] if later.size else traj.g[k]  # in force until the next sample
+    t, x, z, p = float(traj.time_s[k]), traj.x[k].copy(), traj.z[k].copy(), traj.params[i]
+    h = dt / n_sub
+    while True:
+        ctrl.args[0][0], ctrl.args[1][:], ctrl.args[2][:] = t, x, z
+        ctrl.args[3][:], ctrl.args[4][:] = g, p
+        ctrl()
+        z_next, u = ctrl.res[0].copy(), ctrl.res[1].copy()
+        left = t_goal - t
+        if left < dt - 1e-9:
+            break
+        x = _steps(step, t, x, u, p, [h] * n_sub)
+        t, z = t + dt, z_next
+    n_full = int(np.floor(left / h + 1e-9))
+    part = left - n_full * h
+    x = _steps(step, t, x, u, p, [h] * n_full + ([part] if part > 1e-12 else []))
+    return x, z, g, u
+
+
+def _steps(step, t: float, x: np.ndarray, u: np.ndarray, p: np.ndarray, hs) -> np.ndarray:
+    for h in hs:
+        step.args[0][0], step.args[1][:], step.args[2][:] = t, x, u
+        step.args[3][:], step.args[4][0] = p, h
+        step()
+        x, t = step.res[0].copy(), t + h
+    return x

@@ -28,6 +28,7 @@ import numpy as np
 from scipy.linalg import expm
 
 from engine.gnc.navigation.rotations import quat_to_dcm
+from engine.simulation.fastcall import FastCall
 
 from .jacobian import CoordinateMap
 from .linear_model import LinearModel
@@ -75,36 +76,75 @@ def _step_fn(traj: Trajectory6, i: int):
 
 def frozen_point(traj: Trajectory6, k: int, model: LinearModel, cmap: CoordinateMap,
                  xi0: np.ndarray, du: Callable[[float], np.ndarray] | None = None,
-                 dts: Sequence[float] = (0.1, 0.25, 0.5, 1.0, 2.0)) -> FrozenPointResult:
+                 dts: Sequence[float] = (0.1, 0.25, 0.5, 1.0, 2.0),
+                 t_limit: float | None = None) -> FrozenPointResult:
     """The frozen-point check at sample k (``du(t)``: analytic inputs at time t from t_i)."""
+    return frozen_points(traj, k, [model], cmap, xi0, du, dts, t_limit)[0]
+
+
+def frozen_points(traj: Trajectory6, k: int, models: Sequence[LinearModel],
+                  cmap: CoordinateMap, xi0: np.ndarray,
+                  du: Callable[[float], np.ndarray] | None = None,
+                  dts: Sequence[float] = (0.1, 0.25, 0.5, 1.0, 2.0),
+                  t_limit: float | None = None) -> list[FrozenPointResult]:
+    """The frozen-point check of several models with the same signals at sample k; the two
+    nonlinear runs are flown once. ``t_limit`` (the end of the point's phase): the runs stop
+    there, and horizons past it get no error (nan): beyond the phase's end the frozen model
+    of this phase does not describe the vehicle (a burnout, a separation)."""
+    m0 = models[0]
     i = int(traj.phase[k])
     step, _, lay = _step_fn(traj, i)
     h = 1.0 / traj.scenario.gnc.sixdof.dynamics_rate_hz
-    n = int(round(max(dts) / h))
     t0, p = float(traj.time_s[k]), traj.p_at(k)
+    span = max(dts) if t_limit is None else min(max(dts), t_limit - t0)
+    n = max(int(np.floor(span / h + 1e-9)), 0)
     u_ref = reference_command(traj, k)
-    du = du if du is not None else (lambda t: np.zeros(len(model.inputs)))
-    x_r, x_p = traj.x[k].copy(), traj.x[k] + cmap.L @ xi0
-    ad, bd = _discretize(model.A, model.B, h)
-    xi_l = np.asarray(xi0, float).copy()
-    lin, nonlin = [xi_l.copy()], [deviation(model, cmap, lay.q, x_p, x_r)]
+    du = du if du is not None else (lambda t: np.zeros(len(m0.inputs)))
+    us = [np.asarray(du(j * h), float) for j in range(n)]
+    fast = FastCall(step)
+    fast.args[3][:], fast.args[4][0] = p, h
+    xr, xp = [traj.x[k].copy()], [traj.x[k] + cmap.L @ xi0]
     for j in range(n):
-        t = t0 + j * h
-        uj = np.asarray(du(j * h), float)
-        x_r = np.array(step(t, x_r, u_ref, p, h)).ravel()
-        x_p = np.array(step(t, x_p, u_ref + cmap.S_u @ uj, p, h)).ravel()
-        xi_l = ad @ xi_l + bd @ uj
-        lin.append(xi_l.copy())
-        nonlin.append(deviation(model, cmap, lay.q, x_p, x_r))
+        fast.args[0][0] = t0 + j * h
+        for run, u in ((xr, u_ref), (xp, u_ref + cmap.S_u @ us[j])):
+            fast.args[1][:], fast.args[2][:] = run[-1], u
+            fast()
+            run.append(fast.res[0].copy())
+    non_a = deviations(m0, cmap, lay.q, np.array(xp), np.array(xr))
     ts = h * np.arange(n + 1)
-    lin_a, non_a = np.array(lin), np.array(nonlin)
-    excited = {s.axis for s, v in zip(model.states, xi0, strict=True) if v != 0.0}
-    excited |= {s.axis for s, v in zip(model.inputs, du(0.0), strict=True) if v != 0.0}
-    names = [s for a in RIGID if a in excited for s in RIGID[a] if s in model.state_names]
-    per = {s: np.array([_rel(lin_a, non_a, ts, d, model.index("state", s)) for d in dts])
-           for s in names}
-    err = np.max(np.array(list(per.values())), axis=0)
-    return FrozenPointResult(t0, np.asarray(dts, float), err, per, ts, lin_a, non_a)
+    excited = {s.axis for s, v in zip(m0.states, xi0, strict=True) if v != 0.0}
+    excited |= {s.axis for s, v in zip(m0.inputs, du(0.0), strict=True) if v != 0.0}
+    names = [s for a in RIGID if a in excited for s in RIGID[a] if s in m0.state_names]
+    out = []
+    for model in models:
+        ad, bd = _discretize(model.A, model.B, h)
+        xi_l = np.asarray(xi0, float).copy()
+        lin = [xi_l.copy()]
+        for j in range(n):
+            xi_l = ad @ xi_l + bd @ us[j]
+            lin.append(xi_l.copy())
+        lin_a = np.array(lin)
+        per = {s: np.array([_rel(lin_a, non_a, ts, d, model.index("state", s))
+                            if d <= ts[-1] + 1e-9 else np.nan for d in dts]) for s in names}
+        err = np.max(np.array(list(per.values())), axis=0)
+        out.append(FrozenPointResult(t0, np.asarray(dts, float), err, per, ts, lin_a, non_a))
+    return out
+
+
+def deviations(model: LinearModel, cmap: CoordinateMap, qslice: slice, x_p: np.ndarray,
+               x_r: np.ndarray) -> np.ndarray:
+    """``deviation`` at many samples at once: rows of x_p, x_r."""
+    xi = (x_p - x_r) @ cmap.T.T
+    qp, qr = x_p[:, qslice], x_r[:, qslice]
+    cp = quat_to_dcm(qp / np.linalg.norm(qp, axis=1, keepdims=True))
+    cr = quat_to_dcm(qr / np.linalg.norm(qr, axis=1, keepdims=True))
+    m = cp @ np.swapaxes(cr, 1, 2)
+    phi = -0.5 * np.stack([m[:, 2, 1] - m[:, 1, 2], m[:, 0, 2] - m[:, 2, 0],
+                           m[:, 1, 0] - m[:, 0, 1]], axis=1)
+    for name, axis in (("theta", 1), ("psi", 2)):
+        if name in model.state_names:
+            xi[:, model.index("state", name)] = phi[:, axis]
+    return xi
 
 
 def _rel(lin, non, ts, horizon, col) -> float:

@@ -66,6 +66,7 @@ class PhaseRunner:
         self.step, self.ctrl = FastCall(fs.step), FastCall(fs.ctrl)
         self.n_leaves = len(flatten(tree))
         self.lay = prep.sizes.lay
+        self._t_start: dict[int, float] = {}  # sample -> time this phase started
 
     def _x(self, a):
         return a[1:1 + self.lay.size]
@@ -79,6 +80,7 @@ class PhaseRunner:
     def run(self, st: BatchState, idx: np.ndarray, onboard: Onboard | None,
             should_cancel: Callable[[], bool] | None, progress=None) -> None:
         K = self.K
+        self._t_start = dict(zip(idx.tolist(), st.a[0, idx].tolist(), strict=True))
         armed = self._g(st.a[:, idx], st.p[:, idx]) < 0
         active = idx.copy()
         blocks = 0
@@ -141,11 +143,13 @@ class PhaseRunner:
             st.peaks[name][active] = np.maximum(st.peaks[name][active], v)
 
     def _record_block(self, st, samples, a_cols):
-        """Record the periods of a block that fall on the output grid."""
+        """Record the periods of a block that fall on the output grid, counted from the
+        phase start (a phase that starts at an event off the grid is sampled too)."""
         if st.records is None:
             return
         dt = self.prep.rates.phase_step(self.prep.scenario, self.i)[0] * self.stride
-        t = a_cols[0] / dt
+        t0 = np.array([self._t_start.get(int(s), 0.0) for s in samples])
+        t = (a_cols[0] - t0[:, None]) / dt
         hits = np.abs(t - np.round(t)) < 1e-6 * max(1.0, 1 / dt)
         for k in np.nonzero(hits.any(axis=0))[0]:
             on = hits[:, k]
