@@ -10,7 +10,7 @@ import numpy as np
 
 from .autopilot import AutopilotPoint
 from .linear_model import LinearModel
-from .loop import _axes, closed_loop, open_loop
+from .loop import _axes, closed_loop, discrete_plant, open_loop
 from .margins import LoopMargins, loop_margins
 
 
@@ -39,12 +39,13 @@ class PointAnalysis:
 def analyze_point(model: LinearModel, autopilot: AutopilotPoint,
                   rigid_band_rad_s: float | None = None) -> PointAnalysis:
     """Closed-loop poles and, per axis, rigid and bending margins."""
-    cl = closed_loop(model, autopilot)
+    plant_d = discrete_plant(model, autopilot)
+    cl = closed_loop(model, autopilot, plant_d)
     modes = model.info.get("bending_frequencies_rad_s", {})
     margins = {}
     for axis in _axes(model):
         named = [(f"{axis}_mode{i + 1}", w) for i, w in enumerate(modes.get(axis, []))]
-        margins[axis] = loop_margins(open_loop(model, autopilot, axis), named,
+        margins[axis] = loop_margins(open_loop(model, autopilot, axis, plant_d), named,
                                      rigid_band_rad_s=rigid_band_rad_s)
     return PointAnalysis(model.time_s, autopilot.sample_time_s, cl.poles(), margins)
 

@@ -125,11 +125,12 @@ def _axes(model: LinearModel) -> tuple[str, ...]:
     return tuple(a for a in ("pitch", "yaw") if a in present)
 
 
-def _assemble(model: LinearModel, autopilot: AutopilotPoint, open_axis: int | None) -> LoopSystem:
+def discrete_plant(model: LinearModel, autopilot: AutopilotPoint):
+    """The parts shared by the closed loop and every open loop of one point: the measured
+    plant discretized at the autopilot's sample time and the stacked controller."""
     autopilot.validate()
     axes, dt = _axes(model), autopilot.sample_time_s
     plant, _ = measured_plant(model, axes)
-    ap, bp, cp, _ = discretize(plant, dt)
     ks = [controller(autopilot.axis(a), dt, autopilot.delay_samples) for a in axes]
     ak = block_diag(*[k[0] for k in ks]) if any(k[0].size for k in ks) else np.zeros((0, 0))
     nk = sum(k[0].shape[0] for k in ks)
@@ -137,6 +138,15 @@ def _assemble(model: LinearModel, autopilot: AutopilotPoint, open_axis: int | No
     bk = block_diag(*[k[1] for k in ks]).reshape(nk, 2 * len(axes))
     ck = block_diag(*[k[2] for k in ks]).reshape(len(axes), nk)
     dk = block_diag(*[k[3] for k in ks]).reshape(len(axes), 2 * len(axes))
+    return discretize(plant, dt), (ak, bk, ck, dk)
+
+
+def _assemble(model: LinearModel, autopilot: AutopilotPoint, open_axis: int | None,
+              plant_d=None) -> LoopSystem:
+    axes, dt = _axes(model), autopilot.sample_time_s
+    plant_d = plant_d if plant_d is not None else discrete_plant(model, autopilot)
+    (ap, bp, cp, _), (ak, bk, ck, dk) = plant_d
+    nk = ak.shape[0]
     z = np.eye(len(axes))
     if open_axis is not None:
         z[open_axis, open_axis] = 0.0
@@ -149,12 +159,15 @@ def _assemble(model: LinearModel, autopilot: AutopilotPoint, open_axis: int | No
     return LoopSystem(A, B, C, np.zeros((1, 1)), dt)
 
 
-def closed_loop(model: LinearModel, autopilot: AutopilotPoint) -> LoopSystem:
-    """The discrete closed loop (plant states, then controller states); its poles are in z."""
-    return _assemble(model, autopilot, None)
+def closed_loop(model: LinearModel, autopilot: AutopilotPoint,
+                plant_d=None) -> LoopSystem:
+    """The discrete closed loop (plant states, then controller states); its poles are in z.
+    ``plant_d``: ``discrete_plant(model, autopilot)``, if already made."""
+    return _assemble(model, autopilot, None, plant_d)
 
 
-def open_loop(model: LinearModel, autopilot: AutopilotPoint, axis: str = "pitch") -> LoopSystem:
+def open_loop(model: LinearModel, autopilot: AutopilotPoint, axis: str = "pitch",
+              plant_d=None) -> LoopSystem:
     """Loop transfer L(z) broken at the ``axis`` deflection command, other axes closed.
 
     Sign: negative-feedback convention, the closed loop is stable iff 1 + L has no
@@ -163,4 +176,4 @@ def open_loop(model: LinearModel, autopilot: AutopilotPoint, axis: str = "pitch"
     axes = _axes(model)
     if axis not in axes:
         raise ValueError(f"axis: {axis!r} not in the model's axes {axes}")
-    return _assemble(model, autopilot, axes.index(axis))
+    return _assemble(model, autopilot, axes.index(axis), plant_d)

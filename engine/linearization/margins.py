@@ -76,15 +76,47 @@ class LoopMargins:
 
 
 class _Loop:
-    """Evaluates L at frequencies (rad/s)."""
+    """Evaluates L at frequencies (rad/s).
+
+    In modal form when A is well diagonalizable, A = V diag(lambda) V^-1, so that
+    ``L(s) = sum_i (C V)_i (V^-1 B)_i / (s - lambda_i) + D`` costs O(n) per frequency; the
+    form is checked against a direct solve of (sI - A) x = B at 15 frequencies across the
+    band and dropped (direct solves at every frequency) when the two differ by more than
+    1e-5 of |L| at any of them: margins then agree to 1e-4 dB and 1e-3 deg. (In vacuum the
+    rigid poles of a discrete loop cluster near z = 1 and V is ill-conditioned, up to 1e10;
+    both methods then carry errors of that order times the rounding unit.)
+    """
 
     def __init__(self, sys: LoopSystem):
         self.sys = sys
         self.nyquist = math.pi / sys.dt if sys.dt else math.inf
+        self._modal = self._diagonalize()
 
-    def __call__(self, w) -> np.ndarray:
-        w = np.atleast_1d(np.asarray(w, dtype=float))
-        s = np.exp(1j * w * self.sys.dt) if self.sys.dt else 1j * w
+    def _diagonalize(self):
+        A, B, C = self.sys.A, self.sys.B, self.sys.C
+        if not A.size:
+            return None
+        lam, V = np.linalg.eig(A)
+        if np.linalg.cond(V) > 1e12:
+            return None
+        modal = (lam, (C @ V).ravel() * np.linalg.solve(V, B).ravel())
+        top = self.nyquist if math.isfinite(self.nyquist) else 10.0 * max(np.abs(lam).max(), 1)
+        probe = np.geomspace(1e-3, top * (1 - 1e-9), 15)
+        a, b = self._direct(probe), self._from_modes(modal, probe)
+        if np.any(np.abs(a - b) > 1e-5 * np.maximum(np.abs(a), 1e-300)):
+            return None
+        return modal
+
+    def _s(self, w: np.ndarray) -> np.ndarray:
+        return np.exp(1j * w * self.sys.dt) if self.sys.dt else 1j * w
+
+    def _from_modes(self, modal, w: np.ndarray) -> np.ndarray:
+        lam, res = modal
+        s = self._s(w)
+        return (res[None, :] / (s[:, None] - lam[None, :])).sum(axis=1) + self.sys.D[0, 0]
+
+    def _direct(self, w: np.ndarray) -> np.ndarray:
+        s = self._s(w)
         A, B, C, D = self.sys.A, self.sys.B, self.sys.C, self.sys.D
         n = A.shape[0]
         out = np.empty(w.size, dtype=complex)
@@ -95,6 +127,12 @@ class _Loop:
             x = np.linalg.solve(mats, np.broadcast_to(B, (sk.size, n, 1)))
             out[k:k + _CHUNK] = (C @ x)[:, 0, 0] + D[0, 0]
         return out
+
+    def __call__(self, w) -> np.ndarray:
+        w = np.atleast_1d(np.asarray(w, dtype=float))
+        if self._modal is not None:
+            return self._from_modes(self._modal, w)
+        return self._direct(w)
 
 
 def _grid(loop: _Loop, modes_w: Sequence[float], n: int, lo: float, hi: float) -> np.ndarray:

@@ -39,7 +39,15 @@ from .from_trajectory import (
 from .jacobian import JacobianLinearizer, coordinate_map
 from .linear_model import LinearModel, grid_json, save_grid
 from .trajectory import Trajectory6, fly, states_at
-from .verify import FrozenPointResult, LtvResult, frozen_points, ltv_closed_loop, ltv_window
+from .verify import (
+    FrozenPointResult,
+    LtvResult,
+    frozen_points,
+    ltv_closed_loop,
+    ltv_window,
+    saturated_at,
+    tvc_limits,
+)
 
 log = logging.getLogger(__name__)
 Progress = Callable[[float, str], None]
@@ -107,7 +115,8 @@ class LinearizationResult:
             "states": _union(m.state_names for m in self.analytic),
             "inputs": _union(m.input_names for m in self.analytic),
             "effects": _union(m.effects for m in self.analytic),
-            "frozen_point": [{"time_s": f.time_s, "model": lab, "table": f.table()}
+            "frozen_point": [{"time_s": f.time_s, "model": lab, "table": f.table(),
+                              "note": f.note}
                              for f, lab in zip(self.frozen, self._frozen_labels(), strict=True)],
             "ltv": ({"t_start_s": float(self.ltv.t_s[0]), "t_end_s": float(self.ltv.t_s[-1]),
                      "metrics": self.ltv.metrics} if self.ltv else None),
@@ -188,7 +197,7 @@ def linearize(scenario: Scenario, *, times: Sequence[float] | None = None, step_
         pt = builder.point(n)
         eff, why = effects_at(effects, pt)
         m = build_linear_model(pt, eff, axes, path=f"points[{n}]")
-        m.info["notes"] = why
+        m.info["notes"] = why + _saturation(pts, n)
         m.info["phase"] = scenario.mission.phases[int(pts.phase[n])].name
         masses = [s.mass_kg for s in pt.slosh] if eff.slosh else []
         analytic.append(m)
@@ -209,6 +218,20 @@ def linearize(scenario: Scenario, *, times: Sequence[float] | None = None, step_
     return LinearizationResult(scenario.name, np.array([m.time_s for m in analytic]),
                                tuple(analytic), tuple(jacobian), margins, tuple(frozen), ltv,
                                tuple(notes), traj)
+
+
+def _saturation(pts: Trajectory6, n: int) -> list[str]:
+    """A note when the reference actuator is saturated at point n (a transient)."""
+    from engine.dynamics.sixdof import sixdof_layout
+
+    limit, rate = tvc_limits(pts, int(pts.phase[n]))
+    u = pts.u[n] if pts.u is not None else np.zeros(3)
+    if saturated_at(pts.x[n][None], u, sixdof_layout(pts.scenario), limit, rate) is None:
+        return []
+    cmd = float(np.degrees(np.max(np.abs(u[:2]))))
+    return [f"TVC saturated on the reference here (command {cmd:.1f} deg, stop "
+            f"{np.degrees(limit):.1f} deg, or at the rate limit): the linear model and its "
+            "margins assume an unsaturated actuator"]
 
 
 def _frozen(pts, analytic, jacobian, maps, every, limits) -> list[FrozenPointResult]:

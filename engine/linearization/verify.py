@@ -62,6 +62,7 @@ class FrozenPointResult:
     linear: np.ndarray  #: (n_t, n_states) linear response
     nonlinear: np.ndarray  #: (n_t, n_states) nonlinear response
     label: str = ""  #: which linear model (e.g. 'analytic', 'jacobian')
+    note: str = ""  #: why the horizons stop early (phase end, actuator saturated), if they do
 
     def table(self) -> list[dict]:
         return [{"dt_s": float(d), "error": float(e),
@@ -99,6 +100,8 @@ def frozen_points(traj: Trajectory6, k: int, models: Sequence[LinearModel],
     span = max(dts) if t_limit is None else min(max(dts), t_limit - t0)
     n = max(int(np.floor(span / h + 1e-9)), 0)
     u_ref = reference_command(traj, k)
+    limit, rate = tvc_limits(traj, i)
+    note = "" if span >= max(dts) - 1e-9 else f"phase ends {span:.2f} s after the point"
     du = du if du is not None else (lambda t: np.zeros(len(m0.inputs)))
     us = [np.asarray(du(j * h), float) for j in range(n)]
     fast = FastCall(step)
@@ -110,7 +113,14 @@ def frozen_points(traj: Trajectory6, k: int, models: Sequence[LinearModel],
             fast.args[1][:], fast.args[2][:] = run[-1], u
             fast()
             run.append(fast.res[0].copy())
-    non_a = deviations(m0, cmap, lay.q, np.array(xp), np.array(xr))
+    xr_a = np.array(xr)
+    sat = saturated_at(xr_a, u_ref, lay, limit, rate)
+    if sat is not None:
+        n = sat
+        xr_a, xp = xr_a[:n + 1], xp[:n + 1]
+        note = (f"TVC at its stop or rate limit on the reference {n * h:.2f} s after the "
+                "point (the linear model assumes an unsaturated actuator)")
+    non_a = deviations(m0, cmap, lay.q, np.array(xp), xr_a)
     ts = h * np.arange(n + 1)
     excited = {s.axis for s, v in zip(m0.states, xi0, strict=True) if v != 0.0}
     excited |= {s.axis for s, v in zip(m0.inputs, du(0.0), strict=True) if v != 0.0}
@@ -127,8 +137,34 @@ def frozen_points(traj: Trajectory6, k: int, models: Sequence[LinearModel],
         per = {s: np.array([_rel(lin_a, non_a, ts, d, model.index("state", s))
                             if d <= ts[-1] + 1e-9 else np.nan for d in dts]) for s in names}
         err = np.max(np.array(list(per.values())), axis=0)
-        out.append(FrozenPointResult(t0, np.asarray(dts, float), err, per, ts, lin_a, non_a))
+        out.append(FrozenPointResult(t0, np.asarray(dts, float), err, per, ts, lin_a, non_a,
+                                     note=note))
     return out
+
+
+SATURATION_TOL_RAD = 2e-3  #: twice the 1 mrad command step of the check
+
+
+def tvc_limits(traj: Trajectory6, i: int) -> tuple[float, float]:
+    """(deflection stop, rate limit) in rad, rad/s of phase i's gimbal (inf: none)."""
+    from engine.dynamics.tvc import phase_tvc
+    from engine.vehicle.model import VehicleModel
+
+    model = VehicleModel(traj.scenario)
+    tvc = phase_tvc(model, model.phase(i))
+    rate = np.radians(traj.scenario.gnc.actuator.rate_limit_deg_s)
+    return (tvc.max_deflection_rad if tvc is not None else np.inf), float(rate)
+
+
+def saturated_at(xr: np.ndarray, u_ref: np.ndarray, lay, limit: float, rate: float) -> int | None:
+    """The first sample of the reference run where the pitch or yaw actuator is at (within
+    ``SATURATION_TOL_RAD`` of) its stop, at its rate limit, or commanded beyond its stop."""
+    if np.any(np.abs(u_ref[:2]) >= limit - SATURATION_TOL_RAD):
+        return 0
+    d = np.abs(xr[:, lay.delta][:, :2])
+    r = np.abs(xr[:, lay.delta_dot][:, :2])
+    hit = np.nonzero(np.any((d >= limit - SATURATION_TOL_RAD) | (r >= 0.99 * rate), axis=1))[0]
+    return int(hit[0]) if hit.size else None
 
 
 def deviations(model: LinearModel, cmap: CoordinateMap, qslice: slice, x_p: np.ndarray,
@@ -223,10 +259,11 @@ def ltv_closed_loop(traj: Trajectory6, k0: int, t_end: float, models: Sequence[L
     xi = np.asarray(xi0, float).copy()
     cmp_names = [s for a in axes for s in RIGID[a] if s in m0.state_names]
     cols = [m0.index("state", s) for s in cmp_names]
-    rec_t, rec_l, rec_n = [t], [xi[cols]], [deviation(m0, cmaps[0], lay.q, x_p, x_r)[cols]]
+    rec_t, rec_l, xs_p, xs_r = [t], [xi[cols]], [x_p], [x_r]
     u_idx = measured_plant(m0, axes)[1]
     mats = [(m.A, m.B) for m in models]
     cys = [measured_plant(m, axes)[0][2] for m in models]
+    fctrl, fstep = FastCall(ctrl), FastCall(step)
     while t < t_end - 1e-9:
         meas = _interp(cys, times, t) @ xi
         u_lin = np.zeros(len(m0.inputs))
@@ -234,19 +271,19 @@ def ltv_closed_loop(traj: Trajectory6, k0: int, t_end: float, models: Sequence[L
             y = meas[2 * a:2 * a + 2]
             u_lin[u_idx[a]] = (kc @ zk[a] + kd @ y).item()
             zk[a] = ka @ zk[a] + kb @ y
-        out_r = ctrl(t, x_r, z_r, g, p)
-        ur, zr_next = np.array(out_r[1]).ravel(), np.array(out_r[0]).ravel()
-        out_p = ctrl(t, x_p, z_p, g, p)
-        up, zp_next = np.array(out_p[1]).ravel(), np.array(out_p[0]).ravel()
+        zr_next, ur = _fast(fctrl, t, x_r, z_r, g, p)[:2]
+        zp_next, up = _fast(fctrl, t, x_p, z_p, g, p)[:2]
         for s in range(n_sub):
             ts = t + s * h
-            x_r = np.array(step(ts, x_r, ur, p, h)).ravel()
-            x_p = np.array(step(ts, x_p, up, p, h)).ravel()
+            x_r = _fast(fstep, ts, x_r, ur, p, h)[0]
+            x_p = _fast(fstep, ts, x_p, up, p, h)[0]
             xi = _rk4_ltv(mats, times, ts, xi, u_lin, h)
         z_r, z_p, t = zr_next, zp_next, t + dt
         rec_t.append(t)
         rec_l.append(xi[cols])
-        rec_n.append(deviation(m0, cmaps[0], lay.q, x_p, x_r)[cols])
+        xs_p.append(x_p)
+        xs_r.append(x_r)
+    rec_n = deviations(m0, cmaps[0], lay.q, np.array(xs_p), np.array(xs_r))[:, cols]
     lin, non = np.array(rec_l), np.array(rec_n)
     metrics = {}
     for j, name in enumerate(cmp_names):
@@ -257,6 +294,14 @@ def ltv_closed_loop(traj: Trajectory6, k0: int, t_end: float, models: Sequence[L
                          "relative": float(np.max(np.abs(e)) / peak) if peak > 1e-12
                          else float("nan")}
     return LtvResult(np.array(rec_t), tuple(cmp_names), lin, non, metrics)
+
+
+def _fast(fc: FastCall, *args) -> list[np.ndarray]:
+    """Evaluate a FastCall on the given inputs; copies of its outputs."""
+    for buf, v in zip(fc.args, args, strict=True):
+        buf[:] = v
+    fc()
+    return [r.copy() for r in fc.res]
 
 
 def _interp(values, times, t):
