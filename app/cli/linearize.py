@@ -19,11 +19,13 @@ def _text(summary: dict) -> str:
         cells = [f"{v:8.2f}" if isinstance(v, (int, float)) else f"{'-':>8}" for v in gm]
         pm = p.get("phase_margin_deg")
         lines.append(f"{p['time_s']:7.1f} {cells[0]} {cells[1]} "
-                     f"{pm if pm is None else round(pm, 2)!s:>9} {p['stable']!s:>7}")
+                     f"{pm if pm is None else round(pm, 2)!s:>9} {p['stable']!s:>7}"
+                     + "".join(f"  [{n}]" for n in p.get("notes", [])))
     for f in summary["frozen_point"]:
         row = {r["dt_s"]: r["error"] for r in f["table"]}
         lines.append(f"frozen point t={f['time_s']:.1f} s ({f['model']}): "
-                     + ", ".join(f"dt {k:g} s: {v:.2%}" for k, v in row.items() if v is not None))
+                     + ", ".join(f"dt {k:g} s: {v:.2%}" for k, v in row.items() if v is not None)
+                     + (f" ({f['note']})" if f.get("note") else ""))
     if summary.get("ltv"):
         m = summary["ltv"]["metrics"].get("theta", {})
         lines.append(f"LTV closed loop {summary['ltv']['t_start_s']:.1f}-"
@@ -82,9 +84,13 @@ def add_linearize_command(sub) -> None:
                        "the 6-DoF trajectory")
     p.add_argument("file")
     p.add_argument("--out", required=True, help="output directory")
-    p.add_argument("--step", type=float, default=5.0, help="points every STEP s (default 5)")
+    p.add_argument("--step", type=float, default=5.0, help="points every STEP s from lift-off "
+                   "to the end of the last gimballed burn (default 5)")
     p.add_argument("--times", default=None, help="comma-separated times instead (s)")
-    p.add_argument("--events", action="store_true", help="add the event times")
+    p.add_argument("--events", action="store_true", default=True,
+                   help="add the event times (the default)")
+    p.add_argument("--no-events", dest="events", action="store_false",
+                   help="only the time grid, no event points")
     p.add_argument("--no-verify", action="store_true", help="skip the verification")
     p.add_argument("--trajectory", default=None,
                    help="the output directory of an 'ascent simulate FILE --dof 6' run to "

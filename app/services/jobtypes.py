@@ -51,13 +51,14 @@ class LoadsOptions(BaseModel):
 
 
 class LinearizeOptions(BaseModel):
-    """Linearization along the 6-DoF closed-loop trajectory (points every ``step_s``, or at
-    ``times_s``), with margins and the frozen-point and LTV verification."""
+    """Linearization along the 6-DoF closed-loop trajectory (points every ``step_s`` from
+    lift-off to the end of the last gimballed burn, or at ``times_s``, and at the events),
+    with margins and the frozen-point and LTV verification."""
 
     model_config = ConfigDict(extra="forbid")
     step_s: float = Field(default=5.0, gt=0, le=1000)
     times_s: list[float] | None = Field(default=None, max_length=1000)
-    events: bool = False
+    events: bool = True
     verify: bool = True
     dof: Literal[6] = 6
 

@@ -266,8 +266,10 @@ def poi_requests(traj: Trajectory6, times: Sequence[float] | None = None,
     gimballed engine burns (or the given ``times``), plus, with ``events``, every event
     inside those phases. A time belongs to the gimballed phase with start <= t < end: at an
     event that ends one phase and starts the next, the point is the vehicle after it (the
-    stage that ignites), never a stage at its burnout. Times in coasts or in burns without a
-    gimbal have no TVC loop and are left out, with a note.
+    stage that ignites), never a stage at its burnout. Only the end of a gimballed burn that
+    no gimballed phase follows (the last burn's end) is taken in the phase that ends there.
+    Times in coasts or in burns without a gimbal have no TVC loop and are left out, with a
+    note.
     """
     from .poi import points_of_interest
 
@@ -285,18 +287,34 @@ def poi_requests(traj: Trajectory6, times: Sequence[float] | None = None,
         grid += [t for t in traj.event_times().values() if t <= t_end]
     out: list[tuple[float, int]] = []
     skipped = []
-    for t in sorted(set(round(float(v), 9) for v in grid)):
-        phase = next((i for i, (a, b) in tvc.items() if a <= t < b), None)
-        if t < MIN_TIME_S:
+    for t in sorted(float(v) for v in grid):
+        if t < MIN_TIME_S or (out and t - out[-1][0] < _SAME_S):
             continue
-        if phase is None:
+        at = _phase_of(t, tvc)
+        if at is None:
             skipped.append(t)
-        elif not out or t - out[-1][0] > 1e-6:
-            out.append((t, phase))
+        else:
+            out.append(at)
     if skipped and times is not None:
         notes.append(f"{len(skipped)} requested time(s) outside the gimballed burns left out: "
                      + ", ".join(f"{t:.1f}" for t in skipped[:10]))
     return out, notes
+
+
+_SAME_S = 1e-6  #: times closer than this are one point (an event on the grid, a phase start)
+
+
+def _phase_of(t: float, tvc: dict[int, tuple[float, float]]) -> tuple[float, int] | None:
+    """(time, phase) of a point at t (``poi_requests``), the time moved onto the phase's
+    start when it lies within ``_SAME_S`` before it; None outside the gimballed burns."""
+    for i, (a, b) in tvc.items():
+        if a - _SAME_S <= t < b - _SAME_S:
+            return max(t, a), i
+    for i, (a, b) in tvc.items():  # the end of a burn that no gimballed phase continues
+        if abs(t - b) < _SAME_S and b > a and not any(abs(a2 - b) < _SAME_S
+                                                      for a2, _ in tvc.values()):
+            return min(t, b), i
+    return None
 
 
 def effects_at(effects: Effects, pt: PlantPoint) -> tuple[Effects, list[str]]:

@@ -19,7 +19,7 @@ def run(content: dict[str, Any], options: dict[str, Any], out_dir: Path, *, prog
         should_cancel) -> RunOutput:
     scn = scenario_from_dict(content)
     res = linearize(scn, times=options.get("times_s"), step_s=options.get("step_s", 5.0),
-                    events=bool(options.get("events", False)),
+                    events=bool(options.get("events", True)),
                     verify=bool(options.get("verify", True)), progress=progress,
                     should_cancel=should_cancel)
     paths = res.save(out_dir)
@@ -35,6 +35,8 @@ def run(content: dict[str, Any], options: dict[str, Any], out_dir: Path, *, prog
     compact = {"points": len(summary["points"]), "effects": summary["effects"],
                "min_phase_margin_deg": _min(p["phase_margin_deg"] for p in summary["points"]),
                "all_stable": all(p["stable"] for p in summary["points"]),
+               "t_first_s": summary["points"][0]["time_s"] if summary["points"] else None,
+               "t_last_s": summary["points"][-1]["time_s"] if summary["points"] else None,
                "ltv": summary["ltv"], "notes": summary["notes"],
                "events": traj.summary.get("events", []) if traj is not None else []}
     return RunOutput(summary=compact, verdicts=[], files=files)
