@@ -282,7 +282,11 @@ def poi_requests(traj: Trajectory6, times: Sequence[float] | None = None,
     if not tvc:
         return [], notes + ["no phase with a gimballed engine burning: nothing to linearize"]
     t_end = max(b for _, b in tvc.values())
-    grid = list(points_of_interest([float(traj.time_s[0]), t_end], step_s, times))
+    span = [float(traj.time_s[0]), t_end if times is None else float(traj.time_s[-1])]
+    grid = list(points_of_interest(span, step_s, times))
+    if times is not None and len(grid) < len(set(times)):
+        notes.append(f"{len(set(times)) - len(grid)} requested time(s) outside the flight "
+                     "left out")
     if events:
         grid += [t for t in traj.event_times().values() if t <= t_end]
     out: list[tuple[float, int]] = []

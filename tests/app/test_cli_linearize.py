@@ -6,6 +6,7 @@ import json
 from pathlib import Path
 
 import numpy as np
+import pytest
 import scipy.io
 
 from app.cli import main
@@ -16,6 +17,8 @@ from app.figures.linearization import (
     figures_of,
     margins_vs_time,
 )
+from engine.linearization.from_trajectory import gimballed
+from engine.spec import scenario_from_dict
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
@@ -27,7 +30,8 @@ def test_linearize_writes_models_summary_and_report(tmp_path, capsys):
     f = tmp_path / "short.json"
     f.write_text(json.dumps(data))
     out = tmp_path / "lin"
-    assert main(["linearize", str(f), "--out", str(out), "--step", "10", "--quiet"]) == 0
+    assert main(["linearize", str(f), "--out", str(out), "--step", "10", "--no-events",
+                 "--quiet"]) == 0
     text = capsys.readouterr().out
     assert "frozen point" in text and "report.html" in text
     mat = scipy.io.loadmat(out / "linear_models.mat")
@@ -81,3 +85,77 @@ def test_linearize_along_a_recorded_6dof_run(tmp_path, capsys):
     assert main(["linearize", str(f), "--out", str(b), "--quiet",
                  "--trajectory", str(tmp_path)]) == 1
     assert "states6.npz" in capsys.readouterr().err
+
+
+# -- whole flights: the README command on every bundled example, one run per example --------
+
+@pytest.fixture(scope="module", params=sorted(EXAMPLES.glob("*.json")), ids=lambda p: p.stem)
+def whole(request, tmp_path_factory):
+    """``ascent linearize EXAMPLE --out DIR`` on the default grid (a point every 5 s and at
+    the events, verification on): (scenario, exit code, output directory)."""
+    out = tmp_path_factory.mktemp(request.param.stem)
+    code = main(["linearize", str(request.param), "--out", str(out), "--quiet"])
+    return scenario_from_dict(json.loads(request.param.read_text())), code, out
+
+
+def test_whole_flight_is_linearized_from_lift_off_to_the_last_gimballed_burn(whole):
+    """Points no more than 10 s apart (reference 000 §3.4: every 5 s), at least 10, each with
+    its rigid margins, from the first grid point after lift-off to the end of the last phase
+    in which a gimballed engine burns."""
+    scn, code, out = whole
+    assert code == 0
+    pts = json.loads((out / "summary.json").read_text())["points"]
+    t = np.array([p["time_s"] for p in pts])
+    assert len(t) >= 10 and t[0] <= 5.0 and np.all(np.diff(t) > 0) and np.diff(t).max() <= 10
+    assert all(p["gain_margin_db"] is not None or p["phase_margin_deg"] is not None
+               for p in pts)
+    last = max(i for i in range(len(scn.mission.phases)) if gimballed(scn, i))
+    assert pts[-1]["phase"] == scn.mission.phases[last].name
+
+
+def test_each_point_is_saved_with_its_own_signals(whole):
+    """Stages differ in states (tanks emptied, stages gone): every point's matrices carry its
+    own names in the npz, the .mat cell array and the JSON, and an effect that drops out says
+    so in the point's notes. The python-control recipe of the README gives the poles of the
+    summary."""
+    import control as ct
+
+    _, _, out = whole
+    summary = json.loads((out / "summary.json").read_text())
+    d = np.load(out / "linear_models.npz")
+    mat = scipy.io.loadmat(out / "linear_models.mat", simplify_cells=True)
+    js = json.loads((out / "linear_models.json").read_text())
+    assert int(d["n_points"]) == len(summary["points"]) == len(mat["points"]) == len(js)
+    for k, p in enumerate(summary["points"]):
+        names = [str(s) for s in d[f"state_names_{k:03d}"]]
+        assert names == p["states"] == [s["name"] for s in js[k]["states"]]
+        assert list(mat["points"][k]["state_names"]) == names
+        assert d[f"A_{k:03d}"].shape == (len(names), len(names))
+        if "slosh" not in p["effects"]:
+            assert not any(n.startswith("slosh") for n in names)
+            assert any("slosh off" in n for n in p["notes"])
+    k = len(summary["points"]) // 2
+    sys = ct.ss(d[f"A_{k:03d}"], d[f"B_{k:03d}"], d[f"C_{k:03d}"], d[f"D_{k:03d}"],
+                states=list(d[f"state_names_{k:03d}"]), inputs=list(d[f"input_names_{k:03d}"]),
+                outputs=list(d[f"output_names_{k:03d}"]))
+    poles = np.sort_complex(ct.poles(sys))
+    want = np.sort_complex(np.array([complex(*z) for z in summary["points"][k]["poles"]]))
+    assert np.allclose(poles, want, rtol=1e-6, atol=1e-9)
+
+
+def test_frozen_point_errors_are_those_of_a_valid_linearization(whole):
+    """Reference 000 §4.2 (frozen-point verification): from a 1 mrad attitude offset and a
+    1 mrad command step, the linear models follow the nonlinear 6-DoF over 0.5 s within 3 %
+    (Jacobian model) and 20 % (analytic model). Checks stop at a phase end or where the
+    reference TVC saturates, and say so; most checks run their whole horizon."""
+    _, _, out = whole
+    frozen = json.loads((out / "summary.json").read_text())["frozen_point"]
+    full = 0
+    for f in frozen:
+        row = {r["dt_s"]: r["error"] for r in f["table"]}
+        if row[0.5] is None:
+            assert f["note"]
+            continue
+        full += 1
+        assert row[0.5] < (0.03 if f["model"] == "jacobian" else 0.20), (f["time_s"], row)
+    assert full >= 0.6 * len(frozen)

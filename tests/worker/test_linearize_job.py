@@ -35,7 +35,7 @@ def test_linearize_job_writes_models_summary_and_trajectory(fs_settings, engine_
     m = make_member(engine)
     content = small()
     content["mission"]["max_duration_s"] = 30.0
-    opts = LinearizeOptions(step_s=10.0).model_dump(mode="json")
+    opts = LinearizeOptions(step_s=10.0, events=False).model_dump(mode="json")
     job_id = _job(engine, m.team_id, content, opts)
     state = execute_job(engine, fs_settings, job_id)
     with Session(engine) as db:
