@@ -9,6 +9,14 @@ The nonlinear part (``jacobian_figures``, on 40 s of the two-stage example in 6-
 the projection onto the analytic coordinates) with the ratio against 100 analytic models of
 the same points in the same process, and the whole ``linearize`` pipeline (6-DoF flight,
 points, models, margins, verification) split by stage.
+
+The whole flight (``whole_flight_figures``, issue 18): the small example as shipped,
+linearized on its default grid (a point every 5 s from lift-off to the end of the last
+gimballed burn, and the events), verification on; target <= 10 s. Printed: the 6-DoF
+flight, the linearization of the flown trajectory (wall and CPU time, which the shared
+machine's load does not inflate), and the ratio to one point linearized the same way in the
+same process; then the frozen-point errors at the stage 1 separation, taken as before (stage
+1 at its burnout, checked across the burnout) and as now (the stage that ignites there).
 """
 
 from __future__ import annotations
@@ -131,6 +139,72 @@ def jacobian_figures() -> None:
           f"frozen-point and LTV checks): {t_pipe * 1e3:7.1f} ms")
 
 
+def _timed(fn):
+    w, c = time.perf_counter(), time.process_time()
+    out = fn()
+    return out, time.perf_counter() - w, time.process_time() - c
+
+
+def whole_flight_figures() -> None:
+    import json
+    from pathlib import Path
+
+    from engine.linearization.pipeline import linearize
+    from engine.linearization.trajectory import fly
+    from engine.spec import scenario_from_dict
+
+    scn = scenario_from_dict(json.loads((Path(__file__).resolve().parents[1] / "examples"
+                                         / "small_launcher_2stage.json").read_text()))
+    traj, w_fly, c_fly = _timed(lambda: fly(scn))
+    linearize(scn, trajectory=traj, times=[60.0], events=False)  # CasADi functions built
+    one, w_one, c_one = _timed(lambda: linearize(scn, trajectory=traj, times=[60.0],
+                                                 events=False))
+    res, w_all, c_all = _timed(lambda: linearize(scn, trajectory=traj))
+    n = len(res.analytic)
+    print(f"6-DoF flight of the whole mission ({traj.time_s[-1]:.0f} s):  "
+          f"{w_fly:6.2f} s wall, {c_fly:6.2f} s CPU")
+    print(f"one point, verification on (baseline):        {w_one:6.2f} s wall, "
+          f"{c_one:6.2f} s CPU")
+    print(f"whole flight, {n} points, verification on:   {w_all:6.2f} s wall, {c_all:6.2f} s "
+          f"CPU  (ratio to one point {w_all / w_one:.1f}x wall, {c_all / c_one:.1f}x CPU; "
+          f"{c_all / n * 1e3:.0f} ms CPU per point)")
+    print(f"whole flight including the 6-DoF flight:      {w_fly + w_all:6.2f} s wall, "
+          f"{c_fly + c_all:6.2f} s CPU   (target <= 10 s)")
+    _separation_check(scn, traj)
+
+
+def _separation_check(scn, traj) -> None:
+    """Frozen-point errors at the stage 1 separation, before (stage 1 at its burnout, the
+    check flown across the burnout) and now (the stage that ignites there)."""
+    from engine.linearization.builder import build_linear_model
+    from engine.linearization.from_trajectory import PointBuilder, effects_at, effects_for
+    from engine.linearization.jacobian import coordinate_map
+    from engine.linearization.trajectory import states_at
+    from engine.linearization.verify import frozen_point
+
+    t_sep = traj.event_times()["stage 1 separation"]
+    spans = traj.spans()
+    old, new = next(i for i, s in spans.items() if abs(s[1] - t_sep) < 1e-6), \
+        next(i for i, s in spans.items() if abs(s[0] - t_sep) < 1e-6)
+    for label, phase, limit in (("before: stage 1 at burnout", old, None),
+                                ("now: stage 2 at ignition", new, spans[new][1])):
+        pts = states_at(traj, [(t_sep, phase)])
+        pt = PointBuilder(pts).point(0)
+        m = build_linear_model(pt, effects_at(effects_for(scn), pt)[0], ("pitch", "yaw"))
+        masses = [s.mass_kg for s in pt.slosh] if "slosh" in m.effects else []
+        cm = coordinate_map(m, scn, pts.x[0], masses, pt.mass_kg)
+        xi0 = np.zeros(len(m.states))
+        xi0[m.index("state", "theta")] = 1e-3
+        step = np.zeros(len(m.inputs))
+        step[m.index("input", "delta_theta_cmd")] = 1e-3
+        r = frozen_point(pts, 0, m, cm, xi0, lambda t, s=step: s, t_limit=limit)
+        errs = ", ".join(f"dt {d:g} s: " + ("-" if not np.isfinite(e) else f"{e:.1%}")
+                         for d, e in zip(r.dt_s, r.error, strict=True))
+        print(f"frozen point at {t_sep:.2f} s, {label}: {errs}" + (f" ({r.note})" if r.note
+                                                                    else ""))
+
+
 if __name__ == "__main__":
     main()
     jacobian_figures()
+    whole_flight_figures()

@@ -166,8 +166,10 @@ def save_grid(models: Sequence[LinearModel], directory: str | Path,
     ``state_names_k`` (``_groups_k``, ``_axes_k``, ``_units_k``; the same for inputs and
     outputs), k written with 3 digits (``A_000``), and ``time_s`` (all points) and
     ``n_points``; the .mat holds the cell array ``points`` of structs with fields ``time_s``,
-    ``A``, ``B``, ``C``, ``D`` and the name cells. When every point shares its signals the
-    stacked ``A[k]`` (and ``B``, ``C``, ``D``) and one set of names are written as well.
+    ``A``, ``B``, ``C``, ``D`` and the names as char matrices, one row per name (MATLAB:
+    ``cellstr(p.state_names)``; a cell per name would take seconds to write for a whole
+    flight). When every point shares its signals the stacked ``A[k]`` (and ``B``, ``C``,
+    ``D``) and one set of names (cells) are written as well.
     """
     if not models:
         raise ValueError("models: at least one model is needed")
@@ -184,7 +186,7 @@ def save_grid(models: Sequence[LinearModel], directory: str | Path,
         payload |= {f"{name}_{k:03d}": v for name, v in m.arrays().items()}
     mat_points = np.empty(len(models), dtype=object)
     for k, m in enumerate(models):
-        mat_points[k] = _mat(m.arrays())
+        mat_points[k] = m.arrays()  # names as char matrices, one row per name: cellstr()
     return _write(Path(directory), stem, payload, {"points": mat_points})
 
 

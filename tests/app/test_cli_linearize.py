@@ -129,7 +129,7 @@ def test_each_point_is_saved_with_its_own_signals(whole):
     for k, p in enumerate(summary["points"]):
         names = [str(s) for s in d[f"state_names_{k:03d}"]]
         assert names == p["states"] == [s["name"] for s in js[k]["states"]]
-        assert list(mat["points"][k]["state_names"]) == names
+        assert [str(n).rstrip() for n in mat["points"][k]["state_names"]] == names
         assert d[f"A_{k:03d}"].shape == (len(names), len(names))
         if "slosh" not in p["effects"]:
             assert not any(n.startswith("slosh") for n in names)
