@@ -4,6 +4,7 @@ its matrices, summary and trajectory stored as artifacts."""
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -15,6 +16,8 @@ from support.accounts import make_member
 from support.jobs import make_job
 from support.scenarios import small
 from worker.execute import execute_job
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
 
 def _job(engine, team_id, content, options) -> int:
@@ -55,3 +58,31 @@ def test_linearize_job_writes_models_summary_and_trajectory(fs_settings, engine_
     assert result.summary["points"] == 3 and result.summary["all_stable"]
     grid = np.load(out / "linear_models.npz")
     assert grid["A"].shape[0] == 3 and "theta" in list(grid["state_names"])
+
+
+def test_linearize_job_on_the_whole_flight_saves_every_stage(fs_settings, engine_of):
+    """The service job on the example as shipped, default options but no verification (the
+    CLI tests verify): points every 5 s and at the events from lift-off to the end of the
+    last gimballed burn, stage 1 points with two slosh tanks and stage 2 points with one,
+    each saved with its own names."""
+    engine = engine_of(fs_settings)
+    m = make_member(engine)
+    content = json.loads((EXAMPLES / "small_launcher_2stage.json").read_text())
+    job_id = _job(engine, m.team_id, content,
+                  LinearizeOptions(verify=False).model_dump(mode="json"))
+    state = execute_job(engine, fs_settings, job_id)
+    with Session(engine) as db:
+        assert state == "succeeded", db.get(Job, job_id).error
+        result = db.exec(select(Result).where(Result.job_id == job_id)).one()
+    out = fs_settings.artifact_root / str(m.team_id) / str(job_id)
+    pts = json.loads((out / "summary.json").read_text())["points"]
+    t = np.array([p["time_s"] for p in pts])
+    assert result.summary["points"] == len(pts) >= 80 and np.diff(t).max() <= 5.0 + 1e-9
+    assert result.summary["t_first_s"] == 5.0 and result.summary["t_last_s"] > 400.0
+    tanks = {p["phase"]: sum(s.startswith("slosh") and not s.endswith(("_dot", "_yaw"))
+                             for s in p["states"]) for p in pts}
+    assert tanks["gravity turn"] == 2 and tanks["stage 2"] == 1
+    grid = np.load(out / "linear_models.npz")
+    assert int(grid["n_points"]) == len(pts) and "A" not in grid  # stages differ: per point
+    k = len(pts) - 1
+    assert grid[f"A_{k:03d}"].shape[0] == len(grid[f"state_names_{k:03d}"])
