@@ -37,9 +37,10 @@ class PointAnalysis:
 
 
 def analyze_point(model: LinearModel, autopilot: AutopilotPoint,
-                  rigid_band_rad_s: float | None = None) -> PointAnalysis:
+                  rigid_band_rad_s: float | None = None,
+                  controllers: dict | None = None) -> PointAnalysis:
     """Closed-loop poles and, per axis, rigid and bending margins."""
-    plant_d = discrete_plant(model, autopilot)
+    plant_d = discrete_plant(model, autopilot, controllers)
     cl = closed_loop(model, autopilot, plant_d)
     modes = model.info.get("bending_frequencies_rad_s", {})
     margins = {}
@@ -60,8 +61,9 @@ def analyze_points(models: Sequence[LinearModel],
     if len(autopilots) != len(models):
         raise ValueError(f"autopilots: {len(autopilots)} given for {len(models)} models")
     out = []
+    controllers: dict = {}  # the same gains give the same controller (constant schedules)
     for k, (m, ap) in enumerate(zip(models, autopilots, strict=True)):
-        out.append(analyze_point(m, ap, rigid_band_rad_s))
+        out.append(analyze_point(m, ap, rigid_band_rad_s, controllers))
         if progress is not None:
             progress((k + 1) / len(models), f"point {k + 1}/{len(models)} at t={m.time_s} s")
     return MarginsResult(tuple(out))

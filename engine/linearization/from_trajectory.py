@@ -226,9 +226,10 @@ def autopilot_point(scenario: Scenario, time_s: float, dynamic_pressure_pa: floa
 
 def poi_indices(traj: Trajectory6, times: Sequence[float] | None = None, step_s: float = 5.0,
                 events: bool = False, burning_only: bool = True) -> list[int]:
-    """Sample indices of the points of interest: every ``step_s`` (or the given ``times``),
-    plus the event times when ``events``; with ``burning_only`` only where a TVC engine
-    burns (the analytic model needs thrust and an autopilot with authority)."""
+    """Recorded samples nearest the points of interest: every ``step_s`` (or the given
+    ``times``), plus the event times when ``events``; with ``burning_only`` only where a TVC
+    engine burns. For checks on recorded samples; ``linearize`` takes exact times
+    (``poi_requests`` and ``trajectory.states_at``), never the nearest sample."""
     from .poi import points_of_interest
 
     grid = list(points_of_interest(traj.time_s, step_s, times))

@@ -125,13 +125,20 @@ def _axes(model: LinearModel) -> tuple[str, ...]:
     return tuple(a for a in ("pitch", "yaw") if a in present)
 
 
-def discrete_plant(model: LinearModel, autopilot: AutopilotPoint):
+def discrete_plant(model: LinearModel, autopilot: AutopilotPoint, cache: dict | None = None):
     """The parts shared by the closed loop and every open loop of one point: the measured
-    plant discretized at the autopilot's sample time and the stacked controller."""
+    plant discretized at the autopilot's sample time and the stacked controller (``cache``:
+    controllers already made, by axis data, sample time and delay)."""
     autopilot.validate()
     axes, dt = _axes(model), autopilot.sample_time_s
     plant, _ = measured_plant(model, axes)
-    ks = [controller(autopilot.axis(a), dt, autopilot.delay_samples) for a in axes]
+    cache = {} if cache is None else cache
+    ks = []
+    for a in axes:
+        key = (autopilot.axis(a), dt, autopilot.delay_samples)
+        if key not in cache:
+            cache[key] = controller(*key)
+        ks.append(cache[key])
     ak = block_diag(*[k[0] for k in ks]) if any(k[0].size for k in ks) else np.zeros((0, 0))
     nk = sum(k[0].shape[0] for k in ks)
     ak = ak.reshape(nk, nk)
