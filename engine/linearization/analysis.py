@@ -10,7 +10,7 @@ import numpy as np
 
 from .autopilot import AutopilotPoint
 from .linear_model import LinearModel
-from .loop import _axes, closed_loop, open_loop
+from .loop import _axes, closed_loop, discrete_plant, open_loop
 from .margins import LoopMargins, loop_margins
 
 
@@ -37,14 +37,16 @@ class PointAnalysis:
 
 
 def analyze_point(model: LinearModel, autopilot: AutopilotPoint,
-                  rigid_band_rad_s: float | None = None) -> PointAnalysis:
+                  rigid_band_rad_s: float | None = None,
+                  controllers: dict | None = None) -> PointAnalysis:
     """Closed-loop poles and, per axis, rigid and bending margins."""
-    cl = closed_loop(model, autopilot)
+    plant_d = discrete_plant(model, autopilot, controllers)
+    cl = closed_loop(model, autopilot, plant_d)
     modes = model.info.get("bending_frequencies_rad_s", {})
     margins = {}
     for axis in _axes(model):
         named = [(f"{axis}_mode{i + 1}", w) for i, w in enumerate(modes.get(axis, []))]
-        margins[axis] = loop_margins(open_loop(model, autopilot, axis), named,
+        margins[axis] = loop_margins(open_loop(model, autopilot, axis, plant_d), named,
                                      rigid_band_rad_s=rigid_band_rad_s)
     return PointAnalysis(model.time_s, autopilot.sample_time_s, cl.poles(), margins)
 
@@ -59,8 +61,9 @@ def analyze_points(models: Sequence[LinearModel],
     if len(autopilots) != len(models):
         raise ValueError(f"autopilots: {len(autopilots)} given for {len(models)} models")
     out = []
+    controllers: dict = {}  # the same gains give the same controller (constant schedules)
     for k, (m, ap) in enumerate(zip(models, autopilots, strict=True)):
-        out.append(analyze_point(m, ap, rigid_band_rad_s))
+        out.append(analyze_point(m, ap, rigid_band_rad_s, controllers))
         if progress is not None:
             progress((k + 1) / len(models), f"point {k + 1}/{len(models)} at t={m.time_s} s")
     return MarginsResult(tuple(out))
