@@ -56,6 +56,10 @@ class PhasePeg:
     """The guidance of one PEG phase of one batch (its state carried between updates)."""
 
     def __init__(self, scn: Scenario, model: VehicleModel, i: int, pg):
+        if not model.phase(i).burning:
+            j = scn.gnc.guidance.phases.index(pg)
+            raise ValueError(f"gnc.guidance.phases[{j}].mode: PEG steers a burn, and phase "
+                             f"{pg.phase!r} burns nothing")
         self.scn, self.model, self.i, self.pg = scn, model, i, pg
         self.config = peg_config(scn)
         self.solution: PegSolution | None = None

@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from engine.simulation.run import Simulator
-from engine.spec import load_scenario
+from engine.spec import load_scenario, scenario_from_dict
 
 EXAMPLES = Path(__file__).resolve().parents[3] / "examples"
 
@@ -94,3 +95,10 @@ def test_3dof_and_6dof_guided_cutoffs_agree(runs):
     for name, tol in (("alt_m", 2000.0), ("downrange_m", 2000.0), ("speed_I_m_s", 2.0)):
         assert abs(guided.channel(name)[j3] - six.channel(name)[j6]) < tol, name
     assert abs(guided.summary["guidance_margin_s"] - six.summary["guidance_margin_s"]) < 0.1
+
+
+def test_peg_on_a_coast_is_a_clear_error():
+    data = json.loads((EXAMPLES / "small_launcher_2stage.json").read_text())
+    data["gnc"]["guidance"]["phases"][0]["phase"] = "coast to apogee"
+    with pytest.raises(ValueError, match=r"gnc\.guidance\.phases\[0\]\.mode: PEG steers a burn"):
+        Simulator(scenario_from_dict(data), compiled=False).run(samples=False)
