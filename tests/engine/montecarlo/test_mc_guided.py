@@ -43,9 +43,9 @@ def _column(c, name):
 
 def test_a_guided_campaign_is_tighter_in_injection_apogee(campaigns):
     """Closed loop rejects the dispersions the open-loop program flies through: the same
-    samples' injection apogee spreads at least three times less (measured: 6.4 km against
-    0.75 km standard deviation over 6 samples); each guided sample is cut off by PEG with
-    propellant left."""
+    samples' injection apogee spreads at least three times less (measured: 5.2 km against
+    1.15 km standard deviation over these 5 samples); each guided sample ends its PEG burn
+    with propellant left (0.1 to 1.9 s)."""
     open_c, guided_c = campaigns["open"][1], campaigns["guided"][1]
     assert all(s == "completed" for s in open_c.status + guided_c.status)
     spread = [np.std(_column(c, "injection.apogee_alt_m")) for c in (open_c, guided_c)]
