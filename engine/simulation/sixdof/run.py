@@ -69,7 +69,7 @@ class Simulator6:
             return self.scenario
         from .reference import steering_tables
 
-        ref = Simulator3(self.scenario, compiled=compiled, guidance=False).run()
+        ref = Simulator3(self.scenario, compiled=compiled).run()
         return steering_tables(self.scenario, ref, g.table_node_s)
 
     def initial_batch(self, params: np.ndarray, record: bool) -> BatchState:

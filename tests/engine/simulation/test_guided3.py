@@ -80,11 +80,14 @@ def test_the_margin_is_the_propellant_left_at_cutoff_over_the_flow(runs):
         left / (flow * scn.mission.phases[i].throttle), rel=1e-12)
 
 
-def test_3dof_and_6dof_guided_cutoffs_agree(runs):
+def test_3dof_and_6dof_guided_flights_agree(runs):
     """Second method: the 6-DoF (fixed-step RK4 with attitude dynamics, autopilot and TVC,
     written apart from the 3-DoF's Dormand-Prince) flies the same PEG. Their cutoffs agree to
     0.5 s, 2 km of altitude and downrange, 2 m/s and 0.1 s of margin (measured: 0.02 s,
-    0.54 km, 0.43 km, 0.63 m/s, 0.02 s)."""
+    0.54 km, 0.43 km, 0.63 m/s, 0.02 s), and their injections after the open-loop kick stage
+    (the 6-DoF flying it on tables of the guided 3-DoF run) to 2 km and 0.01 deg (measured:
+    0.2 km of apogee; 22 km when the tables came from an open-loop 3-DoF run whose parking
+    orbit the 6-DoF never flew)."""
     from engine.simulation.sixdof.run import Simulator6
 
     scn, guided, _ = runs["small_launcher_2stage.json"]
@@ -95,6 +98,10 @@ def test_3dof_and_6dof_guided_cutoffs_agree(runs):
     for name, tol in (("alt_m", 2000.0), ("downrange_m", 2000.0), ("speed_I_m_s", 2.0)):
         assert abs(guided.channel(name)[j3] - six.channel(name)[j6]) < tol, name
     assert abs(guided.summary["guidance_margin_s"] - six.summary["guidance_margin_s"]) < 0.1
+    i3, i6 = guided.summary["injection"], six.summary["injection"]
+    for key in ("perigee_alt_m", "apogee_alt_m"):
+        assert abs(i3[key] - i6[key]) < 2000.0, key
+    assert abs(i3["inclination_deg"] - i6["inclination_deg"]) < 0.01
 
 
 def test_peg_on_a_coast_is_a_clear_error():
