@@ -7,9 +7,11 @@ The runs fly the scenario as written, PEG phases guided; the open-loop run of th
 scenario (``Simulator(guidance=False)``, the laws as written) is the baseline of the guided
 ratio (issue 18: PEG in 3-DoF).
 
-Measured (two-stage, compiled, this machine shared with other jobs): open loop 35 ms, guided
-200 ms (119 guidance updates at 0.5 Hz, about 1.3 ms each in PEG's numpy code, 80 % of the
-guided run); three-stage: open loop 39 ms, guided 416 ms (182 updates).
+Measured (compiled; the machine shared with other jobs, load 2 to 5 times its cores, so the
+ratios are the figures): two-stage open loop 35-71 ms, guided 200-425 ms (6x; 119 updates at
+0.5 Hz, one PEG pass each, about 1.3 ms unloaded in PEG's numpy code, 85 % of the guided run);
+three-stage open loop 39-79 ms, guided 0.42-1.47 s (11-18x; 182 updates, of which the 30 of
+'stage 2 burn' never converge and iterate 5 passes each, as in 6-DoF).
 """
 
 from __future__ import annotations
