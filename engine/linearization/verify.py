@@ -28,6 +28,7 @@ import numpy as np
 from scipy.linalg import expm
 
 from engine.gnc.navigation.rotations import quat_to_dcm
+from engine.simulation.fastcall import FastCall
 
 from .jacobian import CoordinateMap
 from .linear_model import LinearModel
@@ -61,6 +62,7 @@ class FrozenPointResult:
     linear: np.ndarray  #: (n_t, n_states) linear response
     nonlinear: np.ndarray  #: (n_t, n_states) nonlinear response
     label: str = ""  #: which linear model (e.g. 'analytic', 'jacobian')
+    note: str = ""  #: why the horizons stop early (phase end, actuator saturated), if they do
 
     def table(self) -> list[dict]:
         return [{"dt_s": float(d), "error": float(e),
@@ -75,36 +77,110 @@ def _step_fn(traj: Trajectory6, i: int):
 
 def frozen_point(traj: Trajectory6, k: int, model: LinearModel, cmap: CoordinateMap,
                  xi0: np.ndarray, du: Callable[[float], np.ndarray] | None = None,
-                 dts: Sequence[float] = (0.1, 0.25, 0.5, 1.0, 2.0)) -> FrozenPointResult:
+                 dts: Sequence[float] = (0.1, 0.25, 0.5, 1.0, 2.0),
+                 t_limit: float | None = None) -> FrozenPointResult:
     """The frozen-point check at sample k (``du(t)``: analytic inputs at time t from t_i)."""
+    return frozen_points(traj, k, [model], cmap, xi0, du, dts, t_limit)[0]
+
+
+def frozen_points(traj: Trajectory6, k: int, models: Sequence[LinearModel],
+                  cmap: CoordinateMap, xi0: np.ndarray,
+                  du: Callable[[float], np.ndarray] | None = None,
+                  dts: Sequence[float] = (0.1, 0.25, 0.5, 1.0, 2.0),
+                  t_limit: float | None = None) -> list[FrozenPointResult]:
+    """The frozen-point check of several models with the same signals at sample k; the two
+    nonlinear runs are flown once. ``t_limit`` (the end of the point's phase): the runs stop
+    there, and horizons past it get no error (nan): beyond the phase's end the frozen model
+    of this phase does not describe the vehicle (a burnout, a separation)."""
+    m0 = models[0]
     i = int(traj.phase[k])
     step, _, lay = _step_fn(traj, i)
     h = 1.0 / traj.scenario.gnc.sixdof.dynamics_rate_hz
-    n = int(round(max(dts) / h))
     t0, p = float(traj.time_s[k]), traj.p_at(k)
+    span = max(dts) if t_limit is None else min(max(dts), t_limit - t0)
+    n = max(int(np.floor(span / h + 1e-9)), 0)
     u_ref = reference_command(traj, k)
-    du = du if du is not None else (lambda t: np.zeros(len(model.inputs)))
-    x_r, x_p = traj.x[k].copy(), traj.x[k] + cmap.L @ xi0
-    ad, bd = _discretize(model.A, model.B, h)
-    xi_l = np.asarray(xi0, float).copy()
-    lin, nonlin = [xi_l.copy()], [deviation(model, cmap, lay.q, x_p, x_r)]
+    limit, rate = tvc_limits(traj, i)
+    note = "" if span >= max(dts) - 1e-9 else f"phase ends {span:.2f} s after the point"
+    du = du if du is not None else (lambda t: np.zeros(len(m0.inputs)))
+    us = [np.asarray(du(j * h), float) for j in range(n)]
+    fast = FastCall(step)
+    fast.args[3][:], fast.args[4][0] = p, h
+    xr, xp = [traj.x[k].copy()], [traj.x[k] + cmap.L @ xi0]
     for j in range(n):
-        t = t0 + j * h
-        uj = np.asarray(du(j * h), float)
-        x_r = np.array(step(t, x_r, u_ref, p, h)).ravel()
-        x_p = np.array(step(t, x_p, u_ref + cmap.S_u @ uj, p, h)).ravel()
-        xi_l = ad @ xi_l + bd @ uj
-        lin.append(xi_l.copy())
-        nonlin.append(deviation(model, cmap, lay.q, x_p, x_r))
+        fast.args[0][0] = t0 + j * h
+        for run, u in ((xr, u_ref), (xp, u_ref + cmap.S_u @ us[j])):
+            fast.args[1][:], fast.args[2][:] = run[-1], u
+            fast()
+            run.append(fast.res[0].copy())
+    xr_a = np.array(xr)
+    sat = saturated_at(xr_a, u_ref, lay, limit, rate)
+    if sat is not None:
+        n = sat
+        xr_a, xp = xr_a[:n + 1], xp[:n + 1]
+        note = (f"TVC at its stop or rate limit on the reference {n * h:.2f} s after the "
+                "point (the linear model assumes an unsaturated actuator)")
+    non_a = deviations(m0, cmap, lay.q, np.array(xp), xr_a)
     ts = h * np.arange(n + 1)
-    lin_a, non_a = np.array(lin), np.array(nonlin)
-    excited = {s.axis for s, v in zip(model.states, xi0, strict=True) if v != 0.0}
-    excited |= {s.axis for s, v in zip(model.inputs, du(0.0), strict=True) if v != 0.0}
-    names = [s for a in RIGID if a in excited for s in RIGID[a] if s in model.state_names]
-    per = {s: np.array([_rel(lin_a, non_a, ts, d, model.index("state", s)) for d in dts])
-           for s in names}
-    err = np.max(np.array(list(per.values())), axis=0)
-    return FrozenPointResult(t0, np.asarray(dts, float), err, per, ts, lin_a, non_a)
+    excited = {s.axis for s, v in zip(m0.states, xi0, strict=True) if v != 0.0}
+    excited |= {s.axis for s, v in zip(m0.inputs, du(0.0), strict=True) if v != 0.0}
+    names = [s for a in RIGID if a in excited for s in RIGID[a] if s in m0.state_names]
+    out = []
+    for model in models:
+        ad, bd = _discretize(model.A, model.B, h)
+        xi_l = np.asarray(xi0, float).copy()
+        lin = [xi_l.copy()]
+        for j in range(n):
+            xi_l = ad @ xi_l + bd @ us[j]
+            lin.append(xi_l.copy())
+        lin_a = np.array(lin)
+        per = {s: np.array([_rel(lin_a, non_a, ts, d, model.index("state", s))
+                            if d <= ts[-1] + 1e-9 else np.nan for d in dts]) for s in names}
+        err = np.max(np.array(list(per.values())), axis=0)
+        out.append(FrozenPointResult(t0, np.asarray(dts, float), err, per, ts, lin_a, non_a,
+                                     note=note))
+    return out
+
+
+SATURATION_TOL_RAD = 2e-3  #: twice the 1 mrad command step of the check
+
+
+def tvc_limits(traj: Trajectory6, i: int) -> tuple[float, float]:
+    """(deflection stop, rate limit) in rad, rad/s of phase i's gimbal (inf: none)."""
+    from engine.dynamics.tvc import phase_tvc
+    from engine.vehicle.model import VehicleModel
+
+    model = VehicleModel(traj.scenario)
+    tvc = phase_tvc(model, model.phase(i))
+    rate = np.radians(traj.scenario.gnc.actuator.rate_limit_deg_s)
+    return (tvc.max_deflection_rad if tvc is not None else np.inf), float(rate)
+
+
+def saturated_at(xr: np.ndarray, u_ref: np.ndarray, lay, limit: float, rate: float) -> int | None:
+    """The first sample of the reference run where the pitch or yaw actuator is at (within
+    ``SATURATION_TOL_RAD`` of) its stop, at its rate limit, or commanded beyond its stop."""
+    if np.any(np.abs(u_ref[:2]) >= limit - SATURATION_TOL_RAD):
+        return 0
+    d = np.abs(xr[:, lay.delta][:, :2])
+    r = np.abs(xr[:, lay.delta_dot][:, :2])
+    hit = np.nonzero(np.any((d >= limit - SATURATION_TOL_RAD) | (r >= 0.99 * rate), axis=1))[0]
+    return int(hit[0]) if hit.size else None
+
+
+def deviations(model: LinearModel, cmap: CoordinateMap, qslice: slice, x_p: np.ndarray,
+               x_r: np.ndarray) -> np.ndarray:
+    """``deviation`` at many samples at once: rows of x_p, x_r."""
+    xi = (x_p - x_r) @ cmap.T.T
+    qp, qr = x_p[:, qslice], x_r[:, qslice]
+    cp = quat_to_dcm(qp / np.linalg.norm(qp, axis=1, keepdims=True))
+    cr = quat_to_dcm(qr / np.linalg.norm(qr, axis=1, keepdims=True))
+    m = cp @ np.swapaxes(cr, 1, 2)
+    phi = -0.5 * np.stack([m[:, 2, 1] - m[:, 1, 2], m[:, 0, 2] - m[:, 2, 0],
+                           m[:, 1, 0] - m[:, 0, 1]], axis=1)
+    for name, axis in (("theta", 1), ("psi", 2)):
+        if name in model.state_names:
+            xi[:, model.index("state", name)] = phi[:, axis]
+    return xi
 
 
 def _rel(lin, non, ts, horizon, col) -> float:
@@ -183,10 +259,11 @@ def ltv_closed_loop(traj: Trajectory6, k0: int, t_end: float, models: Sequence[L
     xi = np.asarray(xi0, float).copy()
     cmp_names = [s for a in axes for s in RIGID[a] if s in m0.state_names]
     cols = [m0.index("state", s) for s in cmp_names]
-    rec_t, rec_l, rec_n = [t], [xi[cols]], [deviation(m0, cmaps[0], lay.q, x_p, x_r)[cols]]
+    rec_t, rec_l, xs_p, xs_r = [t], [xi[cols]], [x_p], [x_r]
     u_idx = measured_plant(m0, axes)[1]
     mats = [(m.A, m.B) for m in models]
     cys = [measured_plant(m, axes)[0][2] for m in models]
+    fctrl, fstep = FastCall(ctrl), FastCall(step)
     while t < t_end - 1e-9:
         meas = _interp(cys, times, t) @ xi
         u_lin = np.zeros(len(m0.inputs))
@@ -194,19 +271,19 @@ def ltv_closed_loop(traj: Trajectory6, k0: int, t_end: float, models: Sequence[L
             y = meas[2 * a:2 * a + 2]
             u_lin[u_idx[a]] = (kc @ zk[a] + kd @ y).item()
             zk[a] = ka @ zk[a] + kb @ y
-        out_r = ctrl(t, x_r, z_r, g, p)
-        ur, zr_next = np.array(out_r[1]).ravel(), np.array(out_r[0]).ravel()
-        out_p = ctrl(t, x_p, z_p, g, p)
-        up, zp_next = np.array(out_p[1]).ravel(), np.array(out_p[0]).ravel()
+        zr_next, ur = _fast(fctrl, t, x_r, z_r, g, p)[:2]
+        zp_next, up = _fast(fctrl, t, x_p, z_p, g, p)[:2]
         for s in range(n_sub):
             ts = t + s * h
-            x_r = np.array(step(ts, x_r, ur, p, h)).ravel()
-            x_p = np.array(step(ts, x_p, up, p, h)).ravel()
+            x_r = _fast(fstep, ts, x_r, ur, p, h)[0]
+            x_p = _fast(fstep, ts, x_p, up, p, h)[0]
             xi = _rk4_ltv(mats, times, ts, xi, u_lin, h)
         z_r, z_p, t = zr_next, zp_next, t + dt
         rec_t.append(t)
         rec_l.append(xi[cols])
-        rec_n.append(deviation(m0, cmaps[0], lay.q, x_p, x_r)[cols])
+        xs_p.append(x_p)
+        xs_r.append(x_r)
+    rec_n = deviations(m0, cmaps[0], lay.q, np.array(xs_p), np.array(xs_r))[:, cols]
     lin, non = np.array(rec_l), np.array(rec_n)
     metrics = {}
     for j, name in enumerate(cmp_names):
@@ -217,6 +294,14 @@ def ltv_closed_loop(traj: Trajectory6, k0: int, t_end: float, models: Sequence[L
                          "relative": float(np.max(np.abs(e)) / peak) if peak > 1e-12
                          else float("nan")}
     return LtvResult(np.array(rec_t), tuple(cmp_names), lin, non, metrics)
+
+
+def _fast(fc: FastCall, *args) -> list[np.ndarray]:
+    """Evaluate a FastCall on the given inputs; copies of its outputs."""
+    for buf, v in zip(fc.args, args, strict=True):
+        buf[:] = v
+    fc()
+    return [r.copy() for r in fc.res]
 
 
 def _interp(values, times, t):
