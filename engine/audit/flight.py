@@ -25,10 +25,13 @@ SPACE_ALT_M = 100_000.0
 between insertion and its last burn has re-entered (FAI definition of the edge of space)."""
 
 NEGATIVE_PROPELLANT_KG = 1e-3
+NEGATIVE_PROPELLANT_FRACTION = 1e-7
 """Propellant may dip below zero by the integrator's tolerance at a burnout crossing (the
-solver's absolute tolerance on propellant is 1e-4 kg); below -1 g the mass flow was integrated
-past the end of the burn (issue 18: 2.7 g below zero on a solid motor stepped across its
-table's corners), so the thrust impulse is too large."""
+solver's absolute tolerance on propellant is 1e-4 kg) and by the rounding of a solid motor's
+thrust table against its load (a group of six 11.8 t boosters ends 1.1 g below zero, 1.6e-8
+of its load). Below -max(1 g, 1e-7 of the element's load) the mass flow ran past the end of
+the burn (issue 18: 2.7 g below zero on a 14 kg solid rocket stepped across its table's
+corners), so the vehicle got impulse from propellant it did not have."""
 
 JETTISON_FRACTION = 0.01
 """Propellant fraction above which an element is dropped wastefully: a booster or stage is
@@ -70,15 +73,17 @@ def no_aero_q(res) -> list[Finding]:
 
 
 def negative_propellant(res) -> list[Finding]:
-    """Error: an element's propellant below -NEGATIVE_PROPELLANT_KG: the mass flow ran past
-    the end of the burn, so the vehicle got impulse from propellant it did not have."""
+    """Error: an element's propellant below -max(NEGATIVE_PROPELLANT_KG,
+    NEGATIVE_PROPELLANT_FRACTION x its load): the mass flow ran past the end of the burn, so
+    the vehicle got impulse from propellant it did not have."""
     out = []
     for k, el in enumerate(res.scenario.vehicle.elements):
         if not el.has_propulsion:
             continue
         m = res.states[:, N_KINEMATIC + k]
         j = int(np.argmin(m))
-        if m[j] < -NEGATIVE_PROPELLANT_KG:
+        loaded = el.propellant_mass_kg * el.count
+        if m[j] < -max(NEGATIVE_PROPELLANT_KG, NEGATIVE_PROPELLANT_FRACTION * loaded):
             out.append(Finding(
                 "error", "negative_propellant",
                 f"element '{el.name}' propellant reaches {m[j]:.4g} kg (below zero)",

@@ -9,7 +9,16 @@ from __future__ import annotations
 import json
 
 import numpy as np
-from audit_flights import GRAVITY_TURN, R_EQ, STAGE2, flight, scenario, small_data, whole_flight
+from audit_flights import (
+    EXAMPLES,
+    GRAVITY_TURN,
+    R_EQ,
+    STAGE2,
+    flight,
+    scenario,
+    small_data,
+    whole_flight,
+)
 
 from engine.audit import CODES, audit_dicts, audit_flight, counts, has_errors
 from engine.audit.finding import Finding
@@ -57,6 +66,14 @@ def test_negative_propellant_is_an_error():
     tolerance = flight(scn, whole_flight(), propellant={"kick stage": lambda t: np.where(
         t > 2900, -1e-5, 1.0)})  # the integrator's tolerance at a burnout crossing
     assert "negative_propellant" not in codes(tolerance)
+    # six 11,765 kg boosters: 1.1 g under is 1.6e-8 of their load (their thrust tables'
+    # rounding, the boosted example today); 10 g (1.4e-7) is impulse they did not have
+    boosted = scenario(json.loads((EXAMPLES / "boosted_3stage.json").read_text()))
+    spans = [(0, 0, 8), (1, 8, 14), (2, 14, 66)]
+    for left, found in ((-1.1e-3, False), (-1e-2, True)):
+        res = flight(boosted, spans, propellant={"ground-lit boosters": lambda t, v=left:
+                                                 np.where(t > 60, v, 100.0)})
+        assert ("negative_propellant" in codes(res, "error")) is found, left
 
 
 def test_jettison_with_propellant_is_an_error():
