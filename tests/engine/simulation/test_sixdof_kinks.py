@@ -110,3 +110,21 @@ def test_a_phase_that_starts_off_the_output_grid_is_recorded_at_its_output_step(
     assert coast.size >= 25
     assert np.allclose(steps[:-1], 1.0, atol=1e-9)  # the last one ends at apogee
     assert 0 < steps[-1] <= 1.0 + 1e-9
+
+
+def test_a_compiled_batch_on_simd_lanes_ends_on_the_corners_as_a_single_run():
+    """Four samples on SIMD lanes (``engine.simulation.lanes``) fly the compiled single run's
+    flight to the last bit: the corners' periods are flown again the same way on both paths."""
+    scn = sounding_rocket()
+    sim = Simulator6(scn, compiled=True)
+    if not sim.prepare().compiled:
+        pytest.skip("no C compiler")
+    single = sim.run()
+    p = sim.model.nominal_params()
+    batch = sim.run_batch(np.tile(p[:, None], (1, 4)))
+    if batch.state.a.shape[1] >= 3 and sim.prepare().lanes()[0] is None:
+        pytest.skip("lane blocks could not be built")
+    a = batch.state.a
+    n3 = single.states.shape[1]
+    assert np.array_equal(a[1:1 + n3], np.tile(single.states[-1][:, None], (1, 4)))
+    assert np.all(a[0] == single.time_s[-1])
