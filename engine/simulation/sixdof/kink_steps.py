@@ -111,16 +111,21 @@ class KinkSteps:
         y = np.concatenate([u, x[self.delta], np.clip(x[self.delta_dot], -self.rate, self.rate)])
         return np.concatenate([[t + self.dt], x, z_next]), y
 
-    def _first(self, s: int, t_start: np.ndarray, k0: int) -> int | None:
-        """The first period from k0 (starting at t_start[k]) with a sub-step across a kink."""
+    def _first(self, s: int, t0: float, t_ends: np.ndarray, k0: int) -> int | None:
+        """The first period from k0 with a sub-step across a kink; the block's periods start
+        at t0 and end at t_ends."""
         ks = self.times.get(s)
         if ks is None:
             return None
-        lo, hi = t_start[k0] + KINK_TOL_S, t_start[-1] + self.dt - KINK_TOL_S
-        for kink in ks[(ks > lo) & (ks < hi)]:
-            k = int(np.searchsorted(t_start, kink, side="right")) - 1
-            m = (kink - t_start[k]) / self.h
-            if k >= k0 and abs(m - round(m)) * self.h > KINK_TOL_S:
+        lo = (t0 if k0 == 0 else t_ends[k0 - 1]) + KINK_TOL_S
+        inside = ks[(ks > lo) & (ks < t_ends[-1] - KINK_TOL_S)]
+        if not inside.size:
+            return None
+        starts = np.concatenate([[t0], t_ends[:-1]])
+        for kink in inside:
+            k = int(np.searchsorted(starts, kink, side="right")) - 1
+            m = (kink - starts[k]) / self.h
+            if abs(m - round(m)) * self.h > KINK_TOL_S:
                 return k
         return None
 
@@ -138,8 +143,7 @@ class KinkSteps:
             for j, s in enumerate(samples):
                 if nxt[j] >= K:
                     continue
-                starts = np.concatenate([[a0[0, j]], a_all[0, j, :K - 1]])
-                k = self._first(int(s), starts, nxt[j])
+                k = self._first(int(s), a0[0, j], a_all[0, j], nxt[j])
                 if k is not None:
                     todo.append((j, k))
             if not todo:
