@@ -178,17 +178,19 @@ def _separation_check(scn, traj) -> None:
     check flown across the burnout) and now (the stage that ignites there)."""
     from engine.linearization.builder import build_linear_model
     from engine.linearization.from_trajectory import PointBuilder, effects_at, effects_for
-    from engine.linearization.jacobian import coordinate_map
+    from engine.linearization.jacobian import JacobianLinearizer, coordinate_map
     from engine.linearization.trajectory import states_at
-    from engine.linearization.verify import frozen_point
+    from engine.linearization.verify import frozen_points
 
     t_sep = traj.event_times()["stage 1 separation"]
     spans = traj.spans()
     old, new = next(i for i, s in spans.items() if abs(s[1] - t_sep) < 1e-6), \
         next(i for i, s in spans.items() if abs(s[0] - t_sep) < 1e-6)
-    for label, phase, limit in (("before: stage 1 at burnout", old, None),
-                                ("now: stage 2 at ignition", new, spans[new][1])):
-        pts = states_at(traj, [(t_sep, phase)])
+    for label, phase, t, limit in (
+            ("before: stage 1 at burnout", old, t_sep, None),
+            ("now: stage 2 at ignition", new, t_sep, spans[new][1]),
+            ("now: stage 2, 1.5 s after ignition", new, t_sep + 1.5, spans[new][1])):
+        pts = states_at(traj, [(t, phase)])
         pt = PointBuilder(pts).point(0)
         m = build_linear_model(pt, effects_at(effects_for(scn), pt)[0], ("pitch", "yaw"))
         masses = [s.mass_kg for s in pt.slosh] if "slosh" in m.effects else []
@@ -197,11 +199,14 @@ def _separation_check(scn, traj) -> None:
         xi0[m.index("state", "theta")] = 1e-3
         step = np.zeros(len(m.inputs))
         step[m.index("input", "delta_theta_cmd")] = 1e-3
-        r = frozen_point(pts, 0, m, cm, xi0, lambda t, s=step: s, t_limit=limit)
-        errs = ", ".join(f"dt {d:g} s: " + ("-" if not np.isfinite(e) else f"{e:.1%}")
-                         for d, e in zip(r.dt_s, r.error, strict=True))
-        print(f"frozen point at {t_sep:.2f} s, {label}: {errs}" + (f" ({r.note})" if r.note
-                                                                    else ""))
+        jac = JacobianLinearizer(pts).model(0, m, masses, pt.mass_kg, cmap=cm)
+        for model, r in zip(("analytic", "Jacobian"),
+                            frozen_points(pts, 0, [m, jac], cm, xi0, lambda t, s=step: s,
+                                          t_limit=limit), strict=True):
+            errs = ", ".join(f"dt {d:g} s: " + ("-" if not np.isfinite(e) else f"{e:.1%}")
+                             for d, e in zip(r.dt_s, r.error, strict=True))
+            print(f"frozen point at {t:.2f} s, {label} ({model}): {errs}"
+                  + (f" ({r.note})" if r.note else ""))
 
 
 if __name__ == "__main__":
