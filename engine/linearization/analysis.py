@@ -22,6 +22,7 @@ class PointAnalysis:
     sample_time_s: float
     poles_z: np.ndarray  #: closed-loop eigenvalues in z (plant + controller states)
     margins: dict[str, LoopMargins]  #: axis -> margins (loop broken at that axis)
+    drift: np.ndarray | None = None  #: per pole: a lateral-position drift mode (``_drift``)
 
     @property
     def poles_s(self) -> np.ndarray:
@@ -31,9 +32,14 @@ class PointAnalysis:
 
     @property
     def stable(self) -> bool:
-        """All |z| < 1; neutral poles on the unit circle (|z| = 1 within 1e-9, such as the
-        lateral-position integrator z) are accepted."""
-        return bool(np.all(np.abs(self.poles_z) < 1.0 + 1e-9))
+        """All |z| < 1; neutral poles on the unit circle (|z| = 1 within 1e-9) are accepted,
+        and so are the lateral-position drift modes (``drift``): the autopilot feeds back
+        attitude only, so z and y are integrators that small aerodynamic terms move off
+        z = 1 by ~1e-7 in either direction."""
+        ok = np.abs(self.poles_z) < 1.0 + 1e-9
+        if self.drift is not None:
+            ok |= self.drift
+        return bool(np.all(ok))
 
 
 def analyze_point(model: LinearModel, autopilot: AutopilotPoint,
@@ -48,7 +54,26 @@ def analyze_point(model: LinearModel, autopilot: AutopilotPoint,
         named = [(f"{axis}_mode{i + 1}", w) for i, w in enumerate(modes.get(axis, []))]
         margins[axis] = loop_margins(open_loop(model, autopilot, axis, plant_d), named,
                                      rigid_band_rad_s=rigid_band_rad_s)
-    return PointAnalysis(model.time_s, autopilot.sample_time_s, cl.poles(), margins)
+    poles, drift = _drift(model, cl.A)
+    return PointAnalysis(model.time_s, autopilot.sample_time_s, poles, margins, drift)
+
+
+DRIFT_SHARE = 0.999  #: eigenvector share of z, y (and their rates) that makes a drift mode
+
+
+def _drift(model: LinearModel, a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Closed-loop poles (sorted as ``LoopSystem.poles``) and, per pole, whether it is a
+    real pole within 1e-5 of z = 1 whose eigenvector lies in the lateral position and
+    velocity (share of its norm >= ``DRIFT_SHARE``)."""
+    if not a.size:
+        return np.zeros(0, complex), np.zeros(0, bool)
+    lam, vec = np.linalg.eig(a)
+    lateral = [i for i, s in enumerate(model.states)
+               if s.group == "rigid" and s.name.removesuffix("_dot") in ("z", "y")]
+    share = np.linalg.norm(vec[lateral], axis=0) / np.linalg.norm(vec, axis=0)
+    drift = (np.abs(lam - 1.0) < 1e-5) & (share >= DRIFT_SHARE)
+    order = np.lexsort((lam.imag, lam.real))
+    return lam[order], drift[order]
 
 
 def analyze_points(models: Sequence[LinearModel],

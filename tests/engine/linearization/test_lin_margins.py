@@ -256,3 +256,22 @@ def test_both_axes_loop_at_a_time():
     uncoupled = analyze_point(build_linear_model(rigid_point(), Effects(actuator=True)), AP)
     assert res.margins["pitch"].phase_margin_deg != pytest.approx(
         uncoupled.margins["pitch"].phase_margin_deg, abs=1e-6)
+
+
+def test_a_slow_lateral_position_drift_is_neutral_a_fast_one_is_not():
+    """The autopilot feeds back attitude only, so the lateral position z is an integrator
+    (pole z = 1). A drift of 1e-6 per second in z alone leaves the point stable (the mode is
+    flagged as drift); 0.1 per second does not. Instabilities of the attitude loop, however
+    slow, are never drift (``test_gain_margins_bound_closed_loop_stability``, 1e-3 dB past a
+    margin)."""
+    from dataclasses import replace as _replace
+
+    base = build_linear_model(rigid_point(), Effects(actuator=True))
+    iz = base.index("state", "z")
+    for rate, stable in ((1e-6, True), (0.1, False)):
+        a = base.A.copy()
+        a[iz, :] = 0.0
+        a[iz, iz] = rate  # z' = rate z: z decoupled from z_dot, growing at rate
+        res = analyze_point(_replace(base, A=a), AP)
+        assert res.stable is stable, rate
+        assert res.drift.sum() == (1 if stable else 0)
