@@ -3,8 +3,9 @@
 - ``PlantPoint`` (+ effect data) and ``Effects`` -> ``build_linear_model`` -> ``LinearModel``;
 - ``AutopilotPoint`` -> ``analyze_point`` / ``analyze_points`` -> ``MarginsResult``;
 - ``points_of_interest`` for the time grid;
-- ``linearize(scenario)`` -> ``LinearizationResult``: the 6-DoF trajectory (``fly``), its
-  points (``PointBuilder``), analytic and Jacobian models (``JacobianLinearizer``), margins,
+- ``linearize(scenario)`` -> ``LinearizationResult``: the 6-DoF trajectory (``fly``), the
+  points of interest at exact times over the gimballed burns (``poi_requests``,
+  ``states_at``), their plant data (``PointBuilder``), analytic and Jacobian models (``JacobianLinearizer``), margins,
   frozen-point and LTV verification (``verify``).
 
 Imports are lazy: ``import engine.linearization`` loads nothing heavy.
@@ -26,8 +27,9 @@ _LAZY = {
     "analyze_point": "analysis", "analyze_points": "analysis", "PointAnalysis": "analysis",
     "MarginsResult": "analysis",
     "points_of_interest": "poi",
-    "Trajectory6": "trajectory", "fly": "trajectory",
+    "Trajectory6": "trajectory", "fly": "trajectory", "states_at": "trajectory",
     "PointBuilder": "from_trajectory", "effects_for": "from_trajectory",
+    "effects_at": "from_trajectory", "poi_requests": "from_trajectory",
     "autopilot_point": "from_trajectory",
     "JacobianLinearizer": "jacobian", "coordinate_map": "jacobian", "CoordinateMap": "jacobian",
     "frozen_point": "verify", "ltv_closed_loop": "verify", "FrozenPointResult": "verify",

@@ -99,14 +99,20 @@ def whole(request, tmp_path_factory):
 
 
 def test_whole_flight_is_linearized_from_lift_off_to_the_last_gimballed_burn(whole):
-    """Points no more than 10 s apart (reference 000 §3.4: every 5 s), at least 10, each with
-    its rigid margins, from the first grid point after lift-off to the end of the last phase
-    in which a gimballed engine burns."""
+    """Points no more than 10 s apart within the powered flight (reference 000 §3.4: every
+    5 s), at least 10, each with its rigid margins, from the first grid point after lift-off
+    to the end of the last phase in which a gimballed engine burns. Only an unpowered coast
+    between two gimballed burns (no TVC loop there) separates points by more."""
     scn, code, out = whole
     assert code == 0
     pts = json.loads((out / "summary.json").read_text())["points"]
     t = np.array([p["time_s"] for p in pts])
-    assert len(t) >= 10 and t[0] <= 5.0 and np.all(np.diff(t) > 0) and np.diff(t).max() <= 10
+    assert len(t) >= 10 and t[0] <= 5.0 and np.all(np.diff(t) > 0)
+    order = {ph.name: i for i, ph in enumerate(scn.mission.phases)}
+    for a, b in zip(pts[:-1], pts[1:], strict=True):
+        between = range(order[a["phase"]] + 1, order[b["phase"]])
+        if not any(not gimballed(scn, i) for i in between):
+            assert b["time_s"] - a["time_s"] <= 10.0, (a["time_s"], b["time_s"])
     assert all(p["gain_margin_db"] is not None or p["phase_margin_deg"] is not None
                for p in pts)
     last = max(i for i in range(len(scn.mission.phases)) if gimballed(scn, i))
