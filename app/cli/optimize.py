@@ -12,17 +12,24 @@ from app.progress import TerminalProgress
 
 
 def _tables_text(summary: dict) -> str:
+    obj = summary["objective"]
     lines = [f"status {summary['status']} ({summary['ipopt_status']}), "
-             f"{summary['iterations']} iterations, objective {summary['objective']:.6g}",
+             f"{summary['iterations']} iterations, {obj['quantity']} {obj['value']:.6g} "
+             f"{obj['unit']} ({obj['name']}; NLP objective {summary['objective_scaled']:.6g})",
              f"setup {summary['setup_time_s']:.2f} s, IPOPT {summary['solve_time_s']:.2f} s "
              f"(function evaluations {summary['function_eval_time_s']:.2f} s)",
-             f"largest constraint violation {summary['max_constraint_violation']:.3g} "
-             f"({summary['worst_constraint']})", "", "free parameters:"]
+             f"largest constraint violation {summary['max_constraint_violation_scaled']:.3g} "
+             f"scaled ({summary['worst_constraint']}: "
+             f"{summary['max_constraint_violation']:.3g} in its own units)"]
+    lines += [f"NOT ACCEPTED: {r}" for r in summary.get("rejected", [])]
+    lines += ["", "free parameters:"]
     lines += [f"  {k:40s} {v:.6g}" for k, v in summary["parameters"].items()]
     lines += ["", "constraints (value, bounds, active):"]
     for c in summary["constraints"]:
-        lines.append(f"  {c['name']:40s} {c['value']:.6g}  [{c['lower']}, {c['upper']}]"
-                     f"  {'active' if c['active'] else ''}{'' if c['satisfied'] else ' VIOLATED'}")
+        unit = f" {c['unit']}" if c.get("unit") else ""
+        lines.append(f"  {c['name']:40s} {c['value']:.6g}{unit}  [{c['lower']}, {c['upper']}]"
+                     f"  {'active' if c['active'] else ''}{' screened' if c.get('screened') else ''}"
+                     f"{'' if c['satisfied'] else ' VIOLATED'}")
     lines += [""] + [f"note: {n}" for n in summary.get("notes", [])]
     return "\n".join(lines)
 
@@ -52,7 +59,7 @@ def cmd_optimize(args: argparse.Namespace) -> int:
     print(html.unescape(_tables_text(summary)))
     print(f"wrote {out / 'optimal_scenario.json'}, {out / 'summary.json'}"
           + (f", {out / 'trajectory.parquet'}, {out / 'report.html'}" if tr is not None else ""))
-    return 0 if res.converged else 1
+    return 0 if res.accepted else 1
 
 
 def add_optimize_command(sub) -> None:

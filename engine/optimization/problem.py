@@ -23,6 +23,7 @@ from engine.spec import Scenario
 from engine.spec.optimization import Optimization, PhaseFreedom
 from engine.vehicle.model import N_KINEMATIC, VehicleModel
 
+from . import air
 from .endings import phase_ending, single_channel, solid_burnout
 from .mesh import phase_mesh, thrust_kinks
 from .ocp import OCP, FreeParameter, Guess, PathConstraint, Phase
@@ -99,6 +100,16 @@ def _path(scn: Scenario, opt: Optimization, ch, i: int) -> list[tuple[PathConstr
         out.append((PathConstraint("min_altitude", fn, np.array([opt.path.min_altitude_m]),
                                    np.array([np.inf]), np.array([1e4])), "alt_m"))
     return out
+
+
+def _no_aero_path(scn: Scenario, opt: Optimization, ch, i: int) -> list[PathConstraint]:
+    """q <= optimization.path.max_q_no_aero_Pa in a phase flown without aerodynamics (``air``),
+    imposed as ln(q / limit) <= 0 (``air.log_q_function``, ``air.LOG_Q_SCALE``)."""
+    if air.has_aero(scn, i):
+        return []
+    return [PathConstraint("max_q_no_aero",
+                           _Lazy(lambda: air.log_q_function(ch, opt.path.max_q_no_aero_Pa)),
+                           np.array([-np.inf]), np.array([0.0]), np.array([air.LOG_Q_SCALE]))]
 
 
 def _phase_params_hook(scn: Scenario, model: VehicleModel, phase_index, hold, kick_slot):
@@ -192,6 +203,7 @@ def build_problem(scn: Scenario, guess: SimulationResult | None = None,
     if guess.status != "completed":
         raise ValueError(f"mission: the nominal program does not complete ({guess.status}); "
                          "the initial guess needs a trajectory through every phase")
+    air.check_nominal(scn, guess)
     inj = injection_phase(scn)
     phase_index = list(range(inj + 1))
     x_scale, t_scale = _scales(scn, model)
@@ -264,6 +276,7 @@ def _ocp_phase(scn: Scenario, model: VehicleModel, opt: Optimization, fr: PhaseF
     u_ub = np.array([math.pi / 2, az + math.pi]) if ctrl else np.zeros(0)
     path, left_out = screen(_path(scn, opt, ch, mi),
                             (lambda c: guess.channel(c)[sel]) if screen_paths else None, j)
+    path += _no_aero_path(scn, opt, ch, mi)
     phase = Phase(mph.name, f, len(mesh) - 1, bounds, g, _state_lower_bounds(model, mi),
                   np.full(model.n_states, np.inf), u_lb, u_ub, np.ones(2 if ctrl else 0), rate,
                   path, mesh, ctrl and _thrust_ends_at_zero(model, mph))

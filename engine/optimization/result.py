@@ -33,10 +33,19 @@ class OptimizationResult:
     transcription: str = ""
     notes: list[str] = field(default_factory=list)
     retarget: Any = None
+    objective: dict[str, Any] = field(default_factory=dict)
+    rejected: list[str] = field(default_factory=list)
 
     @property
     def converged(self) -> bool:
         return self.report.converged
+
+    @property
+    def accepted(self) -> bool:
+        """Converged, and its replay physical: ``rejected`` lists why not (a phase without
+        aerodynamics flown in the air, ``air``). A converged optimum of a drag-free dive is
+        no result."""
+        return self.converged and not self.rejected
 
     def scenario(self) -> Scenario:
         """The input scenario with the optimal program written into its phases."""
@@ -69,10 +78,13 @@ class OptimizationResult:
             "scenario_hash": self.input_scenario.content_hash(),
             "optimal_scenario_hash": self.optimal.content_hash(),
             "engine_version": __version__,
-            "objective": r.objective, "status": r.status, "ipopt_status": r.ipopt_status,
-            "converged": r.converged, "iterations": r.iterations, "solve_time_s": r.solve_s,
+            "objective": self.objective, "objective_scaled": r.objective, "status": r.status,
+            "ipopt_status": r.ipopt_status, "converged": r.converged,
+            "accepted": self.accepted, "rejected": self.rejected,
+            "iterations": r.iterations, "solve_time_s": r.solve_s,
             "setup_time_s": r.setup_s, "function_eval_time_s": r.function_eval_s,
             "max_constraint_violation": r.max_constraint_violation,
+            "max_constraint_violation_scaled": r.max_constraint_violation_scaled,
             "worst_constraint": r.worst_constraint, "transcription": self.transcription,
             "parameters": self.parameters, "constraints": self.constraints,
             "violations": r.violations, "notes": self.notes,

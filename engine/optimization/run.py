@@ -15,13 +15,14 @@ from engine.spec import Scenario
 from engine.spec.optimization import Optimization
 from engine.vehicle.model import VehicleModel
 
-from . import screening
+from . import air, screening
 from . import transcription as tr
 from .problem import LauncherProblem, build_problem
 from .program import optimal_scenario
 from .result import OptimizationResult
 from .retarget import retarget
 from .solve import solve
+from .targets import objective_value
 
 log = logging.getLogger(__name__)
 
@@ -142,10 +143,15 @@ def optimize(scenario: Scenario, *, method: str | None = None, progress: Callabl
     res = OptimizationResult(
         report=report, phases=phases, phase_index=prob.phase_index, controlled=prob.controlled,
         parameters=_parameters(prob, phases, p_ext),
-        constraints=_constraint_table(built, wopt, report) + screened,
-        optimal=optimal, input_scenario=scenario, transcription=method, notes=notes)
+        constraints=air.table_rows(_constraint_table(built, wopt, report),
+                                   opt.path.max_q_no_aero_Pa) + screened,
+        optimal=optimal, input_scenario=scenario, transcription=method, notes=notes,
+        objective=objective_value(opt, report.objective, prob.ocp.objective_scale))
     if resimulate:
         _resimulate(res, prob)
+        res.rejected = air.excesses(res.optimal, res.trajectory, air.error_threshold(opt))
+        for reason in res.rejected:
+            log.warning("optimum not accepted: %s", reason)
     if progress is not None:
         progress(1.0, f"optimization {report.status}")
     return res

@@ -51,19 +51,22 @@ _STATUS = {
 
 @dataclass
 class SolveReport:
-    """Outcome of a solve. ``converged`` is True only for optimal or acceptable points."""
+    """Outcome of a solve. ``converged`` is True only for optimal or acceptable points.
+    ``objective`` is the NLP's (scaled) objective; the launcher result gives it in physical
+    units. The worst constraint is the one worst in the NLP's scaling."""
 
     status: str
     ipopt_status: str
     converged: bool
     iterations: int
     objective: float
-    max_constraint_violation: float
+    max_constraint_violation: float  # of the worst constraint (scaled ranking), its own units
     worst_constraint: str
     setup_s: float
     solve_s: float
     function_eval_s: float
     violations: list[dict[str, Any]] = field(default_factory=list)
+    max_constraint_violation_scaled: float = 0.0  # the same, divided by its NLP scale
 
 
 class _Iteration(ca.Callback):
@@ -106,15 +109,20 @@ class _Iteration(ca.Callback):
 
 
 def violations(nlp: NLP, g: np.ndarray, lbg: np.ndarray, ubg: np.ndarray) -> list[dict]:
-    """Worst violation per constraint block, in the constraint's own units, worst first."""
+    """Worst violation per constraint block, worst first, ranked on the NLP's scaled values
+    (g, lbg and ubg are divided by each block's scale), the measure IPOPT converges on. Raw
+    values mix units: on a converged solve the terminal h.h (4.5e21 m^4/s^2) read 2.65e10,
+    6e-12 of itself, and outranked every constraint. Each entry gives ``violation_scaled``
+    and ``violation``, the same in the constraint's own units."""
     out = []
     for b in nlp.blocks:
         sl = slice(b.start, b.stop)
-        viol = np.maximum(lbg[sl] - g[sl], g[sl] - ubg[sl]).clip(min=0) * b.scale
-        if len(viol):
-            j = int(np.argmax(viol))
-            out.append({"name": b.name, "violation": float(viol[j]), "index": j})
-    return sorted(out, key=lambda v: -v["violation"])
+        scaled = np.maximum(lbg[sl] - g[sl], g[sl] - ubg[sl]).clip(min=0)
+        if len(scaled):
+            j = int(np.argmax(scaled))
+            out.append({"name": b.name, "violation_scaled": float(scaled[j]),
+                        "violation": float(scaled[j] * b.scale[j]), "index": j})
+    return sorted(out, key=lambda v: -v["violation_scaled"])
 
 
 def solve(built: Built, options: dict | None = None, progress: Callable | None = None,
@@ -148,6 +156,7 @@ def solve(built: Built, options: dict | None = None, progress: Callable | None =
         max_constraint_violation=viol[0]["violation"] if viol else 0.0,
         worst_constraint=viol[0]["name"] if viol else "", setup_s=setup_s, solve_s=solve_s,
         function_eval_s=float(feval), violations=[v for v in viol[:10] if v["violation"] > 0],
+        max_constraint_violation_scaled=viol[0]["violation_scaled"] if viol else 0.0,
     )
     log.info("IPOPT %s after %d iterations (%.3f s)", raw, report.iterations, solve_s)
     return wopt, report

@@ -92,6 +92,23 @@ def terminal_constraints(scn: Scenario, opt: Optimization, model: VehicleModel, 
     return out
 
 
+OBJECTIVES = {
+    "max_payload": ("payload mass", "kg", -1.0),
+    "max_final_mass": ("final mass", "kg", -1.0),
+    "min_time": ("injection time", "s", 1.0),
+    "min_propellant": ("propellant used", "kg", 1.0),
+}
+"""Per objective: the quantity it optimizes, its unit, and the sign that turns the NLP's
+objective (minimized, divided by its scale) back into it: quantity = sign * scale * f."""
+
+
+def objective_value(opt: Optimization, f_scaled: float, scale: float) -> dict:
+    """The objective in physical units, from the NLP's scaled objective ``f_scaled``."""
+    quantity, unit, sign = OBJECTIVES[opt.objective]
+    return {"name": opt.objective, "quantity": quantity, "value": sign * scale * f_scaled,
+            "unit": unit}
+
+
 def objective(scn: Scenario, opt: Optimization, model: VehicleModel):
     """(objective to minimize, scale)."""
     m0 = float(sum(e.dry_mass_kg * e.count + e.propellant_mass_kg * e.count
@@ -120,4 +137,5 @@ def objective(scn: Scenario, opt: Optimization, model: VehicleModel):
     return used, m0 * 0.01
 
 
-__all__ = ["np", "objective", "orbit_constraints", "terminal_constraints"]
+__all__ = ["OBJECTIVES", "np", "objective", "objective_value", "orbit_constraints",
+           "terminal_constraints"]

@@ -29,13 +29,20 @@ class PhaseFreedom(SpecModel):
 
 
 class PathLimits(SpecModel):
-    """Path constraints applied at every node of every phase."""
+    """Path constraints applied at every node of every phase; ``max_q_no_aero_Pa`` at those of
+    the phases whose configuration has no aerodynamics."""
 
     max_q_Pa: float | None = quantity(None, unit="Pa", description="Largest dynamic pressure", gt=0)
     max_qalpha_Pa_deg: float | None = quantity(
         None, unit="Pa*deg", description="Largest dynamic pressure times angle of attack", gt=0)
     max_axial_g: float | None = quantity(None, unit="g", description="Largest axial load factor", gt=0)
     min_altitude_m: float | None = quantity(None, unit="m", description="Lowest altitude after lift-off")
+    max_q_no_aero_Pa: float = quantity(
+        1.0, unit="Pa", description="Largest dynamic pressure in a phase whose configuration has "
+        "no aerodynamics (upper stages, coasts above the air): the optimizer keeps those phases "
+        "out of the air they do not model, since they fly drag-free. At 1 Pa the missing drag "
+        "of an upper stage costs well under 1 m/s per minute; a nominal flight above 10 Pa "
+        "there (or above this limit, if larger) is an error", gt=0)
 
 
 class EventConstraint(SpecModel):

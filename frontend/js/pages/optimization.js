@@ -10,16 +10,22 @@ export function succeeded(summary) {
   return summary.status === "completed" || summary.converged === true;
 }
 
+function objectiveText(s) {
+  const o = s.objective;
+  if (o === null || typeof o !== "object") return fmtNumber(o, 8);
+  return `${o.quantity} ${fmtNumber(o.value, 8)} ${o.unit} (${o.name})`;
+}
+
 function solveTable(s) {
   const t = (v) => `${fmtNumber(v, 3)} s`;
   return table(["Item", "Value"], [
     ["Status", h("span", { class: `badge ${s.converged ? "state-succeeded" : "state-failed"}` },
       `${s.status} (${s.ipopt_status})`)],
-    ["Objective (scaled)", h("span", { class: "num" }, fmtNumber(s.objective, 8))],
+    ["Objective", h("span", { class: "num" }, objectiveText(s))],
     ["Transcription", s.transcription || "–"],
     ["IPOPT iterations", String(s.iterations)],
     ["Set-up / IPOPT / function evaluations", `${t(s.setup_time_s)} / ${t(s.solve_time_s)} / ${t(s.function_eval_time_s)}`],
-    ["Largest constraint violation", `${fmtNumber(s.max_constraint_violation, 3)} (${s.worst_constraint || "–"})`],
+    ["Largest constraint violation", `${fmtNumber(s.max_constraint_violation_scaled, 3)} scaled (${s.worst_constraint || "–"}: ${fmtNumber(s.max_constraint_violation, 3)} in its units)`],
   ], { id: "optimization-solve" });
 }
 

@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from engine.optimization import air
 from engine.optimization.run import optimize
 from engine.simulation.run import Simulator, simulate
 from engine.spec import load_scenario, scenario_from_dict
@@ -136,6 +137,49 @@ def test_a_circular_target_is_re_targeted_on_its_eccentricity_vector(small):
     assert abs(info.errors_before["apogee_alt_m"]) > 200.0
     err = small.trajectory.summary["target_errors"]
     assert abs(err["perigee_alt_m"]) < 100.0 and abs(err["apogee_alt_m"]) < 100.0
+
+
+@pytest.mark.parametrize("name", ["small", "small_shooting", "boosted"])
+def test_the_optimum_stays_out_of_the_air_after_100_km(name, request):
+    """Whole flight of each optimum's replay: once above 100 km it stays below 1 kPa of
+    dynamic pressure, and every phase flown without aerodynamics stays at or below
+    ``air.NO_AERO_Q_PA`` (its path limit, 1 Pa, holds at the nodes; the table lists it, in
+    Pa, per phase). The boosted optimum had dived drag-free after SECO-1 to 22.6 km at
+    8.7 km/s, 2.18 MPa (issue 18): a low-thrust stage loses least by falling while it burns,
+    and without drag nothing stopped it."""
+    res = request.getfixturevalue(name)
+    assert res.accepted, res.rejected
+    traj = res.trajectory
+    alt, q = traj.channel("alt_m"), traj.channel("q_Pa")
+    first = int(np.argmax(alt > 1e5))
+    assert alt[first] > 1e5 and np.max(q[first:]) < 1000.0
+    scn = res.optimal
+    limit = scn.optimization.path.max_q_no_aero_Pa
+    rows = {c["name"]: c for c in res.constraints}
+    for i, ph in enumerate(scn.mission.phases):
+        if air.has_aero(scn, i):
+            continue
+        assert np.max(q[traj.phase_index == i]) <= air.NO_AERO_Q_PA, ph.name
+        if i in res.phase_index:
+            row = rows[f"{ph.name}.max_q_no_aero"]
+            assert row["unit"] == "Pa" and row["upper"] == limit
+            assert row["value"] <= limit * (1 + 1e-6) and row["satisfied"]
+
+
+def test_the_objective_is_physical(small, boosted):
+    """The objective reads in kilograms: the boosted payload is the solution's payload mass;
+    the two-stage final mass is the replay's mass at injection, which the simulator
+    integrates on its own (Dormand-Prince, within the re-targeting's small corrections).
+    The worst violation is the one IPOPT converged on, in its scaling (tol 1e-8)."""
+    assert boosted.objective["unit"] == "kg" and boosted.objective["name"] == "max_payload"
+    assert boosted.objective["value"] == pytest.approx(boosted.parameters["payload_mass_kg"],
+                                                       rel=1e-9)
+    s = small.summary()
+    assert s["objective"]["name"] == "max_final_mass" and s["objective"]["unit"] == "kg"
+    assert s["objective"]["value"] == pytest.approx(s["injection"]["mass_kg"], abs=0.5)
+    assert s["objective_scaled"] == small.report.objective
+    for res in (small, boosted):
+        assert res.report.max_constraint_violation_scaled < 1e-6
 
 
 def test_transcriptions_agree_on_the_objective(small, small_shooting):
