@@ -2,7 +2,9 @@
 
 Targets (issue 3): two-stage <= 1 s and three-stage boosted <= 2 s, setup included. Prints the
 iterations and splits the time into setup (initial-guess simulation, NLP construction, IPOPT
-set-up), IPOPT (of which function evaluation) and the re-simulation with re-targeting.
+set-up), IPOPT (of which function evaluation) and the re-simulation with re-targeting, and
+the optimum's objective with the replay's largest dynamic pressure once above 100 km (an
+optimum that dives back into the air is no optimum).
 Each example runs ``--repeat`` times (default 3) in the same process; the best and the median
 totals are printed, as a shared machine's timings scatter by tens of percent.
 Baseline in the same process: the same problem with multiple shooting (one run).
@@ -16,6 +18,8 @@ import argparse
 import statistics
 import time
 from pathlib import Path
+
+import numpy as np
 
 from engine.optimization.run import optimize
 from engine.spec import load_scenario
@@ -36,8 +40,22 @@ def run(example: str, method: str) -> float:
     print(f"{example:28s} {method:17s} {r.status:10s} iterations {r.iterations:3d}  "
           f"total {total:6.2f} s = load {t_load:.2f} + setup {r.setup_s:.2f} + IPOPT "
           f"{r.solve_s:.2f} (function evaluation {r.function_eval_s:.2f}) + re-simulation "
-          f"{resim:.2f} ({rt.simulations if rt else 1} simulations)", flush=True)
+          f"{resim:.2f} ({rt.simulations if rt else 1} simulations); {_physics(res)}", flush=True)
     return total
+
+
+def _physics(res) -> str:
+    """The optimum's objective and the replay's largest q once above 100 km."""
+    tr = res.trajectory
+    alt, q = tr.channel("alt_m"), tr.channel("q_Pa")
+    above = np.nonzero(alt > 1e5)[0]
+    q_high = float(np.max(q[above[0]:])) if above.size else float("nan")
+    obj = getattr(res, "objective", None)
+    if isinstance(obj, dict) and obj:
+        text = f"{obj['quantity']} {obj['value']:.2f} {obj['unit']}"
+    else:
+        text = f"objective {res.report.objective:.6g} (scaled)"
+    return f"{text}, max q after 100 km {q_high:.4g} Pa"
 
 
 def main() -> None:

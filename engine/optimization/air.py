@@ -2,9 +2,10 @@
 
 A configuration without an aerodynamic model flies drag-free and lift-free, in the simulator
 and in the optimizer alike (they share the dynamics). That is right above the sensible
-atmosphere and false inside it. Left free, an optimum exploits it: a transfer burn gains most
-where the vehicle is fastest, so the boosted example's optimum dived drag-free to 22 km at
-8.7 km/s between its burns, at 2.2 MPa of dynamic pressure (issue 18).
+atmosphere and false inside it. Left free, an optimum exploits it: a long burn of a
+low-thrust stage loses least to gravity by falling while it accelerates, and nothing stops it,
+so the boosted example's optimum dived drag-free after its second stage's first burn to 22 km
+at 8.7 km/s, at 2.2 MPa of dynamic pressure (issue 18).
 
 Two rules follow:
 
@@ -45,6 +46,13 @@ phase, and its curvature made IPOPT's step computation fail. Positions are scale
 planet radius, so the row's gradient is about R / H = 900; divided by 100 it is about 9, which
 IPOPT's gradient-based scaling (rows above 100) leaves alone, and an e-fold excess weighs 0.01
 in the infeasibility while the iterates approach the bound from a guess far above it."""
+
+
+FLOOR = 1e-6
+"""The logarithm's floor, as a fraction of the limit: it keeps the constraint finite where the
+density model gives no air. It is kept small so that the constraint stays logarithmic down to
+where the guess flies: a floor of 1e-2, which flattens it above 0.01 Pa, made IPOPT's way from
+the guess erratic on the boosted example."""
 
 
 def has_aero(scn: Scenario, i: int) -> bool:
@@ -92,12 +100,13 @@ def check_nominal(scn: Scenario, guess: SimulationResult) -> None:
 
 
 def log_q_function(ch, limit: float) -> ca.Function:
-    """ln((q + 1e-6 limit) / limit) of a phase's channels function, as f(t, x, u, p): <= 0
-    where q is within the limit. The floor keeps it finite where the density model ends."""
+    """ln((q + FLOOR limit) / ((1 + FLOOR) limit)) of a phase's channels function, as
+    f(t, x, u, p): <= 0 where q is within the limit (``FLOOR``)."""
     t, x, u, p = (ca.SX.sym("t"), ca.SX.sym("x", ch.size1_in(1)), ca.SX.sym("u", ch.size1_in(2)),
                   ca.SX.sym("p", ch.size1_in(3)))
     q = ch(t, x, u, p)[NAMES.index("q_Pa")]
-    return ca.Function("max_q_no_aero", [t, x, u, p], [ca.log(q / limit + 1e-6)])
+    return ca.Function("max_q_no_aero", [t, x, u, p],
+                       [ca.log((q / limit + FLOOR) / (1 + FLOOR))])
 
 
 def table_rows(rows: list[dict], limit: float) -> list[dict]:
@@ -106,7 +115,7 @@ def table_rows(rows: list[dict], limit: float) -> list[dict]:
     out = []
     for r in rows:
         if r["name"].endswith(".max_q_no_aero"):
-            q = limit * (float(np.exp(r["value"])) - 1e-6)
+            q = limit * (float(np.exp(r["value"])) * (1 + FLOOR) - FLOOR)
             r = {**r, "value": q, "lower": None, "upper": limit, "unit": "Pa"}
         out.append(r)
     return out
