@@ -20,9 +20,10 @@ MAX_MAGNITUDE = {
     "Pa": 1e10, "N*m": 1e12, "kg*m": 1e10, "kg*m^2": 1e12, "Hz": 1e6, "K": 1e5,
     "kg/m^3": 1e5,
 }
-# tighter bounds by field name: beyond 1e4 s no engine is a rocket engine (ion thrusters
-# reach a few thousand seconds)
-MAX_BY_NAME = {"isp_vac_s": 1e4}
+# bounds by field name: beyond 1e4 s no engine is a rocket engine (ion thrusters reach a few
+# thousand seconds); a planet may be far larger than a trajectory, as the reference cases' flat
+# planet (1e5 Earth radii, uniform gravity to 3e-7 over 100 km) is
+MAX_BY_NAME = {"isp_vac_s": 1e4, "equatorial_radius_m": 1e13}
 
 
 def _limit(name: str, extra: Any) -> float | None:
