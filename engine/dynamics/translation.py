@@ -58,6 +58,7 @@ class Forces:
     density: ca.SX
     pressure: ca.SX
     gravity_I: ca.SX
+    thrust_by_element: list | None = None  #: delivered thrust of each element (N; 0 unburnt)
 
 
 def rotation_IE(t, omega):
@@ -84,7 +85,8 @@ def launch_position(scn: Scenario, p, model: VehicleModel):
 
 def _propulsion(model: VehicleModel, ph: PhaseStructure, t, x, throttle, p, p_amb,
                 guard: bool = True):
-    """Total delivered thrust (N) and per-element propellant flow (kg/s, list of E).
+    """Total delivered thrust (N), per-element propellant flow (kg/s, list of E) and
+    per-element delivered thrust (N, list of E).
 
     With ``guard``, an empty element stops thrusting (the simulator's safety net), once it is
     ``BURNOUT_OVERRUN_KG`` past empty: its propellant crosses zero at full flow, so a burnout
@@ -97,6 +99,7 @@ def _propulsion(model: VehicleModel, ph: PhaseStructure, t, x, throttle, p, p_am
     L = model.layout
     thrust = 0
     mdot = [0] * model.n_elements
+    by_element = [0] * model.n_elements
     for k in ph.burning:
         el = model.elements[k]
         tau = t - p[L.e(k, "t_ignition_s")]
@@ -106,8 +109,9 @@ def _propulsion(model: VehicleModel, ph: PhaseStructure, t, x, throttle, p, p_am
         if guard:
             f_vac = ca.if_else(x[N_KINEMATIC + k] > -BURNOUT_OVERRUN_KG, f_vac, 0)
         mdot[k] = f_vac / (p[L.e(k, "isp_vac_s")] * G0)
-        thrust = thrust + ca.fmax(f_vac - p_amb * p[L.e(k, "exit_area_m2")], 0)
-    return thrust, mdot
+        by_element[k] = ca.fmax(f_vac - p_amb * p[L.e(k, "exit_area_m2")], 0)
+        thrust = thrust + by_element[k]
+    return thrust, mdot, by_element
 
 
 @dataclass
@@ -171,15 +175,21 @@ def _gravity(scn: Scenario, model: VehicleModel) -> ca.Function:
 
 def forces(scn: Scenario, model: VehicleModel, ph: PhaseStructure, t, x, u, p,
            air: AirState | None = None, smooth: bool = False,
-           tables: str = "auto") -> Forces:
+           tables: str = "auto", v_aero_I=None) -> Forces:
     """Evaluate the translational dynamics and their intermediate quantities; ``tables``: the
-    form of the aerodynamic tables' lookup (``engine.tables``)."""
+    form of the aerodynamic tables' lookup (``engine.tables``).
+
+    ``v_aero_I``: the air-relative velocity the aerodynamic force sees (the 6-DoF passes that
+    of the structure at the centre of pressure, ``engine.dynamics.sixdof``); default the
+    state's. Mach and q stay those of the state's air velocity; ``alpha`` is the one the
+    aerodynamics see."""
     L = model.layout
     air = air if air is not None else air_state(scn, model, t, x, p)
     r, v = x[0:3], x[3:6]
     b, throttle = u[0:3], u[3]
     speed = ca.sqrt(ca.dot(air.v_air_I, air.v_air_I) + 1e-12)
-    v_hat = air.v_air_I / speed
+    v_aero = air.v_air_I if v_aero_I is None else v_aero_I
+    v_hat = v_aero / (speed if v_aero_I is None else ca.sqrt(ca.dot(v_aero, v_aero) + 1e-12))
     cos_a = ca.dot(b, v_hat)
     s2 = ca.sumsqr(ca.cross(b, v_hat))  # sin^2(alpha), smooth everywhere
     alpha = ca.atan2(ca.sqrt(s2 + 1e-24), cos_a)
@@ -189,7 +199,8 @@ def forces(scn: Scenario, model: VehicleModel, ph: PhaseStructure, t, x, u, p,
     for k in ph.attached:
         prop = x[N_KINEMATIC + k]
         mass = mass + p[L.e(k, "dry_mass_kg")] + (prop if smooth else ca.fmax(prop, 0))
-    thrust, mdot = _propulsion(model, ph, t, x, throttle, p, air.pressure, guard=not smooth)
+    thrust, mdot, by_element = _propulsion(model, ph, t, x, throttle, p, air.pressure,
+                                           guard=not smooth)
     f_aero = ca.DM.zeros(3)
     if ph.aero is not None:
         c_a, cn_over_sin = coefficients(ph.aero, mach, s2, cos_a, alpha, tables)
@@ -206,7 +217,7 @@ def forces(scn: Scenario, model: VehicleModel, ph: PhaseStructure, t, x, u, p,
     return Forces(
         xdot=xdot, lat=air.lat, lon=air.lon, alt=air.alt, v_air_I=air.v_air_I, mach=mach, q=q,
         alpha=alpha, mass=mass, thrust=thrust, drag=-ca.dot(f_aero, v_hat), a_ng_I=a_ng,
-        density=air.density, pressure=air.pressure, gravity_I=g_I,
+        density=air.density, pressure=air.pressure, gravity_I=g_I, thrust_by_element=by_element,
     )
 
 

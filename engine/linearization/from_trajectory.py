@@ -11,9 +11,9 @@ Mapping choices (the 6-DoF data and the analytic model differ in what they descr
 
 - ``pitch_damping_n_m_s`` collects every moment proportional to the pitch rate that the
   6-DoF model has besides jet damping: the aerodynamic C_mq term ``q S L^2 C_mq / (2 V)``
-  and, with the ``inertia_rate`` block on, ``-dI_yy/dt`` of Euler's equations. The 6-DoF
-  normal force has no ``l_CP theta'/V`` angle-of-attack term, so ``effects_for`` switches
-  ``aero_damping`` off.
+  (block ``aero_damping``) and, with the ``inertia_rate`` block on, ``-dI_yy/dt`` of Euler's
+  equations. The ``l_CP theta'/V`` angle-of-attack term of eq. (3) is the analytic effect
+  ``aero_damping``, on where the 6-DoF block ``rate_alpha`` is.
 - Bending modes: the 6-DoF gives, per mode, the shape and slope at the hinge, the shape at
   the centre of pressure and the slope at the rate sensor. They become a three-station table
   (centre of pressure, a virtual sensor station half-way to the hinge, hinge); the slope at
@@ -51,7 +51,7 @@ def effects_for(scenario: Scenario) -> Effects:
     bending = b.bending and bool(flex.bending)
     return Effects(bending=bending, slosh=b.slosh and bool(flex.slosh), tail_wags_dog=
                    b.tail_wags_dog and b.actuator, jet_damping=b.jet_damping, sensor=bending,
-                   actuator=b.actuator, aero_damping=False)
+                   actuator=b.actuator, aero_damping=b.rate_alpha)
 
 
 def _plant_function(scn: Scenario, i: int) -> ca.Function:
@@ -77,7 +77,8 @@ def _plant_function(scn: Scenario, i: int) -> ca.Function:
         c_a, cna = coefficients(ph.aero, fr.mach, zero, ca.SX(1), zero)
         c_a, cna = c_a * p[L.g("ca_scale")], cna * p[L.g("cn_scale")]
         x_cp = _x_cp(scn, ph.aero, fr.mach)
-        damp = _damping(ph.aero, fr.mach, fr.q, speed, ca.DM([0, 1, 0]))[1]
+        damp = _damping(ph.aero, fr.mach, fr.q, speed, ca.DM([0, 1, 0]),
+                        scn.gnc.sixdof.blocks.aero_damping)[1]
         area = ph.aero.reference_area_m2
     else:
         c_a = cna = damp = zero
@@ -157,8 +158,8 @@ class PointBuilder:
         tanks = rest[:4 * lay.n_slosh].reshape(-1, 4)
         modes = rest[4 * lay.n_slosh:].reshape(-1, 7)
         slosh = tuple(SloshMass(float(m), float(st), max(float(w), 1e-6),
-                                min(max(float(z), 0.0), 0.99))
-                      for m, st, w, z in tanks if m > 1e-9)
+                                min(max(float(z), 0.0), 0.99), tank_index=j)
+                      for j, (m, st, w, z) in enumerate(tanks) if m > 1e-9)
         sensor = 0.5 * (pt.cp_station_m + hinge)
         bending = tuple(_mode(row, pt.cp_station_m, sensor, hinge) for row in modes)
         return replace(pt, slosh=slosh, bending=bending, sensor_station_m=sensor)

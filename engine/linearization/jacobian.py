@@ -72,8 +72,10 @@ def _quat_maps(q_ref: np.ndarray, c_ref: np.ndarray) -> tuple[np.ndarray, np.nda
 
 
 def coordinate_map(model: LinearModel, scn, x_ref: np.ndarray, slosh_masses: list[float],
-                   mass: float) -> CoordinateMap:
-    """The map between the 6-DoF perturbation and the states/inputs of ``model``."""
+                   mass: float, slosh_tanks: list[int] | None = None) -> CoordinateMap:
+    """The map between the 6-DoF perturbation and the states/inputs of ``model``;
+    ``slosh_tanks[j]``: the 6-DoF tank of the analytic ``slosh{j+1}`` (``SloshMass.tank_index``;
+    default j, wrong once an emptied tank has dropped out of the point)."""
     from engine.dynamics.rotation import dcm_from_quat
     from engine.dynamics.sixdof import sixdof_layout
 
@@ -107,7 +109,8 @@ def coordinate_map(model: LinearModel, scn, x_ref: np.ndarray, slosh_masses: lis
             T[a, col], L[col, a] = 1.0, 1.0
         elif sig.group == "slosh":
             j = int(base.removeprefix("slosh")) - 1
-            col = lay.slosh(j).start + (2 if rate else 0) + axis
+            tank = j if slosh_tanks is None else slosh_tanks[j]
+            col = lay.slosh(tank).start + (2 if rate else 0) + axis
             T[a, col], L[col, a] = 1.0, 1.0
             off = 3 if rate else 0
             L[off:off + 3, a] = slosh_masses[j] / mass * e_lat
@@ -163,10 +166,11 @@ class JacobianLinearizer:
         return np.array(f).ravel(), np.array(jx), np.array(ju)
 
     def model(self, k: int, analytic: LinearModel, slosh_masses: list[float],
-              mass: float) -> LinearModel:
+              mass: float, slosh_tanks: list[int] | None = None) -> LinearModel:
         """The Jacobian model at sample k in the coordinates (and outputs) of ``analytic``."""
         _, jx, ju = self.jacobians(k)
-        cmap = coordinate_map(analytic, self.traj.scenario, self.traj.x[k], slosh_masses, mass)
+        cmap = coordinate_map(analytic, self.traj.scenario, self.traj.x[k], slosh_masses, mass,
+                              slosh_tanks)
         return project(jx, ju, cmap, analytic)
 
 

@@ -104,6 +104,9 @@ class SloshMass:
     station_m: float  #: station of the mass at rest (m from the nose)
     frequency_rad_s: float  #: slosh natural frequency omega_s (rad/s), as at this point
     damping_ratio: float  #: slosh damping zeta_s (1)
+    #: index of the tank in the scenario's ``vehicle.flexibility.slosh`` (the 6-DoF states it
+    #: maps to, ``engine.linearization.jacobian``); None: its position in ``PlantPoint.slosh``
+    tank_index: int | None = None
 
     def validate(self, path: str) -> None:
         _positive(f"{path}.mass_kg", self.mass_kg)

@@ -135,9 +135,17 @@ class Blocks(SpecModel):
     actuator: bool = text(True, description="TVC actuator dynamics (off: deflection = command)")
     slosh: bool = text(True, description="Slosh modes of vehicle.flexibility.slosh")
     bending: bool = text(True, description="Bending modes of vehicle.flexibility.bending")
-    tail_wags_dog: bool = text(True, description="Engine inertia reactions (reference 001 §4)")
+    tail_wags_dog: bool = text(True, description="Engine inertia reactions and pseudo-gravity "
+                               "(reference 001 §4, reference 000 Table 1)")
     jet_damping: bool = text(True, description="Jet damping moment of the exhaust flow")
     inertia_rate: bool = text(True, description="The dI/dt term of Euler's equations")
+    rate_alpha: bool = text(
+        True, description="The normal force sees the air velocity at the centre of pressure: "
+        "the -l_CP theta'/V term of the angle of attack (reference 000 eq. 3)")
+    aero_damping: bool = text(
+        True, description="The C_mq / C_lp damping moments of aerodynamics[].moments, a "
+        "separate effect: with rate_alpha on, give C_mq without the normal force's own rate "
+        "part (-2 C_N_alpha (l_CP / L)^2), or that part is counted twice")
 
 
 class SixDof(SpecModel):
