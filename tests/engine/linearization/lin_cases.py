@@ -11,7 +11,7 @@ from engine.spec import scenario_from_dict
 
 EXAMPLE = Path(__file__).resolve().parents[3] / "examples" / "small_launcher_2stage.json"
 RIGID_BLOCKS = {"slosh": False, "bending": False, "tail_wags_dog": False,
-                "inertia_rate": False, "actuator": False}
+                "inertia_rate": False, "actuator": False, "rate_alpha": False}
 
 
 def short_example(duration_s: float = 40.0, blocks: dict | None = None) -> dict:

@@ -53,7 +53,7 @@ def test_models_build_with_the_effects_of_the_6dof_blocks():
     scn = tr.scenario
     eff = effects_for(scn)
     assert eff.bending and eff.slosh and eff.actuator and eff.tail_wags_dog
-    assert not eff.aero_damping  # the 6-DoF normal force has no l_CP theta'/V term
+    assert eff.aero_damping  # the 6-DoF normal force sees the CP velocity (block rate_alpha)
     m = build_linear_model(PointBuilder(tr).point(poi_indices(tr)[3]), eff, ("pitch", "yaw"))
     groups = {s.group for s in m.states}
     assert groups == {"actuator", "rigid", "bending", "slosh"}
