@@ -41,7 +41,8 @@ from .point import Actuator, BendingMode, PlantPoint, SloshMass, TvcEngine
 from .trajectory import Trajectory6
 
 _RIGID = ("mass", "iyy", "ixx", "x_cg", "thrust", "q", "speed", "mach", "cn_alpha", "c_a",
-          "x_cp", "damp", "mdot", "iyy_rate", "a_axial", "roll_rate", "gamma", "gravity")
+          "x_cp", "damp", "mdot", "iyy_rate", "a_axial", "roll_rate", "gamma", "gravity",
+          "tvc_thrust")
 
 
 def effects_for(scenario: Scenario) -> Effects:
@@ -87,7 +88,7 @@ def _plant_function(scn: Scenario, i: int) -> ca.Function:
     gamma = ca.asin(ca.dot(r, v) / (ca.norm_2(r) * ca.norm_2(v) + 1e-9))
     vals = [ms.mass, ms.iyy, ms.ixx, ms.x_cg, fr.thrust, fr.q, speed, fr.mach, cna, c_a * area,
             x_cp, damp, ca.sum1(mdot), iyy_rate, ev.a_ng_B[0], x[lay.omega][0], gamma,
-            ca.norm_2(fr.gravity_I)]
+            ca.norm_2(fr.gravity_I), _tvc_thrust(model, ph, fr)]
     for s, tank in enumerate(scn.vehicle.flexibility.slosh[:lay.n_slosh]):
         k = model.index(tank.element)
         prop = ca.fmax(x3[N_KINEMATIC + k], 0) if k in ph.attached else zero
@@ -102,6 +103,15 @@ def _plant_function(scn: Scenario, i: int) -> ca.Function:
         vals += [md.omega, md.zeta, md.mass, md.shape_engine, md.slope_engine, md.shape_cp,
                  md.slope_sensor]
     return ca.Function(f"plant_{i}", [t, x, p], [ca.vertcat(*vals)])
+
+
+def _tvc_thrust(model, ph, fr):
+    """Thrust of the gimballed engine sets (``engine.dynamics.tvc``)."""
+    from engine.dynamics.tvc import phase_tvc
+
+    tvc = phase_tvc(model, ph)
+    sets = tvc.sets if tvc is not None else ()
+    return sum((s.thrust_share * fr.thrust_by_element[s.element] for s in sets), ca.SX(0))
 
 
 class PointBuilder:
@@ -141,6 +151,7 @@ class PointBuilder:
             roll_rate_rad_s=r["roll_rate"], axial_acceleration_m_s2=r["a_axial"],
             flight_path_angle_rad=r["gamma"], gravity_m_s2=r["gravity"],
             mass_flow_kg_s=max(r["mdot"], 0.0),
+            tvc_thrust_n=min(r["tvc_thrust"], r["thrust"]),
             actuator=Actuator(scn.gnc.actuator.natural_frequency_rad_s, scn.gnc.actuator.damping),
         )
         if tvc is not None:

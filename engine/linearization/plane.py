@@ -128,8 +128,10 @@ def _add_slosh(sys, point, slosh, modes, k, mpath) -> None:
 
 
 def _add_thrust(sys, point, modes, mpath) -> None:
-    thrust, lever = point.thrust_n, point.tvc_lever_arm_m
-    sys.K[0, 1] += thrust - point.axial_force_n
+    """The whole thrust turns with the body (T - D); the gimballed part turns with delta and
+    with the structure at the hinge."""
+    thrust, lever = point.gimballed_thrust, point.tvc_lever_arm_m
+    sys.K[0, 1] += point.thrust_n - point.axial_force_n
     sys.F0[0] -= thrust
     sys.F0[1] -= thrust * lever
     hinge = _mode_values(modes, point.hinge_station_m, mpath)

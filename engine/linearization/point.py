@@ -17,7 +17,7 @@ Conventions (the same for every field below):
   locked (orthogonal to the rigid motions), with generalized mass ``generalized_mass_kg``.
 - Engines (tail-wags-dog): ``first_moment_kg_m`` S_e = m_e l_e and ``hinge_inertia_kg_m2``
   I_e are per engine about its hinge; ``count`` engines gimbal together. ``thrust_n`` of the
-  point is the total thrust.
+  point is the total thrust, ``tvc_thrust_n`` the part the deflection turns.
 """
 
 from __future__ import annotations
@@ -204,12 +204,20 @@ class PlantPoint:
     sensor_station_m: float | None = None  #: IMU / rate-gyro station (sensor effect) (m)
     actuator: Actuator | None = None  #: TVC actuator (actuator effect)
     aero_stations: tuple[AeroStation, ...] = ()  #: distributed aerodynamics slices
+    #: thrust of the gimballed engines (N), which delta deflects; None: all of ``thrust_n``
+    #: (boosters without a gimbal burn along the axis)
+    tvc_thrust_n: float | None = None
 
     # -- derived coefficients (cheap properties, no caching) --
     @property
     def normal_force_slope_n_per_rad(self) -> float:
         """N_z = Q S C_N_alpha (N/rad)."""
         return self.dynamic_pressure_pa * self.reference_area_m2 * self.cn_alpha_per_rad
+
+    @property
+    def gimballed_thrust(self) -> float:
+        """The thrust delta deflects (N): ``tvc_thrust_n`` or all of ``thrust_n``."""
+        return self.thrust_n if self.tvc_thrust_n is None else self.tvc_thrust_n
 
     @property
     def cp_lever_arm_m(self) -> float:
@@ -247,6 +255,10 @@ class PlantPoint:
             _finite(f"{path}.{name}", getattr(self, name))
         if self.axial_acceleration_m_s2 is not None:
             _finite(f"{path}.axial_acceleration_m_s2", self.axial_acceleration_m_s2)
+        if self.tvc_thrust_n is not None:
+            _non_negative(f"{path}.tvc_thrust_n", self.tvc_thrust_n)
+            if self.tvc_thrust_n > self.thrust_n * (1 + 1e-12):
+                raise ValueError(f"{path}.tvc_thrust_n: must be <= thrust_n")
         slosh_mass = sum(s.mass_kg for s in self.slosh)
         if slosh_mass >= self.mass_kg:
             raise ValueError(f"{path}.slosh: total slosh mass must be < mass_kg")
