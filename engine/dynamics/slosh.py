@@ -118,4 +118,6 @@ def window_rates(tank: SloshTank, surface, surface_rate, a_k):
     if tank.model == "vertical":
         return ca.DM.zeros(3), ca.DM.zeros(3)
     win = tank.surface_time_constant_s
-    return surface_rate, (a_k - surface - 0.5 * win * surface_rate) * (12.0 / win**2)
+    # constants as given (12, 6, T): a folded 12 / T^2 needs 17 digits, which CasADi's C
+    # prints with 16, and the SIMD lanes (engine.simulation.lanes) would differ from it
+    return surface_rate, ((a_k - surface) * 12.0 - 6.0 * surface_rate * win) / win / win

@@ -44,7 +44,19 @@ class GimbalSet:
     gimbal: Gimbal
     count: int
     element: int
-    thrust_share: float
+    share_num: float  #: the set's vacuum thrust (N) ...
+    share_den: float  #: ... over its element's (N), kept apart: a folded ratio may need 17
+    #: digits, which CasADi's C prints with 16 (the SIMD lanes must equal it bit for bit)
+
+    @property
+    def thrust_share(self) -> float:
+        return self.share_num / self.share_den
+
+    def thrust(self, element_thrust):
+        """The set's delivered thrust from its element's."""
+        if self.share_num == self.share_den:
+            return element_thrust
+        return element_thrust * self.share_num / self.share_den
 
 
 @dataclass(frozen=True)
@@ -71,12 +83,12 @@ def _gimbal_sets(model: VehicleModel, ph: PhaseStructure) -> list[GimbalSet]:
     for k in ph.burning:
         el = model.elements[k]
         if el.solid_motor is not None and el.gimbal is not None:
-            out.append(GimbalSet(el.gimbal, el.count, k, 1.0))
+            out.append(GimbalSet(el.gimbal, el.count, k, 1.0, 1.0))
         total = sum(e.thrust_vac_N * e.count for e in el.engines)
         for eng in el.engines:
             if eng.gimbal is not None:
                 out.append(GimbalSet(eng.gimbal, eng.count * el.count, k,
-                                     eng.thrust_vac_N * eng.count / total))
+                                     eng.thrust_vac_N * eng.count, total))
     return out
 
 
@@ -149,7 +161,7 @@ def gimbal_loads(tvc: PhaseTvc | None, thrust_by_element, x_cg, delta, delta_ddo
     force, moment = ca.DM.zeros(3), ca.DM.zeros(3)
     for s in tvc.sets:
         g, n = s.gimbal, s.count
-        thrust = s.thrust_share * thrust_by_element[s.element]
+        thrust = s.thrust(thrust_by_element[s.element])
         se = n * g.first_moment_kg_m if twd else 0.0
         ie = n * g.inertia_kg_m2 if twd else 0.0
         fz = thrust * sp + se * delta_ddot[0]

@@ -111,7 +111,7 @@ def _tvc_thrust(model, ph, fr):
 
     tvc = phase_tvc(model, ph)
     sets = tvc.sets if tvc is not None else ()
-    return sum((s.thrust_share * fr.thrust_by_element[s.element] for s in sets), ca.SX(0))
+    return sum((s.thrust(fr.thrust_by_element[s.element]) for s in sets), ca.SX(0))
 
 
 class PointBuilder:
