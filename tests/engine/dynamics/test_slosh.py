@@ -52,8 +52,9 @@ def test_slosh_frequency_vanishes_and_amplitude_grows_in_free_flight(model):
     expected = F1G * np.sqrt(accel[burn] / G0)
     assert np.allclose(freq[burn], expected, rtol=0.02)
     coast = ph == 1
-    # the inclined model's free surface follows the acceleration averaged over 0.3 s
-    # (it decays as sqrt(exp(-t / 0.3 s)), down to the centripetal terms of the residual rates)
+    # the inclined model's free surface follows the acceleration averaged over 0.3 s (its
+    # Pade window decays as exp(-3 t / 0.3 s), and the frequency as its square root, down to
+    # the centripetal terms of the residual rates)
     assert np.all(freq[coast & (t > 11.0)] < 1e-2 * F1G)
     assert freq[coast][-1] < 1e-3 * F1G
     late_burn = amp[(ph == 0) & (t > 6.0)].max()
