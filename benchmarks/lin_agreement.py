@@ -20,7 +20,7 @@ import numpy as np
 
 from engine.linearization import Effects, build_linear_model
 from engine.linearization.from_trajectory import PointBuilder, effects_for, poi_indices
-from engine.linearization.jacobian import JacobianLinearizer
+from engine.linearization.jacobian import JacobianLinearizer, coordinate_map, project
 from engine.linearization.trajectory import fly
 from engine.spec import scenario_from_dict
 
@@ -71,8 +71,10 @@ def main(argv):
                       tail_wags_dog=eff.tail_wags_dog, actuator=eff.actuator,
                       aero_damping=effects_for(scn).aero_damping)
         m = build_linear_model(pt, eff, ("pitch",))
-        mj = jl.model(k, m, [s.mass_kg for s in pt.slosh], pt.mass_kg,
-                      [s.tank_index for s in pt.slosh])
+        _, jx, ju = jl.jacobians(k)
+        cmap = coordinate_map(m, scn, tr.x[k], [s.mass_kg for s in pt.slosh], pt.mass_kg,
+                              [s.tank_index for s in pt.slosh])
+        mj = project(jx, ju, cmap, m)
         res = blocks(m, mj)
         print(f"t={tr.time_s[k]:7.1f} s phase {tr.phase[k]} tanks {len(pt.slosh)}: " + ", ".join(
             f"{n} {v * 100:.2g}%" for n, v in res.items()))

@@ -166,11 +166,10 @@ class JacobianLinearizer:
         return np.array(f).ravel(), np.array(jx), np.array(ju)
 
     def model(self, k: int, analytic: LinearModel, slosh_masses: list[float],
-              mass: float, slosh_tanks: list[int] | None = None) -> LinearModel:
+              mass: float) -> LinearModel:
         """The Jacobian model at sample k in the coordinates (and outputs) of ``analytic``."""
         _, jx, ju = self.jacobians(k)
-        cmap = coordinate_map(analytic, self.traj.scenario, self.traj.x[k], slosh_masses, mass,
-                              slosh_tanks)
+        cmap = coordinate_map(analytic, self.traj.scenario, self.traj.x[k], slosh_masses, mass)
         return project(jx, ju, cmap, analytic)
 
 

@@ -19,7 +19,7 @@ from lin_cases import short_example
 
 from engine.linearization import Effects, build_linear_model
 from engine.linearization.from_trajectory import PointBuilder, effects_for
-from engine.linearization.jacobian import JacobianLinearizer
+from engine.linearization.jacobian import JacobianLinearizer, coordinate_map, project
 from engine.spec import scenario_from_dict
 
 # 6-DoF blocks: slosh, tail-wags-dog, actuator, jet damping, dI/dt, CP rate term on
@@ -66,8 +66,10 @@ def test_jacobian_and_analytic_models_agree_on_rigid_and_slosh_blocks(time_s):
                   aero_damping=eff.aero_damping)
     assert eff.aero_damping
     m = build_linear_model(pt, eff, ("pitch", "yaw"))
-    mj = JacobianLinearizer(tr).model(k, m, [s.mass_kg for s in pt.slosh], pt.mass_kg,
-                                      [s.tank_index for s in pt.slosh])
+    _, jx, ju = JacobianLinearizer(tr).jacobians(k)
+    cmap = coordinate_map(m, tr.scenario, tr.x[k], [s.mass_kg for s in pt.slosh], pt.mass_kg,
+                          [s.tank_index for s in pt.slosh])  # stage 2: tank 1, not 0
+    mj = project(jx, ju, cmap, m)
     errors = _block_errors(m, mj)
     assert {"A rigid<-slosh", "A slosh<-rigid", "A slosh<-slosh", "B rigid"} <= set(errors)
     worst = max(errors, key=errors.get)
