@@ -18,7 +18,7 @@ T, SE, ARM, N_ENG = 2.0e5, 40.0, 0.5, 2
 
 def _rig():
     data = twin_engine_stage(T, SE, ARM)
-    data["vehicle"]["elements"][0]["engines"][0]["isp_vac_s"] = 1.0e5  # ~constant mass
+    data["vehicle"]["elements"][0]["engines"][0]["isp_vac_s"] = 1.0e4  # ~constant mass (2 kg/s)
     scn = scenario_from_dict(data)
     model = VehicleModel(scn)
     sim = Simulator6(scn, compiled=False)
@@ -73,7 +73,7 @@ def test_roll_antiresonance_at_the_tail_wags_dog_zero():
 def test_no_antiresonance_without_the_block():
     """With tail-wags-dog off, the response is the rigid T e / (I w) at w0 as well."""
     data = twin_engine_stage(T, SE, ARM)
-    data["vehicle"]["elements"][0]["engines"][0]["isp_vac_s"] = 1.0e5
+    data["vehicle"]["elements"][0]["engines"][0]["isp_vac_s"] = 1.0e4
     data["gnc"]["sixdof"]["blocks"]["tail_wags_dog"] = False
     scn = scenario_from_dict(data)
     model = VehicleModel(scn)

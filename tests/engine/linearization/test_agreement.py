@@ -52,7 +52,9 @@ def _block_errors(m, mj) -> dict[str, float]:
 
 @pytest.mark.parametrize("time_s", TIMES)
 def test_jacobian_and_analytic_models_agree_on_rigid_and_slosh_blocks(time_s):
-    """Issue 18: within 0.5 % of each block's largest entry (measured: < 1e-4 %), both planes,
+    """Issue 18: within 0.5 % of each block's largest entry (measured: below 1e-4 % in the
+    pitch plane; up to 0.3 % on the small yaw-plane aerodynamic entries at 150 s, where the
+    analytic model neglects the reference angle of attack of the pitch plane), both planes,
     with slosh, tail-wags-dog (pseudo-gravity a S_e delta), the actuator, jet damping and the
     l_CP theta'/V term of eq. (3) on in both models. The slosh block is present at every point
     (two tanks in stage 1, the stage-2 tank after stage-1 burnout), and the engine block is
@@ -82,5 +84,7 @@ def test_jacobian_and_analytic_models_agree_on_rigid_and_slosh_blocks(time_s):
     col = m.index("state", "delta_theta")
     d_rigid = m_rigid.A[m_rigid.index("state", "theta_dot"),
                         m_rigid.index("state", "delta_theta")]
-    assert abs(m.A[th, col] / d_rigid - 1) > 1e-3
-    assert errors[worst] < 0.5 * abs(m.A[th, col] / d_rigid - 1)
+    effect = abs(m.A[th, col] / d_rigid - 1)
+    assert effect > 1e-3
+    # the control effectiveness, which counted the slosh mass as rigid inertia before
+    assert errors["B rigid"] < 0.1 * effect
