@@ -7,6 +7,15 @@ coordinates, and prints per block the largest difference relative to the largest
 the analytic block. Blocks: A rows x columns of the rigid and slosh groups, B control column.
 
     python benchmarks/lin_agreement.py [example.json] [--twd]
+
+Measured on the small example (points every 20 s, 20-412 s, both stages), worst over points:
+- before the slosh coupling (full inertia, spring force only, first-order window, the tank
+  index mapped right): A rigid<-slosh 19 %, A slosh<-rigid 5.3 %, A slosh<-slosh 4.6 %,
+  B slosh 4.5 %, B rigid 0.53 %, A rigid<-rigid 0.31 %;
+- after: every block below 5e-5 (A slosh<-rigid 4.6e-5, the rest 1e-6 to 6e-6), with
+  tail-wags-dog and the actuator as well;
+- boosted example with --twd: below 0.3 % except at 330 s (stage-2 start, the actuator at its
+  rate limit on the reference: its Jacobian column is zero there).
 """
 
 from __future__ import annotations

@@ -14,7 +14,9 @@ class Effects:
     """Switches of reference 000 Table 1 (all off: the rigid model of equations (1)-(9)).
 
     ``aero_damping`` keeps the ``-l_CP theta'/V`` term of the angle of attack (equation 3);
-    switching it off gives the textbook attitude-only aerodynamic model.
+    switching it off gives the textbook attitude-only aerodynamic model. It mirrors the
+    6-DoF block ``rate_alpha``; the C_mq moment is the point's ``pitch_damping_n_m_s``
+    (6-DoF block ``aero_damping``).
     """
 
     bending: bool = False  #: k flexible modes per plane (2k states)
