@@ -11,9 +11,9 @@ Mapping choices (the 6-DoF data and the analytic model differ in what they descr
 
 - ``pitch_damping_n_m_s`` collects every moment proportional to the pitch rate that the
   6-DoF model has besides jet damping: the aerodynamic C_mq term ``q S L^2 C_mq / (2 V)``
-  and, with the ``inertia_rate`` block on, ``-dI_yy/dt`` of Euler's equations. The 6-DoF
-  normal force has no ``l_CP theta'/V`` angle-of-attack term, so ``effects_for`` switches
-  ``aero_damping`` off.
+  (block ``aero_damping``) and, with the ``inertia_rate`` block on, ``-dI_yy/dt`` of Euler's
+  equations. The ``l_CP theta'/V`` angle-of-attack term of eq. (3) is the analytic effect
+  ``aero_damping``, on where the 6-DoF block ``rate_alpha`` is.
 - Bending modes: the 6-DoF gives, per mode, the shape and slope at the hinge, the shape at
   the centre of pressure and the slope at the rate sensor. They become a three-station table
   (centre of pressure, a virtual sensor station half-way to the hinge, hinge); the slope at
@@ -41,7 +41,8 @@ from .point import Actuator, BendingMode, PlantPoint, SloshMass, TvcEngine
 from .trajectory import Trajectory6
 
 _RIGID = ("mass", "iyy", "ixx", "x_cg", "thrust", "q", "speed", "mach", "cn_alpha", "c_a",
-          "x_cp", "damp", "mdot", "iyy_rate", "a_axial", "roll_rate", "gamma", "gravity")
+          "x_cp", "damp", "mdot", "iyy_rate", "a_axial", "roll_rate", "gamma", "gravity",
+          "tvc_thrust")
 
 
 def effects_for(scenario: Scenario) -> Effects:
@@ -51,7 +52,7 @@ def effects_for(scenario: Scenario) -> Effects:
     bending = b.bending and bool(flex.bending)
     return Effects(bending=bending, slosh=b.slosh and bool(flex.slosh), tail_wags_dog=
                    b.tail_wags_dog and b.actuator, jet_damping=b.jet_damping, sensor=bending,
-                   actuator=b.actuator, aero_damping=False)
+                   actuator=b.actuator, aero_damping=b.rate_alpha)
 
 
 def _plant_function(scn: Scenario, i: int) -> ca.Function:
@@ -77,7 +78,8 @@ def _plant_function(scn: Scenario, i: int) -> ca.Function:
         c_a, cna = coefficients(ph.aero, fr.mach, zero, ca.SX(1), zero)
         c_a, cna = c_a * p[L.g("ca_scale")], cna * p[L.g("cn_scale")]
         x_cp = _x_cp(scn, ph.aero, fr.mach)
-        damp = _damping(ph.aero, fr.mach, fr.q, speed, ca.DM([0, 1, 0]))[1]
+        damp = _damping(ph.aero, fr.mach, fr.q, speed, ca.DM([0, 1, 0]),
+                        scn.gnc.sixdof.blocks.aero_damping)[1]
         area = ph.aero.reference_area_m2
     else:
         c_a = cna = damp = zero
@@ -86,7 +88,7 @@ def _plant_function(scn: Scenario, i: int) -> ca.Function:
     gamma = ca.asin(ca.dot(r, v) / (ca.norm_2(r) * ca.norm_2(v) + 1e-9))
     vals = [ms.mass, ms.iyy, ms.ixx, ms.x_cg, fr.thrust, fr.q, speed, fr.mach, cna, c_a * area,
             x_cp, damp, ca.sum1(mdot), iyy_rate, ev.a_ng_B[0], x[lay.omega][0], gamma,
-            ca.norm_2(fr.gravity_I)]
+            ca.norm_2(fr.gravity_I), _tvc_thrust(model, ph, fr)]
     for s, tank in enumerate(scn.vehicle.flexibility.slosh[:lay.n_slosh]):
         k = model.index(tank.element)
         prop = ca.fmax(x3[N_KINEMATIC + k], 0) if k in ph.attached else zero
@@ -101,6 +103,15 @@ def _plant_function(scn: Scenario, i: int) -> ca.Function:
         vals += [md.omega, md.zeta, md.mass, md.shape_engine, md.slope_engine, md.shape_cp,
                  md.slope_sensor]
     return ca.Function(f"plant_{i}", [t, x, p], [ca.vertcat(*vals)])
+
+
+def _tvc_thrust(model, ph, fr):
+    """Thrust of the gimballed engine sets (``engine.dynamics.tvc``)."""
+    from engine.dynamics.tvc import phase_tvc
+
+    tvc = phase_tvc(model, ph)
+    sets = tvc.sets if tvc is not None else ()
+    return sum((s.thrust(fr.thrust_by_element[s.element]) for s in sets), ca.SX(0))
 
 
 class PointBuilder:
@@ -140,6 +151,7 @@ class PointBuilder:
             roll_rate_rad_s=r["roll_rate"], axial_acceleration_m_s2=r["a_axial"],
             flight_path_angle_rad=r["gamma"], gravity_m_s2=r["gravity"],
             mass_flow_kg_s=max(r["mdot"], 0.0),
+            tvc_thrust_n=min(r["tvc_thrust"], r["thrust"]),
             actuator=Actuator(scn.gnc.actuator.natural_frequency_rad_s, scn.gnc.actuator.damping),
         )
         if tvc is not None:
@@ -157,8 +169,8 @@ class PointBuilder:
         tanks = rest[:4 * lay.n_slosh].reshape(-1, 4)
         modes = rest[4 * lay.n_slosh:].reshape(-1, 7)
         slosh = tuple(SloshMass(float(m), float(st), max(float(w), 1e-6),
-                                min(max(float(z), 0.0), 0.99))
-                      for m, st, w, z in tanks if m > 1e-9)
+                                min(max(float(z), 0.0), 0.99), tank_index=j)
+                      for j, (m, st, w, z) in enumerate(tanks) if m > 1e-9)
         sensor = 0.5 * (pt.cp_station_m + hinge)
         bending = tuple(_mode(row, pt.cp_station_m, sensor, hinge) for row in modes)
         return replace(pt, slosh=slosh, bending=bending, sensor_station_m=sensor)

@@ -79,8 +79,10 @@ def _quat_maps(q_ref: np.ndarray, c_ref: np.ndarray) -> tuple[np.ndarray, np.nda
 
 
 def coordinate_map(model: LinearModel, scn, x_ref: np.ndarray, slosh_masses: list[float],
-                   mass: float) -> CoordinateMap:
-    """The map between the 6-DoF perturbation and the states/inputs of ``model``."""
+                   mass: float, slosh_tanks: list[int] | None = None) -> CoordinateMap:
+    """The map between the 6-DoF perturbation and the states/inputs of ``model``;
+    ``slosh_tanks[j]``: the 6-DoF tank of the analytic ``slosh{j+1}`` (``SloshMass.tank_index``;
+    default j, wrong once an emptied tank has dropped out of the point)."""
     from engine.dynamics.rotation import dcm_from_quat
     from engine.dynamics.sixdof import sixdof_layout
 
@@ -114,7 +116,8 @@ def coordinate_map(model: LinearModel, scn, x_ref: np.ndarray, slosh_masses: lis
             T[a, col], L[col, a] = 1.0, 1.0
         elif sig.group == "slosh":
             j = int(base.removeprefix("slosh")) - 1
-            col = lay.slosh(j).start + (2 if rate else 0) + axis
+            tank = j if slosh_tanks is None else slosh_tanks[j]
+            col = lay.slosh(tank).start + (2 if rate else 0) + axis
             T[a, col], L[col, a] = 1.0, 1.0
             off = 3 if rate else 0
             L[off:off + 3, a] = slosh_masses[j] / mass * e_lat
