@@ -33,9 +33,9 @@ class PointAnalysis:
     @property
     def stable(self) -> bool:
         """All |z| < 1; neutral poles on the unit circle (|z| = 1 within 1e-9) are accepted,
-        and so are the lateral-position drift modes (``drift``): the autopilot feeds back
-        attitude only, so z and y are integrators that small aerodynamic terms move off
-        z = 1 by ~1e-7 in either direction."""
+        and so are the lateral drift modes (``drift``): the autopilot feeds back attitude
+        only, so z and y are integrators that small aerodynamic or orbital terms move off
+        z = 1 (``_drift``)."""
         ok = np.abs(self.poles_z) < 1.0 + 1e-9
         if self.drift is not None:
             ok |= self.drift
@@ -54,24 +54,29 @@ def analyze_point(model: LinearModel, autopilot: AutopilotPoint,
         named = [(f"{axis}_mode{i + 1}", w) for i, w in enumerate(modes.get(axis, []))]
         margins[axis] = loop_margins(open_loop(model, autopilot, axis, plant_d), named,
                                      rigid_band_rad_s=rigid_band_rad_s)
-    poles, drift = _drift(model, cl.A)
+    poles, drift = _drift(model, cl.A, autopilot.sample_time_s)
     return PointAnalysis(model.time_s, autopilot.sample_time_s, poles, margins, drift)
 
 
+DRIFT_GROWTH_1_S = 1e-2  #: a lateral drift doubling in more than 70 s (``_drift``)
 DRIFT_SHARE = 0.999  #: eigenvector share of z, y (and their rates) that makes a drift mode
 
 
-def _drift(model: LinearModel, a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _drift(model: LinearModel, a: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
     """Closed-loop poles (sorted as ``LoopSystem.poles``) and, per pole, whether it is a
-    real pole within 1e-5 of z = 1 whose eigenvector lies in the lateral position and
-    velocity (share of its norm >= ``DRIFT_SHARE``)."""
+    drift: a pole near z = 1 growing slower than ``DRIFT_GROWTH_1_S`` whose eigenvector lies
+    in the lateral position and velocity (share of its norm >= ``DRIFT_SHARE``): the
+    position integrators, and in orbit the relative motion of the Clohessy-Wiltshire
+    equations (growth up to sqrt(3) n, 2e-3 1/s in low orbit), which attitude control does
+    not act on."""
     if not a.size:
         return np.zeros(0, complex), np.zeros(0, bool)
     lam, vec = np.linalg.eig(a)
     lateral = [i for i, s in enumerate(model.states)
                if s.group == "rigid" and s.name.removesuffix("_dot") in ("z", "y")]
     share = np.linalg.norm(vec[lateral], axis=0) / np.linalg.norm(vec, axis=0)
-    drift = (np.abs(lam - 1.0) < 1e-5) & (share >= DRIFT_SHARE)
+    growth = np.abs(np.log(np.where(lam == 0, 1e-300, lam).astype(complex))) / dt
+    drift = (growth < DRIFT_GROWTH_1_S) & (share >= DRIFT_SHARE)
     order = np.lexsort((lam.imag, lam.real))
     return lam[order], drift[order]
 

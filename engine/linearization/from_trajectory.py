@@ -204,7 +204,8 @@ def _gain(values, gains, t: float, q: float) -> float:
     return float(np.interp(s, gains.x, values))
 
 
-def autopilot_point(scenario: Scenario, time_s: float, dynamic_pressure_pa: float) -> AutopilotPoint:
+def autopilot_point(scenario: Scenario, time_s: float, dynamic_pressure_pa: float,
+                    sample_time_s: float | None = None) -> AutopilotPoint:
     """The autopilot of ``scenario.gnc.autopilot`` at one point (gains from their schedules).
 
     Sign: the 6-DoF law ``u = kp e + ki int(e) - kd rate`` with e the attitude error (minus
@@ -221,7 +222,8 @@ def autopilot_point(scenario: Scenario, time_s: float, dynamic_pressure_pa: floa
                           _gain(g.ki, g, time_s, dynamic_pressure_pa))
         return AxisAutopilot(gains, _filter(g.rate_filter), _filter(g.bending_filter))
 
-    return AutopilotPoint(1.0 / ap.rate_hz, axis(ap.pitch), axis(ap.yaw), 0)
+    dt = 1.0 / ap.rate_hz if sample_time_s is None else sample_time_s
+    return AutopilotPoint(dt, axis(ap.pitch), axis(ap.yaw), 0)
 
 
 def poi_indices(traj: Trajectory6, times: Sequence[float] | None = None, step_s: float = 5.0,
@@ -269,8 +271,9 @@ def poi_requests(traj: Trajectory6, times: Sequence[float] | None = None,
     event that ends one phase and starts the next, the point is the vehicle after it (the
     stage that ignites), never a stage at its burnout. Only the end of a gimballed burn that
     no gimballed phase follows (the last burn's end) is taken in the phase that ends there.
-    Times in coasts or in burns without a gimbal have no TVC loop and are left out, with a
-    note.
+    A coast between two gimballed burns is linearized too when reaction control holds the
+    attitude there (``gnc.rcs``): its loop is the autopilot on the RCS torque. Times in burns
+    without a gimbal, or in coasts outside the gimballed flight, are left out with a note.
     """
     from .poi import points_of_interest
 
@@ -283,6 +286,7 @@ def poi_requests(traj: Trajectory6, times: Sequence[float] | None = None,
     if not tvc:
         return [], notes + ["no phase with a gimballed engine burning: nothing to linearize"]
     t_end = max(b for _, b in tvc.values())
+    tvc |= _coasts(traj, spans, tvc, t_end)
     span = [float(traj.time_s[0]), t_end if times is None else float(traj.time_s[-1])]
     grid = list(points_of_interest(span, step_s, times))
     if times is not None and len(grid) < len(set(times)):
@@ -304,6 +308,21 @@ def poi_requests(traj: Trajectory6, times: Sequence[float] | None = None,
         notes.append(f"{len(skipped)} requested time(s) outside the gimballed burns left out: "
                      + ", ".join(f"{t:.1f}" for t in skipped[:10]))
     return out, notes
+
+
+def _coasts(traj: Trajectory6, spans, tvc, t_end: float) -> dict[int, tuple[float, float]]:
+    """Coasts between the first and the last gimballed burn, where reaction control holds
+    the attitude (``gnc.rcs``): they are linearized too (``is_coast``)."""
+    if traj.scenario.gnc.rcs.torque_max_Nm <= 0:
+        return {}
+    t0 = min(a for a, _ in tvc.values())
+    return {i: (a, b) for i, (a, b) in spans.items()
+            if is_coast(traj.scenario, i) and a >= t0 and b <= t_end + _SAME_S and b > a}
+
+
+def is_coast(scn: Scenario, i: int) -> bool:
+    """Phase i burns nothing: the autopilot's commands drive the reaction control."""
+    return not scn.mission.phases[i].burning
 
 
 _SAME_S = 1e-6  #: times closer than this are one point (an event on the grid, a phase start)

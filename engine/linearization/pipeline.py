@@ -34,6 +34,7 @@ from .from_trajectory import (
     autopilot_point,
     effects_at,
     effects_for,
+    is_coast,
     poi_requests,
 )
 from .jacobian import JacobianLinearizer, coordinate_map
@@ -109,6 +110,7 @@ class LinearizationResult:
                 "phase_margin_deg": pitch.get("phase_margin_deg"), "axes": axes,
                 "rigid_model_difference": self.model_difference(k),
                 "phase": m.info.get("phase"), "effects": list(m.effects),
+                "margins_model": m.info.get("margins_model", "analytic"),
                 "states": list(m.state_names), "notes": list(m.info.get("notes", []))})
         return _finite({
             "scenario": self.scenario_name, "points": points,
@@ -195,17 +197,22 @@ def linearize(scenario: Scenario, *, times: Sequence[float] | None = None, step_
     analytic, jacobian, aps, maps = [], [], [], []
     for n in range(len(requests)):
         pt = builder.point(n)
-        eff, why = effects_at(effects, pt)
+        coast = is_coast(scenario, int(pts.phase[n]))
+        eff, why = (_coast_effects(effects) if coast else effects_at(effects, pt))
         m = build_linear_model(pt, eff, axes, path=f"points[{n}]")
         m.info["notes"] = why + _saturation(pts, n)
         m.info["phase"] = scenario.mission.phases[int(pts.phase[n])].name
+        m.info["margins_model"] = "jacobian" if coast else "analytic"
         masses = [s.mass_kg for s in pt.slosh] if eff.slosh else []
         analytic.append(m)
         maps.append(coordinate_map(m, scenario, pts.x[n], masses, pt.mass_kg))
         jacobian.append(jac.model(n, m, masses, pt.mass_kg, cmap=maps[-1]))
-        aps.append(autopilot_point(scenario, pt.time_s, pt.dynamic_pressure_pa))
+        dt = 1.0 / scenario.gnc.sixdof.coast_rate_hz if coast else None
+        aps.append(autopilot_point(scenario, pt.time_s, pt.dynamic_pressure_pa, dt))
         tick(0.3 + 0.4 * (n + 1) / max(len(requests), 1), f"linearized t={pt.time_s:.1f} s")
-    margins = analyze_points(analytic, aps) if analytic else MarginsResult(())
+    loops = [j if a.info["margins_model"] == "jacobian" else a
+             for a, j in zip(analytic, jacobian, strict=True)]
+    margins = analyze_points(loops, aps) if analytic else MarginsResult(())
     frozen: list[FrozenPointResult] = []
     ltv = None
     if verify and analytic:
@@ -220,12 +227,30 @@ def linearize(scenario: Scenario, *, times: Sequence[float] | None = None, step_
                                tuple(notes), traj)
 
 
+def _coast_effects(effects: Effects) -> tuple[Effects, list[str]]:
+    """A coast: the rigid model (the 6-DoF holds the actuator and bending states where no
+    engine gimbals, and a tank without axial acceleration has no restoring force). The
+    analytic model has no reaction-control torque: the margins come from the Jacobian
+    model of the 6-DoF, whose RCS torque is the autopilot's command times
+    ``torque_max_Nm / full_command_rad`` (``engine.dynamics.sixdof``)."""
+    return (Effects(aero_damping=effects.aero_damping),
+            ["coast on reaction control: rigid model; margins of the Jacobian model (RCS "
+             "torque), the autopilot at the coast rate"])
+
+
 def _saturation(pts: Trajectory6, n: int) -> list[str]:
     """A note when the reference actuator is saturated at point n (a transient)."""
     from engine.dynamics.sixdof import sixdof_layout
 
     limit, rate = tvc_limits(pts, int(pts.phase[n]))
     u = pts.u[n] if pts.u is not None else np.zeros(3)
+    rcs = pts.scenario.gnc.rcs
+    if is_coast(pts.scenario, int(pts.phase[n])):
+        if np.max(np.abs(u[:2])) < rcs.full_command_rad:
+            return []
+        return [f"reaction control saturated on the reference (command "
+                f"{np.degrees(np.max(np.abs(u[:2]))):.1f} deg, full torque from "
+                f"{np.degrees(rcs.full_command_rad):.1f} deg): a slew, no linear loop here"]
     if saturated_at(pts.x[n][None], u, sixdof_layout(pts.scenario), limit, rate) is None:
         return []
     cmd = float(np.degrees(np.max(np.abs(u[:2]))))
@@ -248,9 +273,12 @@ def _frozen(pts, analytic, jacobian, maps, every, limits) -> list[FrozenPointRes
         def du(t, step=step):
             return step
 
-        res = frozen_points(pts, n, [m, jacobian[n]], maps[n], xi0, du, t_limit=limits[n])
-        out += [replace(r, label=lab) for r, lab in zip(res, ("analytic", "jacobian"),
-                                                        strict=True)]
+        # in a coast only the Jacobian model has the reaction-control torque
+        labels = (("jacobian",) if m.info.get("margins_model") == "jacobian"
+                  else ("analytic", "jacobian"))
+        models = [jacobian[n]] if len(labels) == 1 else [m, jacobian[n]]
+        res = frozen_points(pts, n, models, maps[n], xi0, du, t_limit=limits[n])
+        out += [replace(r, label=lab) for r, lab in zip(res, labels, strict=True)]
     return out
 
 

@@ -152,8 +152,9 @@ def tvc_limits(traj: Trajectory6, i: int) -> tuple[float, float]:
 
     model = VehicleModel(traj.scenario)
     tvc = phase_tvc(model, model.phase(i))
-    rate = np.radians(traj.scenario.gnc.actuator.rate_limit_deg_s)
-    return (tvc.max_deflection_rad if tvc is not None else np.inf), float(rate)
+    if tvc is None:  # the actuator is held: no TVC limit applies
+        return np.inf, np.inf
+    return tvc.max_deflection_rad, float(np.radians(traj.scenario.gnc.actuator.rate_limit_deg_s))
 
 
 def saturated_at(xr: np.ndarray, u_ref: np.ndarray, lay, limit: float, rate: float) -> int | None:

@@ -99,10 +99,11 @@ def whole(request, tmp_path_factory):
 
 
 def test_whole_flight_is_linearized_from_lift_off_to_the_last_gimballed_burn(whole):
-    """Points no more than 10 s apart within the powered flight (reference 000 §3.4: every
-    5 s), at least 10, each with its rigid margins, from the first grid point after lift-off
-    to the end of the last phase in which a gimballed engine burns. Only an unpowered coast
-    between two gimballed burns (no TVC loop there) separates points by more."""
+    """Points no more than 10 s apart (reference 000 §3.4: every 5 s), at least 10, each
+    with its rigid margins, from the first grid point after lift-off to the end of the last
+    phase in which a gimballed engine burns. A coast between two gimballed burns is
+    linearized on its reaction control (margins of the Jacobian model, which has the RCS
+    torque); without reaction control it has no loop and no points."""
     scn, code, out = whole
     assert code == 0
     pts = json.loads((out / "summary.json").read_text())["points"]
@@ -111,12 +112,16 @@ def test_whole_flight_is_linearized_from_lift_off_to_the_last_gimballed_burn(who
     order = {ph.name: i for i, ph in enumerate(scn.mission.phases)}
     for a, b in zip(pts[:-1], pts[1:], strict=True):
         between = range(order[a["phase"]] + 1, order[b["phase"]])
-        if not any(not gimballed(scn, i) for i in between):
+        if scn.gnc.rcs.torque_max_Nm > 0 or not any(not gimballed(scn, i) for i in between):
             assert b["time_s"] - a["time_s"] <= 10.0, (a["time_s"], b["time_s"])
     assert all(p["gain_margin_db"] is not None or p["phase_margin_deg"] is not None
                for p in pts)
     last = max(i for i in range(len(scn.mission.phases)) if gimballed(scn, i))
     assert pts[-1]["phase"] == scn.mission.phases[last].name
+    for p in pts:
+        coast = not scn.mission.phases[order[p["phase"]]].burning
+        assert (p["margins_model"] == "jacobian") is coast
+        assert not coast or any("reaction control" in n for n in p["notes"])
 
 
 def test_each_point_is_saved_with_its_own_signals(whole):
