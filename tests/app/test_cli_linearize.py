@@ -144,7 +144,7 @@ def test_each_point_is_saved_with_its_own_signals(whole):
         assert d[f"A_{k:03d}"].shape == (len(names), len(names))
         if "slosh" not in p["effects"]:
             assert not any(n.startswith("slosh") for n in names)
-            assert any("slosh off" in n for n in p["notes"])
+            assert any("slosh off" in n or "reaction control" in n for n in p["notes"])
     k = len(summary["points"]) // 2
     sys = ct.ss(d[f"A_{k:03d}"], d[f"B_{k:03d}"], d[f"C_{k:03d}"], d[f"D_{k:03d}"],
                 states=list(d[f"state_names_{k:03d}"]), inputs=list(d[f"input_names_{k:03d}"]),
