@@ -48,11 +48,12 @@ IPOPT's gradient-based scaling (rows above 100) leaves alone, and an e-fold exce
 in the infeasibility while the iterates approach the bound from a guess far above it."""
 
 
-FLOOR = 1e-6
-"""The logarithm's floor, as a fraction of the limit: it keeps the constraint finite where the
-density model gives no air. It is kept small so that the constraint stays logarithmic down to
-where the guess flies: a floor of 1e-2, which flattens it above 0.01 Pa, made IPOPT's way from
-the guess erratic on the boosted example."""
+FLOOR = 1e-3
+"""The logarithm's floor, as a fraction of the limit: the constraint is ln q near the limit
+and flat far below it (q under a thousandth of the limit), so that its barrier term does not
+pull on phases that fly far above the air, such as the two-stage example's coasts at
+220-520 km; a floor that is too high (1e-2) flattens it where the boosted example's guess flies,
+and IPOPT's way from the guess to the limit turned erratic."""
 
 
 def has_aero(scn: Scenario, i: int) -> bool:
