@@ -204,8 +204,9 @@ def linearize(scenario: Scenario, *, times: Sequence[float] | None = None, step_
         m.info["phase"] = scenario.mission.phases[int(pts.phase[n])].name
         m.info["margins_model"] = "jacobian" if coast else "analytic"
         masses = [s.mass_kg for s in pt.slosh] if eff.slosh else []
+        tanks = [s.tank_index for s in pt.slosh] if eff.slosh else []
         analytic.append(m)
-        maps.append(coordinate_map(m, scenario, pts.x[n], masses, pt.mass_kg))
+        maps.append(coordinate_map(m, scenario, pts.x[n], masses, pt.mass_kg, tanks))
         jacobian.append(jac.model(n, m, masses, pt.mass_kg, cmap=maps[-1]))
         dt = 1.0 / scenario.gnc.sixdof.coast_rate_hz if coast else None
         aps.append(autopilot_point(scenario, pt.time_s, pt.dynamic_pressure_pa, dt))
@@ -295,7 +296,8 @@ def _ltv(traj, builder, effects, axes, notes) -> LtvResult | None:
         pt = builder.point(k)
         models.append(build_linear_model(pt, effects_at(effects, pt)[0], axes))
         masses = [s.mass_kg for s in pt.slosh]
-        maps.append(coordinate_map(models[-1], traj.scenario, traj.x[k], masses, pt.mass_kg))
+        maps.append(coordinate_map(models[-1], traj.scenario, traj.x[k], masses, pt.mass_kg,
+                                   [s.tank_index for s in pt.slosh]))
     xi0 = np.zeros(len(models[0].states))
     xi0[models[0].index("state", "theta")] = 2e-3
     ap = autopilot_point(traj.scenario, t_a, builder.point(k0).dynamic_pressure_pa)
