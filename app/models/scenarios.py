@@ -5,14 +5,21 @@ from __future__ import annotations
 from datetime import datetime
 from typing import Any
 
-from sqlalchemy import JSON, Column, UniqueConstraint
+from sqlalchemy import JSON, Column, Index, UniqueConstraint, text
 from sqlmodel import Field, SQLModel
 
 from app.models.base import utcnow
 
 
 class Scenario(SQLModel, table=True):
+    """A team's scenario. Names are unique among a team's live scenarios (a partial unique
+    index; a deleted scenario frees its name), so a name identifies a scenario in lists, runs
+    and compare labels."""
+
     __tablename__ = "scenarios"
+    __table_args__ = (Index("uq_scenarios_team_name_live", "team_id", "name", unique=True,
+                            sqlite_where=text("deleted_at IS NULL"),
+                            postgresql_where=text("deleted_at IS NULL")),)
     id: int | None = Field(default=None, primary_key=True)
     team_id: int = Field(foreign_key="teams.id", index=True)
     name: str = Field(max_length=200, index=True)

@@ -88,9 +88,25 @@ def _read(path: Path, names: list[str] | None) -> tuple[dict[str, np.ndarray], d
 def series(db: Session, settings: Settings, team_id: int, job_id: int, names: list[str] | None,
            t0: float | None, t1: float | None, n: int, method: str,
            timings: dict[str, float] | None = None):
-    """Channels ``names`` (all when ``None``) of a job's trajectory, as ``read_series``."""
+    """Channels ``names`` (all when ``None``) of a job's trajectory, as ``read_series``, and
+    the channels' descriptions (so a chooser can say what a channel is)."""
     art = artifact(db, team_id, job_id, SERIES_FILE)
-    return read_series(artifact_path(settings, art), names, t0, t1, n, method, timings)
+    path = artifact_path(settings, art)
+    data, units = read_series(path, names, t0, t1, n, method, timings)
+    return data, units, _descriptions(path, data.keys())
+
+
+def _descriptions(path: Path, names) -> dict[str, str]:
+    """The ``description`` metadata of the channels ``names`` of the Parquet file ``path``."""
+    import pyarrow.parquet as pq
+
+    schema = pq.read_schema(path)
+    out = {}
+    for name in names:
+        meta = schema.field(name).metadata or {}
+        if meta.get(b"description"):
+            out[name] = meta[b"description"].decode()
+    return out
 
 
 def read_series(path: Path, names: list[str] | None, t0: float | None, t1: float | None, n: int,

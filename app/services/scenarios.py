@@ -44,8 +44,29 @@ def add_version(db: Session, scn: Scenario, content: dict[str, Any], content_has
     return ver
 
 
+def check_name_free(db: Session, team_id: int, name: str, scenario_id: int | None = None) -> None:
+    """A 409 unless no other live scenario of the team has ``name``: a name identifies one
+    scenario of a team in lists, runs and compare labels (the partial unique index
+    ``uq_scenarios_team_name_live`` backs this check against concurrent saves)."""
+    where = [Scenario.team_id == team_id, Scenario.name == name, Scenario.deleted_at.is_(None)]
+    if scenario_id is not None:
+        where.append(Scenario.id != scenario_id)
+    other = db.exec(select(Scenario.id).where(*where)).first()
+    if other is not None:
+        raise name_taken(name, other)
+
+
+def name_taken(name: str, other: int | None = None) -> Problem:
+    """The 409 of a name another live scenario of the team has, at the field ``name``."""
+    which = f" (scenario {other})" if other is not None else ""
+    message = f"another scenario of this team is named “{name}”{which}; pick another name"
+    return Problem(409, message, title="Name taken",
+                   errors=[{"path": "name", "message": message}])
+
+
 def create(db: Session, team_id: int, name: str, content: dict[str, Any], content_hash: str,
            user_id: int | None) -> tuple[Scenario, ScenarioVersion]:
+    check_name_free(db, team_id, name)
     scn = Scenario(team_id=team_id, name=name, created_by=user_id)
     db.add(scn)
     db.flush()

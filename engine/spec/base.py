@@ -3,8 +3,10 @@
 Every numeric field states its unit (``json_schema_extra={"unit": ...}``) and its meaning
 (``description``), so that the JSON Schema and the UI can show both.
 
-Numbers are finite (NaN and infinity are refused, with the field path), and a physical
-quantity has a sane largest magnitude by unit (``MAX_MAGNITUDE``): a dry mass of 1e308 kg or an
+Numbers are strict: a string ("343") or a boolean (true) where a number is expected is an
+error at the field's path, not a number (an integer stays a number for a float field: JSON
+has one number type). Numbers are finite (NaN and infinity are refused, with the field
+path), and a physical quantity has a sane largest magnitude by unit (``MAX_MAGNITUDE``): a dry mass of 1e308 kg or an
 Isp of 1e308 s is an input error, not a flight. The bounds are far beyond any launcher (the
 heaviest flown stack is about 5e6 kg with 7.6e7 N of thrust), so they only catch runaway input.
 """
@@ -33,11 +35,12 @@ def _limit(name: str, extra: Any) -> float | None:
 
 
 class SpecModel(BaseModel):
-    """Base of all scenario models: frozen, unknown keys are errors, numbers are finite (a
+    """Base of all scenario models: frozen, unknown keys are errors, values are strict (no
+    string or boolean taken for a number, no number for a boolean), numbers are finite (a
     quantity of a physical unit is bounded too, see ``quantity``)."""
 
     model_config = ConfigDict(frozen=True, extra="forbid", populate_by_name=True,
-                              allow_inf_nan=False)
+                              allow_inf_nan=False, strict=True)
 
     @classmethod
     def __get_pydantic_json_schema__(cls, core_schema: Any, handler: Any) -> dict[str, Any]:

@@ -65,6 +65,9 @@ _MESSAGES = {
     "missing": "field required",
     "extra_forbidden": "unknown field",
     "finite_number": "must be a finite number",
+    "float_type": "must be a number",
+    "int_type": "must be an integer",
+    "bool_type": "must be true or false",
 }
 
 

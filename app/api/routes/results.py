@@ -36,9 +36,10 @@ def series(job_id: Id, db: DB, c: CallerDep, settings: SettingsDep,
         raise Problem(422, f"n = {n} exceeds the limit of {settings.max_samples} samples",
                       errors=[{"path": "n", "message": f"must be <= {settings.max_samples}"}])
     names = [s.strip() for s in channels.split(",") if s.strip()] if channels else None
-    data, units = svc.series(db, settings, c.team_id, job_id, names, t0, t1, n, method)
+    data, units, descriptions = svc.series(db, settings, c.team_id, job_id, names, t0, t1, n,
+                                           method)
     return SeriesOut(job_id=job_id, method=method, n=len(data["time_s"]), units=units,
-                     series=data)
+                     descriptions=descriptions, series=data)
 
 
 @router.get("/{job_id}/artifacts")

@@ -6,6 +6,7 @@ from typing import Annotated, Any
 
 from fastapi import APIRouter, Body, Query, Request, Response
 from pydantic import TypeAdapter
+from sqlalchemy.exc import IntegrityError
 from sqlmodel import Session, select
 
 from app.api.deps import (
@@ -70,10 +71,19 @@ def validate(content: Annotated[dict[str, Any], Body()], c: CallerDep,
 @router.post("/scenarios", status_code=201)
 def create(body: ScenarioIn, db: DB, c: EditorDep, settings: SettingsDep) -> ScenarioOut:
     spec = svc.check_content(body.content, settings.max_scenario_bytes)
-    scn, ver = svc.create(db, c.team_id, body.name or spec.name, body.content,
-                          spec.content_hash(), c.user.id)
-    db.commit()
+    name = body.name or spec.name
+    scn, ver = svc.create(db, c.team_id, name, body.content, spec.content_hash(), c.user.id)
+    _commit(db, name)
     return _out(scn, ver)
+
+
+def _commit(db: Session, name: str) -> None:
+    """Commit; a concurrent save that took the name first (the unique index) is the 409."""
+    try:
+        db.commit()
+    except IntegrityError:
+        db.rollback()
+        raise svc.name_taken(name) from None
 
 
 @router.get("/scenarios")
@@ -124,7 +134,8 @@ def update(scenario_id: Id, body: ScenarioIn, db: DB, c: EditorDep,
     scn = svc.get(db, c.team_id, scenario_id)
     spec = svc.check_content(body.content, settings.max_scenario_bytes)
     latest = svc.version(db, scn.id, scn.latest_version)
-    if body.name:
+    if body.name and body.name != scn.name:
+        svc.check_name_free(db, c.team_id, body.name, scn.id)
         scn.name = body.name
     if latest.content == body.content:
         scn.updated_at = utcnow()
@@ -132,7 +143,7 @@ def update(scenario_id: Id, body: ScenarioIn, db: DB, c: EditorDep,
         ver = latest
     else:
         ver = svc.add_version(db, scn, body.content, spec.content_hash(), c.user.id)
-    db.commit()
+    _commit(db, scn.name)
     return _out(scn, ver)
 
 

@@ -25,4 +25,5 @@ class SeriesOut(BaseModel):
     method: str
     n: int
     units: dict[str, str]
+    descriptions: dict[str, str] = {}
     series: dict[str, list[float | None]]

@@ -68,30 +68,55 @@ async function picker(root, ctx) {
     page.items.length ? [jobRows(page.items, { pick }), go] : notice("No succeeded runs yet.")));
 }
 
-// Label, unit and scale of a channel: the known ones in display units, others as stored.
-function describe(channel, units) {
+// Stored units in words ("1" is a ratio).
+const UNIT_TEXT = { 1: "–", "Pa*deg": "Pa·deg", "m/s^2": "m/s²", "m^2": "m²", "W/m^2": "W/m²", "kg/m^3": "kg/m³" };
+
+// Label, unit and scale of a channel: the known ones in display units, the others by their
+// stored description and unit.
+function describe(channel, units, descriptions = {}) {
   const known = [...CHANNELS, ...MORE].find((c) => c[0] === channel);
-  return known ? known.slice(1) : [channel, units[channel] || "–", 1];
+  if (known) return known.slice(1);
+  const unit = units[channel] || "1";
+  return [descriptions[channel] || channel, UNIT_TEXT[unit] || unit, 1];
 }
 
-// Checkboxes of the channels every result has; a change goes in the URL (&channels=a,b).
-function chooser(common, chosen, units, onChange) {
-  const boxes = common.map((ch) => h("label", { class: "channel-choice" },
+// Checkboxes of the channels every result has, by description and unit (the stored name on
+// hover); a change goes in the URL (&channels=a,b).
+function chooser(common, chosen, units, descriptions, onChange) {
+  const boxes = common.map((ch) => {
+    const [label, unit] = describe(ch, units, descriptions);
+    return h("label", { class: "channel-choice", title: `${descriptions[ch] || label} (${ch})`,
+      dataset: { channel: ch } },
     h("input", { type: "checkbox", name: "channel", value: ch, checked: chosen.includes(ch),
       onchange: () => onChange(boxes.filter((b) => b.querySelector("input").checked)
         .map((b) => b.querySelector("input").value)) }),
-    ` ${describe(ch, units)[0]} `, h("code", { class: "muted small" }, ch)));
+    ` ${label} `, h("span", { class: "muted small unit" }, `[${unit}]`));
+  });
   return h("div", { id: "compare-channels", class: "channel-chooser" }, boxes);
+}
+
+// The DoF of a run: its options', else the type's (linearization runs 6-DoF, the others 3).
+function dofOf(job, summary) {
+  return job.options?.dof ?? summary?.dof ?? (job.type === "linearize" ? 6 : 3);
+}
+
+// One run in words: "#12 simulate, 6-DoF — small-launcher-2stage, version 3".
+export function runLabel(job, summary) {
+  const scenario = summary?.scenario || (job.scenario_id ? `scenario #${job.scenario_id}` : "scenario");
+  const version = job.scenario_version ? `, version ${job.scenario_version}` : "";
+  return `#${job.id} ${job.type}, ${dofOf(job, summary)}-DoF — ${scenario}${version}`;
 }
 
 export async function comparePage(root, { query, ctx, isCurrent, show }) {
   const jobs = (query.jobs || "").split(",").map(Number).filter((n) => n > 0);
   if (jobs.length < 2) return picker(root, ctx);
   // Three samples of every channel: their names and units, to offer the ones all runs have.
-  const [results, probes] = await Promise.all([
+  const [results, probes, runs] = await Promise.all([
     Promise.all(jobs.map((j) => api(`/results/${j}`))),
-    Promise.all(jobs.map((j) => api(`/results/${j}/series`, { query: { n: 3 } })))]);
+    Promise.all(jobs.map((j) => api(`/results/${j}/series`, { query: { n: 3 } }))),
+    Promise.all(jobs.map((j) => api(`/jobs/${j}`)))]);
   const units = Object.assign({}, ...probes.map((p) => p.units || {}));
+  const descriptions = Object.assign({}, ...probes.map((p) => p.descriptions || {}));
   const common = Object.keys(probes[0].series).filter((ch) => ch !== "time_s"
     && probes.every((p) => ch in p.series)).sort((a, b) => {
     const ia = [...CHANNELS, ...MORE].findIndex((c) => c[0] === a);
@@ -107,18 +132,18 @@ export async function comparePage(root, { query, ctx, isCurrent, show }) {
     + `&channels=${picked.join(",")}`
     + (query.team ? `&team=${query.team}` : ""));
   const grid = h("div", { class: "plots", id: "plots" });
-  const names = h("ul", {}, jobs.map((j, i) => h("li", {}, h("a", { href: `#/results/${j}` }, `#${j}`),
-    ` ${results[i].summary.scenario || ""} (scenario ${results[i].summary.scenario_hash?.slice(0, 10) || "?"}…)`)));
+  const names = h("ul", { id: "compare-runs" }, jobs.map((j, i) => h("li", {}, h("a", {
+    href: `#/results/${j}`, style: `color:${COLORS[i % COLORS.length]}` }, runLabel(runs[i], results[i].summary)))));
   clear(root, h("h1", {}, `Compare ${jobs.map((j) => `#${j}`).join(", ")}`),
     h("div", { class: "cards" }, card("Runs", names), card("Summary differences", differences(jobs, results))),
     card(`Channels (${chosen.length} of the ${common.length} all runs have)`,
-      chooser(common, chosen, units, relink)),
+      chooser(common, chosen, units, descriptions, relink)),
     grid);
   const divs = chosen.map((ch) => h("div", { class: "plot", "aria-label": ch }));
   clear(grid, divs.length ? divs : notice("Pick at least one channel."));
   show(); // plotly measures its box: draw into the page
   await Promise.all(chosen.map(async (ch, i) => {
-    const [label, unit, scale] = describe(ch, units);
+    const [label, unit, scale] = describe(ch, units, descriptions);
     await drawFigure(divs[i], overlay(ch, label, unit, scale, jobs, series));
     attachZoom(divs[i], jobs[0]);
   }));
