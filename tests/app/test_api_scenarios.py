@@ -119,3 +119,27 @@ def test_post_a_bare_scenario_document(client, member):
     assert r.status_code == 200 and r.json()["version"]["number"] == 2
     bad = client.post("/api/v1/scenarios", json={"nonsense": 1}, headers=m.headers)
     assert bad.status_code == 422
+
+
+def test_names_are_unique_per_team(client, member):
+    """A second live scenario of a team may not take a name (409 problem+json at the field
+    ``name``), on create and on rename; deleting a scenario frees its name, and another team
+    may use it."""
+    m = member()
+    first = _create(client, m, name="same")
+    r = client.post("/api/v1/scenarios", json={"name": "same", "content": small()},
+                    headers=m.headers)
+    assert r.status_code == 409, r.text
+    assert r.headers["content-type"].startswith("application/problem+json")
+    assert "same" in r.json()["detail"]
+    assert r.json()["errors"][0]["path"] == "name"
+    other = _create(client, m, name="other")
+    r = client.put(f"/api/v1/scenarios/{other['id']}", json={"name": "same", "content": small()},
+                   headers=m.headers)
+    assert r.status_code == 409 and r.json()["errors"][0]["path"] == "name"
+    r = client.put(f"/api/v1/scenarios/{first['id']}", json={"name": "same", "content": small()},
+                   headers=m.headers)
+    assert r.status_code == 200, r.text  # keeping its own name is no clash
+    _create(client, member(), name="same")  # another team
+    assert client.delete(f"/api/v1/scenarios/{first['id']}", headers=m.headers).status_code == 204
+    _create(client, m, name="same")
