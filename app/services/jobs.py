@@ -13,7 +13,7 @@ from app.models import Job, JobState, ScenarioVersion
 from app.models.base import utcnow
 from app.problems import Problem, loc_path
 from app.services import montecarlo, scenarios
-from app.services.jobtypes import job_types, sample_estimate
+from app.services.jobtypes import job_types, sample_estimate, with_cases
 from app.services.validated import ValidatedVersions
 from app.settings import Settings
 
@@ -47,6 +47,16 @@ def check_samples(n: int, settings: Settings) -> None:
                                "message": f"too small: up to {n} samples"}])
 
 
+def check_cases(version: ScenarioVersion, cases: list[str], settings: Settings) -> None:
+    """A 422 at ``options.cases`` unless the version's loads section has every named case."""
+    try:
+        with_cases(scenarios.check_content(version.content, settings.max_scenario_bytes), cases)
+    except ValueError as err:
+        path, _, message = str(err).partition(": ")
+        raise Problem(422, str(err), errors=[{"path": path if message else "options.cases",
+                                              "message": message or str(err)}]) from None
+
+
 def new_job(team_id: int, user_id: int, job_type: str, version_id: int,
             options: dict[str, Any]) -> dict[str, Any]:
     """Every column of a queued job but its id."""
@@ -73,6 +83,8 @@ def prepare(db: Session, settings: Settings, team_id: int, user_id: int, job_typ
         content_hash, lambda: sample_bound(db.get(ScenarioVersion, vid), settings)), settings)
     if job_type == "montecarlo":
         opts = montecarlo.resolve_options(db, vid, opts, settings)
+    if job_type == "loads" and opts.get("cases"):
+        check_cases(db.get(ScenarioVersion, vid), opts["cases"], settings)
     return new_job(team_id, user_id, job_type, vid, opts), {"scenario_id": scenario_id,
                                                             "scenario_version": number}
 

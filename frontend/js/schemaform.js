@@ -3,6 +3,7 @@
 // errors use, so an error shows at its field. Untouched fields stay out of the JSON (their
 // defaults show as placeholders); units and descriptions come from the schema.
 import { h } from "./dom.js";
+import { gridField } from "./schemagrid.js";
 
 export function pathString(parts) {
   let s = "";
@@ -10,7 +11,7 @@ export function pathString(parts) {
   return s;
 }
 
-function getAt(obj, parts) {
+export function getAt(obj, parts) {
   let cur = obj;
   for (const p of parts) {
     if (cur === null || typeof cur !== "object") return undefined;
@@ -19,7 +20,7 @@ function getAt(obj, parts) {
   return cur;
 }
 
-function setAt(obj, parts, value) {
+export function setAt(obj, parts, value) {
   let cur = obj;
   parts.slice(0, -1).forEach((p, i) => {
     if (cur[p] === null || typeof cur[p] !== "object") cur[p] = typeof parts[i + 1] === "number" ? [] : {};
@@ -227,9 +228,36 @@ class SchemaForm {
   }
 
   objectBody(s, parts) {
-    const req = new Set(s.required || []);
-    return h("div", { class: "group-body" },
-      Object.entries(s.properties).map(([k, sub]) => this.field(sub, [...parts, k], req.has(k))));
+    return h("div", { class: "group-body" }, this.fields(s.properties, parts, s.required));
+  }
+
+  // The fields of an object's properties; sibling tables (numeric lists of one length) as one
+  // grid, placed where the first of them is.
+  fields(properties, parts, required = [], skip = null) {
+    const req = new Set(required);
+    const entries = Object.entries(properties).filter(([k]) => k !== skip);
+    const grids = new Map();
+    for (const group of this.tableGroups(entries, parts)) group.forEach((k) => grids.set(k, group));
+    return entries.flatMap(([k, sub]) => {
+      const group = grids.get(k);
+      if (!group) return [this.field(sub, [...parts, k], req.has(k))];
+      return group[0] === k ? [gridField(this, group.map((key) => [key, properties[key]]), parts)] : [];
+    });
+  }
+
+  // Keys of the numeric-list properties whose values have one length (at least 2 rows), by
+  // length; a group of two or more is a table.
+  tableGroups(entries, parts) {
+    const byLength = new Map();
+    for (const [k, sub] of entries) {
+      const c = this.classify(sub);
+      if (c.kind !== "list" || !["number", "integer"].includes(c.item.type)) continue;
+      const v = getAt(this.model, [...parts, k]);
+      if (!Array.isArray(v) || v.length < 2 || !v.every((x) => typeof x === "number")) continue;
+      if (!byLength.has(v.length)) byLength.set(v.length, []);
+      byLength.get(v.length).push(k);
+    }
+    return [...byLength.values()].filter((g) => g.length >= 2);
   }
 
   objectField(s, parts, required, top) {
@@ -324,10 +352,8 @@ class SchemaForm {
       this.variantName(c, v))));
     const head = this.row({ description: c.schema.description }, parts, true, select);
     const variant = c.variants[Math.max(index, 0)];
-    const req = new Set(variant.required || []);
-    const body = Object.entries(variant.properties || {})
-      .filter(([k]) => !disc || k !== disc.propertyName)
-      .map(([k, sub]) => this.field(sub, [...parts, k], req.has(k)));
+    const body = this.fields(variant.properties || {}, parts, variant.required,
+      disc ? disc.propertyName : null);
     return h("div", { class: "union" }, head, h("div", { class: "group-body" }, body));
   }
 

@@ -80,3 +80,60 @@ def test_jobs_filter_by_succeeded_with_findings(client, member, db_engine):
     plain = client.get("/api/v1/jobs", params={"state": "succeeded"}, headers=m.headers).json()
     assert [j["state"] for j in plain["items"]] == ["succeeded"]
     assert client.get("/api/v1/jobs/types", headers=m.headers).status_code == 200
+
+
+def test_job_types_serve_their_options_schemas(client, member):
+    """GET /jobs/types gives each type's description and the JSON Schema of its options, the
+    run dialog's fields: Monte Carlo samples, seed (their defaults from the scenario's
+    dispersions), chunk size and DoF; simulate DoF; optimize method; linearize times, step and
+    verification; loads cases."""
+    m = member()
+    types = client.get("/api/v1/jobs/types", headers=m.headers).json()
+    props = {name: t["options"]["properties"] for name, t in types.items()}
+    assert all(t["description"] for t in types.values())
+    assert {"samples", "seed", "chunk_size", "dof"} <= props["montecarlo"].keys()
+    assert props["montecarlo"]["samples"]["scenario_default"] == "dispersions.samples"
+    assert props["montecarlo"]["seed"]["scenario_default"] == "dispersions.seed"
+    assert props["simulate"]["dof"]["enum"] == [3, 6]
+    assert props["optimize"]["method"]["scenario_default"] == "optimization.method"
+    assert {"times_s", "step_s", "verify"} <= props["linearize"].keys()
+    assert "cases" in props["loads"]
+    assert all(p.get("title") for opts in props.values() for p in opts.values())
+
+
+def test_loads_cases_are_checked_at_submit(client, member):
+    """A loads case the scenario lacks is a 422 at options.cases, naming the cases it has; a
+    case it has is queued."""
+    import json
+
+    from support.scenarios import EXAMPLES
+
+    m = member()
+    content = json.loads((EXAMPLES / "small_launcher_2stage.json").read_text())
+    s = client.post("/api/v1/scenarios", json={"content": content}, headers=m.headers).json()
+    body = {"type": "loads", "scenario_version": s["version"]["id"]}
+    bad = client.post("/api/v1/jobs", json={**body, "options": {"cases": ["nope"]}},
+                      headers=m.headers)
+    assert bad.status_code == 422, bad.text
+    assert bad.json()["errors"][0]["path"] == "options.cases"
+    assert "nope" in bad.json()["errors"][0]["message"]
+    names = [g.get("name") for g in content["loads"].get("gusts", [])] or ["NASA discrete gust"]
+    ok = client.post("/api/v1/jobs", json={**body, "options": {"cases": names[:1]}},
+                     headers=m.headers)
+    assert ok.status_code == 201, ok.text
+    assert ok.json()["options"]["cases"] == names[:1]
+
+
+def test_loads_runner_keeps_the_chosen_cases():
+    """The loads job flies only the chosen gust cases (all of them without a choice)."""
+    import pytest
+
+    from app.services.jobtypes import with_cases
+    from engine.spec import scenario_from_dict
+
+    scn = scenario_from_dict(small())
+    every = [g.name for g in scn.loads.gusts]
+    assert [g.name for g in with_cases(scn, None).loads.gusts] == every
+    assert [g.name for g in with_cases(scn, every[1:2]).loads.gusts] == every[1:2]
+    with pytest.raises(ValueError, match="options.cases: no gust case 'x'"):
+        with_cases(scn, ["x"])

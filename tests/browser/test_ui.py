@@ -83,8 +83,11 @@ def _mission_section(page, shots):
     open_groups(page, "mission.phases[4]")
     law = field(page, "mission.phases[4].attitude")
     expect(law).to_have_value(law.locator("option", has_text="table").get_attribute("value"))
-    expect(field(page, "mission.phases[4].attitude.pitch_deg")).to_have_value(
-        "23.84, 1.49, 0.09, -8.42, -15.92")
+    grid = page.locator('[data-grid="mission.phases[4].attitude"]')  # the table as a grid
+    expect(grid).to_have_attribute("data-columns", "x,pitch_deg")
+    pitch = [grid.locator(f'input[data-cell="mission.phases[4].attitude.pitch_deg[{i}]"]')
+             .input_value() for i in range(5)]
+    assert pitch == ["23.84", "1.49", "0.09", "-8.42", "-15.92"], pitch
     open_groups(page, "mission.phases[4].end.condition.any")
     expect(field(page, "mission.phases[4].end.condition.any[1].kind")).to_have_value(
         "apogee_altitude")
@@ -182,6 +185,11 @@ def test_end_to_end(page, server, editor, shots, capsys):
     assert all(len(p) == 2 and min(p) > 10 for p in plot_points(page))
     mass_row = page.locator("#summary-diff tr", has_text="Mass at injection")
     expect(mass_row.locator(".changed")).to_have_count(1)
+    runs = page.locator("#compare-runs li")  # each run by job id, type, DoF and version
+    expect(runs.nth(0)).to_have_text(f"#{v1_job} simulate, 3-DoF — small-launcher-2stage, version 1")
+    expect(runs.nth(1)).to_have_text(f"#{v2_job} simulate, 3-DoF — small-launcher-2stage, version 2")
+    apogee = page.locator('#compare-channels [data-channel="apogee_alt_m"]')
+    expect(apogee).to_contain_text("Osculating apogee altitude above the equatorial radius [m]")
     shots(page, "09-compare")
     _choose_channels(page, shots)
     page.goto(f"{server}/ui/#/scenarios")

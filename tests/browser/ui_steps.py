@@ -62,9 +62,11 @@ def set_field(page: Page, path: str, value: str) -> None:
 
 
 def run_simulation(page: Page) -> int:
-    """From a scenario page: Run > simulate, then wait on the job page for 100 %."""
+    """From a scenario page: Run > simulate, Run in the run dialog (its defaults), then wait
+    on the job page for 100 %."""
     page.click("#run-menu > summary")
     page.click('#run-menu .menu-item[data-type="simulate"]')
+    page.click("#run-dialog #run-submit")
     page.wait_for_url("**/#/jobs/*")
     expect(page.locator("#job-percent")).to_have_text("100 %", timeout=120_000)
     expect(page.locator("#job-state [data-state]")).to_have_text(DONE_TEXT)

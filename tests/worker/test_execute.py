@@ -9,6 +9,7 @@ from sqlmodel import Session, select
 from app.models import Job, Result, Scenario, ScenarioVersion
 from app.models.base import utcnow
 from support.accounts import make_member
+from support.jobs import free_name
 from support.scenarios import small
 from worker.execute import execute_job
 from worker.reaper import reap_once
@@ -16,7 +17,7 @@ from worker.reaper import reap_once
 
 def _job(engine, team_id, content) -> int:
     with Session(engine) as db:
-        scn = Scenario(team_id=team_id, name="t", latest_version=1)
+        scn = Scenario(team_id=team_id, name=free_name(db, team_id, "t"), latest_version=1)
         db.add(scn)
         db.flush()
         ver = ScenarioVersion(scenario_id=scn.id, number=1, content=content, content_hash="h")

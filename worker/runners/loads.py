@@ -7,6 +7,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+from app.services.jobtypes import with_cases
 from engine.loads.run import compute_loads
 from engine.results import write_mat, write_parquet
 from engine.simulation.run import simulate
@@ -16,9 +17,7 @@ from worker.runners import RunOutput
 
 def run(content: dict[str, Any], options: dict[str, Any], out_dir: Path, *, progress,
         should_cancel) -> RunOutput:
-    scn = scenario_from_dict(content)
-    if scn.loads is None:
-        raise ValueError("loads: the scenario has no loads section")
+    scn = with_cases(scenario_from_dict(content), options.get("cases"))
     traj = simulate(scn, progress=lambda f, m: progress(0.8 * f, m),
                     should_cancel=should_cancel)
     res = compute_loads(scn, traj, progress=lambda f, m: progress(0.8 + 0.2 * f, m),

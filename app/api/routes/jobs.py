@@ -21,20 +21,22 @@ from app.api.deps import (
     credential,
     has_credential,
 )
-from app.api.schemas.jobs import JobIn, JobOut, JobPage
+from app.api.schemas.jobs import JobIn, JobOut, JobPage, JobTypeOut
 from app.api.sse import job_events
 from app.models import Job, JobState, ScenarioVersion
 from app.services import jobs as svc
-from app.services.jobtypes import job_types
+from app.services.jobtypes import type_schemas
 from app.services.submissions import Submission
 
 router = APIRouter(prefix="/jobs", tags=["jobs"])
 
 
 @router.get("/types")
-def list_types() -> dict[str, str]:
-    """Supported job types and what they do."""
-    return {name: t.description for name, t in job_types().items()}
+def list_types() -> dict[str, JobTypeOut]:
+    """Supported job types: what each does, and the JSON Schema of its ``options`` (titles,
+    descriptions, bounds, defaults; ``scenario_default`` names the scenario field a default
+    comes from), from which the UI builds its run dialog."""
+    return {name: JobTypeOut(**t) for name, t in type_schemas().items()}
 
 
 def _out(db: Session, rows: list[Job]) -> list[JobOut]:

@@ -41,3 +41,10 @@ class JobOut(BaseModel):
 
 class JobPage(Page):
     items: list[JobOut]
+
+
+class JobTypeOut(BaseModel):
+    """A job type: what it does and the JSON Schema of its ``options``."""
+
+    description: str
+    options: dict[str, Any] = Field(description="JSON Schema of the job's options")

@@ -13,6 +13,10 @@ const SECTIONS = {
   mission: ["mission"],
   simulation: ["simulation"],
   optimization: ["optimization"],
+  dispersions: ["dispersions"],
+  requirements: ["requirements"],
+  loads: ["loads"],
+  gnc: ["gnc"],
 };
 
 export function loadSchema(ctx) {
@@ -69,6 +73,7 @@ class Editor {
     this.ctx = ctx;
     this.scenario = scenario;
     this.model = structuredClone(content);
+    this.schema = schema;
     this.saved = JSON.stringify(content);
     this.tab = "form";
     this.readOnly = !ctx.canEdit;
@@ -149,6 +154,7 @@ class Editor {
     this.flashed?.remove();  // the last save's "Saved version n." no longer describes the page
     this.flashed = null;
     clear(this.status);
+    this.nameError("");
     if (!this.syncFromRaw()) return;
     const body = { name: this.nameInput.value.trim() || undefined, content: this.model };
     try {
@@ -159,16 +165,26 @@ class Editor {
       this.ctx.navigate(`/scenarios/${out.id}`);
     } catch (err) {
       if (!(err instanceof ApiError)) throw err;
-      this.showErrors(err.errors);
+      if (err.status === 409) this.nameError(err.message);  // the name is taken: at the name
+      else this.showErrors(err.errors);
       clear(this.status, h("span", { class: "bad" }, `Not saved: ${err.message}`));
     }
   }
 
-  header(content) {
+  nameError(message) {
+    this.nameBox.classList.toggle("has-error", Boolean(message));
+    this.nameBox.querySelector(".field-error").textContent = message || "";
+    if (message) this.nameInput.focus();
+  }
+
+  header(content, name) {
     const { scenario, readOnly } = this;
     this.nameInput = h("input", { id: "scenario-name", class: "title-input", disabled: readOnly,
-      value: scenario ? scenario.name : (content.name || ""), "aria-label": "Scenario name" });
-    const head = h("div", { class: "editor-head" }, this.nameInput,
+      value: scenario ? scenario.name : (name || content.name || ""), "aria-label": "Scenario name",
+      oninput: () => this.nameError("") });
+    this.nameBox = h("span", { class: "name-field", dataset: { path: "scenario-name" } }, this.nameInput,
+      h("div", { class: "field-error", role: "alert", id: "name-error" }));
+    const head = h("div", { class: "editor-head" }, this.nameBox,
       h("span", { class: "badge", id: scenario ? "version-badge" : null },
         scenario ? `version ${scenario.version.number}` : "new"),
       readOnly ? h("span", { class: "badge" }, "read only") : null);
@@ -176,17 +192,18 @@ class Editor {
       h("button", { type: "button", id: "validate", onclick: () => this.validate() }, "Validate"),
       readOnly ? null : h("button", { type: "button", class: "primary", id: "save",
         onclick: () => this.save() }, scenario ? "Save version" : "Create scenario"),
-      scenario && !readOnly ? runMenu(this.ctx, scenario, () => !this.dirtyBadge.hidden) : null,
+      scenario && !readOnly ? runMenu(this.ctx, scenario, () => !this.dirtyBadge.hidden, this.schema) : null,
       this.dirtyBadge);
     return [head, tools];
   }
 }
 
-export function openEditor(root, ctx, { scenario, content, schema, tab }) {
+// ``name``: a new scenario's name (default: the content's own).
+export function openEditor(root, ctx, { scenario, content, schema, tab, name }) {
   const editor = new Editor(ctx, { scenario, content, schema });
   const flashed = flash();
   editor.flashed = flashed ? notice(flashed, "ok") : null;
-  clear(root, ...editor.header(content), editor.flashed, editor.status,
+  clear(root, ...editor.header(content, name), editor.flashed, editor.status,
     editor.summary, editor.mainTabs.el, ...Object.values(editor.panels));
   editor.showSection("vehicle");
   editor.showTab(tab && editor.panels[tab] ? tab : "form");

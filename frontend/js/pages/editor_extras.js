@@ -3,27 +3,29 @@ import { api } from "../api.js";
 import { card, clear, fmtDate, h, notice, table } from "../dom.js";
 import { memberNames } from "../members.js";
 import { jobRows } from "./jobs.js";
+import { openRunDialog } from "./rundialog.js";
 
-export function runMenu(ctx, scenario, isDirty) {
+// The Run menu: one entry per job type (simulate twice: 3-DoF and 6-DoF); an entry opens the
+// run dialog generated from the type's options schema.
+export function runMenu(ctx, scenario, isDirty, schema) {
   const list = h("div", { class: "menu-list", role: "menu" }, h("span", { class: "muted" }, "loading…"));
   const menu = h("details", { class: "menu", id: "run-menu" },
     h("summary", { class: "button" }, "Run ▾"), list);
   const message = h("span", { class: "bad" });
-  // One entry per job type, and the simulate type twice: 3-DoF and 6-DoF.
-  const entries = (types) => Object.entries(types).flatMap(([type, description]) => (type === "simulate"
-    ? [["simulate", type, "3-DoF simulation", {}], ["simulate-6dof", type,
-      "6-DoF closed loop: autopilot, TVC, slosh, bending", { dof: 6 }]]
-    : [[type, type, description, {}]]));
+  const entries = (types) => Object.entries(types).flatMap(([type, info]) => (type === "simulate"
+    ? [["simulate", type, info, "3-DoF simulation", {}, "simulate"],
+      ["simulate-6dof", type, info, "6-DoF closed loop: autopilot, TVC, slosh, bending", { dof: 6 },
+        "simulate 6-DoF"]]
+    : [[type, type, info, info.description, {}, type]]));
   api("/jobs/types").then((types) => {
-    clear(list, entries(types).map(([key, type, description, options]) => h("button", {
+    clear(list, entries(types).map(([key, type, info, description, preset, title]) => h("button", {
       type: "button", role: "menuitem", class: "menu-item", dataset: { type: key },
-      onclick: async () => {
-        if (isDirty()) { message.textContent = "Save first: runs use a saved version."; menu.open = false; return; }
-        const job = await api("/jobs", { method: "POST",
-          body: { type, scenario_version: scenario.version.id, options } });
-        ctx.navigate(`/jobs/${job.id}`);
-      } }, h("strong", {}, key === "simulate-6dof" ? "simulate 6-DoF" : type),
-      h("span", { class: "muted small" }, description))));
+      onclick: () => {
+        menu.open = false;
+        if (isDirty()) { message.textContent = "Save first: runs use a saved version."; return; }
+        message.textContent = "";
+        openRunDialog({ ctx, scenario, schema, type, info, preset, title });
+      } }, h("strong", {}, title), h("span", { class: "muted small" }, description))));
   });
   return h("span", { class: "run" }, menu, message);
 }

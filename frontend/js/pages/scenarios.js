@@ -51,10 +51,21 @@ function templateCard(examples, onPick) {
     h("label", { class: "import" }, "…or import a scenario JSON file ", file));
 }
 
+// A name no live scenario of the team has: ``base``, else "base (2)", "base (3)", ...
+// (names are unique per team: a template started twice gets the next free one).
+export async function freeName(base) {
+  const page = await api("/scenarios", { query: { q: base, limit: 200 } });
+  const taken = new Set(page.items.map((s) => s.name));
+  let name = base;
+  for (let n = 2; taken.has(name); n++) name = `${base} (${n})`;
+  return name;
+}
+
 export async function newScenario(root, { ctx }) {
   if (!ctx.canEdit) { clear(root, notice("Viewers cannot create scenarios.", "error")); return; }
   const [examples, schema] = await Promise.all([api("/examples"), loadSchema(ctx)]);
-  clear(root, h("h1", {}, "New scenario"), templateCard(examples, (content) => {
-    openEditor(root, ctx, { scenario: null, content, schema });
+  clear(root, h("h1", {}, "New scenario"), templateCard(examples, async (content) => {
+    const name = await freeName(String(content.name || "new scenario").slice(0, 190));
+    openEditor(root, ctx, { scenario: null, content, schema, name });
   }));
 }
