@@ -54,22 +54,29 @@ def _create_from_example(page, shots):
     return int(page.url.rsplit("/", 1)[1].split("?")[0])
 
 
+def _fill_raw(raw, text: str) -> None:
+    """Put ``text`` in the raw-JSON box as one input event (Playwright's fill of 20 kB of
+    text took 14 s to over 20 s on a loaded two-core machine; the page's handling is not
+    what is slow)."""
+    raw.evaluate("(el, v) => { el.value = v; el.dispatchEvent(new Event('input')); }", text)
+
+
 def _edit_as_json(page):
     page.click("#tab-json")
     raw = page.locator("#raw-json")
     content = json.loads(raw.input_value())
-    raw.fill(raw.input_value() + "}")
+    _fill_raw(raw, raw.input_value() + "}")
     expect(page.locator("#raw-status")).to_contain_text("JSON syntax error")
     expect(page.locator(".notice-ok")).to_have_text("Saved version 1.")
     content["vehicle"]["elements"][4]["dry_mass_kg"] = -1
-    raw.fill(json.dumps(content, indent=2))
+    _fill_raw(raw, json.dumps(content, indent=2))
     page.click("#save")  # refused: the last save's message goes, the refusal stays
     expect(page.locator("#raw-errors")).to_contain_text("vehicle.elements[4].dry_mass_kg")
     expect(page.locator(".notice-ok")).to_have_count(0)
     expect(page.locator("#save-status")).to_contain_text("Not saved")
     page.click("#tab-json")  # the refusal opened the form at the field
     content["vehicle"]["elements"][4]["dry_mass_kg"] = 170
-    raw.fill(json.dumps(content, indent=2))
+    _fill_raw(raw, json.dumps(content, indent=2))
     expect(page.locator("#raw-status")).to_have_text("JSON syntax OK")
     page.click("#tab-form")
     expect(field(page, "vehicle.elements[4].dry_mass_kg")).to_have_value("170")
