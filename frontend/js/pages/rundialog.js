@@ -144,7 +144,7 @@ export function openRunDialog({ ctx, scenario, schema, type, info, preset = {}, 
       showErrors(form, summary, err);
     } finally { submit.disabled = false; }
   });
-  clear(form, h("h2", {}, title || type),
+  clear(form, h("h2", {}, `Run ${title || type}`),
     h("p", { class: "muted small" }, `${info.description} — on version ${scenario.version.number}`),
     Object.entries(props).map(([name, prop]) => optionRow(name, prop, controls[name])), summary,
     h("div", { class: "toolbar" }, submit,
