@@ -3,7 +3,7 @@
 // errors use, so an error shows at its field. Untouched fields stay out of the JSON (their
 // defaults show as placeholders); units and descriptions come from the schema.
 import { h } from "./dom.js";
-import { gridField } from "./schemagrid.js";
+import { gridField, matrixField } from "./schemagrid.js";
 
 export function pathString(parts) {
   let s = "";
@@ -78,6 +78,9 @@ class SchemaForm {
       const itemKind = this.classify(item).kind;
       if (itemKind === "primitive") return { kind: "list", schema: s, item };
       if (itemKind === "object" || itemKind === "union") return { kind: "array", schema: s, item };
+      if (itemKind === "list" && ["number", "integer"].includes(this.classify(item).item.type)) {
+        return { kind: "matrix", schema: s, item };
+      }
       return { kind: "json", schema: s };
     }
     if (s.type === "object") return { kind: "json", schema: s };
@@ -122,6 +125,7 @@ class SchemaForm {
       case "array": return this.arrayField(c, parts, required);
       case "union": return this.unionField(c, parts);
       case "list": return this.listField(c, parts, required);
+      case "matrix": return matrixField(this, c, parts, required);
       case "json": return this.jsonField(c.schema, parts, required);
       default: return this.primitiveField(c.schema, parts, required);
     }

@@ -75,3 +75,53 @@ export function gridField(form, cols, parts) {
       ro ? "" : " Paste cells from a spreadsheet into a cell to fill the grid from there."),
     errors);
 }
+
+// A matrix (a list of numeric lists, such as C_A[mach][alpha] or a correlation matrix) as a
+// grid: one row per outer entry; add and remove row, and paste from a spreadsheet (which may
+// widen the rows too).
+export function matrixField(form, c, parts, required) {
+  const get = () => getAt(form.model, parts);
+  const value = get();
+  const rows = Array.isArray(value) ? value : [];
+  const width = Math.max(0, ...rows.map((r) => (Array.isArray(r) ? r.length : 0)));
+  const commit = () => { form.changed(); form.rebuild(); };
+  const ensure = (nRows, nCols) => {
+    if (!Array.isArray(get())) setAt(form.model, parts, []);
+    const m = get();
+    while (m.length < nRows) m.push(m.length ? [...m[m.length - 1]] : []);
+    m.forEach((r, i) => { if (!Array.isArray(r)) m[i] = []; while (m[i].length < nCols) m[i].push(0); });
+    return m;
+  };
+  const paste = (e, r0, c0) => {
+    const text = e.clipboardData?.getData("text/plain") || "";
+    if (!/[\t\n]/.test(text.trim())) return;
+    e.preventDefault();
+    const sheet = parseSheet(text);
+    const cols = Math.max(...sheet.map((r) => r.length));
+    const m = ensure(r0 + sheet.length, Math.max(width, c0 + cols));
+    sheet.forEach((cells, i) => cells.forEach((cell, j) => { m[r0 + i][c0 + j] = parseCell(cell); }));
+    commit();
+  };
+  const ro = form.readOnly;
+  const head = h("tr", {}, h("th", {}, "#"), Array.from({ length: width }, (_, j) => h("th", {}, String(j))),
+    ro ? null : h("th", {}, ""));
+  const body = rows.map((row, r) => h("tr", {}, h("td", { class: "grid-index" }, String(r)),
+    Array.from({ length: width }, (_, j) => h("td", {}, h("input", { class: "grid-cell", disabled: ro,
+      inputmode: "decimal", "aria-label": `${parts[parts.length - 1]}[${r}][${j}]`,
+      dataset: { cell: pathString([...parts, r, j]) }, value: String(row?.[j] ?? ""),
+      onchange: (e) => { ensure(r + 1, j + 1)[r][j] = parseCell(e.target.value); form.changed(); },
+      onpaste: (e) => paste(e, r, j) }))),
+    ro ? null : h("td", { class: "grid-tools" },
+      h("button", { type: "button", class: "icon", title: "add a row below (a copy)",
+        "aria-label": `add row after ${r}`, onclick: () => { get().splice(r + 1, 0, [...get()[r]]); commit(); } }, "+"),
+      h("button", { type: "button", class: "icon", title: "remove this row",
+        "aria-label": `remove row ${r}`, onclick: () => { get().splice(r, 1); commit(); } }, "✕"))));
+  const start = rows.length || ro ? null : h("button", { type: "button", class: "small",
+    onclick: () => { ensure(1, 1); commit(); } }, "+ add a row");
+  const grid = h("div", { class: "grid-field", dataset: { matrix: pathString(parts) } },
+    rows.length ? h("table", { class: "grid-table" }, h("thead", {}, head), h("tbody", {}, body)) : null, start,
+    ro ? null : h("div", { class: "help" }, `${rows.length} × ${width}. Paste cells from a spreadsheet into a cell to fill the grid from there.`));
+  const field = form.row(c.schema, parts, required, h("span", { class: "muted small" }, "a table, below"));
+  field.querySelector(":scope > .help").after(grid);  // the whole width, not the input column
+  return field;
+}

@@ -167,9 +167,33 @@ def _run_dialogs(page, http, editor, scenario_id, shots) -> None:
     page.click("#run-cancel")
 
 
+def _mach_table_and_matrix(page, http, editor, server, shots) -> None:
+    """A Mach table (sibling lists mach, ca, ...) is one grid; a matrix (the correlation
+    matrix of the dispersions) is a grid too, and a paste into it fills it."""
+    page.click("#tab-section-vehicle")
+    open_groups(page, "vehicle.aerodynamics[0]")
+    slope = page.locator('[data-grid="vehicle.aerodynamics[0].slope"]')
+    expect(slope).to_have_attribute("data-columns", "mach,ca,cn_alpha_per_rad,x_cp_m")
+    expect(slope.locator("tbody tr")).to_have_count(9)
+    content = json.loads((EXAMPLE.parent / "small_launcher_montecarlo.json").read_text())
+    r = http.post("/api/v1/scenarios", json={"content": content}, headers=editor.headers)
+    assert r.status_code == 201, r.text
+    page.goto(f"{server}/ui/#/scenarios/{r.json()['id']}")
+    page.click("#tab-section-dispersions")
+    open_groups(page, "dispersions.correlations", "dispersions.correlations[0]")
+    matrix = page.locator('[data-matrix="dispersions.correlations[0].matrix"]')
+    expect(matrix.locator("tbody tr")).to_have_count(2)
+    _paste(page, matrix.locator("input").first, "1\t0.25\n0.25\t1\n")
+    expect(matrix.locator("tbody tr")).to_have_count(2)
+    shots(page, "25-editor-matrix")
+    assert _model(page)["dispersions"]["correlations"][0]["matrix"] == [[1, 0.25], [0.25, 1]]
+
+
 def test_editor_whole_schema_grids_names_and_run_dialog(page, server, http, editor, shots):
     login(page, server, editor)
     scenario_id = _from_example_twice(page, http, editor, shots)
     _whole_schema(page, shots)
     _grid(page, shots)
     _run_dialogs(page, http, editor, scenario_id, shots)
+    page.goto(f"{server}/ui/#/scenarios/{scenario_id}")
+    _mach_table_and_matrix(page, http, editor, server, shots)
