@@ -87,8 +87,9 @@ class LoadsOptions(BaseModel):
 
 
 class LinearizeOptions(BaseModel):
-    """Linearization along the 6-DoF closed-loop trajectory (points every ``step_s``, or at
-    ``times_s``), with margins and the frozen-point and LTV verification."""
+    """Linearization along the 6-DoF closed-loop trajectory (points every ``step_s`` from
+    lift-off to the end of the last gimballed burn, or at ``times_s``, and at the events),
+    with margins and the frozen-point and LTV verification."""
 
     model_config = ConfigDict(extra="forbid")
     step_s: float = Field(default=5.0, gt=0, le=1000, title="Step [s]",
@@ -96,7 +97,7 @@ class LinearizeOptions(BaseModel):
     times_s: list[float] | None = Field(default=None, max_length=1000, title="Times [s]",
                                         description="Points at these times instead of every "
                                         "step; empty: every step")
-    events: bool = Field(False, title="At events", description="Add points at the events "
+    events: bool = Field(True, title="At events", description="Add points at the events "
                          "(staging, burnouts)")
     verify: bool = Field(True, title="Verify", description="Frozen-point and LTV verification "
                          "against the nonlinear 6-DoF")
