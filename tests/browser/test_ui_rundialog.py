@@ -141,6 +141,7 @@ def _run_dialogs(page, http, editor, scenario_id, shots) -> None:
 
     page.goto(page.url.split("#")[0] + f"#/scenarios/{scenario_id}")
     _open_dialog(page, "linearize")
+    expect(page.locator("#run-opt-dof")).to_be_disabled()  # the type fixes it: 6-DoF
     page.fill("#run-opt-times_s", "10, 20, 30")
     page.locator("#run-opt-verify").uncheck()
     shots(page, "24-run-dialog-linearize")

@@ -34,6 +34,7 @@ function shape(prop) {
   const live = branches.filter((b) => b.type !== "null");
   const s = { ...live[0], ...prop, anyOf: undefined };
   const nullable = live.length < branches.length;
+  if (s.const !== undefined) return { kind: "const", nullable, s };
   if (s.enum) return { kind: "enum", values: s.enum, nullable, s };
   if (s.type === "boolean") return { kind: "boolean", nullable, s };
   if (s.type === "array") return { kind: "list", numeric: ["number", "integer"].includes(s.items?.type), nullable, s };
@@ -54,6 +55,9 @@ function control(name, prop, ctx) {
   const fromScenario = prop.scenario_default ? valueAt(ctx.content, prop.scenario_default) : undefined;
   const fallback = prop.scenario_default ? schemaDefault(ctx.schema, prop.scenario_default) : undefined;
   const initial = ctx.preset[name] ?? fromScenario ?? prop.default;
+  if (sh.kind === "const") {  // fixed by the job type (linearize is 6-DoF): shown, not sent
+    return { el: h("input", { id, name, value: String(sh.s.const), disabled: true }), read: () => undefined };
+  }
   if (sh.kind === "enum") {
     const hint = fallback !== undefined ? `(scenario's: ${fallback})` : "(scenario's)";
     const el = h("select", { id, name }, sh.nullable ? h("option", { value: "" }, hint) : null,
