@@ -4,9 +4,8 @@ Issue "Whole missions right": tests of slices (30 s of flight, one phase) passed
 README's own commands crashed or returned impossible results under a green "optimal". Each
 README command runs here on each example, as a user runs it, and its files are read as an
 engineer reads them:
-- every command exits 0 and its summary carries an audit with no error;
-- the linearization covers lift-off to the last burn's end, a point at most 10 s from the next,
-  each with stability margins;
+- every command exits 0 and its summary carries an audit with no error (the whole-flight
+  linearization of every example is ``tests/app/test_cli_linearize.py``'s);
 - an optimum never re-enters the atmosphere after first passing 100 km (q < 1 kPa), and its
   program flown in 6-DoF closed loop reaches the 3-DoF replay's orbit (perigee within 5 km,
   apogee within 1 %);
@@ -83,20 +82,6 @@ def test_optimize_then_fly_in_6dof(mission):
     a, b = s["injection"], _summary(six)["injection"]
     assert abs(a["perigee_alt_m"] - b["perigee_alt_m"]) <= 5e3, (a, b)
     assert abs(a["apogee_alt_m"] - b["apogee_alt_m"]) <= 0.01 * a["apogee_alt_m"], (a, b)
-
-
-def test_linearize_whole_flight(mission):
-    path, _, tmp = mission
-    out = tmp / "lin"
-    assert _run(["linearize", str(path), "--out", str(out)]) == 0
-    s = _summary(out)
-    pts = s["points"] if isinstance(s, dict) else s
-    t = sorted(p["time_s"] for p in pts)
-    assert len(t) >= 10 and t[0] <= 5.0
-    assert max(b - a for a, b in zip(t, t[1:], strict=False)) <= 10.0
-    missing = [p["time_s"] for p in pts
-               if p.get("gain_margin_db") is None and p.get("phase_margin_deg") is None]
-    assert missing == [], f"points without margins at {missing} s"
 
 
 def test_loads(mission):
