@@ -10,6 +10,15 @@ totals are printed, as a shared machine's timings scatter by tens of percent.
 Baseline in the same process: the same problem with multiple shooting (one run).
 
     python benchmarks/optimize.py [--repeat N] [example.json ...]
+
+Measured with the no-aerodynamics path limit (issue 18), this script and the same script on
+the engine before it, run side by side on a loaded 2-core machine (load average about 10, so
+the absolute times are several times the idle ones; the ratios and iterations are the
+figures): two-stage collocation 9 iterations, best 6.78 s (before: 8, 5.59 s; 1.21x), final
+mass 224.69 kg either way; three-stage collocation 27 iterations, best 18.19 s (before: 11,
+11.03 s; 1.65x), payload 2159.95 kg (before: 2196.27 kg, whose replay dived drag-free to
+22 km, max q after 100 km 2.18 MPa; now 2.99 Pa); multiple shooting 12 iterations on the
+two-stage (12), 39 on the three-stage (21), payload 2159.69 kg.
 """
 
 from __future__ import annotations
