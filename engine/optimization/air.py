@@ -10,9 +10,11 @@ at 8.7 km/s, at 2.2 MPa of dynamic pressure (issue 18).
 Two rules follow:
 
 - a path limit, ``optimization.path.max_q_no_aero_Pa`` (1 Pa by default), in every OCP phase
-  whose configuration has no aerodynamics. It is always imposed, never screened: the optimum
-  that the limit prevents is far from the initial guess, which stays high, so screening would
-  leave it out and then solve everything a second time;
+  whose configuration has no aerodynamics. It is screened as the other limits are
+  (``screening``): left out where the guess stays below a tenth of it, checked at the
+  solution's nodes, and imposed in a second solve if the solution comes within half of it.
+  Imposed where it could not bind, it still bent IPOPT's path (the two-stage examples took
+  13-360 iterations instead of 11, one to a worse local optimum);
 - an error threshold, ``NO_AERO_Q_PA`` (10 Pa, or the limit if that is larger): a nominal
   flight (the initial guess) above it in such a phase is a scenario error, raised with the
   phase's and the configuration's paths; a replay of the optimum above it is not accepted
@@ -116,7 +118,8 @@ def table_rows(rows: list[dict], limit: float) -> list[dict]:
     out = []
     for r in rows:
         if r["name"].endswith(".max_q_no_aero"):
-            q = limit * (float(np.exp(r["value"])) * (1 + FLOOR) - FLOOR)
+            q = r["value"] if r.get("screened") else \
+                limit * (float(np.exp(r["value"])) * (1 + FLOOR) - FLOOR)
             r = {**r, "value": q, "lower": None, "upper": limit, "unit": "Pa"}
         out.append(r)
     return out

@@ -27,7 +27,7 @@ from . import air
 from .endings import phase_ending, single_channel, solid_burnout
 from .mesh import phase_mesh, thrust_kinks
 from .ocp import OCP, FreeParameter, Guess, PathConstraint, Phase
-from .screening import Screened, screen
+from .screening import SCREEN_FRACTION, Screened, screen
 from .targets import objective, terminal_constraints
 
 
@@ -276,7 +276,12 @@ def _ocp_phase(scn: Scenario, model: VehicleModel, opt: Optimization, fr: PhaseF
     u_ub = np.array([math.pi / 2, az + math.pi]) if ctrl else np.zeros(0)
     path, left_out = screen(_path(scn, opt, ch, mi),
                             (lambda c: guess.channel(c)[sel]) if screen_paths else None, j)
-    path += _no_aero_path(scn, opt, ch, mi)
+    no_aero = _no_aero_path(scn, opt, ch, mi)
+    limit = opt.path.max_q_no_aero_Pa
+    if no_aero and screen_paths and float(np.max(guess.channel("q_Pa")[sel])) < SCREEN_FRACTION * limit:
+        left_out.append(Screened(j, "max_q_no_aero", "q_Pa", limit))
+    else:
+        path += no_aero
     phase = Phase(mph.name, f, len(mesh) - 1, bounds, g, _state_lower_bounds(model, mi),
                   np.full(model.n_states, np.inf), u_lb, u_ub, np.ones(2 if ctrl else 0), rate,
                   path, mesh, ctrl and _thrust_ends_at_zero(model, mph))

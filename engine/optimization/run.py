@@ -143,8 +143,8 @@ def optimize(scenario: Scenario, *, method: str | None = None, progress: Callabl
     res = OptimizationResult(
         report=report, phases=phases, phase_index=prob.phase_index, controlled=prob.controlled,
         parameters=_parameters(prob, phases, p_ext),
-        constraints=air.table_rows(_constraint_table(built, wopt, report),
-                                   opt.path.max_q_no_aero_Pa) + screened,
+        constraints=air.table_rows(_constraint_table(built, wopt, report) + screened,
+                                   opt.path.max_q_no_aero_Pa),
         optimal=optimal, input_scenario=scenario, transcription=method, notes=notes,
         objective=objective_value(opt, report.objective, prob.ocp.objective_scale))
     if resimulate:
