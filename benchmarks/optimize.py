@@ -12,13 +12,15 @@ Baseline in the same process: the same problem with multiple shooting (one run).
     python benchmarks/optimize.py [--repeat N] [example.json ...]
 
 Measured with the no-aerodynamics path limit (issue 18), this script and the same script on
-the engine before it, run side by side on a loaded 2-core machine (load average about 10, so
-the absolute times are several times the idle ones; the ratios and iterations are the
-figures): two-stage collocation 9 iterations, best 6.78 s (before: 8, 5.59 s; 1.21x), final
-mass 224.69 kg either way; three-stage collocation 27 iterations, best 18.19 s (before: 11,
-11.03 s; 1.65x), payload 2159.95 kg (before: 2196.27 kg, whose replay dived drag-free to
-22 km, max q after 100 km 2.18 MPa; now 2.99 Pa); multiple shooting 12 iterations on the
-two-stage (12), 39 on the three-stage (21), payload 2159.69 kg.
+the engine before it, run side by side on a loaded 2-core machine (the ratios and iterations
+are the figures): two-stage collocation 8 iterations either way (the limit is screened out
+and never comes near), best 2.61 s against 2.89 s, final mass 224.69 kg; multiple shooting
+12 iterations, 20.3 s against 19.9 s. Three-stage collocation: the first solve dives toward
+the air, so it is solved again with the limit imposed, 11 + 27 iterations, best 16.3 s
+against 6.2 s (2.6x), payload 2159.95 kg against 2196.27 kg, whose replay dived drag-free to
+22 km (max q after 100 km 2.18 MPa; now 2.99 Pa); multiple shooting 21 + 39 iterations, 96 s
+against 59 s, payload 2159.69 kg. After a second solve the report's iterations, setup and
+IPOPT times are the second solve's; the first is counted in "re-simulation" here.
 """
 
 from __future__ import annotations
