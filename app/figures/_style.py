@@ -22,7 +22,9 @@ FIGURE_HEIGHT = 430
 # Margins wide enough for the usual tick labels, axis titles and a two-row legend: the
 # template's automargin then rarely has to push them, and each push costs the browser a
 # second layout of the whole plot. A right-hand axis gets ``MARGIN_RIGHT_SECONDARY``.
-MARGIN = {"l": 85, "r": 70, "t": 85, "b": 55}
+MARGIN = {"l": 85, "r": 70, "t": 60, "b": 55}
+LEGEND_PER_ROW = 3
+LEGEND_ROW_PX = 22
 MARGIN_RIGHT_SECONDARY = 85
 
 # Okabe-Ito palette: distinguishable for the common forms of colour blindness.
@@ -79,18 +81,35 @@ def base_layout(
         "height": FIGURE_HEIGHT,
         "margin": dict(MARGIN),
         "hovermode": hovermode,
+        # Below the plot, at the bottom of the figure: above it, a legend of many traces
+        # wrapped onto rows that covered the title. ``fit_legend`` makes room for its rows.
         "legend": {
             "orientation": "h",
-            "x": 1.0,
-            "xanchor": "right",
-            "y": 1.02,
+            "x": 0.0,
+            "xanchor": "left",
+            "y": 0.0,
+            "yref": "container",
             "yanchor": "bottom",
         },
         "xaxis": {"title": {"text": x_title}, "showline": True, "zeroline": False,
                   "ticklabeloverflow": TICKLABEL_OVERFLOW},
         "yaxis": {"title": {"text": y_title}, "showline": True, "zeroline": False,
-                  "ticklabeloverflow": TICKLABEL_OVERFLOW},
+                  "ticklabeloverflow": TICKLABEL_OVERFLOW, "tickmode": "auto", "nticks": 8},
     }
+
+
+def fit_legend(fig: go.Figure) -> None:
+    """Room below the plot for the legend's rows (``LEGEND_PER_ROW`` entries a row, the
+    narrowest plot's share), the figure growing by as much so the plot keeps its height."""
+    entries = sum(1 for tr in fig.data if tr.showlegend is not False and tr.name)
+    if entries < 2:
+        fig.layout.showlegend = False
+        return
+    rows = math.ceil(entries / LEGEND_PER_ROW)
+    extra = LEGEND_ROW_PX * rows
+    fig.layout.height = (fig.layout.height or FIGURE_HEIGHT) + extra
+    fig.layout.margin.b = MARGIN["b"] + extra
+    fig.layout.showlegend = True
 
 
 def secondary_yaxis(title: str) -> dict[str, Any]:
@@ -103,6 +122,9 @@ def secondary_yaxis(title: str) -> dict[str, Any]:
         "showline": True,
         "zeroline": False,
         "ticklabeloverflow": TICKLABEL_OVERFLOW,
+        # its own regular ticks: never synced to the left axis's grid (0.647, 0.067, ...)
+        "tickmode": "auto",
+        "nticks": 8,
     }
 
 
@@ -113,8 +135,13 @@ def float_array(values: Any) -> np.ndarray:
     return np.asarray(values, dtype=float)
 
 
-def line_trace(x: Any, y: Any, name: str, unit: str, index: int, yaxis: str = "y") -> go.Scatter:
-    """A line trace with a compact unit-aware hover label (samples as ``float_array``s)."""
+def line_trace(x: Any, y: Any, name: str, unit: str, index: int, yaxis: str = "y",
+               mask: dict[str, float] | None = None) -> go.Scatter:
+    """A line trace with a compact unit-aware hover label (samples as ``float_array``s);
+    ``mask`` (``meta.mask``) says which samples the figure hides (see ``timeseries._masks``)."""
+    meta: dict[str, Any] = {"unit": unit}
+    if mask:
+        meta["mask"] = dict(mask)
     return go.Scatter(
         x=float_array(x),
         y=float_array(y),
@@ -123,7 +150,7 @@ def line_trace(x: Any, y: Any, name: str, unit: str, index: int, yaxis: str = "y
         yaxis=yaxis,
         line={"color": color(index), "width": 2},
         hovertemplate=f"%{{y:.4g}} {html.escape(unit)}<extra></extra>",
-        meta={"unit": unit},
+        meta=meta,
     )
 
 

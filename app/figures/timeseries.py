@@ -35,6 +35,8 @@ _SCALE = {
 # Longest suffixes first so "_m_s" wins over "_s" and "_Pa_deg" over "_deg".
 _SUFFIX_UNITS = (
     ("_Pa_deg", "Pa*deg"),
+    ("_deg_s", "deg/s"),
+    ("_frequency_hz", "Hz"),
     ("_m_s", "m/s"),
     ("_deg", "deg"),
     ("_Pa", "Pa"),
@@ -173,16 +175,77 @@ def _untemplated(layout: dict[str, Any]) -> dict[str, Any]:
     return {k: v for k, v in layout.items() if k != "template"}
 
 
+def defer(fig: go.Figure, layout: Mapping[str, Any] | None = None,
+          traces: Sequence[Mapping[str, Any]] = ()) -> None:
+    """Layout entries (merged one level deep: ``xaxis`` keeps its title) and trace dicts that
+    ``_as_dict`` adds to the exported figure. Plotly validates every property set through
+    ``update_layout``, which cost more than the rest of a figure's build for the shapes and
+    buttons of the phases; these are plain JSON, written as such."""
+    pending = fig.__dict__.setdefault("_deferred", {"layout": [], "traces": []})
+    if layout:
+        pending["layout"].append(dict(layout))
+    pending["traces"].extend(dict(tr) for tr in traces)
+
+
+def _merge(layout: dict[str, Any], extra: Mapping[str, Any]) -> None:
+    for key, value in extra.items():
+        if isinstance(value, Mapping) and isinstance(layout.get(key), dict):
+            layout[key].update(value)
+        elif key == "shapes":
+            layout[key] = [*layout.get(key, []), *value]
+        else:
+            layout[key] = value
+
+
 def _as_dict(fig: go.Figure) -> FigureDict:
     """``fig.to_dict()`` of a figure from ``_new_figure``, with the ``_style.TEMPLATE`` layout
     template and plain lists, without a deep copy of every sample: the traces carry their
-    samples as numpy arrays (``_style.float_array``), exported once here."""
+    samples as numpy arrays (``_style.float_array``), exported once here; then the entries
+    of ``defer``."""
     layout = _export(fig._layout)
     layout["template"] = copy.deepcopy(_template(_style.TEMPLATE))
-    return {"data": [_export(trace) for trace in fig._data], "layout": layout}
+    data = [_export(trace) for trace in fig._data]
+    pending = fig.__dict__.get("_deferred") or {"layout": [], "traces": []}
+    for extra in pending["layout"]:
+        _merge(layout, _export(extra))
+    data += [_export(tr) for tr in pending["traces"]]
+    return {"data": data, "layout": layout}
 
 
 # --------------------------------------------------------------------------- generic builders
+
+
+# Aerodynamic angles mean nothing where the air is too thin to act: they are not drawn where
+# the dynamic pressure is below ``AERO_Q_MIN_PA`` (a vacuum coast showed 150 deg).
+AERO_ANGLES = frozenset({"alpha_deg", "alpha_pitch_deg", "beta_deg"})
+AERO_Q_MIN_PA = 1.0
+
+
+def _masks(series: Series, keys: Sequence[str], valid_from: float | None, n: int
+           ) -> tuple[dict[str, np.ndarray], dict[str, dict[str, float]]]:
+    """Channels of ``keys`` with the samples a figure must not draw set to NaN (aerodynamic
+    angles below ``AERO_Q_MIN_PA``, everything before ``valid_from``), and the mask of each
+    (``meta.mask`` of its trace: the dashboard applies it again to the samples of a zoom)."""
+    q = _values(series, "q_Pa", n)
+    t = _time(series)
+    masked: dict[str, np.ndarray] = {}
+    rules: dict[str, dict[str, float]] = {}
+    for key in keys:
+        values = _values(series, key, n)
+        if values is None:
+            continue
+        rule: dict[str, float] = {}
+        hide = np.zeros(n, dtype=bool)
+        if key in AERO_ANGLES and q is not None:
+            hide |= ~(q >= AERO_Q_MIN_PA)
+            rule["q_min_Pa"] = AERO_Q_MIN_PA
+        if valid_from is not None:
+            hide |= ~(t >= valid_from)
+            rule["from_s"] = valid_from
+        if rule:
+            masked[key] = np.where(hide, np.nan, values)
+            rules[key] = rule
+    return masked, rules
 
 
 def _time_figure(
@@ -192,22 +255,34 @@ def _time_figure(
     events: Events | None,
     left: tuple[str, Sequence[Channel]],
     right: tuple[str, Sequence[Channel]] | None = None,
+    valid_from: float | None = None,
 ) -> go.Figure:
-    """Channels against time on a left and an optional right y axis, events marked.
+    """Channels against time on a left and an optional right y axis, phases shaded.
 
-    If every left-axis channel is missing, the right-axis group moves to the left.
+    If every left-axis channel is missing, the right-axis group moves to the left. The figure
+    opens on the powered ascent (``phases.ascent_window``) with a button to the whole flight;
+    with ``valid_from`` (s) it draws nothing before that time and opens there instead.
     """
+    from app.figures import phases
+
     t = _time(series)
     (left_label, left_channels), (right_label, right_channels) = left, right or ("", ())
-    left_items = _collect(series, units, left_channels, t.size)
-    right_items = _collect(series, units, right_channels, t.size)
+    keys = [c[0] for c in (*left_channels, *right_channels)]
+    masked, rules = _masks(series, keys, valid_from, t.size)
+    view = {**series, **masked} if masked else series
+    left_items = _collect(view, units, left_channels, t.size)
+    right_items = _collect(view, units, right_channels, t.size)
+    left_keys = [c[0] for c in left_channels if _values(view, c[0], t.size) is not None]
+    right_keys = [c[0] for c in right_channels if _values(view, c[0], t.size) is not None]
     if not left_items:
         left_label, left_items, right_items = right_label, right_items, []
+        left_keys, right_keys = right_keys, []
     fig = _new_figure()
     for index, (name, y, unit) in enumerate(left_items):
-        fig.add_trace(_style.line_trace(t, y, name, unit, index))
+        fig.add_trace(_style.line_trace(t, y, name, unit, index, mask=rules.get(left_keys[index])))
     for index, (name, y, unit) in enumerate(right_items, start=len(left_items)):
-        fig.add_trace(_style.line_trace(t, y, name, unit, index, yaxis="y2"))
+        fig.add_trace(_style.line_trace(t, y, name, unit, index, yaxis="y2",
+                                        mask=rules.get(right_keys[index - len(left_items)])))
     layout = _style.base_layout(
         title,
         _style.axis_title("Time", _source_unit("time_s", units) or "s"),
@@ -222,7 +297,15 @@ def _time_figure(
     fig.update_layout(_untemplated(layout))
     if not fig.data:
         _style.annotate_no_data(fig)
-    _style.mark_events(fig, events, *_time_span(t))
+    t_min, t_max = _time_span(t)
+    if valid_from is not None and t_min < valid_from < t_max:
+        defer(fig, {"xaxis": {"range": [valid_from, t_max], "autorange": False}})
+        t_min = valid_from
+    elif (window := phases.ascent_window(series, t_min, t_max)) is not None:
+        phases.range_buttons(fig, window)
+    _style.fit_legend(fig)
+    if fig.data:  # a figure without data stays empty: the dashboard leaves it out
+        phases.mark_phases(fig, events, t_min, t_max)
     return fig
 
 
@@ -262,4 +345,5 @@ def _path_figure(
     points = _event_points(t, x, y, events)
     if points[0]:
         fig.add_trace(_style.event_marker_trace(*points))
+    _style.fit_legend(fig)
     return fig

@@ -223,7 +223,12 @@ def mass_thrust_vs_time(
 def orbital_elements_vs_time(
     series: Series, units: Units | None = None, events: Events | None = None
 ) -> FigureDict:
-    """Osculating perigee/apogee altitude (km, left) and inclination (deg, right)."""
+    """Osculating perigee/apogee altitude (km, left) and inclination (deg, right), from
+    insertion on (``phases.insertion_time``): before it the osculating "orbit" of a vehicle
+    still climbing has a perigee thousands of km below the surface, which only hides the
+    orbit's scale."""
+    from app.figures.phases import insertion_time
+
     fig = _time_figure(
         TITLE_ORBIT,
         series,
@@ -237,6 +242,7 @@ def orbital_elements_vs_time(
             ],
         ),
         ("Inclination", [("inc_deg", "Inclination", "deg")]),
+        valid_from=insertion_time(series),
     )
     return _as_dict(fig)
 

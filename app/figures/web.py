@@ -52,8 +52,8 @@ def _match(y: np.ndarray, series: Mapping[str, np.ndarray]) -> tuple[str, float]
             probe = values[k] * scale
             if not (math.isfinite(probe) and abs(probe - y[k]) <= 1e-9 * abs(probe)):
                 continue
-            scaled = values * scale
-            if np.array_equal(np.isfinite(scaled), finite) and np.allclose(
+            scaled = values * scale  # a trace may hide samples (``meta.mask``): y NaN there
+            if np.isfinite(scaled[finite]).all() and np.allclose(
                     y[finite], scaled[finite], rtol=1e-9, atol=0.0):
                 return key, scale
     return None

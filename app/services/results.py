@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 from sqlmodel import Session, select
 
+from app.figures.gaps import gaps, insert_breaks
 from app.models import Artifact, Result
 from app.problems import Problem
 from app.services import jobs
@@ -98,7 +99,8 @@ def read_series(path: Path, names: list[str] | None, t0: float | None, t1: float
     """Channels ``names`` (all when ``None``) of the Parquet file ``path`` between ``t0`` and
     ``t1``, downsampled to about ``n`` samples, as lists (``None`` for non-finite), and their
     units. ``timings`` gets the seconds spent reading (``read``) and downsampling
-    (``downsample``)."""
+    (``downsample``). Each gap of the series (``app.figures.gaps``) holds a break row (time in
+    its middle, every channel ``None``), so no plot of the samples draws a line across it."""
     started = time.perf_counter()
     data, units = _read(path, names)
     read = time.perf_counter()
@@ -108,7 +110,9 @@ def read_series(path: Path, names: list[str] | None, t0: float | None, t1: float
         mask &= t >= t0
     if t1 is not None:
         mask &= t <= t1
-    data = downsample({k: np.asarray(v, dtype=float)[mask] for k, v in data.items()}, n, method)
+    data = {k: np.asarray(v, dtype=float)[mask] for k, v in data.items()}
+    spans = gaps(data["time_s"])  # on the full-rate series: a downsampled one steps irregularly
+    data = insert_breaks(downsample(data, n, method), spans)
     clean = {k: [x if math.isfinite(x) else None for x in v.tolist()] for k, v in data.items()}
     if timings is not None:
         timings["read"] = read - started

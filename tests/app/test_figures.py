@@ -125,18 +125,41 @@ def test_every_builder_has_traces_with_points(builder, data):
     json.dumps(fig, allow_nan=False)  # and strict JSON for the REST API
 
 
+def _names(fig: dict) -> list[str]:
+    """Names of the data traces (not the hover trace of the phases)."""
+    return [tr["name"] for tr in fig["data"] if tr["name"] != "Phase"]
+
+
 @pytest.mark.parametrize("builder", TIME_BUILDERS, ids=lambda b: b.__name__)
-def test_events_marked_on_every_time_plot(builder, data):
+def test_events_and_phases_marked_on_every_time_plot(builder, data):
+    """Each event inside the plotted span is a dotted line; the stretches between events are
+    shaded bands, named by the hover trace; no piled vertical labels any more."""
     series, units, events = data
     fig = builder(series, units, events)
+    t_min = max(fig["layout"]["xaxis"].get("range", [0.0])[0], 0.0)
+    inside = sorted(e["time_s"] for e in events if t_min < e["time_s"] < 500.0)
     lines = _dotted_lines(fig)
-    assert sorted(s["x0"] for s in lines) == pytest.approx(sorted(e["time_s"] for e in events))
+    assert sorted(s["x0"] for s in lines) == pytest.approx(inside)
     assert all(s["yref"] == "paper" and s["x0"] == s["x1"] for s in lines)
-    labels = {a.get("text") for a in fig["layout"]["annotations"]}
-    hovers = " ".join(a.get("hovertext", "") for a in fig["layout"]["annotations"])
-    for event in events:
-        assert event["name"] in labels
-        assert event["name"] in hovers
+    bands = [s for s in fig["layout"]["shapes"] if s["type"] == "rect"]
+    assert len(bands) == len(inside) + 1
+    assert not [a for a in fig["layout"].get("annotations", []) if a.get("textangle") == -90]
+    hover = next(tr for tr in fig["data"] if tr["name"] == "Phase")
+    assert hover["showlegend"] is False and hover["marker"]["opacity"] == 0
+
+
+def test_phase_names_on_hover(data):
+    """A phase ending in "end of X" is X; others are named by the events that bound them."""
+    series, units, _ = data
+    events = [{"name": "lift-off", "time_s": 0.0}, {"name": "end of gravity turn", "time_s": 150.0},
+              {"name": "stage 2 separation", "time_s": 400.0}]
+    fig = figures.mach_vs_time(series, units, events)
+    hover = next(tr for tr in fig["data"] if tr["name"] == "Phase")
+    x, text = np.asarray(hover["x"]), hover["text"]
+    assert text[int(np.searchsorted(x, 100.0))].startswith("phase: gravity turn (0.0 to 150.0 s)")
+    assert text[int(np.searchsorted(x, 300.0))].startswith(
+        "phase: end of gravity turn to stage 2 separation")
+    assert text[-1].startswith("phase: after stage 2 separation")
 
 
 @pytest.mark.parametrize("builder", TIME_BUILDERS, ids=lambda b: b.__name__)
@@ -191,10 +214,10 @@ def test_missing_channels_are_skipped(data):
     series, units, events = data
     partial = {k: series[k] for k in ("time_s", "alt_m", "q_Pa")}
     fig = figures.altitude_velocity_vs_time(partial, units, events)
-    assert [tr["name"] for tr in fig["data"]] == ["Altitude"]
+    assert _names(fig) == ["Altitude"]
     assert "yaxis2" not in fig["layout"] or not fig["layout"]["yaxis2"].get("overlaying")
     fig = figures.dynamic_pressure_vs_time(partial, units, events, {"max_qalpha_Pa_deg": 2e5})
-    assert [tr["name"] for tr in fig["data"]] == ["Dynamic pressure q"]
+    assert _names(fig) == ["Dynamic pressure q"]
     assert not _dashed_lines(fig)  # no Q-alpha channel, so no Q-alpha limit
     for builder in ALL_BUILDERS:
         builder(partial, units, events)
@@ -258,8 +281,9 @@ def test_event_names_are_escaped(data):
     series, units, _ = data
     events = [{"name": "<b>sep</b> & go", "time_s": 100.0}]
     fig = figures.mach_vs_time(series, units, events)
-    texts = [a["text"] for a in fig["layout"]["annotations"]]
-    assert "&lt;b&gt;sep&lt;/b&gt; &amp; go" in texts
+    hover = next(tr for tr in fig["data"] if tr["name"] == "Phase")
+    assert any("&lt;b&gt;sep&lt;/b&gt; &amp; go" in text for text in hover["text"])
+    assert not any("<b>" in text for text in hover["text"])
 
 
 def test_ground_track_is_offline_scatter_and_unwraps_antimeridian(data):

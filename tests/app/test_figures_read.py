@@ -1,0 +1,128 @@
+"""Figures an engineer reads: no line across missing data, the powered ascent first, aerodynamic
+angles only where there is air, orbits from insertion, legends clear of titles.
+
+The flights here are built by hand so that the reference (where the gap is, when the last
+burnout is, where q is below 1 Pa) is known independently of the builders.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from app import figures
+from app.figures import gaps, phases
+from app.figures.web import web_figures
+
+
+def flight(coast_rows: bool = True) -> dict[str, np.ndarray]:
+    """Burn 0-400 s at 1 s steps, coast to 3000 s at 10 s steps (none if not ``coast_rows``),
+    burn 3000-3100 s, coast to 3200 s. q falls below 1 Pa above about 140 km."""
+    burn1 = np.arange(0.0, 400.0, 1.0)
+    coast = np.arange(400.0, 3000.0, 10.0) if coast_rows else np.array([400.0])
+    burn2 = np.arange(3000.0, 3100.0, 1.0)
+    coast2 = np.arange(3100.0, 3201.0, 10.0)
+    t = np.concatenate([burn1, coast, burn2, coast2])
+    thrust = np.where((t < 400.0) | ((t >= 3000.0) & (t < 3100.0)), 1e5, 0.0)
+    alt = np.minimum(500e3, 1.5 * t ** 2)
+    q = 40e3 * np.exp(-alt / 7000.0) * np.minimum(1.0, t / 60.0)
+    perigee = np.where(t < 399.0, -6000e3 + 15e3 * t, 200e3)  # 200 km from burnout on
+    return {"time_s": t, "thrust_N": thrust, "alt_m": alt, "q_Pa": q,
+            "alpha_deg": np.full(t.size, 150.0), "n_axial_g": thrust / 2e4,
+            "perigee_alt_m": perigee, "apogee_alt_m": perigee + 300e3,
+            "inc_deg": np.full(t.size, 97.0), "mass_kg": 1e4 - t,
+            "lat_deg": 5.0 + t / 1e3, "lon_deg": -52.0 + t / 1e2, "downrange_m": 2e3 * t}
+
+
+EVENTS = [{"name": "lift-off", "time_s": 0.0}, {"name": "end of ascent", "time_s": 399.0},
+          {"name": "end of coast", "time_s": 3000.0}, {"name": "end of circularization",
+                                                       "time_s": 3099.0}]
+
+
+def _segments(trace: dict) -> list[tuple[float, float]]:
+    """(x_a, x_b) of every drawn line segment: consecutive points with both x and y set."""
+    x, y = trace["x"], trace["y"]
+    return [(x[i], x[i + 1]) for i in range(len(x) - 1)
+            if None not in (x[i], y[i], x[i + 1], y[i + 1])]
+
+
+def test_regular_coast_steps_are_no_gap_and_missing_rows_are():
+    """1 s burn steps and 10 s coast steps are the output steps; a coast without rows
+    (400 to 3000 s) is one gap."""
+    assert gaps.gaps(flight()["time_s"]) == []
+    assert gaps.gaps(flight(coast_rows=False)["time_s"]) == [(400.0, 3000.0)]
+
+
+@pytest.mark.parametrize("builder", [figures.load_factors_vs_time, figures.ground_track,
+                                     figures.altitude_vs_downrange, figures.mass_thrust_vs_time])
+def test_no_line_across_a_gap(builder):
+    """The 5 g to 0 g ramp and the straight ground track across a coast without rows."""
+    series = gaps.break_gaps(flight(coast_rows=False))
+    fig = builder(series, {}, EVENTS)
+    time_of = {round(float(x), 6): float(t) for x, t in zip(
+        fig["data"][0]["x"], series["time_s"], strict=False) if x is not None}
+    for trace in fig["data"]:
+        if trace["name"] in ("Phase", "Events"):
+            continue
+        for a, b in _segments(trace):
+            ta, tb = (time_of.get(round(float(v), 6), v) for v in (a, b))
+            assert not (ta <= 400.0 and tb >= 3000.0), (trace["name"], a, b)
+
+
+def test_breaks_survive_downsampling_and_web_tags():
+    """The dashboard downsamples; the break found on the full-rate series stays, and the
+    traces keep their channel tags for a zoom."""
+    raw = flight(coast_rows=False)
+    spans = gaps.gaps(raw["time_s"])
+    keep = np.unique(np.r_[0, np.arange(0, raw["time_s"].size, 7), raw["time_s"].size - 1])
+    thin = gaps.insert_breaks({k: v[keep] for k, v in raw.items()}, spans)
+    assert np.isnan(thin["alt_m"]).sum() == 1
+    assert gaps.insert_breaks(thin, spans)["time_s"].size == thin["time_s"].size  # idempotent
+    loads = dict(web_figures(thin, {}, EVENTS))["Load factors"]
+    axial = next(tr for tr in loads["data"] if tr["name"] == "Axial")
+    assert axial["meta"]["channel"] == "n_axial_g"
+    assert not [s for s in _segments(axial) if s[0] <= 400.0 and s[1] >= 3000.0]
+
+
+def test_opens_on_the_powered_ascent_with_a_button_to_the_whole_flight():
+    """The ascent burn ends at 399 s, followed by a 2,600 s coast: the window is lift-off to
+    399 s plus 10 %; the circularization burn at 3000 s is not the ascent."""
+    fig = figures.altitude_velocity_vs_time(flight(), {}, EVENTS)
+    assert fig["layout"]["xaxis"]["range"] == pytest.approx([0.0, 399.0 * 1.1])
+    buttons = fig["layout"]["updatemenus"][0]["buttons"]
+    assert [b["label"] for b in buttons] == ["Powered ascent", "Whole flight"]
+    assert buttons[1]["args"] == [{"xaxis.autorange": True}]
+    short = {k: v[:300] for k, v in flight().items()}  # all burning: the whole run
+    assert "range" not in figures.altitude_velocity_vs_time(short, {}, EVENTS)["layout"]["xaxis"]
+
+
+def test_aero_angles_hidden_where_q_below_1_pa():
+    """alpha is 150 deg in the synthetic coast; it must not be drawn where q < 1 Pa."""
+    series = flight()
+    fig = figures.attitude_vs_time(series, {}, EVENTS)
+    alpha = next(tr for tr in fig["data"] if tr["name"].startswith("Angle of attack"))
+    shown = np.array([v is not None for v in alpha["y"]])
+    assert shown.any()
+    assert np.array_equal(shown, series["q_Pa"] >= 1.0)
+    assert alpha["meta"]["mask"] == {"q_min_Pa": 1.0}
+
+
+def test_orbit_starts_at_insertion():
+    """Perigee is -6,000 km while climbing; the orbit plot starts at the end of the ascent."""
+    series = flight()
+    fig = figures.orbital_elements_vs_time(series, {}, EVENTS)
+    perigee = next(tr for tr in fig["data"] if tr["name"] == "Perigee altitude")
+    y = np.array([np.nan if v is None else v for v in perigee["y"]])
+    assert np.nanmin(y) == pytest.approx(200.0)  # km: no -6,000
+    assert fig["layout"]["xaxis"]["range"][0] == pytest.approx(399.0)
+    assert phases.insertion_time(series) == pytest.approx(399.0)
+
+
+def test_legend_below_the_plot_and_right_axis_ticks_its_own():
+    """A legend of many entries wraps onto rows: it sits at the figure's bottom, with room
+    made for its rows, never over the title; the right axis is not synced to the left."""
+    fig = figures.mass_thrust_vs_time(flight(), {}, EVENTS)
+    legend = fig["layout"]["legend"]
+    assert (legend["yref"], legend["y"], legend["yanchor"]) == ("container", 0.0, "bottom")
+    assert fig["layout"]["margin"]["b"] > 55 and fig["layout"]["height"] > 430
+    assert fig["layout"]["yaxis2"]["tickmode"] == "auto"
