@@ -19,8 +19,10 @@ import plotly.io as pio
 from plotly.offline import get_plotlyjs
 
 from app.figures import dashboard_figures
+from app.figures.gaps import break_gaps
 
 _MISSING = "\u2014"
+_LONG_WORD = 24
 _PLOT_CONFIG = {
     "displaylogo": False,
     "responsive": True,
@@ -40,6 +42,7 @@ _KNOWN_TOP = {
     "limits",
     "audit",
     "requirements",
+    "propellant_remaining_kg",
 }
 _KNOWN_INJECTION = {"perigee_alt_m", "apogee_alt_m", "inclination_deg", "time_s"}
 
@@ -58,8 +61,14 @@ h2 { font-size: 17px; margin: 28px 0 10px; }
 .card, .figure { background: #fff; border: 1px solid var(--line); border-radius: 6px;
   padding: 12px 16px; }
 .figure { margin: 16px 0; padding: 8px; }
+.cards > *, .card { min-width: 0; }
+.scroll { overflow-x: auto; }
+main > section.card { margin-top: 16px; }
 table { border-collapse: collapse; width: 100%; }
-th, td { text-align: left; padding: 5px 8px; border-bottom: 1px solid var(--line); }
+th, td { text-align: left; padding: 5px 8px; border-bottom: 1px solid var(--line);
+  overflow-wrap: break-word; }
+td.long { white-space: normal; word-break: break-all; }
+code { overflow-wrap: break-word; }
 th { color: var(--muted); font-weight: 600; }
 td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
 nav a { color: var(--accent); text-decoration: none; margin-right: 14px; white-space: nowrap; }
@@ -85,6 +94,16 @@ def _number(value: Any, scale: float = 1.0, fmt: str = ".2f") -> str:
     except (TypeError, ValueError):
         return _MISSING
     return format(number, fmt) if math.isfinite(number) else _MISSING
+
+
+def _at_step(value: Any, step: float) -> str:
+    """``value`` rounded to ``step`` (the precision it is known to: a propellant mass to the
+    gram, so the 1e-20 kg an integrator leaves in an empty tank reads 0)."""
+    try:
+        number = round(float(value) / step) * step
+    except (TypeError, ValueError, OverflowError):
+        return _MISSING
+    return format(number + 0.0, ".6g") if math.isfinite(number) else _MISSING
 
 
 def _scalar_text(value: Any) -> str | None:
@@ -120,6 +139,8 @@ def _summary_rows(summary: Mapping[str, Any]) -> list[tuple[str, str]]:
         ("Max Q\u03b1", _peak(summary.get("max_qalpha"), "value_Pa_deg", "kPa\u00b7deg")),
         ("Max axial load", f"{_number(summary.get('max_axial_load_g'))} g"),
     ]
+    for element, kg in (summary.get("propellant_remaining_kg") or {}).items():
+        rows.append((f"Propellant left: {element}", f"{_at_step(kg, 1e-3)} kg"))
     rows = [(label, _MISSING if text.startswith(_MISSING) else text) for label, text in rows]
     for key, value in injection.items():
         text = _scalar_text(value)
@@ -132,12 +153,23 @@ def _summary_rows(summary: Mapping[str, Any]) -> list[tuple[str, str]]:
     return rows
 
 
+def _cell_class(cell: str, numeric: bool) -> str:
+    """``num`` (right-aligned, on one line), or ``long`` for a word too long for any card (a
+    sha256), which breaks anywhere rather than push the card wider than the page."""
+    long = max((len(word) for word in str(cell).split()), default=0) > _LONG_WORD
+    return "long" if long else ("num" if numeric else "")
+
+
+def _td(text: str, cls: str) -> str:
+    return f'<td class="{cls}">{text}</td>' if cls else f"<td>{text}</td>"
+
+
 def _table(headers: Sequence[str], rows: Sequence[Sequence[str]], numeric: set[int]) -> str:
     head = "".join(f"<th>{_esc(h)}</th>" for h in headers)
     body = "".join(
         "<tr>"
         + "".join(
-            f'<td class="num">{_esc(cell)}</td>' if i in numeric else f"<td>{_esc(cell)}</td>"
+            _td(_esc(cell), _cell_class(cell, i in numeric))
             for i, cell in enumerate(row)
         )
         + "</tr>"
@@ -226,7 +258,7 @@ def requirements_html(verdicts: Sequence[Mapping[str, Any]] | None) -> str:
 def _figures_html(figures: Sequence[tuple[str, dict[str, Any]]]) -> str:
     if not figures:
         return "<h2>Plots</h2><p>No plottable channels in this result.</p>"
-    nav = "".join(f'<a href="#fig-{i}">{_esc(name)}</a>' for i, (name, _) in enumerate(figures))
+    nav = " ".join(f'<a href="#fig-{i}">{_esc(name)}</a>' for i, (name, _) in enumerate(figures))
     blocks = [f"<h2>Plots</h2><nav>{nav}</nav>"]
     for i, (name, fig) in enumerate(figures):
         div = pio.to_html(
@@ -268,16 +300,18 @@ def render_report(
     """
     summary = summary or {}
     events = list((summary.get("events") or []) if events is None else events)
-    figures = [*(extra_figures or ()),
-               *dashboard_figures(series, units, events, summary.get("limits"))]
+    figures = [*(extra_figures or ()),  # no line across a gap: break rows in the full series
+               *dashboard_figures(break_gaps(series), units, events, summary.get("limits"))]
     summary_table = _table(("Quantity", "Value"), _summary_rows(summary), {1})
     events_table = _table(("Event", "Time [s]"), _event_rows(events), {1})
     body = "\n".join(
         (
             _header(title, summary),
             '<div class="cards">',
-            f'<section class="card"><h2>Summary</h2>{summary_table}</section>',
-            f'<section class="card"><h2>Events</h2>{events_table}</section>',
+            f'<section class="card"><h2>Summary</h2><div class="scroll">{summary_table}</div>'
+            "</section>",
+            f'<section class="card"><h2>Events</h2><div class="scroll">{events_table}</div>'
+            "</section>",
             "</div>",
             audit_html(summary.get("audit")),
             requirements_html(summary.get("requirements")),

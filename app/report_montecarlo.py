@@ -56,6 +56,42 @@ def _audit_html(audit: Mapping[str, Any] | None) -> str:
     return f'<section class="card" id="audit"><h2>Flight audit of the samples</h2>{head}{table}</section>'
 
 
+_VERDICT_SEVERITY = {"met": "info", "not met": "error"}
+_DASH = "\u2014"
+
+
+def _pct(v: Any) -> str:
+    return "\u2014" if v is None else f"{100 * float(v):.2f} %"
+
+
+def requirements_html(requirements: Sequence[Mapping[str, Any]] | None) -> str:
+    """The requirements of the campaign: the full expression, the required and estimated
+    probability, its 95 % Wilson interval, the verdict and the worst sample with its margin."""
+    if not requirements:
+        return ""
+    rows = []
+    for r in requirements:
+        interval = r.get("interval_95") or (None, None)
+        margin = r.get("worst_margin")
+        worst = "\u2014" if margin is None else f"{_number(margin, fmt='.4g')} {r.get('unit') or ''}"
+        verdict = str(r.get("verdict") or "\u2014")
+        rows.append(
+            f"<tr><td>{_esc(r.get('name'))}</td><td><code>{_esc(r.get('expression'))}</code></td>"
+            f'<td class="num">{_pct(r.get("required"))}</td>'
+            f'<td class="num">{_pct(r.get("probability"))}</td>'
+            f'<td class="num">{_pct(interval[0])} \u2013 {_pct(interval[1])}</td>'
+            f'<td><span class="badge sev-{_VERDICT_SEVERITY.get(verdict, "warning")}">'
+            f"{_esc(verdict)}</span></td>"
+            f'<td class="num">{_esc(_DASH if r.get("worst_sample") is None else r["worst_sample"])}</td>'
+            f'<td class="num">{_esc(worst.strip())}</td></tr>')
+    head = "".join(f"<th>{h}</th>" for h in (
+        "Requirement", "Expression", "Required", "P(success)", "95 % interval", "Verdict",
+        "Worst sample", "Worst margin"))
+    return (f'<section class="card" id="mc-requirements"><h2>Requirements</h2>'
+            f'<div class="scroll"><table><thead><tr>{head}</tr></thead>'
+            f'<tbody>{"".join(rows)}</tbody></table></div></section>')
+
+
 def render_montecarlo_report(title: str, table: Mapping[str, Any], units: Mapping[str, str],
                              summary: Mapping[str, Any], envelopes: Mapping[str, Any] | None,
                              outputs: Sequence[str] | None = None) -> str:
@@ -67,9 +103,10 @@ def render_montecarlo_report(title: str, table: Mapping[str, Any], units: Mappin
     body = "\n".join((
         _header(title, summary),
         f'<section class="card"><h2>Campaign</h2>{overview}</section>',
+        requirements_html(summary.get("requirements")),
         _audit_html(summary.get("audit")),
         _figures_html(figures),
-        f'<h2>Statistics</h2><section class="card">{stats}</section>',
+        f'<h2>Statistics</h2><section class="card"><div class="scroll">{stats}</div></section>',
     ))
     return "\n".join((
         "<!DOCTYPE html>", '<html lang="en"><head><meta charset="utf-8">',

@@ -125,14 +125,101 @@ def ellipse(x: np.ndarray, y: np.ndarray, n_sigma: int, points: int = 90
     return x.mean() + xy[0], y.mean() + xy[1]
 
 
+# The two halves of a 2-means split are separate clusters when Ashman's D of their
+# projections on the line through their means exceeds this (Ashman, Bird and Zepf 1994, AJ
+# 108, 2348: D > 2 separates two normal modes). A 2-means split of one cluster has a D of
+# its own: about 2.7 for a normal one (halves at +-0.80 sigma with sigma 0.60 each) and 3.5
+# for a uniform one, so the bound is set above both.
+ASHMAN_D_SEPARATED = 4.0
+MIN_CLUSTER = 10  # samples below which no covariance (and no ellipse) is fitted
+_MAX_CLUSTERS = 4
+
+
+def _two_means(z: np.ndarray, iterations: int = 20) -> np.ndarray:
+    """Labels (0/1) of a 2-means split of the rows of ``z``, started at the extremes of the
+    principal axis (deterministic)."""
+    centred = z - z.mean(axis=0)
+    axis = np.linalg.svd(centred, full_matrices=False)[2][0]
+    proj = centred @ axis
+    centres = np.vstack([z[np.argmin(proj)], z[np.argmax(proj)]])
+    labels = np.zeros(len(z), dtype=int)
+    for _ in range(iterations):
+        new = np.argmin(((z[:, None, :] - centres[None]) ** 2).sum(axis=2), axis=1)
+        if new.min() == new.max() or np.array_equal(new, labels):
+            labels = new
+            break
+        labels = new
+        centres = np.vstack([z[labels == k].mean(axis=0) for k in (0, 1)])
+    return labels
+
+
+def _separated(z: np.ndarray, labels: np.ndarray) -> bool:
+    """Ashman's D of the two groups along the line through their means."""
+    a, b = z[labels == 0], z[labels == 1]
+    if len(a) < 2 or len(b) < 2:
+        return False
+    direction = b.mean(axis=0) - a.mean(axis=0)
+    norm = np.linalg.norm(direction)
+    if norm == 0:
+        return False
+    pa, pb = a @ direction / norm, b @ direction / norm
+    spread = math.sqrt(pa.var(ddof=1) + pb.var(ddof=1))
+    return spread == 0 or math.sqrt(2) * abs(pb.mean() - pa.mean()) / spread > ASHMAN_D_SEPARATED
+
+
+def clusters(x: np.ndarray, y: np.ndarray) -> list[np.ndarray]:
+    """Index arrays of the clusters of the points (x, y): split by 2-means, kept split while
+    the halves are separated (Ashman's D), at most ``_MAX_CLUSTERS``. One ellipse over two
+    clusters covers the empty space between them and neither cluster."""
+    sx, sy = np.std(x), np.std(y)
+    z = np.column_stack([(x - x.mean()) / (sx or 1.0), (y - y.mean()) / (sy or 1.0)])
+    pending, done = [np.arange(len(x))], []
+    while pending:
+        idx = pending.pop()
+        if len(idx) < 4 or len(done) + len(pending) + 1 >= _MAX_CLUSTERS:
+            done.append(idx)
+            continue
+        labels = _two_means(z[idx])
+        if _separated(z[idx], labels):
+            pending += [idx[labels == 0], idx[labels == 1]]
+        else:
+            done.append(idx)
+    return sorted(done, key=lambda i: int(i.min()))
+
+
+def _pair_ellipses(fig: go.Figure, x: np.ndarray, y: np.ndarray, col: int) -> str:
+    """1/2/3-sigma ellipses of each cluster of ``MIN_CLUSTER`` samples or more; returns what
+    was fitted, for the figure's note."""
+    groups = clusters(x, y) if x.size >= 4 else [np.arange(x.size)]
+    fitted = 0
+    for g in groups:
+        if g.size < MIN_CLUSTER:
+            continue
+        fitted += 1
+        for s in (1, 2, 3):
+            ex, ey = ellipse(x[g], y[g], s)
+            fig.add_trace(go.Scatter(x=_style.plain_list(ex), y=_style.plain_list(ey),
+                                     mode="lines", name=f"{s}\u03c3", legendgroup=f"{s}s",
+                                     showlegend=col == 1 and fitted == 1,
+                                     line={"color": _style.color(s), "width": 1.5}),
+                          row=1, col=col)
+    if len(groups) == 1:
+        return "one cluster: ellipses fitted" if fitted else (
+            f"fewer than {MIN_CLUSTER} samples: no ellipse")
+    return (f"{len(groups)} clusters: ellipses per cluster of {MIN_CLUSTER}+ samples "
+            f"({fitted} fitted)")
+
+
 def injection_ellipses(table: Mapping[str, Any], units: Mapping[str, str],
                        pairs: Sequence[tuple[str, str]] = (
                            ("injection.perigee_alt_m", "injection.apogee_alt_m"),
                            ("injection.raan_deg", "injection.inclination_deg"))) -> FigureDict:
-    """Injection dispersion: samples and 1, 2, 3-sigma ellipses for pairs of elements."""
+    """Injection dispersion: samples and 1, 2, 3-sigma ellipses for pairs of elements, fitted
+    per cluster (``clusters``) and never across clusters; a note under each pair says which."""
     pairs = [p for p in pairs if p[0] in table and p[1] in table]
     fig = make_subplots(rows=1, cols=max(len(pairs), 1))
     ok = _ok(table)
+    notes = []
     for c, (xn, yn) in enumerate(pairs, start=1):
         (x, xu), (y, yu) = _column(table, xn, units), _column(table, yn, units)
         x, y = x[ok], y[ok]
@@ -142,17 +229,19 @@ def injection_ellipses(table: Mapping[str, Any], units: Mapping[str, str],
                                  name="samples", showlegend=c == 1,
                                  marker={"size": 4, "color": _style.color(0), "opacity": 0.5}),
                       row=1, col=c)
-        if x.size >= 3:
-            for s in (1, 2, 3):
-                ex, ey = ellipse(x, y, s)
-                fig.add_trace(go.Scatter(x=_style.plain_list(ex), y=_style.plain_list(ey),
-                                         mode="lines", name=f"{s}\u03c3", showlegend=c == 1,
-                                         line={"color": _style.color(s), "width": 1.5}),
-                              row=1, col=c)
+        notes.append(_pair_ellipses(fig, x, y, c))
         fig.update_xaxes(title_text=_label(xn.split(".")[-1], xu), row=1, col=c)
         fig.update_yaxes(title_text=_label(yn.split(".")[-1], yu), row=1, col=c)
+    n = max(len(pairs), 1)
+    for c, note in enumerate(notes):
+        fig.add_annotation(text=html.escape(note), showarrow=False, xref="paper", yref="paper",
+                           x=(c + 0.5) / n, y=1.0, yanchor="bottom",
+                           font={"size": 11, "color": "#616e7c"})
     fig.update_layout(template=_style.TEMPLATE, font=_style.FONT, height=_style.FIGURE_HEIGHT,
-                      title={"text": "Injection dispersion", "x": 0.0})
+                      title={"text": "Injection dispersion", "x": 0.0},
+                      legend={"orientation": "h", "x": 0.0, "y": 0.0, "yref": "container",
+                              "yanchor": "bottom"},
+                      margin={"t": 80, "b": 90})
     return fig.to_dict()
 
 
@@ -263,7 +352,9 @@ def montecarlo_figures(table: Mapping[str, Any], units: Mapping[str, str],
                        outputs: Sequence[str] | None = None) -> list[tuple[str, FigureDict]]:
     """``(title, figure)`` of the campaign dashboard, in report order."""
     chosen = [n for n in (outputs or DEFAULT_OUTPUTS) if n in table]
-    figs: list[tuple[str, FigureDict]] = [("Requirements", requirements_table(summary))]
+    # the requirements are an HTML table (dashboard and report): a Plotly table showed one
+    # row of four and cut the expressions off
+    figs: list[tuple[str, FigureDict]] = []
     if summary.get("loads"):
         figs.append((TITLE_LOADS, loads_indicator_envelope(summary)))
     shown = chosen + [n for n in ("loads.max_indicator",) if n in table and n not in chosen

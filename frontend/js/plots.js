@@ -42,6 +42,23 @@ function zoomWindow(ev) {
   return range ? { t0: Number(range[0]), t1: Number(range[1]) } : undefined;
 }
 
+// The samples of a tagged trace in display units, hidden where its figure hides them
+// (meta.mask: aerodynamic angles where q < q_min_Pa, orbital elements before from_s). The
+// series holds a break row (values null) in each gap of the data, so no line crosses one.
+function masked(series, m) {
+  const scale = m.scale ?? 1;
+  const q = series.q_Pa;
+  const t = series.time_s;
+  const qMin = m.mask?.q_min_Pa;
+  const from = m.mask?.from_s;
+  return series[m.channel].map((v, k) => {
+    if (v === null) return null;
+    if (qMin !== undefined && q && !(q[k] >= qMin)) return null;
+    if (from !== undefined && !(t[k] >= from)) return null;
+    return v * scale;
+  });
+}
+
 // Traces tagged meta.channel (and meta.scale, meta.job) are redrawn from /series on zoom.
 export function attachZoom(div, defaultJob) {
   const tagged = div.data.map((tr, i) => [i, tr.meta || {}]).filter(([, m]) => m.channel);
@@ -62,14 +79,14 @@ export function attachZoom(div, defaultJob) {
     const ys = [];
     const indices = [];
     for (const [job, traces] of byJob) {
-      const channels = [...new Set(traces.map(([, m]) => m.channel))].join(",");
-      const out = await api(`/results/${job}/series`, { query: { channels, t0: win.t0 ?? undefined,
-        t1: win.t1 ?? undefined, n: ZOOM_POINTS } });
+      const wanted = new Set(traces.map(([, m]) => m.channel));
+      if (traces.some(([, m]) => m.mask?.q_min_Pa !== undefined)) wanted.add("q_Pa");
+      const out = await api(`/results/${job}/series`, { query: { channels: [...wanted].join(","),
+        t0: win.t0 ?? undefined, t1: win.t1 ?? undefined, n: ZOOM_POINTS } });
       for (const [i, m] of traces) {
-        const scale = m.scale ?? 1;
         indices.push(i);
         xs.push(out.series.time_s);
-        ys.push(out.series[m.channel].map((v) => (v === null ? null : v * scale)));
+        ys.push(masked(out.series, m));
       }
     }
     if (mine !== sequence) return;

@@ -100,5 +100,5 @@ def test_figures_are_pure_json():
            "q_Pa.p99": [0, 3, None]}
     figs = montecarlo_figures(table, units, summary, env)
     names = [n for n, _ in figs]
-    assert names[:2] == ["Requirements", "Histograms"] and "Envelope q_Pa" in names
+    assert names[0] == "Histograms" and "Envelope q_Pa" in names  # requirements: HTML
     json.dumps([f for _, f in figs], allow_nan=False)

@@ -126,3 +126,38 @@ def test_legend_below_the_plot_and_right_axis_ticks_its_own():
     assert (legend["yref"], legend["y"], legend["yanchor"]) == ("container", 0.0, "bottom")
     assert fig["layout"]["margin"]["b"] > 55 and fig["layout"]["height"] > 430
     assert fig["layout"]["yaxis2"]["tickmode"] == "auto"
+
+
+def test_no_ellipse_across_clusters():
+    """Two clusters 8 sigma apart: one ellipse over both would be centred in the empty space
+    between them. Each cluster gets its own, centred on its own mean; one cluster gets one."""
+    from app.figures.montecarlo import injection_ellipses
+
+    rng = np.random.default_rng(3)
+    per = np.r_[rng.normal(495e3, 1e3, 30), rng.normal(503e3, 1e3, 20)]
+    apo = np.r_[rng.normal(520e3, 2e3, 30), rng.normal(536e3, 2e3, 20)]
+    table = {"sample": list(range(50)), "status": ["completed"] * 50,
+             "injection.perigee_alt_m": per, "injection.apogee_alt_m": apo}
+    fig = injection_ellipses(table, {"injection.perigee_alt_m": "m",
+                                     "injection.apogee_alt_m": "m"})
+    one_sigma = [tr for tr in fig["data"] if tr["name"] == "1\u03c3"]
+    centres = sorted(float(np.mean(tr["x"])) for tr in one_sigma)
+    assert centres == pytest.approx([per[:30].mean() / 1e3, per[30:].mean() / 1e3], abs=0.3)
+    assert "2 clusters" in fig["layout"]["annotations"][0]["text"]
+    single = {**table, "injection.perigee_alt_m": per[:30], "injection.apogee_alt_m": apo[:30],
+              "sample": list(range(30)), "status": ["completed"] * 30}
+    fig = injection_ellipses(single, {})
+    assert len([tr for tr in fig["data"] if tr["name"] == "1\u03c3"]) == 1
+
+
+def test_montecarlo_requirements_are_an_html_table_with_full_expressions():
+    from app.report_montecarlo import requirements_html
+
+    expression = "abs(injection.inclination_deg - 97.4) < 0.1 and more words to see it whole"
+    out = requirements_html([{"name": "inc", "expression": expression, "required": 0.99,
+                              "probability": 0.975, "interval_95": [0.87, 0.996],
+                              "verdict": "not met", "worst_sample": 7, "worst_margin": -0.02,
+                              "unit": "deg"}])
+    assert f"<code>{expression.replace('<', '&lt;')}</code>" in out
+    for text in ("99.00 %", "97.50 %", "87.00 % \u2013 99.60 %", "not met", "-0.02 deg"):
+        assert text in out, text

@@ -120,3 +120,15 @@ def test_extra_sections_and_write_report(tmp_path, inputs):
     text = target.read_text(encoding="utf-8")
     assert target.name == "r.html"
     assert "<h2>Notes</h2>" in text and "a &lt; b\nline 2" in text
+
+
+def test_values_at_their_precision_and_long_words_wrap(inputs):
+    """An empty tank reads 0 kg (the integrator leaves 1e-20 kg); a sha256 breaks anywhere
+    rather than widen its card past the page (the summary table was 832 px in a 710 px card)."""
+    series, units, events, summary = inputs
+    summary = {**summary, "propellant_remaining_kg": {"stage1": 1.355e-20, "stage2": 25.57222},
+               "scenario_hash": "3b02b4e6b97b11e8e7c9a409fa9c79b875e62ebe7e079b9eab040505cfc55543"}
+    page = render_report("t", series, units, events, summary)
+    assert "<td>Propellant left: stage1</td><td class=\"num\">0 kg</td>" in page
+    assert "25.572 kg" in page and "e-20" not in page
+    assert '<td class="long">3b02b4e6' in page

@@ -39,6 +39,14 @@ function orbitTable(inj) {
   ], { id: "orbit-table" });
 }
 
+// A value at the precision it is known to (a propellant mass to the gram): the integrator's
+// 1e-20 kg left in an empty tank is 0 kg.
+function toStep(v, step) {
+  if (typeof v !== "number" || !Number.isFinite(v)) return v;
+  const r = Math.round(v / step) * step;
+  return Object.is(r, -0) ? 0 : Number(r.toPrecision(12));
+}
+
 function peaks(summary) {
   const items = [
     ["Max q", summary.max_q?.value_Pa, KM, "kPa", summary.max_q?.time_s],
@@ -49,7 +57,8 @@ function peaks(summary) {
     h("span", { class: "num" }, fmtNumber(typeof v === "number" ? v * scale : v)), unit,
     t === undefined ? "–" : `${fmtNumber(t)} s`]);
   for (const [el, kg] of Object.entries(summary.propellant_remaining_kg || {})) {
-    rows.push([`Propellant left: ${el}`, h("span", { class: "num" }, fmtNumber(kg)), "kg", "–"]);
+    rows.push([`Propellant left: ${el}`, h("span", { class: "num" }, fmtNumber(toStep(kg, 1e-3))),
+      "kg", "–"]);
   }
   return table(["Quantity", "Value", "Unit", "At"], rows);
 }
@@ -106,20 +115,20 @@ function figuresTiming(jobId) {
 export async function resultPage(root, { params, ctx, isCurrent, show }) {
   const id = Number(params[0]);
   const started = performance.now();
-  // plotly.js loads while the server builds the figures.
-  // A Monte Carlo result has no trajectory series: its figures answer 404.
-  const [result, figures] = await Promise.all([api(`/results/${id}`),
-    api(`/results/${id}/figures`, { query: { n: FIRST_POINTS } })
-      .catch((err) => (err.status === 404 ? null : Promise.reject(err))),
-    plotly()]);
-  const fetched = performance.now();
+  // plotly.js loads while the server answers. A Monte Carlo result has no trajectory series
+  // (its /figures would answer 404, an error in the console): its figures are asked for only
+  // once the result says it has a series.
+  const loading = plotly();
+  const result = await api(`/results/${id}`);
   const s = result.summary;
   if (isCampaign(s)) {
     montecarloView(root, id, result, downloads, ctx);
     show();
     return;
   }
-  if (figures === null) await api(`/results/${id}/figures`); // raises the 404
+  const [figures] = await Promise.all([
+    api(`/results/${id}/figures`, { query: { n: FIRST_POINTS } }), loading]);
+  const fetched = performance.now();
   const grid = h("div", { class: "plots", id: "plots" }, h("p", { class: "muted" }, "Drawing…"));
   const events = (s.events || []).map((e) => [h("span", { class: "num" }, fmtNumber(e.time_s, 6)), e.name, e.reason || ""]);
   clear(root,
