@@ -154,16 +154,17 @@ def _two_means(z: np.ndarray, iterations: int = 20) -> np.ndarray:
 
 
 def _separated(z: np.ndarray, labels: np.ndarray) -> bool:
-    """Ashman's D of the two groups along the line through their means."""
+    """Ashman's D of the two groups along the line through their means. A lone sample (an
+    outlier that 2-means put apart) is measured against the other group's spread alone."""
     a, b = z[labels == 0], z[labels == 1]
-    if len(a) < 2 or len(b) < 2:
+    if len(a) + len(b) < 3 or min(len(a), len(b)) < 1:
         return False
     direction = b.mean(axis=0) - a.mean(axis=0)
     norm = np.linalg.norm(direction)
     if norm == 0:
         return False
     pa, pb = a @ direction / norm, b @ direction / norm
-    spread = math.sqrt(pa.var(ddof=1) + pb.var(ddof=1))
+    spread = math.sqrt(sum(p.var(ddof=1) for p in (pa, pb) if p.size > 1))
     return spread == 0 or math.sqrt(2) * abs(pb.mean() - pa.mean()) / spread > ASHMAN_D_SEPARATED
 
 

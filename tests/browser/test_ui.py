@@ -19,11 +19,16 @@ except ImportError:  # a laptop without the test extras; CI has them and must no
     pytest.skip("playwright is not installed (pip install -e '.[test]')", allow_module_level=True)
 
 from ui_steps import (  # noqa: E402
+    ascent_cutoff,
+    assert_no_line_across_gaps,
+    at_widths,
     field,
+    initial_x_ranges,
     login,
     open_dashboard,
     open_groups,
     plot_points,
+    raw_series,
     run_simulation,
     set_field,
 )
@@ -100,8 +105,24 @@ def _history_and_diff(page, shots):
     shots(page, "06-diff")
 
 
-def _dashboard(page, base, shots, job_id, capsys):
+def _reads_like_an_engineer(page, http, member, job_id):
+    """The dashboard opens on the powered ascent (lift-off to the ascent's cutoff, from the
+    stored thrust, plus a margin), the orbit plot at insertion, and no line crosses a gap."""
+    raw = raw_series(http, member, job_id, ["time_s", "thrust_N"])
+    cut = ascent_cutoff(raw["time_s"], raw["thrust_N"])
+    ranges = initial_x_ranges(page)
+    ascent = ranges["Altitude and velocity"]
+    assert ascent and ascent[0] <= 1.0 and cut <= ascent[1] <= 1.25 * cut + 10.0, (cut, ascent)
+    assert ranges["Osculating orbit"][0] == pytest.approx(cut, abs=0.01 * cut), ranges
+    mission = json.loads((EXAMPLES_DIR / "small_launcher_2stage.json").read_text())["mission"]
+    step = max(mission.get("output_step_s", 1.0), mission.get("coast_output_step_s", 10.0))
+    assert_no_line_across_gaps(page, raw["time_s"], step)
+
+
+def _dashboard(page, base, shots, job_id, capsys, http=None, member=None):
     first = open_dashboard(page)
+    if http is not None:
+        _reads_like_an_engineer(page, http, member, job_id)
     page.goto(f"{base}/ui/#/jobs/{job_id}")
     second = open_dashboard(page)
     with capsys.disabled():  # reported, never asserted
@@ -121,6 +142,7 @@ def _dashboard(page, base, shots, job_id, capsys):
     csv = page.request.get(f"{base}/api/v1/results/{job_id}/artifacts/trajectory.csv")
     assert csv.ok and csv.text().startswith("time_s")
     shots(page, "08-dashboard")
+    at_widths(page, shots, "08-dashboard")
 
 
 def _zoom(page):
@@ -159,7 +181,7 @@ def _choose_channels(page, shots):
     assert labels == ["alt_m", "q_Pa", "mach"], labels
 
 
-def test_end_to_end(page, server, editor, shots, capsys):
+def test_end_to_end(page, server, editor, shots, capsys, http):
     page.goto(f"{server}/ui/")
     expect(page.locator("#login-form")).to_be_visible()
     shots(page, "01-login")
@@ -172,7 +194,7 @@ def test_end_to_end(page, server, editor, shots, capsys):
     page.goto(f"{server}/ui/#/scenarios/{scenario_id}")
     v2_job = run_simulation(page)
     shots(page, "07-job-done")
-    _dashboard(page, server, shots, v2_job, capsys)
+    _dashboard(page, server, shots, v2_job, capsys, http, editor)
     _zoom(page)
     page.goto(f"{server}/ui/#/scenarios/{scenario_id}?v=1")
     expect(page.locator("#version-badge")).to_have_text("version 1")
@@ -183,6 +205,7 @@ def test_end_to_end(page, server, editor, shots, capsys):
     mass_row = page.locator("#summary-diff tr", has_text="Mass at injection")
     expect(mass_row.locator(".changed")).to_have_count(1)
     shots(page, "09-compare")
+    at_widths(page, shots, "09-compare")
     _choose_channels(page, shots)
     page.goto(f"{server}/ui/#/scenarios")
     expect(page.locator("#scenario-table")).to_contain_text(editor.username)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import time
 
 import pytest
 
@@ -15,10 +16,10 @@ except ImportError:  # a laptop without the test extras; CI has them and must no
         raise
     pytest.skip("playwright is not installed (pip install -e '.[test]')", allow_module_level=True)
 
-from ui_steps import DONE_TEXT, login  # noqa: E402
+from ui_steps import DONE_TEXT, at_widths, login, watch_failures  # noqa: E402
 
 
-def test_montecarlo_result_view(page, server, http, editor, shots):
+def test_montecarlo_result_view(page, server, http, editor, shots, capsys):
     s = http.post("/api/v1/scenarios", json={"content": montecarlo_small()},
                   headers=editor.headers)
     assert s.status_code == 201, s.text
@@ -30,12 +31,23 @@ def test_montecarlo_result_view(page, server, http, editor, shots):
     login(page, server, editor)
     page.goto(f"{server}/ui/#/jobs/{job_id}")
     expect(page.locator("#job-state [data-state]")).to_have_text(DONE_TEXT, timeout=90_000)
+    failures = watch_failures(page)  # a visit asked for /figures and logged a 404
+    started = time.perf_counter()
     page.click("#open-result")
     expect(page.locator("#mc-stats")).to_contain_text("injection.perigee_alt_m")
     expect(page.locator("#mc-requirements tbody tr")).not_to_have_count(0)
     expect(page.locator("#downloads")).to_contain_text("samples.parquet")
     expect(page.locator("#mc-report")).to_be_visible()
     expect(page.locator('#mc-plots[data-ready="1"]')).to_be_attached(timeout=60_000)
+    drawn = time.perf_counter() - started
+    with capsys.disabled():  # reported, never asserted
+        print(f"\nMonte Carlo dashboard, click to all plots drawn: {drawn * 1000:.0f} ms")  # noqa: T201
+    # the requirements: an HTML table, every requirement with its full expression
+    summary = http.get(f"/api/v1/results/{job_id}", headers=editor.headers).json()["summary"]
+    rows = page.locator("#mc-requirements tbody tr")
+    expect(rows).to_have_count(len(summary["requirements"]))
+    for r in summary["requirements"]:
+        expect(page.locator("#mc-requirements")).to_contain_text(r["expression"])
     titles = page.evaluate("""() => [...document.querySelectorAll('#mc-plots .plot')]
         .map((d) => d.getAttribute('aria-label'))""")
     assert "Histograms" in titles and "Injection dispersion" in titles, titles
@@ -43,7 +55,24 @@ def test_montecarlo_result_view(page, server, http, editor, shots):
         .map((d) => d.data.length)""")
     assert counts and all(c > 0 for c in counts), counts
     shots(page, "13-montecarlo-result")
+    at_widths(page, shots, "13-montecarlo-result")
+    assert not failures, failures
+    _report_fits(page, server, job_id, shots)
     _rerun_sample(page, http, editor, job_id, shots)
+
+
+def _report_fits(page, server, job_id, shots):
+    """The campaign's report.html: nothing wider than the page at 1440 and 1024 px (it was
+    2,216 px wide)."""
+    page.goto(f"{server}/api/v1/results/{job_id}/artifacts/report.html")
+    expect(page.locator("#mc-requirements")).to_be_visible()
+    for width in (1440, 1024):
+        page.set_viewport_size({"width": width, "height": 900})
+        page.wait_for_timeout(500)
+        assert page.evaluate("document.documentElement.scrollWidth") <= width
+        shots(page, f"13b-montecarlo-report-{width}")
+    page.set_viewport_size({"width": 1400, "height": 900})
+    page.go_back()
 
 
 def _rerun_sample(page, http, editor, job_id, shots):

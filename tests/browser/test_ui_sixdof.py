@@ -22,14 +22,22 @@ except ImportError:  # a laptop without the test extras; CI has them and must no
         raise
     pytest.skip("playwright is not installed (pip install -e '.[test]')", allow_module_level=True)
 
-from ui_steps import DONE_TEXT, login, open_dashboard, submitted_job  # noqa: E402
+from ui_steps import (  # noqa: E402
+    DONE_TEXT,
+    assert_no_line_across_gaps,
+    at_widths,
+    login,
+    open_dashboard,
+    raw_series,
+    submitted_job,
+)
 
 SIXDOF_FIGURES = ("TVC", "Body rates and attitude errors", "Slosh", "Bending")
 
 
 def _sixdof_job(http, member) -> tuple[int, int]:
     content = small()
-    content["mission"]["max_duration_s"] = 60
+    content["mission"]["max_duration_s"] = 180  # stage 1 and its separation: a coast
     return submitted_job(http, member, content, "six dof",
                          {"type": "simulate", "options": {"dof": 6}}, timeout_s=120)
 
@@ -68,7 +76,13 @@ def test_sixdof_dashboard(page, server, http, editor, shots, capsys, chromium):
         assert points and all(p > 10 for p in points), (title, points)
     count = page.locator("#plots .js-plotly-plot").count()
     assert count >= 14, count
+    # no line across missing data (a 6-DoF coast once had no row: a straight line over it)
+    t = raw_series(http, editor, job_id, ["time_s"])["time_s"]
+    mission = small()["mission"]
+    assert_no_line_across_gaps(page, t, max(mission.get("output_step_s", 1.0),
+                                            mission.get("coast_output_step_s", 10.0)))
     shots(page, "30-dashboard-6dof")
+    at_widths(page, shots, "30-dashboard-6dof")
     page.click("#result-job")  # the dashboard links to the job, the job to its scenario
     page.click("#job-scenario")
     expect(page).to_have_url(re.compile(rf"#/scenarios/{scenario_id}\?v=1"))

@@ -94,3 +94,88 @@ def open_dashboard(page: Page, url: str | None = None) -> str:
     return (f"{elapsed * 1000:.0f} ms (in page: {in_page} ms, of which {fetch} ms fetching "
             f"figures and plotly.js; figures server ms: {server}; {wire} B on the wire, "
             f"{body} B of JSON)")
+
+
+def raw_series(http, member: Member, job_id: int, columns: list[str]) -> dict:
+    """Columns of the job's trajectory.parquet as stored (full rate), as numpy arrays."""
+    import numpy as np
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    raw = http.get(f"/api/v1/results/{job_id}/artifacts/trajectory.parquet",
+                   headers=member.headers)
+    assert raw.status_code == 200, raw.status_code
+    table = pq.read_table(pa.BufferReader(raw.content), columns=columns)
+    return {c: np.asarray(table.column(c).to_numpy(), dtype=float) for c in columns}
+
+
+def assert_no_line_across_gaps(page: Page, t, max_step_s: float) -> int:
+    """No time trace of a figure on the page draws a line across a stretch of the stored
+    series longer than ``2 * max_step_s`` (the scenario's longest output step) without a row;
+    returns the number of such gaps the series has."""
+    import numpy as np
+
+    gaps = [(float(a), float(b)) for a, b in zip(t[:-1], t[1:], strict=True)
+            if b - a > 2.0 * max_step_s]
+    # drawn segments: consecutive points with x and y both set, longer than the step
+    segments = page.evaluate("""(step) => [...document.querySelectorAll('.js-plotly-plot')]
+        .flatMap((d) => d.data.filter((tr) => tr.meta && tr.meta.channel).flatMap((tr) => {
+          const out = [];
+          for (let i = 0; i + 1 < tr.x.length; i += 1) {
+            const ok = [tr.x[i], tr.y[i], tr.x[i + 1], tr.y[i + 1]].every((v) => v !== null);
+            if (ok && tr.x[i + 1] - tr.x[i] > step) {
+              out.push([d.getAttribute('aria-label') || tr.meta.channel, tr.name, tr.x[i], tr.x[i + 1]]);
+            }
+          }
+          return out; }))""", 2.0 * max_step_s)
+    bridged = [s for s in segments for a, b in gaps if s[2] <= a + 1e-9 and s[3] >= b - 1e-9]
+    assert not bridged, f"lines across gaps of the data {gaps}: {bridged[:5]}"
+    assert np.all(np.diff(t) >= 0)
+    return len(gaps)
+
+
+def ascent_cutoff(t, thrust) -> float:
+    """End of the powered ascent from the stored thrust: the last sample with thrust before
+    the first stretch of 600 s or more without."""
+    import numpy as np
+
+    on = np.nonzero(thrust > 0)[0]
+    idle = np.diff(t[on]) >= 600.0
+    return float(t[on[np.argmax(idle)]] if idle.any() else t[on[-1]])
+
+
+def initial_x_ranges(page: Page) -> dict[str, list[float] | None]:
+    """The x range each time figure of the dashboard opened on (``None``: the whole run), by
+    figure title."""
+    return page.evaluate("""() => Object.fromEntries(
+        [...document.querySelectorAll('#plots .js-plotly-plot')]
+        .filter((d) => d.data.some((tr) => tr.meta && tr.meta.channel))
+        .map((d) => [d.getAttribute('aria-label'),
+                     d.layout.xaxis.autorange === false ? d.layout.xaxis.range : null]))""")
+
+
+def watch_failures(page: Page) -> list[str]:
+    """Console errors and failed requests (status >= 400 or no answer) of ``page`` from now."""
+    seen: list[str] = []
+    page.on("console", lambda m: seen.append(f"console {m.type}: {m.text}")
+            if m.type == "error" else None)
+    page.on("requestfailed", lambda r: seen.append(f"failed {r.method} {r.url}: {r.failure}"))
+    page.on("response", lambda r: seen.append(f"{r.status} {r.request.method} {r.url}")
+            if r.status >= 400 else None)
+    return seen
+
+
+def at_widths(page: Page, shots, name: str, widths: tuple[int, ...] = (1440, 1024)) -> None:
+    """Screenshots of the page at each width (``<name>-<width>``), after the plots have resized;
+    nothing may stick out past the page's right edge."""
+    size = page.viewport_size
+    for width in widths:
+        page.set_viewport_size({"width": width, "height": 900})
+        page.wait_for_timeout(400)  # plotly's responsive resize runs on the window's resize
+        wide = page.evaluate("""() => [...document.querySelectorAll('main *, #app *, body > *')]
+            .filter((e) => e.getBoundingClientRect().right > document.documentElement.clientWidth + 1
+                    && !(e.parentElement && e.parentElement.closest(".js-plotly-plot, .scroll, .card")))
+            .slice(0, 5).map((e) => `${e.tagName}.${e.className} ${Math.round(e.getBoundingClientRect().right)}`)""")
+        assert not wide, f"{name} at {width} px: {wide}"
+        shots(page, f"{name}-{width}")
+    page.set_viewport_size(size)

@@ -17,13 +17,20 @@ function statsTable(outputs) {
     { id: "mc-stats" });
 }
 
+const pct = (v) => (typeof v === "number" ? `${(100 * v).toFixed(2)} %` : "–");
+
+// The requirements of the campaign in full: the expression as written, the required and the
+// estimated probability of success, its 95 % (Wilson) interval, the verdict and the worst sample.
 function requirementsTable(reqs) {
-  const rows = (reqs || []).map((r) => [r.name, h("code", {}, r.expression), num(r.required, 4),
-    num(r.probability, 4), `${fmtNumber(r.interval_95?.[0], 4)} – ${fmtNumber(r.interval_95?.[1], 4)}`,
+  const rows = (reqs || []).map((r) => [r.name, h("code", {}, r.expression),
+    h("span", { class: "num" }, pct(r.required)), h("span", { class: "num" }, pct(r.probability)),
+    h("span", { class: "num nowrap" }, `${pct(r.interval_95?.[0])} – ${pct(r.interval_95?.[1])}`),
     h("span", { class: `badge ${VERDICT_CLASS[r.verdict] || ""}` }, r.verdict ?? "–"),
-    r.worst_sample ?? "–"]);
+    r.worst_sample ?? "–",
+    r.worst_margin === null || r.worst_margin === undefined ? "–"
+      : `${fmtNumber(r.worst_margin, 4)} ${r.unit || ""}`]);
   return table(["Requirement", "Expression", "Required", "P(success)", "95 % interval", "Verdict",
-    "Worst sample"], rows, { id: "mc-requirements" });
+    "Worst sample", "Worst margin"], rows, { id: "mc-requirements" });
 }
 
 export function isCampaign(summary) {
