@@ -53,15 +53,18 @@ def phase_spans(events: Sequence[Mapping[str, Any]] | None, t_min: float, t_max:
 def _hover_trace(spans: list[tuple[str, float, float]], t_min: float, t_max: float
                  ) -> dict[str, Any]:
     """Invisible points along the plot's top, each with the name of its phase: the unified
-    hover label then names the phase under the cursor."""
+    hover label then names the phase under the cursor (points every 1/400 of the span: the
+    hover finds one within its 20 px)."""
     edges = [x for _, a, b in spans for x in (a + 1e-6 * (b - a), b - 1e-6 * (b - a))]
     x = np.unique(np.concatenate([np.linspace(t_min, t_max, _HOVER_POINTS), edges]))
     starts = np.array([a for _, a, _ in spans])
     index = np.clip(np.searchsorted(starts, x, side="right") - 1, 0, len(spans) - 1)
     labels = [html.escape(f"phase: {name} ({a:.1f} to {b:.1f} s)") for name, a, b in spans]
     return {"type": "scatter", "x": x, "y": np.ones(x.size), "text": [labels[i] for i in index],
-            "mode": "markers", "yaxis": PHASE_AXIS, "name": "Phase", "showlegend": False,
-            "marker": {"size": 6, "opacity": 0, "color": _style.EVENT_COLOR},
+            # an undrawn line: hover still finds its points, and the browser draws no marker
+            # per point (400 SVG nodes a figure took a third of the dashboard's draw)
+            "mode": "lines", "yaxis": PHASE_AXIS, "name": "Phase", "showlegend": False,
+            "line": {"width": 0, "color": _style.EVENT_COLOR},
             "hovertemplate": "%{text}<extra></extra>"}
 
 

@@ -145,7 +145,7 @@ def test_events_and_phases_marked_on_every_time_plot(builder, data):
     assert len(bands) == len(inside) + 1
     assert not [a for a in fig["layout"].get("annotations", []) if a.get("textangle") == -90]
     hover = next(tr for tr in fig["data"] if tr["name"] == "Phase")
-    assert hover["showlegend"] is False and hover["marker"]["opacity"] == 0
+    assert hover["showlegend"] is False and hover["line"]["width"] == 0
 
 
 def test_phase_names_on_hover(data):
