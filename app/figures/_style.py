@@ -249,12 +249,13 @@ def add_limit_line(fig: go.Figure, value: float, yref: str, label: str) -> None:
 def event_marker_trace(
     x: Sequence[float], y: Sequence[float], labels: Sequence[str], hover: Sequence[str]
 ) -> go.Scatter:
-    """Markers with text labels, used to place events on non-time plots."""
+    """Markers named on hover, used to place events on non-time plots (their labels, printed,
+    piled over each other where the events crowd: near lift-off, at orbit insertion)."""
     return go.Scatter(
         x=list(x),
         y=list(y),
         name="Events",
-        mode="markers+text",
+        mode="markers",
         text=[html.escape(label) for label in labels],
         textposition="top left",
         textfont={"size": 10, "color": EVENT_COLOR},

@@ -204,6 +204,12 @@ def test_end_to_end(page, server, editor, shots, capsys, http):
     assert all(len(p) == 2 and min(p) > 10 for p in plot_points(page))
     mass_row = page.locator("#summary-diff tr", has_text="Mass at injection")
     expect(mass_row.locator(".changed")).to_have_count(1)
+    # the overlays open on the powered ascent too, and draw no line across a gap
+    raw = raw_series(http, editor, v2_job, ["time_s", "thrust_N"])
+    cut = ascent_cutoff(raw["time_s"], raw["thrust_N"])
+    altitude = initial_x_ranges(page)["alt_m"]
+    assert altitude and cut <= altitude[1] <= 1.3 * cut + 10.0, (cut, altitude)
+    assert_no_line_across_gaps(page, raw["time_s"], 10.0)
     shots(page, "09-compare")
     at_widths(page, shots, "09-compare")
     _choose_channels(page, shots)

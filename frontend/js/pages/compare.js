@@ -39,7 +39,56 @@ function differences(jobs, results) {
   return table(head, rows, { id: "summary-diff" });
 }
 
-function overlay(channel, label, unit, scale, jobs, series) {
+// End of the powered ascent of a run (as app/figures/phases.py ascent_end): the end of the
+// first burn that a coast longer than the flight so far follows, else of the last burn.
+function ascentEnd(t, thrust) {
+  const arcs = [];
+  let start = null;
+  let last = null;
+  t.forEach((tk, k) => {
+    const f = thrust[k];
+    if (f === null || tk === null) return; // a break row of a gap: neither burn nor coast
+    if (f > 0) { if (start === null) start = tk; last = tk; } else if (start !== null) {
+      arcs.push([start, last]); start = null;
+    }
+  });
+  if (start !== null) arcs.push([start, last]);
+  if (!arcs.length) return null;
+  const tEnd = Math.max(...t.filter((v) => v !== null));
+  for (let i = 0; i < arcs.length; i += 1) {
+    const next = i + 1 < arcs.length ? arcs[i + 1][0] : tEnd;
+    if (next - arcs[i][1] > arcs[i][1] - arcs[0][0]) return arcs[i][1];
+  }
+  return arcs[arcs.length - 1][1];
+}
+
+// The window the overlays open on: lift-off to the latest ascent end of the runs plus 10 %
+// (null when that is nearly the whole flight, or a run has no thrust channel).
+function ascentWindow(series) {
+  let end = -Infinity;
+  let tMin = Infinity;
+  let tMax = -Infinity;
+  for (const s of series) {
+    const t = s.series.time_s;
+    if (!s.series.thrust_N) return null;
+    const e = ascentEnd(t, s.series.thrust_N);
+    if (e === null) return null;
+    end = Math.max(end, e);
+    tMin = Math.min(tMin, t[0]);
+    tMax = Math.max(tMax, t[t.length - 1]);
+  }
+  const stop = end + Math.max(0.1 * (end - tMin), 10);
+  return stop - tMin >= 0.85 * (tMax - tMin) ? null : [tMin, stop];
+}
+
+function rangeButtons(ascent) {
+  return [{ type: "buttons", direction: "right", showactive: true, active: 0, x: 1, xanchor: "right",
+    y: 1, yanchor: "bottom", pad: { b: 6 }, font: { size: 11 }, bgcolor: "#ffffff", bordercolor: "#c8ced6",
+    buttons: [{ label: "Powered ascent", method: "relayout", args: [{ "xaxis.range": ascent, "xaxis.autorange": false }] },
+      { label: "Whole flight", method: "relayout", args: [{ "xaxis.autorange": true }] }] }];
+}
+
+function overlay(channel, label, unit, scale, jobs, series, ascent) {
   const data = jobs.map((job, i) => ({
     type: "scatter", mode: "lines", name: `#${job}`, x: series[i].series.time_s,
     y: series[i].series[channel].map((v) => (v === null ? null : v * scale)),
@@ -47,11 +96,14 @@ function overlay(channel, label, unit, scale, jobs, series) {
     meta: { channel, scale, job },
   }));
   const axis = (text) => ({ title: { text }, showline: true, zeroline: false, gridcolor: "#eceff3" });
-  const layout = { height: 380, title: { text: label, x: 0 }, paper_bgcolor: "#fff", plot_bgcolor: "#fff",
+  const layout = { height: 410, title: { text: label, x: 0 }, paper_bgcolor: "#fff", plot_bgcolor: "#fff",
     font: { family: "Inter, 'Segoe UI', Helvetica, Arial, sans-serif", size: 12 },
-    margin: { l: 70, r: 30, t: 60, b: 55 }, hovermode: "x unified",
+    margin: { l: 70, r: 30, t: 60, b: 90 }, hovermode: "x unified",
     xaxis: axis("Time [s]"), yaxis: axis(`${label} [${unit}]`),
-    legend: { orientation: "h", x: 1, xanchor: "right", y: 1.02, yanchor: "bottom" } };
+    // below the plot: over it, the legend met the title and the range buttons
+    legend: { orientation: "h", x: 0, xanchor: "left", y: 0, yref: "container", yanchor: "bottom" } };
+  if (ascent) Object.assign(layout, { updatemenus: rangeButtons(ascent) }, {
+    xaxis: { ...layout.xaxis, range: ascent, autorange: false } });
   return { data, layout };
 }
 
@@ -101,8 +153,12 @@ export async function comparePage(root, { query, ctx, isCurrent, show }) {
   const asked = (query.channels || "").split(",").filter((ch) => common.includes(ch));
   const chosen = query.channels !== undefined ? asked
     : CHANNELS.map((c) => c[0]).filter((ch) => common.includes(ch));
+  // with the thrust when every run has it: the overlays open on the powered ascent
+  const asked2 = common.includes("thrust_N") && !chosen.includes("thrust_N")
+    ? [...chosen, "thrust_N"] : chosen;
   const series = chosen.length ? await Promise.all(jobs.map((j) => api(`/results/${j}/series`,
-    { query: { channels: chosen.join(","), n: 1500 } }))) : [];
+    { query: { channels: asked2.join(","), n: 1500 } }))) : [];
+  const ascent = series.length ? ascentWindow(series) : null;
   const relink = (picked) => ctx.navigate(`/compare?jobs=${jobs.join(",")}`
     + `&channels=${picked.join(",")}`
     + (query.team ? `&team=${query.team}` : ""));
@@ -119,7 +175,7 @@ export async function comparePage(root, { query, ctx, isCurrent, show }) {
   show(); // plotly measures its box: draw into the page
   await Promise.all(chosen.map(async (ch, i) => {
     const [label, unit, scale] = describe(ch, units);
-    await drawFigure(divs[i], overlay(ch, label, unit, scale, jobs, series));
+    await drawFigure(divs[i], overlay(ch, label, unit, scale, jobs, series, ascent));
     attachZoom(divs[i], jobs[0]);
   }));
   if (isCurrent()) grid.dataset.ready = "1";

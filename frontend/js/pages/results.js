@@ -145,7 +145,7 @@ export async function resultPage(root, { params, ctx, isCurrent, show }) {
       card("Orbit at injection", orbitTable(s.injection)),
       card("Peaks", peaks(s)),
       card("Events", table(["t [s]", "Event", "Reason"], events, { id: "events" })),
-      card("Requirement checks", verdictTable(result.verdicts)),
+      wideCard("Requirement checks", verdictTable(result.verdicts)),
       card("Downloads", downloads(result.artifacts))),
     h("p", { class: "muted small" }, `Scenario hash ${s.scenario_hash || "–"} · engine ${s.engine_version || "–"}`),
     grid);
