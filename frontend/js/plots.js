@@ -59,15 +59,15 @@ function masked(series, m) {
   });
 }
 
-// Traces tagged meta.channel (and meta.scale, meta.job) are redrawn from /series on zoom.
-export function attachZoom(div, defaultJob) {
+// Traces tagged meta.channel (and meta.scale, meta.job) are redrawn from /series on zoom. With
+// refine, a plot that opens on a window (the powered ascent) is redrawn at once from the samples
+// of that window: the first draw's samples span the whole flight (returns when redrawn).
+export function attachZoom(div, defaultJob, { refine = false } = {}) {
   const tagged = div.data.map((tr, i) => [i, tr.meta || {}]).filter(([, m]) => m.channel);
-  if (!tagged.length) return;
+  if (!tagged.length) return Promise.resolve();
   let sequence = 0;
   div.dataset.zoomQueries = "0";
-  div.on("plotly_relayout", async (ev) => {
-    const win = zoomWindow(ev);
-    if (win === undefined) return;
+  const load = async (win, counted) => {
     const mine = ++sequence;
     const byJob = new Map();
     for (const [i, m] of tagged) {
@@ -93,6 +93,13 @@ export function attachZoom(div, defaultJob) {
     const Plotly = await plotly();
     await Plotly.restyle(div, { x: xs, y: ys }, indices);
     div.dataset.window = win.t0 === null ? "all" : `${win.t0},${win.t1}`;
-    div.dataset.zoomQueries = String(Number(div.dataset.zoomQueries) + 1);
+    if (counted) div.dataset.zoomQueries = String(Number(div.dataset.zoomQueries) + 1);
+  };
+  div.on("plotly_relayout", async (ev) => {
+    const win = zoomWindow(ev);
+    if (win !== undefined) await load(win, true);
   });
+  const range = div.layout.xaxis && div.layout.xaxis.autorange === false && div.layout.xaxis.range;
+  return refine && range ? load({ t0: Number(range[0]), t1: Number(range[1]) }, false)
+    : Promise.resolve();
 }

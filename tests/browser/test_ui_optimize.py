@@ -16,16 +16,18 @@ except ImportError:  # a laptop without the test extras; CI has them and must no
         raise
     pytest.skip("playwright is not installed (pip install -e '.[test]')", allow_module_level=True)
 
-from ui_steps import login, open_dashboard, submitted_job  # noqa: E402
+from ui_steps import at_widths, login, open_dashboard, submitted_job  # noqa: E402
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "small_launcher_2stage.json"
 
 
-def test_optimization_dashboard(page, server, http, editor, shots):
+def test_optimization_dashboard(page, server, http, editor, shots, capsys):
     _, job_id = submitted_job(http, editor, json.loads(EXAMPLE.read_text()),
                               "optimized two-stage", {"type": "optimize"})
     login(page, server, editor)
-    open_dashboard(page, f"{server}/ui/#/results/{job_id}")
+    opened = open_dashboard(page, f"{server}/ui/#/results/{job_id}")
+    with capsys.disabled():  # reported, never asserted
+        print(f"\noptimize dashboard, link to all plots drawn: {opened}")  # noqa: T201
     card = page.locator("#optimization")
     expect(card.locator("#optimization-solve")).to_contain_text("optimal (Solve_Succeeded)")
     expect(card.locator("#optimization-parameters")).to_contain_text("launch_azimuth_deg")
@@ -39,3 +41,4 @@ def test_optimization_dashboard(page, server, http, editor, shots):
     assert page.locator("#plots .js-plotly-plot").count() > 3  # the re-simulated trajectory
     expect(page.locator("text=Scenario hash")).not_to_contain_text("Scenario hash –")
     shots(page, "31-dashboard-optimize")
+    at_widths(page, shots, "31-dashboard-optimize")

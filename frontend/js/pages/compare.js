@@ -176,7 +176,7 @@ export async function comparePage(root, { query, ctx, isCurrent, show }) {
   await Promise.all(chosen.map(async (ch, i) => {
     const [label, unit, scale] = describe(ch, units);
     await drawFigure(divs[i], overlay(ch, label, unit, scale, jobs, series, ascent));
-    attachZoom(divs[i], jobs[0]);
+    await attachZoom(divs[i], jobs[0], { refine: true });
   }));
   if (isCurrent()) grid.dataset.ready = "1";
 }
