@@ -154,13 +154,15 @@ def range_buttons(fig: go.Figure, window: tuple[float, float]) -> None:
 
 def insertion_time(series: Mapping[str, Any]) -> float | None:
     """Time (s) from which osculating elements describe an orbit: the end of the powered
-    ascent, else the first sample with perigee above the surface; ``None`` if neither."""
+    ascent when the run goes on after it, else the first sample with perigee above the
+    surface; ``math.inf`` when neither (no orbit: nothing to draw); ``None`` without the
+    channels to tell."""
+    t = np.asarray(series["time_s"], dtype=float)
     end = ascent_end(series)
-    if end is not None:
+    if end is not None and end < float(np.nanmax(t)):
         return end
     perigee = series.get("perigee_alt_m")
     if perigee is None:
         return None
-    t = np.asarray(series["time_s"], dtype=float)
     above = np.nonzero(np.asarray(perigee, dtype=float) >= 0.0)[0]
-    return float(t[above[0]]) if above.size else None
+    return float(t[above[0]]) if above.size else math.inf

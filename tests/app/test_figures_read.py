@@ -161,3 +161,11 @@ def test_montecarlo_requirements_are_an_html_table_with_full_expressions():
     assert f"<code>{expression.replace('<', '&lt;')}</code>" in out
     for text in ("99.00 %", "97.50 %", "87.00 % \u2013 99.60 %", "not met", "-0.02 deg"):
         assert text in out, text
+
+
+def test_no_orbit_plot_without_an_orbit():
+    """A run that ends climbing (perigee still below ground, thrust on) has no orbit to show:
+    the dashboard leaves the osculating-orbit figure out rather than draw -6,000 km."""
+    series = {k: v[:300] for k, v in flight().items()}
+    titles = [title for title, _ in figures.dashboard_figures(series, {}, EVENTS)]
+    assert "Osculating orbit" not in titles and "Altitude and velocity" in titles
