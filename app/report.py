@@ -68,6 +68,7 @@ table { border-collapse: collapse; width: 100%; }
 th, td { text-align: left; padding: 5px 8px; border-bottom: 1px solid var(--line);
   overflow-wrap: break-word; }
 td.long { white-space: normal; word-break: break-all; }
+#mc-requirements td.num { white-space: normal; }
 code { overflow-wrap: break-word; }
 th { color: var(--muted); font-weight: 600; }
 td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }

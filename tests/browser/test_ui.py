@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import os
 import re
+import time
 from pathlib import Path
 
 import pytest
@@ -199,8 +200,12 @@ def test_end_to_end(page, server, editor, shots, capsys, http):
     page.goto(f"{server}/ui/#/scenarios/{scenario_id}?v=1")
     expect(page.locator("#version-badge")).to_have_text("version 1")
     v1_job = run_simulation(page)
+    started = time.perf_counter()
     page.goto(f"{server}/ui/#/compare?jobs={v1_job},{v2_job}")
     expect(page.locator('#plots[data-ready="1"]')).to_be_attached(timeout=60_000)
+    with capsys.disabled():  # reported, never asserted
+        print(f"\ncompare, link to all plots drawn: "  # noqa: T201
+              f"{(time.perf_counter() - started) * 1000:.0f} ms")
     assert all(len(p) == 2 and min(p) > 10 for p in plot_points(page))
     mass_row = page.locator("#summary-diff tr", has_text="Mass at injection")
     expect(mass_row.locator(".changed")).to_have_count(1)
