@@ -58,7 +58,7 @@ def test_sixdof_dashboard(page, server, http, editor, shots, capsys, chromium):
     link = page.locator("#job-scenario")
     expect(link).to_have_attribute("href", f"#/scenarios/{scenario_id}?v=1")
     shots(page, "29-job-6dof")
-    expect(page.locator("html[data-plotly=ready]")).to_be_attached()
+    expect(page.locator("html[data-plotly=ready]")).to_be_attached(timeout=30_000)  # idle preload
     first = open_dashboard(page)
     page.goto(f"{server}/ui/#/jobs/{job_id}")
     expect(page.locator("#open-result")).to_be_visible()
