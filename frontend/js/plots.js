@@ -42,15 +42,32 @@ function zoomWindow(ev) {
   return range ? { t0: Number(range[0]), t1: Number(range[1]) } : undefined;
 }
 
-// Traces tagged meta.channel (and meta.scale, meta.job) are redrawn from /series on zoom.
-export function attachZoom(div, defaultJob) {
+// The samples of a tagged trace in display units, hidden where its figure hides them
+// (meta.mask: aerodynamic angles where q < q_min_Pa, orbital elements before from_s). The
+// series holds a break row (values null) in each gap of the data, so no line crosses one.
+function masked(series, m) {
+  const scale = m.scale ?? 1;
+  const q = series.q_Pa;
+  const t = series.time_s;
+  const qMin = m.mask?.q_min_Pa;
+  const from = m.mask?.from_s;
+  return series[m.channel].map((v, k) => {
+    if (v === null) return null;
+    if (qMin !== undefined && q && !(q[k] >= qMin)) return null;
+    if (from !== undefined && !(t[k] >= from)) return null;
+    return v * scale;
+  });
+}
+
+// Traces tagged meta.channel (and meta.scale, meta.job) are redrawn from /series on zoom. With
+// refine, a plot that opens on a window (the powered ascent) is redrawn at once from the samples
+// of that window: the first draw's samples span the whole flight (returns when redrawn).
+export function attachZoom(div, defaultJob, { refine = false } = {}) {
   const tagged = div.data.map((tr, i) => [i, tr.meta || {}]).filter(([, m]) => m.channel);
-  if (!tagged.length) return;
+  if (!tagged.length) return Promise.resolve();
   let sequence = 0;
   div.dataset.zoomQueries = "0";
-  div.on("plotly_relayout", async (ev) => {
-    const win = zoomWindow(ev);
-    if (win === undefined) return;
+  const load = async (win, counted) => {
     const mine = ++sequence;
     const byJob = new Map();
     for (const [i, m] of tagged) {
@@ -62,20 +79,27 @@ export function attachZoom(div, defaultJob) {
     const ys = [];
     const indices = [];
     for (const [job, traces] of byJob) {
-      const channels = [...new Set(traces.map(([, m]) => m.channel))].join(",");
-      const out = await api(`/results/${job}/series`, { query: { channels, t0: win.t0 ?? undefined,
-        t1: win.t1 ?? undefined, n: ZOOM_POINTS } });
+      const wanted = new Set(traces.map(([, m]) => m.channel));
+      if (traces.some(([, m]) => m.mask?.q_min_Pa !== undefined)) wanted.add("q_Pa");
+      const out = await api(`/results/${job}/series`, { query: { channels: [...wanted].join(","),
+        t0: win.t0 ?? undefined, t1: win.t1 ?? undefined, n: ZOOM_POINTS } });
       for (const [i, m] of traces) {
-        const scale = m.scale ?? 1;
         indices.push(i);
         xs.push(out.series.time_s);
-        ys.push(out.series[m.channel].map((v) => (v === null ? null : v * scale)));
+        ys.push(masked(out.series, m));
       }
     }
     if (mine !== sequence) return;
     const Plotly = await plotly();
     await Plotly.restyle(div, { x: xs, y: ys }, indices);
     div.dataset.window = win.t0 === null ? "all" : `${win.t0},${win.t1}`;
-    div.dataset.zoomQueries = String(Number(div.dataset.zoomQueries) + 1);
+    if (counted) div.dataset.zoomQueries = String(Number(div.dataset.zoomQueries) + 1);
+  };
+  div.on("plotly_relayout", async (ev) => {
+    const win = zoomWindow(ev);
+    if (win !== undefined) await load(win, true);
   });
+  const range = div.layout.xaxis && div.layout.xaxis.autorange === false && div.layout.xaxis.range;
+  return refine && range ? load({ t0: Number(range[0]), t1: Number(range[1]) }, false)
+    : Promise.resolve();
 }

@@ -143,3 +143,15 @@ def test_audit_table_errors_first_with_badges_and_escaped(inputs):
     clean = render_report("r", series, units, events, dict(summary, audit=[]))
     assert "Clean: no findings." in clean
     assert 'id="audit"' not in render_report("r", series, units, events, summary)
+
+
+def test_values_at_their_precision_and_long_words_wrap(inputs):
+    """An empty tank reads 0 kg (the integrator leaves 1e-20 kg); a sha256 breaks anywhere
+    rather than widen its card past the page (the summary table was 832 px in a 710 px card)."""
+    series, units, events, summary = inputs
+    summary = {**summary, "propellant_remaining_kg": {"stage1": 1.355e-20, "stage2": 25.57222},
+               "scenario_hash": "3b02b4e6b97b11e8e7c9a409fa9c79b875e62ebe7e079b9eab040505cfc55543"}
+    page = render_report("t", series, units, events, summary)
+    assert "<td>Propellant left: stage1</td><td class=\"num\">0 kg</td>" in page
+    assert "25.572 kg" in page and "e-20" not in page
+    assert '<td class="long">3b02b4e6' in page

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import os
 import re
+import time
 from pathlib import Path
 
 import pytest
@@ -19,11 +20,16 @@ except ImportError:  # a laptop without the test extras; CI has them and must no
     pytest.skip("playwright is not installed (pip install -e '.[test]')", allow_module_level=True)
 
 from ui_steps import (  # noqa: E402
+    ascent_cutoff,
+    assert_no_line_across_gaps,
+    at_widths,
     field,
+    initial_x_ranges,
     login,
     open_dashboard,
     open_groups,
     plot_points,
+    raw_series,
     run_simulation,
     set_field,
 )
@@ -110,8 +116,24 @@ def _history_and_diff(page, shots):
     shots(page, "06-diff")
 
 
-def _dashboard(page, base, shots, job_id, capsys):
+def _reads_like_an_engineer(page, http, member, job_id):
+    """The dashboard opens on the powered ascent (lift-off to the ascent's cutoff, from the
+    stored thrust, plus a margin), the orbit plot at insertion, and no line crosses a gap."""
+    raw = raw_series(http, member, job_id, ["time_s", "thrust_N"])
+    cut = ascent_cutoff(raw["time_s"], raw["thrust_N"])
+    ranges = initial_x_ranges(page)
+    ascent = ranges["Altitude and velocity"]
+    assert ascent and ascent[0] <= 1.0 and cut <= ascent[1] <= 1.25 * cut + 10.0, (cut, ascent)
+    assert ranges["Osculating orbit"][0] == pytest.approx(cut, abs=0.01 * cut), ranges
+    mission = json.loads((EXAMPLES_DIR / "small_launcher_2stage.json").read_text())["mission"]
+    step = max(mission.get("output_step_s", 1.0), mission.get("coast_output_step_s", 10.0))
+    assert_no_line_across_gaps(page, raw["time_s"], step)
+
+
+def _dashboard(page, base, shots, job_id, capsys, http=None, member=None):
     first = open_dashboard(page)
+    if http is not None:
+        _reads_like_an_engineer(page, http, member, job_id)
     page.goto(f"{base}/ui/#/jobs/{job_id}")
     second = open_dashboard(page)
     with capsys.disabled():  # reported, never asserted
@@ -131,6 +153,7 @@ def _dashboard(page, base, shots, job_id, capsys):
     csv = page.request.get(f"{base}/api/v1/results/{job_id}/artifacts/trajectory.csv")
     assert csv.ok and csv.text().startswith("time_s")
     shots(page, "08-dashboard")
+    at_widths(page, shots, "08-dashboard")
 
 
 def _zoom(page):
@@ -169,7 +192,7 @@ def _choose_channels(page, shots):
     assert labels == ["alt_m", "q_Pa", "mach"], labels
 
 
-def test_end_to_end(page, server, editor, shots, capsys):
+def test_end_to_end(page, server, editor, shots, capsys, http):
     page.goto(f"{server}/ui/")
     expect(page.locator("#login-form")).to_be_visible()
     shots(page, "01-login")
@@ -182,13 +205,17 @@ def test_end_to_end(page, server, editor, shots, capsys):
     page.goto(f"{server}/ui/#/scenarios/{scenario_id}")
     v2_job = run_simulation(page)
     shots(page, "07-job-done")
-    _dashboard(page, server, shots, v2_job, capsys)
+    _dashboard(page, server, shots, v2_job, capsys, http, editor)
     _zoom(page)
     page.goto(f"{server}/ui/#/scenarios/{scenario_id}?v=1")
     expect(page.locator("#version-badge")).to_have_text("version 1")
     v1_job = run_simulation(page)
+    started = time.perf_counter()
     page.goto(f"{server}/ui/#/compare?jobs={v1_job},{v2_job}")
     expect(page.locator('#plots[data-ready="1"]')).to_be_attached(timeout=60_000)
+    with capsys.disabled():  # reported, never asserted
+        print(f"\ncompare, link to all plots drawn: "  # noqa: T201
+              f"{(time.perf_counter() - started) * 1000:.0f} ms")
     assert all(len(p) == 2 and min(p) > 10 for p in plot_points(page))
     mass_row = page.locator("#summary-diff tr", has_text="Mass at injection")
     expect(mass_row.locator(".changed")).to_have_count(1)
@@ -197,7 +224,14 @@ def test_end_to_end(page, server, editor, shots, capsys):
     expect(runs.nth(1)).to_have_text(f"#{v2_job} simulate, 3-DoF — small-launcher-2stage, version 2")
     apogee = page.locator('#compare-channels [data-channel="apogee_alt_m"]')
     expect(apogee).to_contain_text("Osculating apogee altitude above the equatorial radius [m]")
+    # the overlays open on the powered ascent too, and draw no line across a gap
+    raw = raw_series(http, editor, v2_job, ["time_s", "thrust_N"])
+    cut = ascent_cutoff(raw["time_s"], raw["thrust_N"])
+    altitude = initial_x_ranges(page)["alt_m"]
+    assert altitude and cut <= altitude[1] <= 1.3 * cut + 10.0, (cut, altitude)
+    assert_no_line_across_gaps(page, raw["time_s"], 10.0)
     shots(page, "09-compare")
+    at_widths(page, shots, "09-compare")
     _choose_channels(page, shots)
     page.goto(f"{server}/ui/#/scenarios")
     expect(page.locator("#scenario-table")).to_contain_text(editor.username)
