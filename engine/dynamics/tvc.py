@@ -128,7 +128,15 @@ def saturate(v, limit: float):
 def actuator_rates(act: Actuator, tvc: PhaseTvc | None, delta, delta_dot, command,
                    enabled: bool):
     """(delta', delta_dot') of the three channels; the effective deflection and its second
-    derivative. With the block off the deflection follows the (limited) command at once."""
+    derivative. With the block off the deflection follows the (limited) command at once.
+
+    The actuator (``gnc.actuator`` of the scenario: a second-order servo of natural frequency
+    wn and damping zeta, rate-limited, driving the gimbal to the command limited to the
+    gimbal's ``max_deflection_deg``) moves against a hard stop: at the stop and pushing into
+    it the deflection rate is zero. The effective deflection is the state limited to the
+    stop, so an RK4 stage that probes past it never swings the engine further than the
+    hardware can; ``stop_projection`` puts the state itself back on the stop after each step.
+    """
     limit = tvc.max_deflection_rad if tvc is not None else 0.0
     cmd = saturate(command, limit)
     if not enabled:
@@ -142,7 +150,21 @@ def actuator_rates(act: Actuator, tvc: PhaseTvc | None, delta, delta_dot, comman
     side = ca.sign(delta)
     acc = ca.if_else(at_stop, side * ca.fmin(side * acc, -wn * ca.fabs(delta_dot)), acc)
     rate_eff = ca.if_else(at_stop, 0, saturate(delta_dot, rate))
-    return rate_eff, acc, delta, acc
+    return rate_eff, acc, saturate(delta, limit), acc
+
+
+def stop_projection(tvc: PhaseTvc | None, delta, delta_dot):
+    """The actuator state after a step, put back on the hard stop: the deflection limited
+    to the gimbal's ``max_deflection_deg``, and its rate zeroed where it pushes into the
+    stop (an inelastic stop: the gimbal stops dead, it does not rebound). A fixed-step
+    integrator crosses the stop by up to (rate limit) x (step) in the step that reaches it;
+    without the projection the deflection ends that far past the stop (issue 18: 6.04 deg
+    against 6 deg). Without TVC (None) the state is returned unchanged."""
+    if tvc is None:
+        return delta, delta_dot
+    limit = tvc.max_deflection_rad
+    pushing = ca.logic_and(ca.fabs(delta) >= limit, delta * delta_dot > 0)
+    return saturate(delta, limit), ca.if_else(pushing, 0, delta_dot)
 
 
 def gimbal_loads(tvc: PhaseTvc | None, thrust_by_element, x_cg, delta, delta_ddot, tilt,

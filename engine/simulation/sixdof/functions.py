@@ -18,6 +18,7 @@ import casadi as ca
 from engine.dynamics.sixdof import sixdof_eval, sixdof_layout
 from engine.dynamics.sixdof_layout import SixDofLayout
 from engine.dynamics.translation import launch_frame
+from engine.dynamics.tvc import PhaseTvc, phase_tvc, stop_projection
 from engine.gnc.attitude_laws import attitude_law
 from engine.gnc.autopilot import (
     N_GUIDANCE,
@@ -142,21 +143,26 @@ def controller_function(scn: Scenario, model: VehicleModel, i: int) -> ca.Functi
                        ["t", "x", "z", "g", "p"], ["z_next", "u", "phi"])
 
 
-def _rk4(rhs: ca.Function, lay: SixDofLayout, t, x, u, p, h):
+def _rk4(rhs: ca.Function, lay: SixDofLayout, t, x, u, p, h, tvc: PhaseTvc | None = None):
+    """One RK4 step; the quaternion renormalized and the TVC state put back on its hard stop
+    (``engine.dynamics.tvc.stop_projection``)."""
     k1 = rhs(t, x, u, p)
     k2 = rhs(t + h / 2, x + h / 2 * k1, u, p)
     k3 = rhs(t + h / 2, x + h / 2 * k2, u, p)
     k4 = rhs(t + h, x + h * k3, u, p)
     xn = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
     q = xn[lay.q]
-    return ca.vertcat(xn[0:lay.q.start], q / ca.norm_2(q), xn[lay.q.stop:])
+    xn = ca.vertcat(xn[0:lay.q.start], q / ca.norm_2(q), xn[lay.q.stop:])
+    delta, delta_dot = stop_projection(tvc, xn[lay.delta], xn[lay.delta_dot])
+    return ca.vertcat(xn[0:lay.delta.start], delta, delta_dot, xn[lay.delta_dot.stop:])
 
 
-def step_function(rhs: ca.Function, lay: SixDofLayout, n_p: int, i: int) -> ca.Function:
+def step_function(rhs: ca.Function, lay: SixDofLayout, n_p: int, i: int,
+                  tvc: PhaseTvc | None = None) -> ca.Function:
     """One RK4 step of size h with the commands held: (t, x, u, p, h) -> x_next."""
     t, h = ca.MX.sym("t"), ca.MX.sym("h")
     x, u, p = ca.MX.sym("x", lay.size), ca.MX.sym("u", 3), ca.MX.sym("p", n_p)
-    return ca.Function(f"rk6_{i}", [t, x, u, p, h], [_rk4(rhs, lay, t, x, u, p, h)],
+    return ca.Function(f"rk6_{i}", [t, x, u, p, h], [_rk4(rhs, lay, t, x, u, p, h, tvc)],
                        ["t", "x", "u", "p", "h"], ["x_next"])
 
 
@@ -170,8 +176,9 @@ def period_function(scn: Scenario, model: VehicleModel, i: int, rhs: ca.Function
     z_next, u, _ = ctrl(t, x, z, g, p)
     dt, n_sub = rates.phase_step(scn, i)
     h = dt / n_sub
+    tvc = phase_tvc(model, model.phase(i))
     for k in range(n_sub):
-        x = _rk4(rhs, lay, t + k * h, x, u, p, h)
+        x = _rk4(rhs, lay, t + k * h, x, u, p, h, tvc)
     rate = math.radians(scn.gnc.actuator.rate_limit_deg_s)
     out = ca.vertcat(u, x[lay.delta], ca.fmin(ca.fmax(x[lay.delta_dot], -rate), rate))
     return ca.Function(f"period6_{i}", [a, g, p], [ca.vertcat(t + dt, x, z_next), out],

@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 
 import casadi as ca
 
+from engine.dynamics.tvc import phase_tvc
 from engine.simulation.compiled import compile_functions
 from engine.simulation.phase_functions import conditions_function
 from engine.spec import Scenario
@@ -79,7 +80,7 @@ def build(scn: Scenario, compiled: bool, lanes: bool = True) -> Prepared6:
         cond = conditions_function(scn, model, i)
         periods.append(period_with_conditions(period, cond, sizes.lay.n3))
         funcs += [block_function(period, rates.per_block(scn, i), i),
-                  step_function(rhs, sizes.lay, sizes.n_p, i), ctrl,
+                  step_function(rhs, sizes.lay, sizes.n_p, i, phase_tvc(model, model.phase(i))), ctrl,
                   cond, outputs_function(scn, model, i),
                   period_summary_function(scn, model, i)]
     by_name, ok = compile_functions(funcs) if compiled else ({f.name(): f for f in funcs}, False)
