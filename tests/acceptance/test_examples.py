@@ -8,7 +8,9 @@ PEG where the scenario guides), and each run is checked as an engineer reads it:
 - a PEG-guided run keeps a guidance margin of at least 2 s of burn at cutoff (reference 001
   §14: the margin that covers the dispersions of the guided stage);
 - the TVC stays under its rate limit outside the transients that follow a phase start
-  (staging, guidance engagement), and at the rate limit for at most 5 % of a powered phase.
+  (staging, guidance engagement), and at the rate limit for at most 5 % of a powered phase;
+- the flight audit (``engine.audit``) finds no error in either run (issue 18: "has an audit
+  with no error"), among them a TVC deflection past its gimbal stop.
 """
 
 from __future__ import annotations
@@ -19,6 +21,7 @@ import numpy as np
 import pytest
 
 import engine
+from engine.audit import audit_flight
 from engine.requirements import evaluate_all
 
 EXAMPLES = sorted((Path(__file__).resolve().parents[2] / "examples").glob("*.json"))
@@ -48,6 +51,12 @@ def test_own_requirements_met(example, runs, dof):
     failed = [(v.name, v.values, v.margin) for v in evaluate_all(example.requirements, res)
               if not v.passed]
     assert not failed, f"{example.name} {dof}-DoF: {failed}"
+
+
+@pytest.mark.parametrize("dof", [3, 6])
+def test_audit_has_no_error(example, runs, dof):
+    errors = [(f.code, f.message) for f in audit_flight(runs[dof]) if f.severity == "error"]
+    assert not errors, f"{example.name} {dof}-DoF: {errors}"
 
 
 @pytest.mark.parametrize("dof", [3, 6])
