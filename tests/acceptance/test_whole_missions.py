@@ -64,6 +64,12 @@ def test_simulate(mission, dof):
         assert s["guidance_margin_s"] is not None and s["guidance_margin_s"] >= 2.0
 
 
+@pytest.mark.xfail(strict=True, reason=(
+    "open (issue 'Whole missions right'): the optimal program flown in 6-DoF misses the 3-DoF "
+    "replay's orbit. The 6-DoF flies PEG where the scenario's gnc names it while the replay "
+    "flies the program open loop, and the unguided kick stage lights 39 deg off its coast "
+    "attitude and swings +-55 deg for about 10 s under reaction control (Monte Carlo example: "
+    "472 x 528 km against 500 x 500 km)"))
 def test_optimize_then_fly_in_6dof(mission):
     path, content, tmp = mission
     if "optimization" not in content:

@@ -239,7 +239,13 @@ def test_end_to_end(page, server, editor, shots, capsys, http):
 
 
 def _api_job(http, member, content) -> int:
-    s = http.post("/api/v1/scenarios", json={"content": content}, headers=member.headers)
+    """A simulate job of ``content``, saved under a name of its own (names are unique per
+    team)."""
+    import secrets
+
+    name = f"{content['name']} {secrets.token_hex(3)}"
+    s = http.post("/api/v1/scenarios", json={"name": name, "content": content},
+                  headers=member.headers)
     assert s.status_code == 201, s.text
     job = http.post("/api/v1/jobs", json={"type": "simulate", "options": {},
                                           "scenario_version": s.json()["version"]["id"]},
