@@ -151,7 +151,7 @@ def _at(res: SimulationResult, j: int) -> dict[str, float]:
     return row
 
 
-def _injection_index(res: SimulationResult) -> int:
+def injection_index(res: SimulationResult) -> int:
     """Last sample of the last phase with burning propulsion (or the last sample)."""
     phases = res.scenario.mission.phases
     powered = [i for i, ph in enumerate(phases) if ph.burning]
@@ -179,7 +179,7 @@ def summarize(res: SimulationResult) -> dict[str, Any]:
 
     s = res.scenario
     radius = s.environment.planet.equatorial_radius_m
-    inj = _injection_index(res)
+    inj = injection_index(res)
     injection = _at(res, inj)
     injection["orbit_closed"] = bool(injection["perigee_alt_m"] > 0 and injection["ecc"] < 1)
     injection = with_defined_elements(injection, radius)

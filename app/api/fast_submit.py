@@ -44,7 +44,7 @@ class FastSubmit:
         body = await _read_body(receive)
         sub = _submission(request, body)
         if sub is None:  # the app answers, as for any request
-            await self.app(scope, _replay(body, receive), send)
+            await self.app(scope, replay_body(body, receive), send)
             return
         try:
             row = await scope["app"].state.submissions.submit(sub)
@@ -87,7 +87,8 @@ async def _read_body(receive: Receive) -> bytes:
     return b"".join(chunks)
 
 
-def _replay(body: bytes, receive: Receive) -> Receive:
+def replay_body(body: bytes, receive: Receive) -> Receive:
+    """A ``receive`` that gives ``body`` once, as one message, then the real channel's."""
     sent = False
 
     async def replay() -> Message:

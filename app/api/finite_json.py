@@ -17,8 +17,9 @@ import math
 import re
 from typing import Any
 
-from starlette.types import ASGIApp, Message, Receive, Scope, Send
+from starlette.types import ASGIApp, Receive, Scope, Send
 
+from app.api.fast_submit import replay_body
 from app.problems import problem_response
 
 # a float beyond 1.8e308 has an exponent of three digits, or 309 digits before its point
@@ -90,7 +91,7 @@ class FiniteJSON:
             await problem_response(422, "the request is not valid", errors=errors)(
                 scope, receive, send)
             return
-        await self.app(scope, _replay(body, receive), send)
+        await self.app(scope, replay_body(body, receive), send)
 
 
 async def _read_body(receive: Receive) -> bytes | None:
@@ -103,16 +104,3 @@ async def _read_body(receive: Receive) -> bytes | None:
         chunks.append(msg.get("body", b""))
         if not msg.get("more_body", False):
             return b"".join(chunks)
-
-
-def _replay(body: bytes, receive: Receive) -> Receive:
-    sent = False
-
-    async def replay() -> Message:
-        nonlocal sent
-        if not sent:
-            sent = True
-            return {"type": "http.request", "body": body, "more_body": False}
-        return await receive()
-
-    return replay

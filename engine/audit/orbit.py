@@ -2,8 +2,7 @@
 
 from __future__ import annotations
 
-import numpy as np
-
+from engine.results import injection_index
 from engine.simulation.channels import NAMES
 
 from .finding import Finding
@@ -41,16 +40,6 @@ def with_defined_elements(row: dict, radius_m: float) -> dict:
     return {k: (None if k in bad else v) for k, v in row.items()}
 
 
-def injection_row(res) -> int:
-    """Last sample of the last phase with burning propulsion (or the last sample)."""
-    phases = res.scenario.mission.phases
-    powered = [i for i, ph in enumerate(phases) if ph.burning]
-    if not powered:
-        return len(res.time_s) - 1
-    idx = np.nonzero(res.phase_index == powered[-1])[0]
-    return int(idx[-1]) if len(idx) else len(res.time_s) - 1
-
-
 def _row(res, j: int) -> dict:
     keys = ("perigee_alt_m", "apogee_alt_m", "sma_m", "ecc")
     return {k: float(res.outputs[j, NAMES.index(k)]) for k in keys}
@@ -83,7 +72,7 @@ def no_orbit(res) -> list[Finding]:
     SPACE_ALT_M (or the orbit is undefined): the payload re-enters within a revolution."""
     if res.scenario.mission.target_orbit is None or res.status in ("impact", "max_duration"):
         return []
-    j = injection_row(res)
+    j = injection_index(res)
     row = _row(res, j)
     radius = res.scenario.environment.planet.equatorial_radius_m
     bad = undefined_keys(row, radius)
@@ -113,7 +102,7 @@ def target_missed(res) -> list[Finding]:
     tgt = res.scenario.mission.target_orbit
     if tgt is None or res.status in ("impact", "max_duration"):
         return []
-    j = injection_row(res)
+    j = injection_index(res)
     row = _row(res, j)
     radius = res.scenario.environment.planet.equatorial_radius_m
     if undefined_keys(row, radius) or row["perigee_alt_m"] < SPACE_ALT_M:
@@ -135,7 +124,7 @@ def undefined_elements(res) -> list[Finding]:
     degenerate orbit); summary.json reports it as null."""
     radius = res.scenario.environment.planet.equatorial_radius_m
     out = []
-    for label, j in (("injection", injection_row(res)), ("final", len(res.time_s) - 1)):
+    for label, j in (("injection", injection_index(res)), ("final", len(res.time_s) - 1)):
         bad = undefined_keys(_row(res, j), radius)
         if bad:
             out.append(Finding("info", "orbit_undefined",
