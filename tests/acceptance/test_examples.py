@@ -90,3 +90,20 @@ def test_tvc_rate_under_limit_outside_transients(example, runs):
         assert not np.any(r[late] >= 0.999 * limit), (t[0], float(r[late].max()))
         checked += 1
     assert checked, "no powered, gimballed phase recorded"
+
+
+def test_a_burn_after_a_coast_lights_oriented(example, runs):
+    """A stage that lights after a coast is already pointing where its burn starts (the coast
+    tracks the burn's attitude): an unguided kick stage that lit 24-39 deg off, held inertially
+    through its coast, swung +-55 deg for 10 s under reaction control, spending its burn off
+    the velocity (6-DoF; attitude errors within 5 deg over the first 5 s of the burn)."""
+    res, phases = runs[6], example.mission.phases
+    err = np.maximum(np.abs(res.channel("att_err_pitch_deg")), np.abs(res.channel("att_err_yaw_deg")))
+    for i in range(1, len(phases)):
+        if not phases[i].burning or phases[i - 1].burning:
+            continue
+        rows = np.nonzero(res.phase_index == i)[0]
+        if not rows.size:
+            continue
+        first = rows[res.time_s[rows] <= res.time_s[rows[0]] + TRANSIENT_S]
+        assert err[first].max() < 5.0, (phases[i].name, float(err[first].max()))

@@ -102,13 +102,28 @@ class Sizes:
         return 1 + self.lay.size + self.ctl.size
 
 
+def steering_phase(scn: Scenario, i: int) -> int:
+    """The phase whose attitude law the autopilot tracks in phase i: i itself, except in a coast
+    that precedes a gravity-turn burn, which tracks that burn's law (the velocity direction) so
+    the vehicle lights already oriented. Held inertially through a long coast, the axis had
+    turned 39 deg from the velocity by the kick stage's ignition, and the reaction-controlled
+    stage swung +-55 deg for 10 s of its burn."""
+    phases = scn.mission.phases
+    ph = phases[i]
+    if ph.burning or ph.attitude.law != "coast" or i + 1 >= len(phases):
+        return i
+    nxt = phases[i + 1]
+    return i + 1 if nxt.burning and nxt.attitude.law == "gravity_turn" else i
+
+
 def _controller(scn, model, sz: Sizes, i, t, x, z, g, p):
     """(z_next, commands, attitude error) from the state (ideal navigation)."""
     lay = sz.lay
     ev = sixdof_eval(scn, model, lay, i, t, x, ca.DM.zeros(3), p)
     x3 = x[0:lay.n3]
     c_il = launch_frame(scn, p, model)
-    u_law = attitude_law(scn, model, i, t, x3, p, c_il, ev.fr.v_air_I, ev.fr.alt)
+    u_law = attitude_law(scn, model, steering_phase(scn, i), t, x3, p, c_il, ev.fr.v_air_I,
+                         ev.fr.alt)
     b_ref = steering(g, t, u_law[0:3])
     c_ri = reference_frame(b_ref, c_il, p[model.layout.g("launch_azimuth_rad")])
     omega = x[lay.omega]

@@ -65,14 +65,17 @@ def _vertical_yaw(p_tab: np.ndarray, y_tab: np.ndarray) -> None:
 
 
 def _preorient_coasts(scn: Scenario, res: SimulationResult, data: dict) -> None:
-    """A coast before a converted burn holds the burn's first attitude (a 2-node table)."""
+    """A coast before a burn holds the burn's first attitude (a 2-node table), whatever the
+    burn's law (an optimizer's table too: lit 39 deg off its coast attitude, an unguided kick
+    stage swung +-55 deg for 10 s under reaction control); a converted burn's table then starts
+    from that attitude."""
     pitch, yaw, t = res.channel("pitch_deg"), res.channel("yaw_deg"), res.time_s
     phases = scn.mission.phases
     for i in range(len(phases) - 1):
         nxt = phases[i + 1]
         if phases[i].burning or phases[i].attitude.law not in ("coast", "hold"):
             continue
-        if nxt.attitude.law not in CONVERTED or not nxt.burning:
+        if not nxt.burning:
             continue
         rows, later = _phase_rows(res, i), _phase_rows(res, i + 1)
         if not rows.size or not later.size:
@@ -82,5 +85,6 @@ def _preorient_coasts(scn: Scenario, res: SimulationResult, data: dict) -> None:
         data["mission"]["phases"][i]["attitude"] = {
             "law": "table", "schedule": "time", "x": [t0, max(t1, t0 + 1.0)],
             "pitch_deg": [float(pitch[k])] * 2, "yaw_deg": [float(yaw[k])] * 2}
-        data["mission"]["phases"][i + 1]["attitude"]["pitch_deg"][0] = float(pitch[k])
-        data["mission"]["phases"][i + 1]["attitude"]["yaw_deg"][0] = float(yaw[k])
+        if nxt.attitude.law in CONVERTED:
+            data["mission"]["phases"][i + 1]["attitude"]["pitch_deg"][0] = float(pitch[k])
+            data["mission"]["phases"][i + 1]["attitude"]["yaw_deg"][0] = float(yaw[k])
