@@ -66,10 +66,10 @@ def test_simulate(mission, dof):
 
 @pytest.mark.xfail(strict=True, reason=(
     "open (issue 'Whole missions right'): the optimal program flown in 6-DoF misses the 3-DoF "
-    "replay's orbit. The 6-DoF flies PEG where the scenario's gnc names it while the replay "
-    "flies the program open loop, and the unguided kick stage lights 39 deg off its coast "
-    "attitude and swings +-55 deg for about 10 s under reaction control (Monte Carlo example: "
-    "472 x 528 km against 500 x 500 km)"))
+    "replay's orbit. Flown open loop, the 6-DoF's attitude dynamics leave the Monte Carlo "
+    "example's stage-2 cutoff 9 km higher in apogee (26 km by the coast's end), and the "
+    "circularization cut on the semi-major axis ends at 472 x 528 km against 500 x 500 km; "
+    "where the scenario names PEG, the 6-DoF flies it to the gnc targets, not the optimum's"))
 def test_optimize_then_fly_in_6dof(mission):
     path, content, tmp = mission
     if "optimization" not in content:
