@@ -10,6 +10,7 @@ import pytest
 from support.scenarios import montecarlo_small
 
 try:
+    from playwright.sync_api import TimeoutError as PlaywrightTimeout
     from playwright.sync_api import expect
 except ImportError:  # a laptop without the test extras; CI has them and must not skip
     if os.environ.get("CI", "").lower() == "true":
@@ -69,8 +70,15 @@ def _report_fits(page, server, job_id, shots):
     expect(page.locator("#mc-requirements")).to_be_visible()
     for width in (1440, 1024):
         page.set_viewport_size({"width": width, "height": 900})
-        page.wait_for_timeout(500)
-        assert page.evaluate("document.documentElement.scrollWidth") <= width
+        try:  # plotly redraws its responsive figures a moment after the resize
+            page.wait_for_function("(w) => document.documentElement.scrollWidth <= w",
+                                   arg=width, timeout=10_000)
+        except PlaywrightTimeout:
+            wide = page.evaluate("""(w) => [...document.querySelectorAll('body *')].filter(
+                (e) => e.getBoundingClientRect().right > w + 1).slice(0, 8).map((e) =>
+                `${e.tagName} ${(e.closest("[id]") || {}).id} ${e.getBoundingClientRect().right}`)""",
+                                 width)
+            raise AssertionError(f"report.html wider than {width} px: {wide}") from None
         shots(page, f"13b-montecarlo-report-{width}")
     page.set_viewport_size({"width": 1400, "height": 900})
     page.go_back()
