@@ -5,25 +5,11 @@ from __future__ import annotations
 
 from sqlmodel import Session, select
 
-from app.models import Job, Result, Scenario, ScenarioVersion
+from app.models import Job, Result
 from support.accounts import make_member
-from support.jobs import free_name
+from support.jobs import make_job
 from support.scenarios import small
 from worker.execute import execute_job, final_state
-
-
-def _job(engine, team_id, content) -> int:
-    with Session(engine) as db:
-        scn = Scenario(team_id=team_id, name=free_name(db, team_id, "t"), latest_version=1)
-        db.add(scn)
-        db.flush()
-        ver = ScenarioVersion(scenario_id=scn.id, number=1, content=content, content_hash="h")
-        db.add(ver)
-        db.flush()
-        job = Job(team_id=team_id, type="simulate", scenario_version_id=ver.id)
-        db.add(job)
-        db.commit()
-        return job.id
 
 
 def test_a_job_with_an_audit_error_ends_succeeded_with_findings(fs_settings, engine_of):
@@ -33,7 +19,7 @@ def test_a_job_with_an_audit_error_ends_succeeded_with_findings(fs_settings, eng
     m = make_member(engine)
     content = small()
     content["optimization"]["path"] = {"max_q_Pa": 1000.0}
-    job_id = _job(engine, m.team_id, content)
+    job_id = make_job(engine, m.team_id, content)
     assert execute_job(engine, fs_settings, job_id) == "succeeded_with_findings"
     with Session(engine) as db:
         job = db.get(Job, job_id)

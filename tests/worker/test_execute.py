@@ -6,33 +6,19 @@ from datetime import timedelta
 
 from sqlmodel import Session, select
 
-from app.models import Job, Result, Scenario, ScenarioVersion
+from app.models import Job, Result
 from app.models.base import utcnow
 from support.accounts import make_member
-from support.jobs import free_name
+from support.jobs import make_job
 from support.scenarios import small
 from worker.execute import execute_job
 from worker.reaper import reap_once
 
 
-def _job(engine, team_id, content) -> int:
-    with Session(engine) as db:
-        scn = Scenario(team_id=team_id, name=free_name(db, team_id, "t"), latest_version=1)
-        db.add(scn)
-        db.flush()
-        ver = ScenarioVersion(scenario_id=scn.id, number=1, content=content, content_hash="h")
-        db.add(ver)
-        db.flush()
-        job = Job(team_id=team_id, type="simulate", scenario_version_id=ver.id)
-        db.add(job)
-        db.commit()
-        return job.id
-
-
 def test_rerun_is_idempotent(fs_settings, engine_of):
     engine = engine_of(fs_settings)
     m = make_member(engine)
-    job_id = _job(engine, m.team_id, small())
+    job_id = make_job(engine, m.team_id, small())
     # succeeded, or succeeded_with_findings while the example has an audit error
     outcome = execute_job(engine, fs_settings, job_id)
     assert outcome in ("succeeded", "succeeded_with_findings")
@@ -50,7 +36,7 @@ def test_engine_failure_fails_the_job(fs_settings, engine_of):
     m = make_member(engine)
     bad = small()
     bad["vehicle"]["elements"][0]["engines"][0]["thrust_vac_N"] = 1.0  # cannot lift off
-    job_id = _job(engine, m.team_id, bad)
+    job_id = make_job(engine, m.team_id, bad)
     outcome = execute_job(engine, fs_settings, job_id)
     with Session(engine) as db:
         job = db.get(Job, job_id)
@@ -62,7 +48,7 @@ def test_engine_failure_fails_the_job(fs_settings, engine_of):
 def test_reaper_requeues_then_fails(fs_settings, engine_of):
     engine = engine_of(fs_settings)
     m = make_member(engine)
-    job_id = _job(engine, m.team_id, small())
+    job_id = make_job(engine, m.team_id, small())
     old = utcnow() - timedelta(seconds=fs_settings.heartbeat_timeout_s + 5)
     queued = []
     with Session(engine) as db:
