@@ -16,6 +16,7 @@ from .flight import (
     jettison_with_propellant,
     negative_propellant,
     no_aero_q,
+    no_liftoff,
     reentry_between_burns,
     scenario_limits,
 )
@@ -23,21 +24,22 @@ from .gnc import guidance_margin, tvc_beyond_stop, tvc_saturation
 from .orbit import (
     impact,
     no_orbit,
+    phase_limit,
     target_missed,
     truncated,
     undefined_elements,
     with_defined_elements,
 )
 
-CHECKS = (no_aero_q, negative_propellant, jettison_with_propellant, reentry_between_burns,
-          scenario_limits, guidance_margin, tvc_saturation, tvc_beyond_stop, impact, no_orbit,
-          target_missed, truncated, undefined_elements)
+CHECKS = (no_liftoff, no_aero_q, negative_propellant, jettison_with_propellant, reentry_between_burns,
+          scenario_limits, guidance_margin, tvc_saturation, tvc_beyond_stop, impact,
+          phase_limit, no_orbit, target_missed, truncated, undefined_elements)
 
-CODES = ("no_aero_q", "negative_propellant", "jettison_with_propellant",
+CODES = ("no_liftoff", "no_aero_q", "negative_propellant", "jettison_with_propellant",
          "reentry_between_burns", "limit_exceeded", "guidance_margin_low",
          "guidance_no_cutoff", "guidance_margin_unguided", "tvc_deflection_saturation",
-         "tvc_rate_saturation", "tvc_beyond_stop", "impact", "no_orbit", "target_missed",
-         "truncated", "orbit_undefined")
+         "tvc_rate_saturation", "tvc_beyond_stop", "impact", "phase_limit", "no_orbit",
+         "target_missed", "truncated", "orbit_undefined")
 """Every code a finding can carry (Monte Carlo counts each per sample)."""
 
 

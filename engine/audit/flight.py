@@ -44,6 +44,13 @@ LIMIT_TOLERANCE = 0.01
 meets its path limits at its nodes, and its replay may cross them slightly between nodes)."""
 
 
+NO_LIFTOFF_SINK_M = 0.01
+"""A vehicle whose first output sample after lift-off lies this far below the pad has not
+lifted off: its thrust is below its weight, and it sinks through the pad (the simulator
+models no pad reaction) until it impacts 100 m under the ground. A launcher that lifts off
+rises from its first instant (its thrust exceeds its weight by 20 to 50 %)."""
+
+
 def _phase_rows(res, i: int) -> np.ndarray:
     return np.nonzero(res.phase_index == i)[0]
 
@@ -72,6 +79,20 @@ def no_aero_q(res) -> list[Finding]:
     return out
 
 
+def no_liftoff(res) -> list[Finding]:
+    """Error: the vehicle sinks below the pad at lift-off (NO_LIFTOFF_SINK_M): its thrust
+    does not lift its weight, so what follows is a fall, not a flight."""
+    alt, t = res.channel("alt_m"), res.time_s
+    later = np.nonzero(t > t[0])[0]
+    if later.size == 0 or alt[later[0]] > alt[0] - NO_LIFTOFF_SINK_M:
+        return []
+    j = later[0]
+    return [Finding("error", "no_liftoff",
+                    f"the vehicle does not lift off: it sinks {alt[0] - alt[j]:.2f} m below the "
+                    f"pad in the first {t[j] - t[0]:.2f} s (its thrust is below its weight)",
+                    float(t[0]), "alt_m")]
+
+
 def negative_propellant(res) -> list[Finding]:
     """Error: an element's propellant below -max(NEGATIVE_PROPELLANT_KG,
     NEGATIVE_PROPELLANT_FRACTION x its load): the mass flow ran past the end of the burn, so
@@ -92,7 +113,8 @@ def negative_propellant(res) -> list[Finding]:
 
 
 TARGET_KINDS = frozenset({"apogee_altitude", "perigee_altitude", "semi_major_axis", "apoapsis"})
-_NOT_A_CUTOFF = frozenset({"back-up timer", "impact", "maximum mission duration"})
+_STOPPED = frozenset({"impact", "maximum mission duration", "maximum phase duration"})
+_NOT_A_CUTOFF = _STOPPED | {"back-up timer"}
 
 
 def _leaves(c):
@@ -125,7 +147,7 @@ def jettison_with_propellant(res) -> list[Finding]:
     idx = {e.name: k for k, e in enumerate(scn.vehicle.elements)}
     for ev in res.events:
         if (not ev.get("drop") or ev.get("phase") not in names
-                or ev.get("reason") in ("impact", "maximum mission duration")):
+                or ev.get("reason") in _STOPPED):
             continue  # a run that stopped there separated nothing
         rows = _phase_rows(res, names.index(ev["phase"]))
         if rows.size == 0:

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from engine.results import injection_index
 from engine.simulation.channels import NAMES
+from engine.simulation.conditions import describe
+from engine.simulation.limits import STOPS, phase_path
 
 from .finding import Finding
 from .flight import SPACE_ALT_M
@@ -67,10 +69,28 @@ def truncated(res) -> list[Finding]:
                     float(res.time_s[-1]), None)]
 
 
+def phase_limit(res) -> list[Finding]:
+    """Error: a phase reached its maximum duration (``Mission.phase_limit``) before its end
+    condition fired, and the flight stopped there: the condition never fires on this flight
+    (a burnout of an engine too weak to burn its load, an apoapsis never reached), so the
+    scenario or the vehicle is wrong, whatever the rest of the flight did."""
+    if res.status != "phase_limit":
+        return []
+    scn = res.scenario
+    i = int(res.phase_index[-1])
+    limit, source = scn.mission.phase_limit(i)
+    ph = scn.mission.phases[i]
+    return [Finding("error", "phase_limit",
+                    f"{phase_path(scn, i)} reached its maximum duration ({source} = "
+                    f"{limit:g} s) at {res.time_s[-1]:.1f} s before its end condition "
+                    f"({describe(ph.end.condition)}) fired; the flight stops there",
+                    float(res.time_s[-1]), None)]
+
+
 def no_orbit(res) -> list[Finding]:
     """Error: the mission targets an orbit and the injection orbit's perigee is below
     SPACE_ALT_M (or the orbit is undefined): the payload re-enters within a revolution."""
-    if res.scenario.mission.target_orbit is None or res.status in ("impact", "max_duration"):
+    if res.scenario.mission.target_orbit is None or res.status in STOPS:
         return []
     j = injection_index(res)
     row = _row(res, j)
@@ -100,7 +120,7 @@ def target_missed(res) -> list[Finding]:
     """Warning: the injection orbit is farther from the mission's target orbit than
     TARGET_APSIS_FRACTION / TARGET_INCLINATION_DEG (no_orbit covers no orbit at all)."""
     tgt = res.scenario.mission.target_orbit
-    if tgt is None or res.status in ("impact", "max_duration"):
+    if tgt is None or res.status in STOPS:
         return []
     j = injection_index(res)
     row = _row(res, j)

@@ -25,6 +25,7 @@ from engine.gnc.peg_onboard import PhasePeg
 from engine.vehicle.model import VehicleModel
 
 from .integrate import PhaseFunctions, PhaseIntegrator, PhaseRun, Tolerances
+from .limits import StepBudget
 
 
 def guidance_slice(model: VehicleModel) -> slice:
@@ -57,9 +58,11 @@ def _command(guide: PhasePeg, t: float, x: np.ndarray, p: np.ndarray,
 
 def fly_guided(fn: PhaseFunctions, p: np.ndarray, tol: Tolerances, guide: PhasePeg,
                model: VehicleModel, period: float, t0: float, x0: np.ndarray, t_max: float,
-               kinks, should_cancel: Callable[[], bool] | None = None) -> GuidedRun:
+               kinks, should_cancel: Callable[[], bool] | None = None,
+               budget: StepBudget | None = None) -> GuidedRun:
     """Fly a PEG phase from (t0, x0); p holds the phase's entries and receives the last
-    update's guidance entries (module docstring)."""
+    update's guidance entries (module docstring). ``budget``: the phase's runaway guard,
+    shared by its guidance periods."""
     sl = guidance_slice(model)
     out = GuidedRun(t_end=t0, x_end=x0.copy(), reason="max_duration")
     t, x, h, armed, k = t0, x0.copy(), 0.05, None, 0
@@ -71,7 +74,8 @@ def fly_guided(fn: PhaseFunctions, p: np.ndarray, tol: Tolerances, guide: PhaseP
         if out.g_start is None:
             out.g_start = g.copy()
         t_stop = min(seg_end, t_cut)
-        seg = PhaseIntegrator(fn, p, tol).run(t, x, t_stop, h, should_cancel, kinks, armed)
+        seg = PhaseIntegrator(fn, p, tol).run(t, x, t_stop, h, should_cancel, kinks, armed,
+                                              budget)
         out.samples_t += seg.samples_t
         out.samples_x += seg.samples_x
         out.samples_g += [g] * len(seg.samples_t)

@@ -17,6 +17,7 @@ from engine.spec.mission import EndCondition
 
 from .conditions import composite
 from .fastcall import FastCall
+from .limits import StepBudget
 
 EVENT_TOL_S = 1e-7
 
@@ -37,7 +38,7 @@ class PhaseRun:
 
     t_end: float
     x_end: np.ndarray
-    reason: str  # "condition", "backup", "impact" or "max_duration"
+    reason: str  # "condition", "backup", "impact" or "max_duration" (t_max reached)
     samples_t: list[float] = field(default_factory=list)
     samples_x: list[np.ndarray] = field(default_factory=list)
     steps: int = 0
@@ -91,13 +92,14 @@ class PhaseIntegrator:
 
     def run(self, t0: float, x0: np.ndarray, t_max: float, h0: float,
             should_cancel: Callable[[], bool] | None = None, stops=(),
-            armed: np.ndarray | None = None) -> PhaseRun:
+            armed: np.ndarray | None = None, budget: StepBudget | None = None) -> PhaseRun:
         """Integrate from (t0, x0) until the end condition or t_max. ``stops``: times where
         the right-hand side has a kink (a thrust table's breakpoint, say), each of which a step
         ends on exactly: a Runge-Kutta step across a kink is only first-order there, and its
         error estimate misjudges it. ``armed``: the leaves armed so far when the phase goes on
         from an earlier run (one guidance period after another), else those that do not hold
-        at t0."""
+        at t0. ``budget``: the runaway guard every step attempt is counted against (``limits``).
+        """
         t, x, h = t0, x0.copy(), h0
         armed = self._g(t, x) < 0 if armed is None else armed.copy()
         out = PhaseRun(t_end=t, x_end=x, reason="max_duration")
@@ -112,6 +114,8 @@ class PhaseIntegrator:
             if pending and t + h > pending[0] - 1e-9:
                 h = pending[0] - t
             x1, err = self._step(t, x, h)
+            if budget is not None:
+                budget.spend(t, h)
             if not err <= 1.0:  # also catches NaN
                 out.rejected += 1
                 h *= max(0.2, 0.9 * err ** -0.2) if math.isfinite(err) else 0.1

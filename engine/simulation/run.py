@@ -20,9 +20,10 @@ from .channels import NAMES
 from .compiled import compile_functions
 from .conditions import describe, flatten
 from .fastcall import FastCall
-from .guided import fly_guided, guidance_slice
+from .guided import GuidedRun, fly_guided, guidance_slice
 from .integrate import PhaseFunctions, PhaseIntegrator, Tolerances
 from .kinks import time_kinks
+from .limits import REASON_TEXT, STOPS, SimulationError, StepBudget, phase_path, phase_stop
 from .phase_functions import phase_functions, step_function
 
 log = logging.getLogger(__name__)
@@ -139,7 +140,7 @@ class Simulator:
             if progress is not None:
                 progress((i + 1) / len(scn.mission.phases),
                          f"phase {scn.mission.phases[i].name} ended at {fl.t:.1f} s")
-            if reason in ("impact", "max_duration"):
+            if reason in STOPS:
                 status = reason
                 break
         fl.stats["integration_s"] = time.perf_counter() - t_wall
@@ -181,17 +182,22 @@ class Simulator:
                                                       scn.simulation.coast_output_step_s)
         tol = replace(tol, output_step=step if samples else math.inf)
         kinks = time_kinks(scn, model, i, p)
-        pg = peg_phases(scn).get(i) if self.guidance else None
-        if pg is None:
-            run = PhaseIntegrator(fn, p.copy(), tol).run(
-                fl.t, fl.x, scn.mission.max_duration_s, 0.05, should_cancel, kinks)
+        t_stop, stop = phase_stop(scn, i, fl.t)
+        budget = StepBudget(phase_path(scn, i), fl.t, scn.simulation.max_steps_per_s,
+                            len(kinks))
+        p_out = p.copy()
+        try:
+            run = self._integrate(model, fn, p_out, tol, i, fl, t_stop, kinks, should_cancel,
+                                  budget)
+        except (ArithmeticError, ValueError) as err:
+            if isinstance(err, SimulationError):
+                raise
+            raise SimulationError(f"{phase_path(scn, i)}, from t = {fl.t:.6g} s: {err}") from err
+        if run.reason == "max_duration":
+            run.reason = stop
+        if not isinstance(run, GuidedRun):
             gs = [None] * (len(run.samples_t) + 1)
-            p_out = p.copy()
         else:
-            p_out = p.copy()
-            run = fly_guided(fn, p_out, tol, PhasePeg(scn, model, i, pg), model,
-                             1.0 / scn.gnc.guidance.rate_hz, fl.t, fl.x,
-                             scn.mission.max_duration_s, kinks, should_cancel)
             gs = run.samples_g + [run.g_end]
             if i > 0:
                 fl.rows_g[-1] = run.g_start
@@ -208,6 +214,20 @@ class Simulator:
         fl.t, fl.x = run.t_end, run.x_end
         fl.events.append(_end_event(ph, run.reason, fl.t, i))
         return run.reason
+
+    def _integrate(self, model: VehicleModel, fn: PhaseFunctions, p: np.ndarray,
+                   tol: Tolerances, i: int, fl: _Flight, t_stop: float, kinks, should_cancel,
+                   budget: StepBudget):
+        """Phase i from the flight's state to its end or t_stop, by its attitude law or,
+        where it flies PEG, by guidance (p receives the last update's guidance entries)."""
+        scn = self.scenario
+        pg = peg_phases(scn).get(i) if self.guidance else None
+        if pg is None:
+            return PhaseIntegrator(fn, p.copy(), tol).run(fl.t, fl.x, t_stop, 0.05,
+                                                          should_cancel, kinks, budget=budget)
+        return fly_guided(fn, p, tol, PhasePeg(scn, model, i, pg), model,
+                          1.0 / scn.gnc.guidance.rate_hz, fl.t, fl.x, t_stop, kinks,
+                          should_cancel, budget)
 
 
 @dataclass
@@ -263,9 +283,7 @@ def _set_phase_params(p, L, ph, t, x, prev_out: FastCall, i: int) -> None:
 
 def _end_event(ph, reason: str, t: float, i: int) -> dict:
     name = ph.event.name if ph.event else f"end of {ph.name}"
-    why = {"condition": describe(ph.end.condition), "backup": "back-up timer",
-           "impact": "impact", "max_duration": "maximum mission duration",
-           "guidance": "guidance cutoff"}[reason]
+    why = describe(ph.end.condition) if reason == "condition" else REASON_TEXT[reason]
     return {"name": name, "time_s": t, "phase": ph.name, "kind": "phase_end", "reason": why,
             "drop": list(ph.event.drop) if ph.event else []}
 

@@ -6,7 +6,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
-from .base import SpecModel, quantity, require_increasing, text
+from .base import MAX_MAGNITUDE, SpecModel, quantity, require_increasing, text
 
 
 class LaunchSite(SpecModel):
@@ -144,6 +144,15 @@ class Condition(SpecModel):
         return self
 
 
+CONDITION_UNITS = {"time": "s", "mission_time": "s", "altitude": "m", "velocity_inertial": "m/s",
+                   "velocity_relative": "m/s", "dynamic_pressure": "Pa", "apogee_altitude": "m",
+                   "perigee_altitude": "m", "semi_major_axis": "m"}
+"""The unit of each kind's value, which bounds it as any quantity of that unit is bounded
+(``base.MAX_MAGNITUDE``): a condition at 1e308 s never fires. Checked by the mission, where
+the message stays clean (an error inside a member of the untagged condition union is reported
+once per member)."""
+
+
 class AnyOf(SpecModel):
     """Fires when the first of its conditions fires (or)."""
 
@@ -185,6 +194,10 @@ class Phase(SpecModel):
     attitude: AttitudeLaw = text(description="Attitude law")
     end: PhaseEnd = text(description="End condition")
     event: PhaseEvent | None = text(None, description="Event at the end of the phase")
+    max_duration_s: float | None = quantity(
+        None, unit="s", description="Longest this phase may last (default "
+        "mission.max_phase_duration_s): a phase still running then stops the flight with an "
+        "error finding, its end condition never having fired", gt=0)
 
 
 class TargetOrbit(SpecModel):
@@ -217,3 +230,53 @@ class Mission(SpecModel):
     max_duration_s: float = quantity(
         7200.0, unit="s", description="Stop the simulation at this mission time", gt=0
     )
+    max_phase_duration_s: float = quantity(
+        3600.0, unit="s", description="Longest a phase may last unless it sets its own "
+        "max_duration_s: a phase still running then stops the flight with an error finding (a "
+        "guard against an end condition that never fires); its time conditions and back-up "
+        "timer must lie within it", gt=0)
+
+    @model_validator(mode="after")
+    def _check_durations(self) -> Mission:
+        for i, ph in enumerate(self.phases):
+            limit, source = self.phase_limit(i)
+            at = f"phases[{i}].end"
+            if ph.end.backup_time_s is not None and ph.end.backup_time_s > limit:
+                raise ValueError(f"{at}.backup_time_s: {ph.end.backup_time_s:g} s is beyond the "
+                                 f"phase's maximum duration, {source} = {limit:g} s")
+            for path, leaf in _leaves(ph.end.condition, f"{at}.condition"):
+                _check_value(leaf, path, limit, source)
+        return self
+
+    def phase_limit(self, i: int) -> tuple[float, str]:
+        """The longest phase i may last (s), and the field that sets it (full path).
+
+        An hour by default: longer than any ascent phase to a low orbit (half a revolution at
+        500 km is 47 min), shorter than a runaway; a coast to a high apogee (about 5 h on a
+        transfer orbit) sets its own ``max_duration_s``."""
+        own = self.phases[i].max_duration_s
+        if own is not None:
+            return own, f"mission.phases[{i}].max_duration_s"
+        return self.max_phase_duration_s, "mission.max_phase_duration_s"
+
+
+def _leaves(c: EndCondition, at: str) -> list[tuple[str, Condition]]:
+    """(path, leaf) of the leaves of an end condition."""
+    if isinstance(c, Condition):
+        return [(at, c)]
+    key = "any" if isinstance(c, AnyOf) else "all"
+    return [leaf for j, child in enumerate(getattr(c, key))
+            for leaf in _leaves(child, f"{at}.{key}[{j}]")]
+
+
+def _check_value(leaf: Condition, path: str, limit: float, source: str) -> None:
+    """A leaf's value within its unit's bound, a phase time within the phase's limit."""
+    unit = CONDITION_UNITS.get(leaf.kind)
+    if unit is None or leaf.value is None:
+        return
+    if abs(leaf.value) > MAX_MAGNITUDE[unit]:
+        raise ValueError(f"{path}.value: must be at most {MAX_MAGNITUDE[unit]:g} {unit} in "
+                         f"magnitude for kind {leaf.kind}")
+    if leaf.kind == "time" and leaf.value > limit:
+        raise ValueError(f"{path}.value: {leaf.value:g} s is beyond the phase's maximum "
+                         f"duration, {source} = {limit:g} s")

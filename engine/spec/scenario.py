@@ -33,6 +33,11 @@ class SimulationSettings(SpecModel):
         "burns (never finer than output_step_s)", gt=0
     )
     max_step_s: float = quantity(20.0, unit="s", description="Largest integration step", gt=0)
+    max_steps_per_s: float = quantity(
+        1000.0, unit="1/s", description="Runaway guard of the 3-DoF integrator: at most this "
+        "many steps per second of a phase's flight, after a grace of a minute's worth (an "
+        "ascent takes a few per second; a stiff or discontinuous right-hand side thousands)",
+        gt=0, le=1e6)
     compiled: bool = text(
         True, description="Generate C for the step functions and compile it (falls back if no compiler)"
     )

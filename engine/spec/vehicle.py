@@ -9,6 +9,11 @@ from pydantic import Field, model_validator
 from .base import SpecModel, quantity, require_increasing, text
 from .sixdof import AeroMoments, Flexibility, Gimbal, MassProperties
 
+MIN_ISP_S = 1.0
+"""No propellant a rocket burns has an Isp under 1 s (cold gas reaches 50-70 s): below it a
+stage's load is gone in microseconds, which no integrator follows (an Isp of 1e-300 s ended in
+a step size underflow at lift-off)."""
+
 
 class Engine(SpecModel):
     """A liquid engine type fitted to an element (count engines of this type per unit)."""
@@ -16,7 +21,7 @@ class Engine(SpecModel):
     name: str = text("engine", description="Engine name")
     count: int = text(1, description="Number of engines of this type per element unit", ge=1)
     thrust_vac_N: float = quantity(unit="N", description="Vacuum thrust of one engine", gt=0)
-    isp_vac_s: float = quantity(unit="s", description="Vacuum specific impulse", gt=0)
+    isp_vac_s: float = quantity(unit="s", description="Vacuum specific impulse", ge=MIN_ISP_S)
     exit_area_m2: float = quantity(
         0.0, unit="m^2", description="Nozzle exit area of one engine (back-pressure loss)", ge=0
     )
@@ -38,7 +43,7 @@ class SolidMotor(SpecModel):
         unit="s", description="Times since ignition, strictly increasing, from 0", min_length=2
     )
     thrust_vac_N: list[float] = quantity(unit="N", description="Vacuum thrust at each time")
-    isp_vac_s: float = quantity(unit="s", description="Vacuum specific impulse", gt=0)
+    isp_vac_s: float = quantity(unit="s", description="Vacuum specific impulse", ge=MIN_ISP_S)
     exit_area_m2: float = quantity(
         0.0, unit="m^2", description="Nozzle exit area (back-pressure loss)", ge=0
     )

@@ -23,7 +23,7 @@ def test_invalid_scenario_lists_field_paths(client, member):
     bad["vehicle"]["elements"][1]["engines"][0]["isp_vac_s"] = 0
     body = _is_problem(client.post("/api/v1/scenarios", json={"content": bad},
                                    headers=m.headers), 422)
-    assert {"path": "vehicle.elements[1].engines[0].isp_vac_s", "message": "must be > 0"} in \
+    assert {"path": "vehicle.elements[1].engines[0].isp_vac_s", "message": "must be >= 1"} in \
         body["errors"]
 
 

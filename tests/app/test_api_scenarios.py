@@ -65,7 +65,7 @@ def test_validate_without_saving(client, member):
     assert r.status_code == 200
     body = r.json()
     assert body["valid"] is False
-    assert {"path": "vehicle.elements[1].engines[0].isp_vac_s", "message": "must be > 0"} in \
+    assert {"path": "vehicle.elements[1].engines[0].isp_vac_s", "message": "must be >= 1"} in \
         body["errors"]
     ok = client.post("/api/v1/scenarios/validate", json=small(), headers=m.headers).json()
     assert ok["valid"] is True

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import pandas as pd
 import pyarrow.parquet as pq
+import pytest
 
 from app.cli import main
 
@@ -31,7 +32,7 @@ def test_validate_lists_problems_with_paths(tmp_path, capsys):
     except SystemExit as e:
         assert e.code == 2
     err = capsys.readouterr().err
-    assert "vehicle.elements[1].engines[0].isp_vac_s: must be > 0" in err
+    assert "vehicle.elements[1].engines[0].isp_vac_s: must be >= 1" in err
     assert "Traceback" not in err
 
 
@@ -107,3 +108,27 @@ def test_simulate_default_out_and_mat(tmp_path, monkeypatch):
     table = pq.read_table(out / "trajectory.parquet")
     assert len(mat["alt_m"]) == table.num_rows
     assert mat["units"]["q_Pa"].item() == "Pa"
+
+
+def test_simulate_reports_runaway_input_without_traceback(tmp_path, capsys):
+    """A first phase of 1e308 s flew 3.25 million steps; a step-size runaway pinned the run.
+    The first is an input error at its field (exit 2), the second a failure naming the phase
+    (exit 1), both without a traceback."""
+    from support.scenarios import small, weak_launcher
+
+    endless = small()
+    endless["mission"]["phases"][0]["end"]["condition"]["value"] = 1e308
+    runaway = weak_launcher(max_steps_per_s=100.0)
+    files = []
+    for name, content in (("endless", endless), ("runaway", runaway)):
+        files.append(tmp_path / f"{name}.json")
+        files[-1].write_text(json.dumps(content))
+    with pytest.raises(SystemExit) as exc:
+        main(["simulate", str(files[0]), "--out", str(tmp_path / "a"), "--quiet"])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert "mission.phases[0].end.condition.value: must be at most 1e+06 s" in err
+    assert main(["simulate", str(files[1]), "--out", str(tmp_path / "b"), "--quiet"]) == 1
+    err = capsys.readouterr().err
+    assert "failed: mission.phases[0] ('vertical rise'): the integrator ran away: " in err
+    assert "Traceback" not in err

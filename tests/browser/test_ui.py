@@ -50,7 +50,7 @@ def _create_from_example(page, shots):
     set_field(page, ISP, "-5")
     page.click("#save")
     error = page.locator(f'[data-path="{ISP}"] > .field-error')
-    expect(error).to_contain_text("must be > 0")
+    expect(error).to_contain_text("must be >= 1")
     expect(page.locator("#error-summary")).to_contain_text(ISP)
     shots(page, "03-editor-error-at-field")
     set_field(page, ISP, "343")

@@ -22,10 +22,21 @@ def small(**simulation) -> dict:
     return data
 
 
+def weak_launcher(**simulation) -> dict:
+    """The two-stage example with 1 N of thrust at lift-off (interpreted), flying its first
+    phase only: it falls off its pad and impacts at 5.1 s."""
+    data = small(**simulation)
+    data["vehicle"]["elements"][0]["engines"][0].update(thrust_vac_N=1.0, count=1)
+    data["mission"]["phases"] = data["mission"]["phases"][:1]
+    data["gnc"]["guidance"]["phases"] = []  # PEG flies 'stage 2', not flown here
+    return data
+
+
 def long_running(coast_s: float = 4000.0) -> dict:
     """The example with a long final coast on a tiny step: a few seconds of real work."""
     data = small(max_step_s=0.01, output_step_s=5.0)
     data["mission"]["phases"][-1]["end"]["condition"]["value"] = coast_s
+    data["mission"]["phases"][-1]["max_duration_s"] = coast_s  # past the default hour
     data["mission"]["max_duration_s"] = 20000
     return copy.deepcopy(data)
 

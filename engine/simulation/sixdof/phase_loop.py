@@ -20,6 +20,7 @@ from scipy.optimize import brentq
 
 from engine.simulation.conditions import flatten
 from engine.simulation.fastcall import FastCall
+from engine.simulation.limits import STOPS, phase_stop
 from engine.vehicle.model import VehicleModel
 
 from .batch import Mapped, columns, totals
@@ -62,9 +63,8 @@ class Onboard(Protocol):
 
 
 class PhaseRunner:
-    def __init__(self, prep: Prepared6, i: int, tree, t_max: float, per_block: int,
-                 stride: int):
-        self.prep, self.i, self.tree, self.t_max = prep, i, tree, t_max
+    def __init__(self, prep: Prepared6, i: int, tree, per_block: int, stride: int):
+        self.prep, self.i, self.tree = prep, i, tree
         self.K, self.stride = per_block, stride
         fs: PhaseSet = prep.phases[i]
         self.mapped, self.cond, self.summ = Mapped(fs.block), Mapped(fs.cond), Mapped(fs.summ)
@@ -90,6 +90,10 @@ class PhaseRunner:
         K = self.K
         self._set_kinks(st, idx)
         self.t_start = st.a[0].copy()  # per sample: where this phase's output grid starts
+        # per sample: where the phase stops at the latest, and why (``limits.phase_stop``)
+        stops = [phase_stop(self.prep.scenario, self.i, float(t)) for t in self.t_start]
+        self.t_stop = np.array([t for t, _ in stops])
+        self.stop_reason = [why for _, why in stops]
         armed = self._g(st.a[:, idx], st.p[:, idx]) < 0
         active = idx.copy()
         blocks = 0
@@ -105,7 +109,7 @@ class PhaseRunner:
                 [np.zeros_like(neg[:, :, :1]), neg[:, :, :-1]], axis=2)
             total, why = totals(self.tree, self.n_leaves, gv, arm_k)
             guided = t_all >= cutoff[:, None] - 1e-12
-            fired = (total >= 0) | guided | (t_all >= self.t_max - 1e-9)
+            fired = (total >= 0) | guided | (t_all >= self.t_stop[active][:, None] - 1e-9)
             keep = np.ones(n, dtype=bool)
             if onboard is not None:
                 periods = np.where(fired.any(axis=1), np.argmax(fired, axis=1), K)
@@ -202,7 +206,7 @@ class PhaseRunner:
         if guided:
             tau, reason = min(max(cut - t0, 0.0), h_full), "guidance"
         elif not cond_fired:
-            tau, reason = min(max(self.t_max - t0, 0.0), h_full), "max_duration"
+            tau, reason = min(max(self.t_stop[s] - t0, 0.0), h_full), self.stop_reason[s]
         else:
             def f(tau: float) -> float:
                 xa = np.concatenate([[t0 + tau], state(tau), z_after])[:, None]
@@ -216,6 +220,6 @@ class PhaseRunner:
         x_end = state(tau)
         st.a[:, s] = np.concatenate([[t0 + tau], x_end, z_after])
         st.outcomes[s].append(PhaseOutcome(t0 + tau, reason))
-        if reason in ("impact", "max_duration"):
+        if reason in STOPS:
             st.finished[s] = True
         self._record(st, [s], st.a[:, s:s + 1])

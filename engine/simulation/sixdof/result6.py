@@ -11,11 +11,9 @@ from engine.gnc.peg_onboard import peg_phases
 from engine.results import SimulationResult, summarize
 from engine.simulation.conditions import describe
 from engine.simulation.fastcall import FastCall
+from engine.simulation.limits import REASON_TEXT, STOPS
 
 from .channels6 import extra_channels
-
-_WHY = {"backup": "back-up timer", "impact": "impact", "max_duration": "maximum mission duration",
-        "guidance": "guidance cutoff"}
 
 
 def _events(scn, outcomes):
@@ -25,7 +23,7 @@ def _events(scn, outcomes):
         ph = scn.mission.phases[i]
         events.append({"name": ph.event.name if ph.event else f"end of {ph.name}",
                        "time_s": oc.t_end, "phase": ph.name, "kind": "phase_end",
-                       "reason": _WHY.get(oc.reason, describe(ph.end.condition)),
+                       "reason": REASON_TEXT.get(oc.reason, describe(ph.end.condition)),
                        "drop": list(ph.event.drop) if ph.event else []})
     return events
 
@@ -69,7 +67,7 @@ def assemble(sim, batch, s: int) -> SimulationResult:
     states = np.array([r[1][:lay.n3] for r in rows])
     outcomes = st.outcomes[s]
     last = outcomes[-1].reason if outcomes else "completed"
-    status = last if last in ("impact", "max_duration") else "completed"
+    status = last if last in STOPS else "completed"
     res = SimulationResult(
         time_s=np.array([r[0] for r in rows]), phase_index=np.array([r[4] for r in rows]),
         states=states, outputs=y, events=_events(scn, outcomes), params=p.copy(), scenario=scn,

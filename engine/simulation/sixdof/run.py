@@ -116,8 +116,8 @@ class Simulator6:
             for s in idx:
                 set_phase_params(scn, model, prep, st, int(s), i)
                 st.phase_p[s][i] = st.p[:, s].copy()
-            runner = PhaseRunner(prep, i, ph.end.condition, scn.mission.max_duration_s,
-                                 prep.rates.per_block(scn, i), prep.rates.record_stride(scn, i))
+            runner = PhaseRunner(prep, i, ph.end.condition, prep.rates.per_block(scn, i),
+                                 prep.rates.record_stride(scn, i))
             runner.run(st, idx, onboard, should_cancel)
             if progress is not None:
                 progress((i + 1) / len(phases), f"phase {ph.name} done")

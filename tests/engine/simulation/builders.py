@@ -50,7 +50,8 @@ def coast(duration_s: float, gravity="point", rtol=1e-12, output_step=10.0) -> S
             "launch_site": {"latitude_deg": 0.0, "longitude_deg": 0.0},
             "launch_azimuth_deg": 90.0,
             "phases": [{"name": "coast", "configuration": "sat", "attitude": {"law": "coast"},
-                        "end": {"condition": {"kind": "time", "value": duration_s}}}],
+                        "end": {"condition": {"kind": "time", "value": duration_s}},
+                        "max_duration_s": duration_s}],  # orbits, past the default hour
             "max_duration_s": duration_s + 10.0,
         },
         "simulation": {"rtol": rtol, "output_step_s": output_step, "max_step_s": 60.0,

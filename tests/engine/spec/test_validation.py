@@ -34,7 +34,7 @@ def test_examples_are_valid(name):
 
 def test_negative_isp_has_field_path(data):
     data["vehicle"]["elements"][1]["engines"][0]["isp_vac_s"] = -5
-    assert "vehicle.elements[1].engines[0].isp_vac_s: must be > 0" in problems(data)
+    assert "vehicle.elements[1].engines[0].isp_vac_s: must be >= 1" in problems(data)
 
 
 def test_negative_mass(data):
