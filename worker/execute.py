@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import logging
+import math
 import traceback
 
 from sqlalchemy.engine import Engine
@@ -56,25 +57,40 @@ def execute_job(engine: Engine, settings: Settings, job_id: int, send=None) -> s
     return state.value
 
 
+OUTCOME_CODES = ("no_liftoff", "impact", "phase_limit", "no_orbit")
+"""Error codes that say how the flight ended; a job's message names them first."""
+
+
 def error_codes(summary: dict) -> list[str]:
-    """Codes of the flight audit's error findings in a result summary: its own ``audit``
-    list (simulate, optimize replay, loads trajectory) or a campaign's per-code sample counts
-    of the samples with an error (``engine.montecarlo`` summary ``audit``)."""
+    """The flight audit's error findings in a result summary, each code once with the time
+    of its first finding (``impact at 5.1 s``), the outcome codes first: from its own
+    ``audit`` list (simulate, optimize replay, loads trajectory), or a campaign's count of
+    the samples with an error (``engine.montecarlo`` summary ``audit``)."""
     audit = summary.get("audit")
     if isinstance(audit, list):
-        return sorted({f.get("code", "") for f in audit if f.get("severity") == "error"})
+        errors = sorted((f for f in audit if f.get("severity") == "error"),
+                        key=lambda f: math.inf if f.get("time_s") is None else f["time_s"])
+        first: dict[str, float | None] = {}
+        for f in errors:
+            first.setdefault(f.get("code", ""), f.get("time_s"))
+        rank = {c: k for k, c in enumerate(OUTCOME_CODES)}
+        order = sorted(first, key=lambda c: rank.get(c, len(rank)))  # stable: by time
+        return [c if first[c] is None else f"{c} at {first[c]:.1f} s" for c in order]
     if isinstance(audit, dict) and audit.get("samples_with_errors"):
         return [f"{audit['samples_with_errors']} of {audit.get('samples')} samples"]
     return []
 
 
 def final_state(summary: dict) -> tuple[JobState, str]:
-    """succeeded, or succeeded_with_findings (and which) when the audit found an error: a job
-    that ended is not yet a physical result."""
+    """succeeded, or succeeded_with_findings and what the audit found (``done; audit
+    errors: impact at 5.1 s, ...``) when it found an error: a job that ended is not yet a
+    physical result."""
     codes = error_codes(summary or {})
     if not codes:
         return JobState.succeeded, "done"
-    return JobState.succeeded_with_findings, f"done; audit errors: {', '.join(codes)}"
+    message = f"done; audit errors: {', '.join(codes)}"
+    return JobState.succeeded_with_findings, message if len(message) <= 500 else \
+        message[:497] + "..."
 
 
 def _fan_out(engine: Engine, job_id: int, attempt: int, send) -> str:

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from support.scenarios import long_running, small
+from support.scenarios import long_running, small, weak_launcher
 
 try:
     from playwright.sync_api import expect
@@ -32,6 +32,7 @@ from ui_steps import (  # noqa: E402
     raw_series,
     run_simulation,
     set_field,
+    submitted_job,
 )
 
 ISP = "vehicle.elements[1].engines[0].isp_vac_s"
@@ -263,6 +264,20 @@ def test_cancel_job(page, server, http, editor, shots):
     expect(page.locator("#job-state [data-state]")).to_have_text("cancelled", timeout=60_000)
     expect(page.locator("#open-result")).to_have_count(0)
     shots(page, "11-job-cancelled")
+
+
+def test_a_job_with_findings_says_what_the_audit_found(page, server, http, editor):
+    """A 1 N launcher's job read "succeeded"; its badge is followed by the outcome."""
+    _, job_id = submitted_job(http, editor, weak_launcher(), "weak launcher",
+                              {"type": "simulate", "options": {}})
+    login(page, server, editor)
+    page.goto(f"{server}/ui/#/jobs/{job_id}")
+    state = page.locator("#job-state")
+    expect(state.locator("[data-state]")).to_have_text("succeeded with findings")
+    expect(state.locator(".findings")).to_contain_text("no_liftoff at 0.0 s, impact at 5.1 s")
+    page.goto(f"{server}/ui/#/jobs")
+    row = page.locator("table.jobs tr", has=page.locator(f'a[href="#/jobs/{job_id}"]'))
+    expect(row.locator(".findings")).to_contain_text("impact at 5.1 s")
 
 
 def test_viewer_sees_no_edit_controls(page, server, http, editor, viewer, shots):

@@ -8,7 +8,7 @@ from sqlmodel import Session, select
 from app.models import Job, Result
 from support.accounts import make_member
 from support.jobs import make_job
-from support.scenarios import small
+from support.scenarios import small, weak_launcher
 from worker.execute import execute_job, final_state
 
 
@@ -44,3 +44,27 @@ def test_final_state_reads_results_and_campaigns():
     assert final_state(campaign)[0].value == "succeeded_with_findings"
     assert final_state({"audit": {"samples": 50, "samples_with_errors": 0}})[0].value == \
         "succeeded"
+
+
+def test_a_launcher_that_does_not_lift_off_says_so_in_its_state(fs_settings, engine_of):
+    """A 1 N launcher "succeeded" with the status impact at 5.1 s; now its job ends
+    succeeded_with_findings and its message (which the state badge reads) says how."""
+    engine = engine_of(fs_settings)
+    m = make_member(engine)
+    job_id = make_job(engine, m.team_id, weak_launcher())
+    assert execute_job(engine, fs_settings, job_id) == "succeeded_with_findings"
+    with Session(engine) as db:
+        job = db.get(Job, job_id)
+    assert job.message.startswith("done; audit errors: no_liftoff at 0.0 s, impact at 5.1 s")
+
+
+def test_a_runaway_fails_its_job_naming_the_phase(fs_settings, engine_of):
+    """A step-size runaway pinned a worker; now it fails the job with the phase's path."""
+    engine = engine_of(fs_settings)
+    m = make_member(engine)
+    job_id = make_job(engine, m.team_id, weak_launcher(max_steps_per_s=100.0))
+    assert execute_job(engine, fs_settings, job_id) == "failed"
+    with Session(engine) as db:
+        job = db.get(Job, job_id)
+    assert job.error.startswith(
+        "RunawayError: mission.phases[0] ('vertical rise'): the integrator ran away: ")

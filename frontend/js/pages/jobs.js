@@ -11,17 +11,28 @@ const STATE_TEXT = { succeeded_with_findings: "succeeded with findings" };
 
 function pct(progress) { return `${Math.round((progress || 0) * 100)} %`; }
 
-export function stateBadge(state) {
-  return h("span", { class: `badge state-${state}`, "data-state": state,
-    title: state === "succeeded_with_findings" ? "The job ended, but the flight audit found an error in its result" : null },
+// What the flight audit found, from the message of a job that ended succeeded_with_findings
+// ("done; audit errors: impact at 5.1 s, ..."): "impact at 5.1 s, ...".
+export function findingsText(job) {
+  if (job.state !== "succeeded_with_findings") return "";
+  return (job.message || "").replace(/^done; audit errors: /, "");
+}
+
+// The state badge; with findings, followed by what the audit found (the outcome in words).
+export function stateBadge(state, findings = "") {
+  const badge = h("span", { class: `badge state-${state}`, "data-state": state,
+    title: state === "succeeded_with_findings"
+      ? `The job ended, but the flight audit found an error in its result${findings ? `: ${findings}` : ""}` : null },
   STATE_TEXT[state] || state);
+  return findings ? h("span", { class: "state-cell" }, badge, " ", h("span", { class: "findings" }, findings))
+    : badge;
 }
 
 export function jobRows(items, { pick } = {}) {
   const rows = items.map((j) => [
     pick && DONE.has(j.state) ? h("input", { type: "checkbox", "aria-label": `select job ${j.id}`,
       dataset: { job: j.id }, onchange: (e) => pick(j, e.target.checked) }) : "",
-    h("a", { href: `#/jobs/${j.id}` }, `#${j.id}`), j.type, stateBadge(j.state), pct(j.progress),
+    h("a", { href: `#/jobs/${j.id}` }, `#${j.id}`), j.type, stateBadge(j.state, findingsText(j)), pct(j.progress),
     fmtDate(j.created_at),
     DONE.has(j.state) ? h("a", { href: `#/results/${j.id}` }, "result") : ""]);
   return table(["", "Job", "Type", "State", "Progress", "Submitted", ""], rows, { class: "table jobs" });
@@ -65,7 +76,7 @@ export function optionsText(options) {
 function render(view, job, ctx) {
   view.bar.value = job.progress || 0;
   view.pct.textContent = pct(job.progress);
-  clear(view.state, stateBadge(job.state));
+  clear(view.state, stateBadge(job.state, findingsText(job)));
   if (job.message && job.message !== view.lastMessage) {
     view.lastMessage = job.message;
     view.log.append(h("li", {}, h("span", { class: "muted" }, new Date().toLocaleTimeString("en-GB")),
