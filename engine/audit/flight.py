@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from engine.gnc.peg_onboard import peg_phases
 from engine.vehicle.model import N_KINEMATIC
 
 from .finding import Finding
@@ -102,8 +103,10 @@ def _leaves(c):
 
 def _cut_on_target(res, element: str, names: list[str]) -> bool:
     """True when the element's last burn was cut deliberately: by guidance, or by an end
-    condition on the orbit (the open-loop stand-in of a guidance cutoff). Its unburned
-    propellant is then its reserve (the guidance margin), not waste."""
+    condition on the orbit, or in a phase the scenario's guidance flies (the open-loop
+    stand-ins of a guidance cutoff: an optimal program's replay cuts on time where PEG will
+    cut into the same state). Its unburned propellant is then its reserve (the guidance
+    margin), not waste."""
     phases = res.scenario.mission.phases
     burned = [i for i, ph in enumerate(phases) if element in ph.burning]
     if not burned:
@@ -112,7 +115,9 @@ def _cut_on_target(res, element: str, names: list[str]) -> bool:
                and e.get("phase") == names[burned[-1]]), None)
     if ev is None or ev.get("reason") in _NOT_A_CUTOFF:
         return False
-    return ev.get("reason") == "guidance cutoff" or any(
+    if ev.get("reason") == "guidance cutoff" or burned[-1] in peg_phases(res.scenario):
+        return True
+    return any(
         leaf.kind in TARGET_KINDS for leaf in _leaves(phases[burned[-1]].end.condition))
 
 

@@ -209,14 +209,37 @@ def _check_state(r_I: Any, v_I: Any, t_s: Any, vehicle: PegVehicle, target: PegT
     return r, v, t, tgt
 
 
+def _coast(r: np.ndarray, v: np.ndarray, t: np.ndarray, cfg: PegConfig,
+           steps: int = 16) -> tuple[np.ndarray, np.ndarray]:
+    """The state (N, 3) after coasting t (N,) [s] from r, v under the predictor's gravity
+    (classical RK4, ``steps`` steps)."""
+    h = (t / steps)[:, None]
+    for _ in range(steps):
+        k1r, k1v = v, cfg.accel_rows(r)
+        k2r, k2v = v + 0.5 * h * k1v, cfg.accel_rows(r + 0.5 * h * k1r)
+        k3r, k3v = v + 0.5 * h * k2v, cfg.accel_rows(r + 0.5 * h * k2r)
+        k4r, k4v = v + h * k3v, cfg.accel_rows(r + h * k3r)
+        r = r + h / 6 * (k1r + 2 * k2r + 2 * k3r + k4r)
+        v = v + h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
+    return r, v
+
+
 def _cold_start(r, v, vehicle, tgt, cfg) -> Memory:
-    """First guess: cutoff above the current position, gravity frozen at its current value."""
+    """First guess: the velocity to gain over the state the vehicle would coast to by cutoff,
+    the cutoff placed (projected into the target plane) where that coast ends. A first guess
+    with the cutoff above the current position and gravity frozen at its current value
+    (v_go = v_d - v - g t_go) diverged on a low-thrust burn in orbit: a 70 m/s, 120 s
+    circularization has g t_go = 1000 m/s, which the orbit's own turning cancels, so t_go
+    grew without bound. The coast holds the turning; in the ascent case it reduces to the
+    frozen-gravity guess (v_coast ~ v + g t_go)."""
     g0 = cfg.accel_rows(r)
     r_d, v_d, _, i_z = desired_state(tgt, r, v, cfg.mu_m3_s2)
     v_go = v_d - v
-    for _ in range(3):
+    for _ in range(4):
         t_go = stage_burn_times(vehicle, np.linalg.norm(v_go, axis=1)).sum(axis=1)
-        v_go = v_d - v - g0 * t_go[:, None]
+        r_c, v_c = _coast(r, v, t_go, cfg)
+        r_d, v_d, _, i_z = desired_state(tgt, r_c, v_c, cfg.mu_m3_s2)
+        v_go = v_d - v_c
     shape = (3, cfg.nodes, vehicle.thrust_N.shape[1] * cfg.segments, r.shape[0])
     g_nodes = np.broadcast_to(g0.T[:, None, None, :], shape).copy()
     return Memory(v_go, np.zeros_like(r), g_nodes, r_d, i_z)

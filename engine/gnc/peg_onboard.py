@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from engine.gnc.peg import PegConfig, PegSolution, peg_update
-from engine.gnc.peg_target import PegTarget, target_from_orbit
+from engine.gnc.peg_target import PegTarget, plane_normal, target_from_orbit
 from engine.gnc.peg_vehicle import PegStage, PegVehicle
 from engine.spec import Scenario
 from engine.vehicle.model import N_KINEMATIC, VehicleModel
@@ -52,6 +52,14 @@ def peg_vehicle(model: VehicleModel, i: int, x: np.ndarray, p: np.ndarray) -> Pe
     return PegVehicle.from_stages(stages[:1], n=x.shape[1])
 
 
+def state_target(state) -> PegTarget:
+    """PEG's cutoff target of a ``CutoffState``: its radius, speed, flight-path angle and
+    plane (normal from the inclination and RAAN), the downrange position free."""
+    normal = plane_normal(np.radians(state.inclination_deg), np.radians(state.raan_deg))
+    return PegTarget(state.radius_m, state.speed_m_s, np.radians(state.flight_path_angle_deg),
+                     normal)
+
+
 class PhasePeg:
     """The guidance of one PEG phase of one batch (its state carried between updates)."""
 
@@ -66,6 +74,8 @@ class PhasePeg:
         self.target: PegTarget | None = None
 
     def _target(self, r: np.ndarray, v: np.ndarray) -> PegTarget:
+        if self.target is None and self.pg.cutoff == "state":
+            self.target = state_target(self.pg.state)
         if self.target is None:
             orbit = self.pg.target or self.scn.mission.target_orbit
             pl = self.scn.environment.planet

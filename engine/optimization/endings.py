@@ -19,6 +19,7 @@ from engine.spec.optimization import Optimization, PhaseFreedom
 from engine.vehicle.model import N_KINEMATIC, VehicleModel
 from engine.vehicle.propulsion import burn_time
 
+from .guide import cut_burns, reserve_kg
 from .ocp import BoundaryConstraint, Guess
 
 _CHANNEL = {
@@ -112,6 +113,20 @@ def _solid_limit(scn: Scenario, model: VehicleModel, mi: int, j: int) -> list[Bo
     return out
 
 
+def _guidance_reserve(scn: Scenario, model: VehicleModel, mi: int,
+                      j: int) -> list[BoundaryConstraint]:
+    """A burn the optimal scenario guides keeps its reserve (``guide``): propellant >= the
+    reserve at the phase end."""
+    if mi not in cut_burns(scn):
+        return []
+    name = scn.mission.phases[mi].name
+    prop = model.initial_propellant()
+    return [BoundaryConstraint(f"{name}.guidance_reserve",
+                               lambda e, p, k=k: e[j].xf[N_KINEMATIC + k], kg, np.inf,
+                               max(float(prop[k]), 1.0))
+            for k, kg in reserve_kg(scn, model, mi).items()]
+
+
 def phase_ending(scn: Scenario, model: VehicleModel, opt: Optimization, fr: PhaseFreedom, mi: int,
                  j: int, injection: bool, guess: Guess, ch: ca.Function):
     """(duration bounds, end-point constraints) of mission phase mi (OCP phase j)."""
@@ -129,6 +144,7 @@ def phase_ending(scn: Scenario, model: VehicleModel, opt: Optimization, fr: Phas
         cons = _leaf(model, ph.end.condition, j, ch, fixed, ph.name)
     else:
         cons = _solid_limit(scn, model, mi, j)
+    cons += _guidance_reserve(scn, model, mi, j)
     if fixed and not fr.free_duration:
         return (fixed[0], fixed[0]), cons
     lo = fr.duration_min_s if fr.duration_min_s is not None else max(0.5, 0.2 * T_guess)

@@ -63,11 +63,25 @@ def _knobs(data: dict, inj: int, cut_on: str | None) -> list[tuple[str, int, str
         if steered:
             out.append((f"pitch offset of {phases[steered[-1]]['name']} (deg)", steered[-1],
                         "pitch"))
+            if _time_leaf(phases[steered[-1]]["end"]["condition"]) is not None:
+                # a burn cut on time (keeping a guidance reserve) sets the energy of the orbit
+                # the injection burn starts from: the third knob for the eccentricity vector's
+                # two components and the inclination (the pitch and coast alone stalled at
+                # 2.9 km on the two-stage example)
+                out.append((f"cut time of {phases[steered[-1]]['name']} (s)", steered[-1], "cut"))
     prev = inj - 1
     cond = phases[prev]["end"]["condition"] if prev >= 0 else {}
     if prev >= 0 and phases[prev]["attitude"]["law"] == "coast" and cond.get("kind") == "time":
         out.append(("coast length (s)", prev, "coast"))
     return out
+
+
+def _time_leaf(cond: dict) -> dict | None:
+    """The time leaf of a phase's end condition (itself, or a child of its 'any')."""
+    for leaf in [cond, *cond.get("any", [])]:
+        if leaf.get("kind") == "time":
+            return leaf
+    return None
 
 
 def _apply(data: dict, knobs, delta: np.ndarray) -> dict:
@@ -86,7 +100,8 @@ def _apply(data: dict, knobs, delta: np.ndarray) -> dict:
                 ph["attitude"]["x"])
             ph["attitude"]["yaw_deg"] = [v + dv for v in yaw]
         else:
-            ph["end"]["condition"]["value"] = ph["end"]["condition"]["value"] + dv
+            leaf = _time_leaf(ph["end"]["condition"])
+            leaf["value"] = leaf["value"] + dv
     return d
 
 
@@ -101,8 +116,9 @@ def _run(sim: Simulator, p0: np.ndarray, knobs, delta: np.ndarray,
         if kind == "payload":
             p[lay.e(i, "dry_mass_kg")] += dv
         elif dv != 0:
-            name = {"pitch": "pitch_bias_rad", "yaw": "yaw_bias_rad", "coast": "time_shift_s"}[kind]
-            phase.setdefault(i, {})[name] = np.radians(dv) if kind != "coast" else dv
+            name = {"pitch": "pitch_bias_rad", "yaw": "yaw_bias_rad", "coast": "time_shift_s",
+                    "cut": "time_shift_s"}[kind]
+            phase.setdefault(i, {})[name] = np.radians(dv) if kind in ("pitch", "yaw") else dv
     # a trial that moves no payload differs from the uncorrected flight only from the first
     # phase it corrects: it resumes there (the ascent before it is the same, to the last bit)
     try:
@@ -219,7 +235,7 @@ def retarget(scn: Scenario, inj: int, cut_on: str | None) -> tuple[
         res = _run(simulator, p0, knobs, delta, samples)
         return _errors(res, keys), res
 
-    steps = np.array([{"coast": 0.5, "payload": 1.0}.get(k[2], 0.01) for k in knobs])
+    steps = np.array([{"coast": 0.5, "payload": 1.0, "cut": 0.05}.get(k[2], 0.01) for k in knobs])
     # the orbit when nothing changes (with samples only if nothing can change)
     start = errors(np.zeros(len(knobs)), samples=not knobs)
     delta, _, res, count = correct(errors, steps, start)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import math
 import time
@@ -17,6 +18,7 @@ from engine.vehicle.model import VehicleModel
 
 from . import air, screening
 from . import transcription as tr
+from .guide import guide_to_replay
 from .problem import LauncherProblem, build_problem
 from .program import optimal_scenario
 from .result import OptimizationResult
@@ -169,14 +171,22 @@ def _cut_on(scn: Scenario, inj: int) -> str | None:
     return None
 
 
+def _guide(res: OptimizationResult, replay) -> None:
+    """Keep the open-loop replay; the optimal scenario carries the closed-loop targets taken
+    from it (``guide``), and so does the replay's scenario (open loop, it flies the same)."""
+    res.optimal = guide_to_replay(replay.scenario, replay)
+    res.trajectory = dataclasses.replace(replay, scenario=res.optimal)
+
+
 def _resimulate(res: OptimizationResult, prob: LauncherProblem) -> None:
     """Fly the optimal scenario; re-target it when a target orbit is given and converged."""
     inj = prob.phase_index[-1]
     if res.input_scenario.mission.target_orbit is None or not res.converged:
-        res.trajectory = Simulator(res.optimal, compiled=False, guidance=False).run()
+        _guide(res, Simulator(res.optimal, compiled=False, guidance=False).run())
         return
     fixed, traj, info = retarget(res.optimal, inj, _cut_on(res.optimal, inj))
-    res.optimal, res.trajectory, res.retarget = fixed, traj, info
+    res.retarget = info
+    _guide(res, traj)
     res.notes.append(
         "re-targeted the open-loop replay: " + ", ".join(
             f"{k} {v:+.4g}" for k, v in zip(info.knobs, info.corrections, strict=True))

@@ -57,4 +57,13 @@ def describe(c: EndCondition) -> str:
     return "(" + sep.join(describe(ch) for ch in children) + ")"
 
 
-__all__ = ["AllOf", "AnyOf", "composite", "describe", "flatten"]
+def armable(c: EndCondition, pg) -> list[bool] | None:
+    """Which of [leaves..., back-up timer, impact] may arm in a phase flown by guidance entry
+    ``pg`` (None: every one). With ``pg.phase_end == "burnout"`` guidance owns the cutoff:
+    the leaves other than burnouts are the open-loop program's cutoff and never arm."""
+    if pg is None or pg.phase_end != "burnout":
+        return None
+    return [leaf.kind == "burnout" for leaf in flatten(c)] + [True, True]
+
+
+__all__ = ["AllOf", "AnyOf", "armable", "composite", "describe", "flatten"]

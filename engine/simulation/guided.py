@@ -57,7 +57,8 @@ def _command(guide: PhasePeg, t: float, x: np.ndarray, p: np.ndarray,
 
 def fly_guided(fn: PhaseFunctions, p: np.ndarray, tol: Tolerances, guide: PhasePeg,
                model: VehicleModel, period: float, t0: float, x0: np.ndarray, t_max: float,
-               kinks, should_cancel: Callable[[], bool] | None = None) -> GuidedRun:
+               kinks, should_cancel: Callable[[], bool] | None = None,
+               armable: list[bool] | None = None) -> GuidedRun:
     """Fly a PEG phase from (t0, x0); p holds the phase's entries and receives the last
     update's guidance entries (module docstring)."""
     sl = guidance_slice(model)
@@ -71,7 +72,7 @@ def fly_guided(fn: PhaseFunctions, p: np.ndarray, tol: Tolerances, guide: PhaseP
         if out.g_start is None:
             out.g_start = g.copy()
         t_stop = min(seg_end, t_cut)
-        seg = PhaseIntegrator(fn, p, tol).run(t, x, t_stop, h, should_cancel, kinks, armed)
+        seg = PhaseIntegrator(fn, p, tol, armable).run(t, x, t_stop, h, should_cancel, kinks, armed)
         out.samples_t += seg.samples_t
         out.samples_x += seg.samples_x
         out.samples_g += [g] * len(seg.samples_t)

@@ -57,8 +57,10 @@ class Tolerances:
 class PhaseIntegrator:
     """Integrates a phase from (t0, x0) with parameters p until its end condition fires."""
 
-    def __init__(self, fn: PhaseFunctions, p: np.ndarray, tol: Tolerances):
+    def __init__(self, fn: PhaseFunctions, p: np.ndarray, tol: Tolerances,
+                 armable: list[bool] | None = None):
         self.fn, self.tol = fn, tol
+        self.armable = None if armable is None else np.asarray(armable, dtype=bool)
         st = fn.step.args
         st[3][:] = p
         st[4][0] = tol.rtol
@@ -100,6 +102,8 @@ class PhaseIntegrator:
         at t0."""
         t, x, h = t0, x0.copy(), h0
         armed = self._g(t, x) < 0 if armed is None else armed.copy()
+        if self.armable is not None:  # leaves that never arm (``conditions.armable``)
+            armed &= self.armable
         out = PhaseRun(t_end=t, x_end=x, reason="max_duration")
         dt_out = self.tol.output_step
         next_out = (math.floor(t0 / dt_out + 1e-9) + 1) * dt_out
@@ -128,7 +132,7 @@ class PhaseIntegrator:
                 out.armed, out.h_next = armed, h
                 return out
             next_out = self._sample(out, t, x, t + h, next_out)
-            armed |= g1 < 0
+            armed |= g1 < 0 if self.armable is None else (g1 < 0) & self.armable
             clipped = h < h_free
             t, x = t + h, x1
             h *= min(5.0, max(0.2, 0.9 * max(err, 1e-10) ** -0.2))

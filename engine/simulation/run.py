@@ -18,7 +18,7 @@ from engine.vehicle.model import VehicleModel
 
 from .channels import NAMES
 from .compiled import compile_functions
-from .conditions import describe, flatten
+from .conditions import armable, describe, flatten
 from .fastcall import FastCall
 from .guided import fly_guided, guidance_slice
 from .integrate import PhaseFunctions, PhaseIntegrator, Tolerances
@@ -191,7 +191,8 @@ class Simulator:
             p_out = p.copy()
             run = fly_guided(fn, p_out, tol, PhasePeg(scn, model, i, pg), model,
                              1.0 / scn.gnc.guidance.rate_hz, fl.t, fl.x,
-                             scn.mission.max_duration_s, kinks, should_cancel)
+                             scn.mission.max_duration_s, kinks, should_cancel,
+                             armable(ph.end.condition, pg))
             gs = run.samples_g + [run.g_end]
             if i > 0:
                 fl.rows_g[-1] = run.g_start

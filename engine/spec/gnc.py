@@ -102,6 +102,23 @@ class Autopilot(SpecModel):
     roll: AxisGains = Field(default_factory=_default_roll, description="Roll axis")
 
 
+class CutoffState(SpecModel):
+    """The state a burn ends in (its downrange position free): what an optimal program
+    reaches at its cutoff, anywhere on its orbit, not only at an apsis."""
+
+    radius_m: float = quantity(unit="m", description="Distance from the planet's centre", gt=0)
+    speed_m_s: float = quantity(unit="m/s", description="Inertial speed", gt=0)
+    flight_path_angle_deg: float = quantity(
+        unit="deg", description="Inertial flight-path angle above the local horizontal",
+        gt=-90, lt=90)
+    inclination_deg: float = quantity(unit="deg", description="Inclination of the orbit plane",
+                                      ge=0, le=180)
+    raan_deg: float = quantity(
+        unit="deg", description="Right ascension of the ascending node, from the lift-off "
+        "meridian (the plane's normal is fixed; not the plane through the position at the "
+        "first update)")
+
+
 class PhaseGuidance(SpecModel):
     """Guidance of one phase: its open-loop attitude law, or Powered Explicit Guidance."""
 
@@ -109,11 +126,26 @@ class PhaseGuidance(SpecModel):
     mode: Literal["open_loop", "peg"] = text(
         "open_loop", description="open_loop: the phase's attitude law (tables scheduled by "
         "time, altitude or non-gravitational velocity); peg: closed-loop to the target orbit")
-    cutoff: Literal["perigee", "current_radius"] = text(
-        "perigee", description="PEG: insert at the target perigee, or at the radius reached")
+    cutoff: Literal["perigee", "current_radius", "state"] = text(
+        "perigee", description="PEG: insert at the target perigee, at the radius reached, or "
+        "into the cutoff state `state`")
     target: TargetOrbit | None = text(
         None, description="PEG: the orbit of this burn (default mission.target_orbit), such "
         "as a parking or transfer orbit")
+    state: CutoffState | None = text(
+        None, description="PEG with cutoff 'state': the state to cut off in (the optimizer "
+        "writes its replay's state at the end of each guided burn)")
+    phase_end: Literal["armed", "burnout"] = text(
+        "armed", description="PEG: armed: the phase's end condition races the guidance "
+        "cutoff (a back-up); burnout: guidance owns the cutoff and only the condition's "
+        "burnouts and back-up timer stay armed, the rest being the open-loop program's cutoff "
+        "(flown when guidance is off, as the optimizer's replay)")
+
+    @model_validator(mode="after")
+    def _check(self) -> PhaseGuidance:
+        if (self.cutoff == "state") != (self.state is not None):
+            raise ValueError("state: give it exactly when cutoff is 'state'")
+        return self
 
 
 class Guidance(SpecModel):

@@ -104,6 +104,15 @@ class Optimization(SpecModel):
     events: list[EventConstraint] = Field(default_factory=list, description="Event constraints")
     terminal: list[StateTarget] = Field(
         default_factory=list, description="Explicit terminal targets; by default the target orbit")
+    closed_loop: bool = text(
+        True, description="The optimal scenario flies every burn that can be cut off (a "
+        "liquid stage's last phase, not ended on its burnout alone) under PEG into the state "
+        "the replay cuts it off in, guidance owning the cutoff; off: the open-loop program "
+        "and the scenario's own guidance entries")
+    guidance_reserve_s: float = quantity(
+        3.0, unit="s", description="closed_loop: burn time of propellant each guided burn "
+        "keeps at its cutoff, so that guidance, not depletion, ends it (reference 001 §14 "
+        "designs for about 3 s; the flight audit's floor is 2 s)", ge=0)
     transcription: TranscriptionSettings = Field(
         default_factory=TranscriptionSettings, description="Transcription")
     ipopt: dict[str, float | int | str] = Field(

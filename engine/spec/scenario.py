@@ -157,7 +157,8 @@ def _check_gnc(s: Scenario) -> None:
     for j, pg in enumerate(g.guidance.phases):
         if pg.phase not in phases:
             raise ValueError(f"gnc.guidance.phases[{j}].phase: no phase named {pg.phase!r}")
-        if pg.mode == "peg" and s.mission.target_orbit is None and pg.target is None:
+        if (pg.mode == "peg" and s.mission.target_orbit is None and pg.target is None
+                and pg.state is None):
             raise ValueError(f"gnc.guidance.phases[{j}].mode: PEG needs mission.target_orbit")
     sub = g.sixdof.dynamics_rate_hz / g.autopilot.rate_hz
     if abs(sub - round(sub)) > 1e-9 or round(sub) < 1:

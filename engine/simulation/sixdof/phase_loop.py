@@ -63,8 +63,11 @@ class Onboard(Protocol):
 
 class PhaseRunner:
     def __init__(self, prep: Prepared6, i: int, tree, t_max: float, per_block: int,
-                 stride: int):
+                 stride: int, armable: list[bool] | None = None):
         self.prep, self.i, self.tree, self.t_max = prep, i, tree, t_max
+        # leaves that may arm (``conditions.armable``), a column over the batch
+        self.armable = np.ones((len(flatten(tree)) + 2, 1), dtype=bool) if armable is None \
+            else np.asarray(armable, dtype=bool)[:, None]
         self.K, self.stride = per_block, stride
         fs: PhaseSet = prep.phases[i]
         self.mapped, self.cond, self.summ = Mapped(fs.block), Mapped(fs.cond), Mapped(fs.summ)
@@ -90,7 +93,7 @@ class PhaseRunner:
         K = self.K
         self._set_kinks(st, idx)
         self.t_start = st.a[0].copy()  # per sample: where this phase's output grid starts
-        armed = self._g(st.a[:, idx], st.p[:, idx]) < 0
+        armed = (self._g(st.a[:, idx], st.p[:, idx]) < 0) & self.armable
         active = idx.copy()
         blocks = 0
         while active.size:
@@ -101,8 +104,8 @@ class PhaseRunner:
             self.kinks.repair(active, a0, a_all, y_all, gv, g, p, self._block, self._g)
             t_all = a_all[0]
             neg = np.cumsum(gv < 0, axis=2) > 0
-            arm_k = armed[:, :, None] | np.concatenate(
-                [np.zeros_like(neg[:, :, :1]), neg[:, :, :-1]], axis=2)
+            arm_k = (armed[:, :, None] | np.concatenate(
+                [np.zeros_like(neg[:, :, :1]), neg[:, :, :-1]], axis=2)) & self.armable[:, :, None]
             total, why = totals(self.tree, self.n_leaves, gv, arm_k)
             guided = t_all >= cutoff[:, None] - 1e-12
             fired = (total >= 0) | guided | (t_all >= self.t_max - 1e-9)
@@ -124,7 +127,7 @@ class PhaseRunner:
             self._peaks(st, active, y_all, fired)
             cont = np.nonzero(keep)[0]
             st.a[:, active[cont]] = a_all[:, cont, K - 1]
-            armed = (armed | neg[:, :, K - 1])[:, keep]
+            armed = ((armed | neg[:, :, K - 1]) & self.armable)[:, keep]
             self._record_block(st, active[cont], a_all[:, cont])
             active = active[keep]
             blocks += 1

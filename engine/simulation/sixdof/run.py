@@ -15,7 +15,9 @@ import numpy as np
 
 from engine.gnc.autopilot import N_GUIDANCE
 from engine.gnc.navigation.rotations import dcm_to_quat
+from engine.gnc.peg_onboard import peg_phases
 from engine.results import SimulationResult
+from engine.simulation.conditions import armable
 from engine.simulation.run import Simulator as Simulator3
 from engine.spec import Scenario
 from engine.vehicle.model import VehicleModel
@@ -117,7 +119,8 @@ class Simulator6:
                 set_phase_params(scn, model, prep, st, int(s), i)
                 st.phase_p[s][i] = st.p[:, s].copy()
             runner = PhaseRunner(prep, i, ph.end.condition, scn.mission.max_duration_s,
-                                 prep.rates.per_block(scn, i), prep.rates.record_stride(scn, i))
+                                 prep.rates.per_block(scn, i), prep.rates.record_stride(scn, i),
+                                 armable(ph.end.condition, peg_phases(scn).get(i)))
             runner.run(st, idx, onboard, should_cancel)
             if progress is not None:
                 progress((i + 1) / len(phases), f"phase {ph.name} done")
