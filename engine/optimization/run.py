@@ -10,6 +10,7 @@ from collections.abc import Callable
 
 import numpy as np
 
+from engine.results import summarize
 from engine.simulation.channels import NAMES
 from engine.simulation.run import Simulator
 from engine.spec import Scenario
@@ -173,9 +174,12 @@ def _cut_on(scn: Scenario, inj: int) -> str | None:
 
 def _guide(res: OptimizationResult, replay) -> None:
     """Keep the open-loop replay; the optimal scenario carries the closed-loop targets taken
-    from it (``guide``), and so does the replay's scenario (open loop, it flies the same)."""
+    from it (``guide``), and so does the replay's scenario (open loop, it flies the same);
+    its summary is read again with them (the audit takes a cut in a guided burn for the
+    guidance reserve it is, not for propellant thrown away)."""
     res.optimal = guide_to_replay(replay.scenario, replay)
     res.trajectory = dataclasses.replace(replay, scenario=res.optimal)
+    res.trajectory.summary = summarize(res.trajectory)
 
 
 def _resimulate(res: OptimizationResult, prob: LauncherProblem) -> None:

@@ -7,8 +7,9 @@ engineer reads them:
 - every command exits 0 and its summary carries an audit with no error (the whole-flight
   linearization of every example is ``tests/app/test_cli_linearize.py``'s);
 - an optimum never re-enters the atmosphere after first passing 100 km (q < 1 kPa), and its
-  program flown in 6-DoF closed loop reaches the 3-DoF replay's orbit (perigee within 5 km,
-  apogee within 1 %);
+  program flown in 6-DoF closed loop (PEG into the replay's cutoff state in every burn that
+  can be cut off) reaches the 3-DoF replay's orbit (perigee within 5 km, apogee within 1 %)
+  with a guidance margin of at least 2 s;
 - a PEG-guided 6-DoF flight keeps at least 2 s of propellant at cut-off (reference 001 §14
   designs for about 3 s).
 """
@@ -64,12 +65,6 @@ def test_simulate(mission, dof):
         assert s["guidance_margin_s"] is not None and s["guidance_margin_s"] >= 2.0
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "open (issue 'Whole missions right'): the optimal program flown in 6-DoF misses the 3-DoF "
-    "replay's orbit. Flown open loop, the 6-DoF's attitude dynamics leave the Monte Carlo "
-    "example's stage-2 cutoff 9 km higher in apogee (26 km by the coast's end), and the "
-    "circularization cut on the semi-major axis ends at 472 x 528 km against 500 x 500 km; "
-    "where the scenario names PEG, the 6-DoF flies it to the gnc targets, not the optimum's"))
 def test_optimize_then_fly_in_6dof(mission):
     path, content, tmp = mission
     if "optimization" not in content:
@@ -85,9 +80,14 @@ def test_optimize_then_fly_in_6dof(mission):
     six = tmp / "opt6"
     assert _run(["simulate", str(out / "optimal_scenario.json"), "--dof", "6",
                  "--out", str(six)]) == 0
-    a, b = s["injection"], _summary(six)["injection"]
+    flown = _summary(six)
+    a, b = s["injection"], flown["injection"]
     assert abs(a["perigee_alt_m"] - b["perigee_alt_m"]) <= 5e3, (a, b)
     assert abs(a["apogee_alt_m"] - b["apogee_alt_m"]) <= 0.01 * a["apogee_alt_m"], (a, b)
+    # every cut-off burn flies PEG (the optimizer's closed-loop targets), each cut by guidance
+    # with its reserve: the audit's guidance findings would say otherwise
+    assert flown["guidance_margin_s"] is not None and flown["guidance_margin_s"] >= 2.0
+    assert [f for f in _errors(flown) if f["code"].startswith("guidance")] == []
 
 
 def test_loads(mission):

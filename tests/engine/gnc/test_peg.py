@@ -250,3 +250,25 @@ def test_bad_inputs_name_the_field():
     for build, message in cases:
         with pytest.raises(ValueError, match=message):
             build()
+
+
+def test_a_low_thrust_circularization_converges_from_a_cold_start():
+    """A 120 N kick stage (205 kg, Isp 320 s) at the apoapsis of a 250 x 500 km orbit,
+    targeted at the 500 km circle: the burn lasts about two minutes, over which gravity alone
+    would add 1000 m/s, all but cancelled by the orbit's turning. The frozen-gravity cold
+    start diverged here (|v_go| 4.5e6 m/s after 60 passes); the coasting one converges, and
+    the velocity to gain is the Hohmann second impulse sqrt(mu/r_a) - v_a (vis-viva) to
+    within the finite burn's loss (an arc of 8 deg begun at the apoapsis and ended at its
+    radius: 1.2 %)."""
+    rp, ra = RE + 250e3, RE + 500e3
+    a, e = 0.5 * (rp + ra), (ra - rp) / (ra + rp)
+    r, v = (np.array(c, float).ravel() for c in state_from_elements(
+        a, e, math.radians(97.4), 0.3, 0.2, math.pi, MU))
+    veh = PegVehicle.from_stages([PegStage.from_isp(120.0, 320.0, 205.0, propellant_kg=15.0)])
+    tgt = PegTarget(ra, math.sqrt(MU / ra), 0.0, np.cross(r, v) / np.linalg.norm(np.cross(r, v)))
+    sol = peg_update(r[None], v[None], 0.0, veh, tgt, PegConfig(gravity=lambda x: (
+        -MU * x / np.linalg.norm(x, axis=1, keepdims=True) ** 3)))
+    hohmann = math.sqrt(MU / ra) - math.sqrt(MU * (2 / ra - 1 / a))
+    assert sol.converged[0]
+    assert np.linalg.norm(sol.v_go_I[0]) == pytest.approx(hohmann, rel=0.02)
+    assert 100.0 < sol.t_go_s[0] < 160.0

@@ -131,10 +131,13 @@ def test_the_transfer_apogee_is_a_smooth_function_of_the_injection_pitch(boosted
 def test_a_circular_target_is_re_targeted_on_its_eccentricity_vector(small):
     """The two-stage injection is cut on the semi-major axis of its circular target, so the
     replay's apsis errors are -a|e| and +a|e|. Re-targeting nulls a e's in-plane components
-    with the coast and the pitch of the last steered burn (``retarget._keys``); on the apsis
-    errors with the coast alone it had stalled at 290 m of the first replay's 505 m."""
+    with the coast, the pitch of the last steered burn and its cut time (stage 2 keeps its
+    guidance reserve, so it is cut on time; ``retarget._keys``); on the apsis errors with the
+    coast alone it had stalled at 290 m of the first replay's 505 m, without the cut time at
+    2.9 km of 4.8 km."""
     info = small.retarget
-    assert info.knobs == ["pitch offset of stage 2 (deg)", "coast length (s)"]
+    assert info.knobs == ["pitch offset of stage 2 (deg)", "cut time of stage 2 (s)",
+                          "coast length (s)"]
     assert abs(info.errors_before["apogee_alt_m"]) > 200.0
     err = small.trajectory.summary["target_errors"]
     assert abs(err["perigee_alt_m"]) < 100.0 and abs(err["apogee_alt_m"]) < 100.0
@@ -228,3 +231,59 @@ def test_a_replay_that_misses_the_target_is_noted(monkeypatch):
     res = optimize(load_scenario(EXAMPLES / "small_launcher_2stage.json"))
     (note,) = [n for n in res.notes if "misses the target" in n]
     assert "apogee_alt_m" in note and "perigee_alt_m" not in note
+
+
+def _state_channels(traj, row: int) -> dict[str, float]:
+    """The replay's state at a sample as its output channels give it (the CasADi orbit code
+    of ``engine.environment.orbit``), a second method to ``guide.cutoff_state``'s numpy."""
+    r = np.array([traj.channel(f"r_I_{c}_m")[row] for c in "xyz"])
+    return {"radius_m": float(np.linalg.norm(r)),
+            "speed_m_s": float(traj.channel("speed_I_m_s")[row]),
+            "flight_path_angle_deg": float(traj.channel("flight_path_angle_I_deg")[row]),
+            "inclination_deg": float(traj.channel("inc_deg")[row]),
+            "raan_deg": float(traj.channel("raan_deg")[row])}
+
+
+@pytest.mark.parametrize("name, chains", [
+    ("small", [["stage 2"], ["circularization"]]),
+    ("boosted", [["stage 2 burn", "stage 2 to parking orbit"], ["stage 2 restart"]])])
+def test_every_cut_off_burn_is_guided_into_the_replay_state(name, chains, request):
+    """The optimal scenario flies PEG, in each burn that can be cut off, into the state its
+    replay ends that burn in (``guide``): stage 2 and the kick stage of the two-stage; the
+    boosted stage 2 to its parking orbit (the chain the example names) and its restart,
+    not the solid third stage (it burns to its end) nor the core (it burns to depletion by
+    design). Each chain's cut is guidance's, and each guided burn kept its reserve."""
+    res = request.getfixturevalue(name)
+    scn, traj = res.optimal, res.trajectory
+    names = [ph.name for ph in scn.mission.phases]
+    entries = {e.phase: e for e in scn.gnc.guidance.phases}
+    assert [[n for n in chain if n in entries] for chain in chains] == chains
+    for chain in chains:
+        end = names.index(chain[-1])
+        row = int(np.nonzero(traj.phase_index == end)[0][-1])
+        want = _state_channels(traj, row)
+        for phase in chain:
+            e = entries[phase]
+            assert e.mode == "peg" and e.cutoff == "state"
+            assert e.phase_end == ("burnout" if phase == chain[-1] else "armed")
+            got = e.state.model_dump()
+            for key, value in want.items():
+                assert got[key] == pytest.approx(value, rel=1e-9, abs=1e-7), (phase, key)
+        reserve = next(c for c in res.constraints if c["name"] == f"{chain[-1]}.guidance_reserve")
+        assert reserve["satisfied"] and reserve["lower"] > 0
+
+
+@pytest.mark.parametrize("name", ["small", "boosted"])
+def test_the_optimum_flown_closed_loop_in_3dof_reaches_the_replay_orbit(name, request):
+    """PEG, a separate method (linear-tangent steering, its own predictor), flies the optimal
+    scenario's guided burns into the replay's cutoff states: the 3-DoF orbit is the replay's
+    within 100 m (the boosted GTO apogee within 10 ppm: 187 m of 35,786 km), every guided chain ends on a guidance cutoff with at least the audit's 2 s
+    of burn time left, and the flight's audit is clean."""
+    res = request.getfixturevalue(name)
+    guided = Simulator(res.optimal, compiled=False).run()
+    a, b = res.trajectory.summary["injection"], guided.summary["injection"]
+    for key in ("perigee_alt_m", "apogee_alt_m"):  # a GTO apogee: 30-90 m per cm/s
+        assert abs(a[key] - b[key]) < 100.0 + 1e-5 * a[key], (key, a[key], b[key])
+    cuts = [e for e in guided.events if e.get("reason") == "guidance cutoff"]
+    assert len(cuts) == 2
+    assert [f for f in guided.summary["audit"] if f["severity"] == "error"] == []
