@@ -18,7 +18,7 @@ from engine.vehicle.model import VehicleModel
 
 from .channels import NAMES
 from .compiled import compile_functions
-from .conditions import describe, flatten
+from .conditions import armable, describe, flatten
 from .fastcall import FastCall
 from .guided import GuidedRun, fly_guided, guidance_slice
 from .integrate import PhaseFunctions, PhaseIntegrator, Tolerances
@@ -227,7 +227,7 @@ class Simulator:
                                                           should_cancel, kinks, budget=budget)
         return fly_guided(fn, p, tol, PhasePeg(scn, model, i, pg), model,
                           1.0 / scn.gnc.guidance.rate_hz, fl.t, fl.x, t_stop, kinks,
-                          should_cancel, budget)
+                          should_cancel, budget, armable(scn.mission.phases[i].end.condition, pg))
 
 
 @dataclass

@@ -63,8 +63,12 @@ class Onboard(Protocol):
 
 
 class PhaseRunner:
-    def __init__(self, prep: Prepared6, i: int, tree, per_block: int, stride: int):
+    def __init__(self, prep: Prepared6, i: int, tree, per_block: int, stride: int,
+                 armable: list[bool] | None = None):
         self.prep, self.i, self.tree = prep, i, tree
+        # leaves that may arm (``conditions.armable``), a column over the batch
+        self.armable = np.ones((len(flatten(tree)) + 2, 1), dtype=bool) if armable is None \
+            else np.asarray(armable, dtype=bool)[:, None]
         self.K, self.stride = per_block, stride
         fs: PhaseSet = prep.phases[i]
         self.mapped, self.cond, self.summ = Mapped(fs.block), Mapped(fs.cond), Mapped(fs.summ)
@@ -94,7 +98,7 @@ class PhaseRunner:
         stops = [phase_stop(self.prep.scenario, self.i, float(t)) for t in self.t_start]
         self.t_stop = np.array([t for t, _ in stops])
         self.stop_reason = [why for _, why in stops]
-        armed = self._g(st.a[:, idx], st.p[:, idx]) < 0
+        armed = (self._g(st.a[:, idx], st.p[:, idx]) < 0) & self.armable
         active = idx.copy()
         blocks = 0
         while active.size:
@@ -105,8 +109,8 @@ class PhaseRunner:
             self.kinks.repair(active, a0, a_all, y_all, gv, g, p, self._block, self._g)
             t_all = a_all[0]
             neg = np.cumsum(gv < 0, axis=2) > 0
-            arm_k = armed[:, :, None] | np.concatenate(
-                [np.zeros_like(neg[:, :, :1]), neg[:, :, :-1]], axis=2)
+            arm_k = (armed[:, :, None] | np.concatenate(
+                [np.zeros_like(neg[:, :, :1]), neg[:, :, :-1]], axis=2)) & self.armable[:, :, None]
             total, why = totals(self.tree, self.n_leaves, gv, arm_k)
             guided = t_all >= cutoff[:, None] - 1e-12
             fired = (total >= 0) | guided | (t_all >= self.t_stop[active][:, None] - 1e-9)
@@ -128,7 +132,7 @@ class PhaseRunner:
             self._peaks(st, active, y_all, fired)
             cont = np.nonzero(keep)[0]
             st.a[:, active[cont]] = a_all[:, cont, K - 1]
-            armed = (armed | neg[:, :, K - 1])[:, keep]
+            armed = ((armed | neg[:, :, K - 1]) & self.armable)[:, keep]
             self._record_block(st, active[cont], a_all[:, cont])
             active = active[keep]
             blocks += 1
