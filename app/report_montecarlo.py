@@ -1,7 +1,7 @@
 """Self-contained, offline HTML report of a Monte Carlo campaign (plotly.js inline).
 
-It shares the page machinery (styles, header, tables, figure sections) of ``app.report`` and
-the figure builders of ``app.figures.montecarlo``.
+It shares the page machinery (styles, header, tables, figure sections) of ``app.report``; its
+figures are the campaign dashboard's (``app.services.campaign_figures``), built once for both.
 """
 
 from __future__ import annotations
@@ -12,7 +12,6 @@ from typing import Any
 
 from plotly.offline import get_plotlyjs
 
-from app.figures.montecarlo import montecarlo_figures
 from app.report import _CSS, _esc, _figures_html, _header, _number, _table
 
 
@@ -92,10 +91,8 @@ def requirements_html(requirements: Sequence[Mapping[str, Any]] | None) -> str:
             f'<tbody>{"".join(rows)}</tbody></table></div></section>')
 
 
-def render_montecarlo_report(title: str, table: Mapping[str, Any], units: Mapping[str, str],
-                             summary: Mapping[str, Any], envelopes: Mapping[str, Any] | None,
-                             outputs: Sequence[str] | None = None) -> str:
-    figures = montecarlo_figures(table, units, summary, envelopes, outputs)
+def render_montecarlo_report(title: str, summary: Mapping[str, Any],
+                             figures: Sequence[tuple[str, Mapping[str, Any]]]) -> str:
     overview = _table(("Campaign", ""), _overview_rows(summary), set())
     names = list((summary.get("outputs") or {}).keys())
     stats = _table(("Output", "Unit", "Mean", "\u03c3", "P1", "P50", "P99", "Min", "Max"),
@@ -118,11 +115,8 @@ def render_montecarlo_report(title: str, table: Mapping[str, Any], units: Mappin
     ))
 
 
-def write_montecarlo_report(path: str | Path, title: str, table: Mapping[str, Any],
-                            units: Mapping[str, str], summary: Mapping[str, Any],
-                            envelopes: Mapping[str, Any] | None,
-                            outputs: Sequence[str] | None = None) -> Path:
+def write_montecarlo_report(path: str | Path, title: str, summary: Mapping[str, Any],
+                            figures: Sequence[tuple[str, Mapping[str, Any]]]) -> Path:
     target = Path(path)
-    target.write_text(render_montecarlo_report(title, table, units, summary, envelopes, outputs),
-                      encoding="utf-8")
+    target.write_text(render_montecarlo_report(title, summary, figures), encoding="utf-8")
     return target

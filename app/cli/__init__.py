@@ -234,18 +234,9 @@ def _print_loads(summary: dict) -> None:
 
 
 def _montecarlo_report(out: Path, scn) -> None:
-    import pyarrow.parquet as pq
+    from app.services.campaign_figures import write_report
 
-    from app.report_montecarlo import write_montecarlo_report
-
-    samples, envelopes = pq.read_table(out / "samples.parquet"), pq.read_table(out / "envelopes.parquet")
-    units = {f.name: (f.metadata or {}).get(b"unit", b"").decode() for f in samples.schema}
-    for f in envelopes.schema:
-        units[f.name.rsplit(".p", 1)[0]] = (f.metadata or {}).get(b"unit", b"").decode()
-    summary = json.loads((out / "summary.json").read_text())
-    outputs = scn.dispersions.report_outputs or None
-    write_montecarlo_report(out / "report.html", f"{scn.name}: Monte Carlo campaign",
-                            samples.to_pydict(), units, summary, envelopes.to_pydict(), outputs)
+    write_report(out, f"{scn.name}: Monte Carlo campaign", scn.dispersions.report_outputs)
 
 
 def _montecarlo_rerun(campaign_dir: Path, k: int | None, out: Path) -> int:

@@ -1,9 +1,10 @@
-"""The time figures of a result's dashboard, from its trajectory Parquet file.
+"""The figures of a result's dashboard: the time figures of its trajectory Parquet file, after
+those particular to its job type (loads, linearize).
 
-The figures route builds them on demand; a simulate job builds those of the dashboard's first
-draw once, when it finishes, and stores them gzipped as the artifact
+The figures route builds them on demand; a job with a trajectory builds those of the
+dashboard's first draw once, when it finishes, and stores them gzipped as the artifact
 ``figures-<n>-v<FIGURES_VERSION>.json.gz`` (``write_figures``), which the route then answers as
-they are. Both go through ``time_figures`` and ``encode``, so the stored bytes are the ones an
+they are. Both go through ``result_figures`` and ``encode``, so the stored bytes are the ones an
 on-demand build sends.
 """
 
@@ -17,7 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from app.services.figcache import GZIP_LEVEL
-from app.services.results import read_series
+from app.services.results import SERIES_FILE, read_series
 
 # Samples per trace of the dashboard's first draw (FIRST_POINTS in frontend/js/pages/results.js):
 # the figures a simulate job stores when it finishes.
@@ -62,6 +63,42 @@ def time_figures(series_path: Path, events: Sequence[Mapping[str, Any]],
     return figures
 
 
+def needed_files(job_type: str) -> tuple[str, ...]:
+    """The artifacts the dashboard figures of a ``job_type`` result are built from."""
+    from app.figures.web import RESULT_FIGURES, SUMMARY_FIGURES
+
+    if job_type in RESULT_FIGURES:
+        return SERIES_FILE, "loads.parquet", "envelopes.parquet"
+    if job_type in SUMMARY_FIGURES:
+        return SERIES_FILE, "summary.json"
+    return (SERIES_FILE,)
+
+
+def result_figures(job_type: str, files: Mapping[str, Path], summary: Mapping[str, Any],
+                   limits: Mapping[str, float], t0: float | None, t1: float | None, n: int,
+                   timings: dict[str, float]) -> Figures:
+    """The dashboard's figures of a ``job_type`` result whose files are ``files`` (artifact
+    name -> path) and whose result row holds ``summary``: the figures particular to the type
+    (loads: from loads.parquet, envelopes.parquet and the summary; linearize: from its
+    summary.json), then the time figures of trajectory.parquet. ``timings`` gets read,
+    downsample and build (s)."""
+    import pyarrow.parquet as pq
+
+    from app.figures.web import RESULT_FIGURES, SUMMARY_FIGURES
+
+    built = time_figures(files[SERIES_FILE], summary.get("events") or [], limits, t0, t1, n,
+                         timings)
+    started = time.perf_counter()
+    if job_type in RESULT_FIGURES:
+        loads, envelopes = (pq.read_table(files[name]).to_pydict()
+                            for name in ("loads.parquet", "envelopes.parquet"))
+        built = RESULT_FIGURES[job_type](loads, envelopes, summary) + built
+    elif job_type in SUMMARY_FIGURES:
+        built = SUMMARY_FIGURES[job_type](json.loads(files["summary.json"].read_text())) + built
+    timings["build"] += time.perf_counter() - started
+    return built
+
+
 def encode(figures: Figures) -> bytes:
     """``[{title, figure}]`` as the JSON bytes the route sends (those of a ``JSONResponse``):
     the figures are plain JSON already, so they are encoded once, without re-validation."""
@@ -75,12 +112,12 @@ def compress(body: bytes) -> bytes:
     return gzip.compress(body, compresslevel=GZIP_LEVEL, mtime=0)
 
 
-def write_figures(out_dir: Path, series_path: Path, summary: Mapping[str, Any],
+def write_figures(out_dir: Path, job_type: str, summary: Mapping[str, Any],
                   content: Mapping[str, Any] | None, n: int = FIRST_POINTS) -> Path:
-    """Build the figures of the whole run at ``n`` samples per trace and write them, gzipped,
-    as ``out_dir / artifact_name(n)``; returns the path."""
-    figures = time_figures(series_path, summary.get("events") or [], path_limits(content),
-                           None, None, n, {})
+    """Build the figures of the whole run at ``n`` samples per trace from the files of
+    ``out_dir`` and write them, gzipped, as ``out_dir / artifact_name(n)``; returns the path."""
+    files = {p.name: p for p in Path(out_dir).iterdir() if p.is_file()}
+    figures = result_figures(job_type, files, summary, path_limits(content), None, None, n, {})
     path = Path(out_dir) / artifact_name(n)
     path.write_bytes(compress(encode(figures)))
     return path

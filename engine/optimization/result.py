@@ -97,7 +97,7 @@ class OptimizationResult:
         if self.trajectory is not None:
             ts = self.trajectory.summary
             for key in ("injection", "max_q", "max_qalpha", "max_axial_load_g", "events",
-                        "target_errors", "audit"):
+                        "target_errors", "audit", "propellant_remaining_kg", "requirements"):
                 if key in ts:
                     s[key] = ts[key]
         return s

@@ -27,6 +27,16 @@ export async function drawFigure(div, figure) {
   return div;
 }
 
+// The Server-Timing of the last request to a URL containing ``part`` (read, build, json;
+// stored or cache on a hit) and its size on the wire and decoded: the dashboard tests print them.
+export function resourceTiming(part) {
+  const entries = performance.getEntriesByType("resource").filter((e) => e.name.includes(part));
+  const last = entries[entries.length - 1];
+  if (!last) return {};
+  return { serverTiming: (last.serverTiming || []).map((t) => `${t.name} ${Math.round(t.duration)}`).join(", "),
+    wireBytes: String(last.encodedBodySize), jsonBytes: String(last.decodedBodySize) };
+}
+
 // Release the plots of a page being left: a responsive plot keeps a window "resize" listener,
 // which holds the plot (and its data) in memory until purged.
 export function purgeAll(divs) {

@@ -17,7 +17,7 @@ except ImportError:  # a laptop without the test extras; CI has them and must no
         raise
     pytest.skip("playwright is not installed (pip install -e '.[test]')", allow_module_level=True)
 
-from ui_steps import DONE_TEXT, at_widths, login, watch_failures  # noqa: E402
+from support.ui_steps import DONE_TEXT, at_widths, login, watch_failures  # noqa: E402
 
 
 def test_montecarlo_result_view(page, server, http, editor, shots, capsys):

@@ -16,7 +16,7 @@ except ImportError:  # a laptop without the test extras; CI has them and must no
         raise
     pytest.skip("playwright is not installed (pip install -e '.[test]')", allow_module_level=True)
 
-from ui_steps import at_widths, login, open_dashboard, submitted_job  # noqa: E402
+from support.ui_steps import at_widths, login, open_dashboard, submitted_job  # noqa: E402
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "small_launcher_2stage.json"
 

@@ -22,7 +22,7 @@ except ImportError:  # a laptop without the test extras; CI has them and must no
         raise
     pytest.skip("playwright is not installed (pip install -e '.[test]')", allow_module_level=True)
 
-from ui_steps import (  # noqa: E402
+from support.ui_steps import (  # noqa: E402
     DONE_TEXT,
     assert_no_line_across_gaps,
     at_widths,

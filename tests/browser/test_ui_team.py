@@ -17,7 +17,7 @@ except ImportError:  # a laptop without the test extras; CI has them and must no
         raise
     pytest.skip("playwright is not installed (pip install -e '.[test]')", allow_module_level=True)
 
-from ui_steps import login  # noqa: E402
+from support.ui_steps import login  # noqa: E402
 
 
 def _open_team(page, server, member):

@@ -1,5 +1,6 @@
 """The loads job type: registered with its options, run in-process by the worker adapter, its
-files stored as artifacts and its load-indicator verdicts recorded with the result."""
+files stored as artifacts and its load-indicator verdicts in its summary, the
+scenario's requirements checked on its trajectory as the result's verdicts."""
 
 from __future__ import annotations
 
@@ -46,8 +47,12 @@ def test_loads_job_writes_files_and_verdicts(fs_settings, engine_of):
     assert 0 < summary["max_indicator"] < 1
     assert result.summary["max_indicator"] == pytest.approx(summary["max_indicator"])
     assert result.summary["events"][0]["name"] == "lift-off"
-    assert [v["name"] for v in result.verdicts][0] == "load indicator"
-    assert all(v["passed"] for v in result.verdicts)
+    assert [v["name"] for v in summary["verdicts"]][0] == "load indicator"
+    assert all(v["passed"] for v in summary["verdicts"])
+    # the result's verdicts: the scenario's requirements, checked on the trajectory
+    assert [v["name"] for v in result.verdicts] == [r["name"] for r in small()["requirements"]]
+    assert summary == result.summary  # summary.json holds what the row holds
+    assert summary["trajectory"]["injection"]["perigee_alt_m"] > 100e3
 
 
 def test_loads_job_without_a_loads_section_fails(fs_settings, engine_of):

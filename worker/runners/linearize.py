@@ -11,7 +11,7 @@ from typing import Any
 from engine.linearization.pipeline import linearize
 from engine.results import write_mat, write_parquet
 from engine.spec import scenario_from_dict
-from worker.runners import RunOutput
+from worker.runners import RunOutput, stored_figures, with_flight
 
 
 def run(content: dict[str, Any], options: dict[str, Any], out_dir: Path, *, progress,
@@ -36,9 +36,12 @@ def run(content: dict[str, Any], options: dict[str, Any], out_dir: Path, *, prog
                "all_stable": all(p["stable"] for p in summary["points"]),
                "t_first_s": summary["points"][0]["time_s"] if summary["points"] else None,
                "t_last_s": summary["points"][-1]["time_s"] if summary["points"] else None,
-               "ltv": summary["ltv"], "notes": summary["notes"],
-               "events": traj.summary.get("events", []) if traj is not None else []}
-    return RunOutput(summary=compact, verdicts=[], files=files)
+               "ltv": summary["ltv"], "notes": summary["notes"], "dof": 6}
+    compact = with_flight(compact, traj.summary if traj is not None else {})
+    if traj is not None:
+        files += stored_figures(out_dir, "linearize", compact, content)
+    # the scenario's requirements, checked on the 6-DoF flight the models come from
+    return RunOutput(summary=compact, verdicts=compact["requirements"], files=files)
 
 
 def _min(values) -> float | None:

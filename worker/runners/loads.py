@@ -12,7 +12,7 @@ from engine.loads.run import compute_loads
 from engine.results import write_mat, write_parquet
 from engine.simulation.run import simulate
 from engine.spec import scenario_from_dict
-from worker.runners import RunOutput
+from worker.runners import RunOutput, stored_figures, with_flight, write_summary
 
 
 def run(content: dict[str, Any], options: dict[str, Any], out_dir: Path, *, progress,
@@ -26,10 +26,12 @@ def run(content: dict[str, Any], options: dict[str, Any], out_dir: Path, *, prog
     series = write_parquet(traj.series(), traj.units, out_dir / "trajectory.parquet")
     mat = write_mat(traj.series(), traj.units, out_dir / "trajectory.mat")
     paths = res.save(out_dir)
-    summary = {**res.summary, "events": traj.summary.get("events", []),
-               "trajectory": {k: v for k, v in traj.summary.items() if k != "events"}}
+    summary = with_flight(res.summary, traj.summary)
+    write_summary(summary, paths["summary"])  # the file holds what the result row holds
     files = [(paths["parquet"], "loads"), (paths["envelopes"], "loads"),
              (paths["stations"], "loads"), (paths["summary"], "summary"),
              (series, "timeseries"), (mat, "timeseries")]
-    return RunOutput(summary=summary, verdicts=list(res.summary.get("verdicts", [])),
-                     files=files)
+    files += stored_figures(out_dir, "loads", summary, content)
+    # the scenario's requirements, checked on the trajectory; the load-indicator verdicts stay
+    # in the summary's ``verdicts``
+    return RunOutput(summary=summary, verdicts=summary["requirements"], files=files)

@@ -78,27 +78,18 @@ def write_campaign(res: CampaignResult, out_dir: Path) -> RunOutput:
     paths = res.save(out_dir)
     csv = out_dir / "samples.csv"
     res.to_pandas().to_csv(csv, index=False)
-    report = _report(out_dir, res.scenario)
     files = [(paths["samples"], "table"), (csv, "table"), (paths["envelopes"], "envelopes"),
              (paths["summary"], "summary"), (paths["campaign"], "campaign"),
-             (paths["scenario"], "scenario"), (report, "report")]
+             (paths["scenario"], "scenario"), *_report(out_dir, res.scenario)]
     if "loads_envelope" in paths:
         files.append((paths["loads_envelope"], "envelopes"))
     return RunOutput(summary=json.loads(paths["summary"].read_text()), files=files)
 
 
-def _report(out: Path, scn: Scenario) -> Path:
-    import pyarrow.parquet as pq
+def _report(out: Path, scn: Scenario) -> list[tuple[Path, str]]:
+    """report.html and the dashboard's figures (the same, built once)."""
+    from app.services.campaign_figures import write_campaign_figures, write_report
 
-    from app.report_montecarlo import write_montecarlo_report
-
-    samples = pq.read_table(out / "samples.parquet")
-    envelopes = pq.read_table(out / "envelopes.parquet")
-    units = {f.name: (f.metadata or {}).get(b"unit", b"").decode() for f in samples.schema}
-    for f in envelopes.schema:
-        units[f.name.rsplit(".p", 1)[0]] = (f.metadata or {}).get(b"unit", b"").decode()
-    summary = json.loads((out / "summary.json").read_text())
-    outputs = (scn.dispersions.report_outputs if scn.dispersions else None) or None
-    return write_montecarlo_report(out / "report.html", f"{scn.name}: Monte Carlo campaign",
-                                   samples.to_pydict(), units, summary, envelopes.to_pydict(),
-                                   outputs)
+    outputs = scn.dispersions.report_outputs if scn.dispersions else None
+    report, figures = write_report(out, f"{scn.name}: Monte Carlo campaign", outputs)
+    return [(report, "report"), (write_campaign_figures(out, figures), "figures")]

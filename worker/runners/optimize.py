@@ -8,7 +8,7 @@ from typing import Any
 
 from engine.optimization.run import optimize
 from engine.spec import scenario_from_dict
-from worker.runners import RunOutput
+from worker.runners import RunOutput, stored_figures
 
 
 def run(content: dict[str, Any], options: dict[str, Any], out_dir: Path, *, progress,
@@ -18,13 +18,15 @@ def run(content: dict[str, Any], options: dict[str, Any], out_dir: Path, *, prog
                    should_cancel=should_cancel)
     paths = res.save(out_dir)
     files = [(paths["scenario"], "scenario"), (paths["summary"], "summary")]
+    summary = json.loads(paths["summary"].read_text())
     if res.trajectory is not None:
         files += [(paths[k], "timeseries") for k in ("parquet", "csv", "mat")]
-    summary = json.loads(paths["summary"].read_text())
+        files += stored_figures(out_dir, "optimize", summary, content)
     if res.report.status == "cancelled":
         raise InterruptedError("cancelled")
     if not res.converged:
         raise RuntimeError(f"optimization {res.report.status}: worst constraint "
                            f"{res.report.worst_constraint} violated by "
                            f"{res.report.max_constraint_violation:.3g}")
-    return RunOutput(summary=summary, verdicts=[], files=files)
+    # the scenario's requirements, checked on the optimal program's replay
+    return RunOutput(summary=summary, verdicts=summary.get("requirements", []), files=files)

@@ -1,18 +1,15 @@
 """The simulate job: 3-DoF or 6-DoF simulation, written as Parquet, CSV, MATLAB .mat and
-summary.json, with the dashboard's first figures (``figures-1000-v1.json.gz``)."""
+summary.json, with the dashboard's first figures (``figures-1000-v<n>.json.gz``)."""
 
 from __future__ import annotations
 
 import json
-import logging
 from pathlib import Path
 from typing import Any
 
 from engine.simulation.run import simulate
 from engine.spec import scenario_from_dict
-from worker.runners import RunOutput
-
-log = logging.getLogger(__name__)
+from worker.runners import RunOutput, stored_figures
 
 
 def run(content: dict[str, Any], options: dict[str, Any], out_dir: Path, *, progress,
@@ -35,18 +32,6 @@ def run(content: dict[str, Any], options: dict[str, Any], out_dir: Path, *, prog
     files.append((paths["summary"], "summary"))
     if "states6" in paths:  # the full 6-DoF states, for a linearization along this run
         files.append((paths["states6"], "timeseries"))
-    files += _figures(out_dir, paths["parquet"], summary, content)
+    files += stored_figures(out_dir, "simulate", summary, content)
     return RunOutput(summary=summary, verdicts=summary.get("requirements", []), files=files)
 
-
-def _figures(out_dir: Path, series: Path, summary: dict[str, Any],
-             content: dict[str, Any]) -> list[tuple[Path, str]]:
-    """The dashboard's first figures, built once now rather than on the first visit. An
-    optimisation only: without them the figures route builds them on demand."""
-    from app.services.dashboard import write_figures
-
-    try:
-        return [(write_figures(out_dir, series, summary, content), "figures")]
-    except Exception:  # a figure builder's failure must not fail the simulation
-        log.warning("dashboard figures not stored", exc_info=True)
-        return []

@@ -28,7 +28,7 @@ router = APIRouter(prefix="/results", tags=["results"])
 log = logging.getLogger(__name__)
 
 
-def _cache(request: Request) -> BytesCache:
+def figure_cache(request: Request) -> BytesCache:
     """The app's cache of built figures by (job, type, scenario version, series sha256, t0, t1,
     n, figures version): a result and a scenario version never change, so an entry stays right
     until evicted. One per app (ids are per database)."""
@@ -50,60 +50,30 @@ def _limits(db: Session, team_id: int, job_id: int) -> dict[str, float]:
     return dashboard.path_limits(version.content if version else {})
 
 
-def _result_figures(db: Session, settings: Settings, team_id: int, job_id: int, job_type: str,
-                    summary: dict[str, Any]) -> list:
-    """Figures particular to a job type, from its own files (loads: loads.parquet and
-    envelopes.parquet, as column lists)."""
-    import pyarrow.parquet as pq
-
-    from app.figures.web import RESULT_FIGURES
-
-    def table(name: str) -> dict[str, list]:
-        path = svc.artifact_path(settings, svc.artifact(db, team_id, job_id, name))
-        return pq.read_table(path).to_pydict()
-
-    return RESULT_FIGURES[job_type](table("loads.parquet"), table("envelopes.parquet"), summary)
-
-
-def _summary_figures(db: Session, settings: Settings, team_id: int, job_id: int,
-                     job_type: str) -> list:
-    """Figures built from a result's full summary.json (linearize: margins, poles, Bode)."""
-    import json
-
-    from app.figures.web import SUMMARY_FIGURES
-
-    path = svc.artifact_path(settings, svc.artifact(db, team_id, job_id, "summary.json"))
-    return SUMMARY_FIGURES[job_type](json.loads(path.read_text()))
-
-
 def _build(db: Session, settings: Settings, team_id: int, job_id: int, result, job,
-           t0: float | None, t1: float | None, n: int, timings: dict[str, float]) -> bytes:
+           rows: list[Artifact], t0: float | None, t1: float | None, n: int,
+           timings: dict[str, float]) -> bytes:
     """The figures as JSON bytes; ``timings`` gets read, downsample, build and json (s)."""
-    from app.figures.web import RESULT_FIGURES, SUMMARY_FIGURES
-
-    series_path = svc.artifact_path(settings, svc.artifact(db, team_id, job_id, svc.SERIES_FILE))
-    events = (result.summary or {}).get("events") or []
-    built = dashboard.time_figures(series_path, events, _limits(db, team_id, job_id), t0, t1, n,
-                                   timings)
-    started = time.perf_counter()
-    if job.type in RESULT_FIGURES:
-        built = _result_figures(db, settings, team_id, job_id, job.type,
-                                result.summary or {}) + built
-    elif job.type in SUMMARY_FIGURES:
-        built = _summary_figures(db, settings, team_id, job_id, job.type) + built
+    needed = dashboard.needed_files(job.type)
+    files = {a.name: svc.artifact_path(settings, a) for a in rows if a.name in needed}
+    for name in needed:
+        if name not in files:
+            raise Problem(404, f"job {job_id} has no artifact {name!r}")
+    built = dashboard.result_figures(job.type, files, result.summary or {},
+                                     _limits(db, team_id, job_id), t0, t1, n, timings)
     encoded = time.perf_counter()
-    timings["build"] += encoded - started
     body = dashboard.encode(built)
     timings["json"] = time.perf_counter() - encoded
     return body
 
 
-def _stored(settings: Settings, rows: list[Artifact], n: int, etag: str,
-            timings: dict[str, float]) -> Entry | None:
-    """The figures of the whole run at ``n`` samples that the job stored when it finished
-    (``dashboard.write_figures``), if any; ``timings`` gets ``stored`` (s)."""
+def stored_entry(settings: Settings, rows: list[Artifact], name: str, etag: str,
+                 timings: dict[str, float]) -> Entry | None:
+    """The gzipped figures the job stored as artifact ``name`` when it finished
+    (``dashboard.write_figures``, the campaign's ``write_campaign_figures``), if any;
+    ``timings`` gets ``stored`` (s)."""
     started = time.perf_counter()
-    art = next((a for a in rows if a.name == dashboard.artifact_name(n)), None)
+    art = next((a for a in rows if a.name == name), None)
     if art is None:
         return None
     path = ArtifactStore(settings.artifact_root).resolve(art.path)
@@ -115,6 +85,27 @@ def _stored(settings: Settings, rows: list[Artifact], n: int, etag: str,
         return None
     timings["stored"] = time.perf_counter() - started
     return Entry(body=body, etag=etag, _gzipped=gzipped)
+
+
+def figure_etag(key: tuple) -> str:
+    return f'"fig-{hashlib.sha256(repr(key).encode()).hexdigest()[:24]}"'
+
+
+def respond(request: Request, entry: Entry, timings: dict[str, float]) -> Response:
+    """``entry``'s JSON, gzipped when the client accepts it, with its ETag (a revalidation
+    answers 304) and the ``Server-Timing`` of ``timings``."""
+    headers = {"ETag": entry.etag, "Cache-Control": "private, no-cache",
+               "Vary": "Accept-Encoding", "Server-Timing": _server_timing(timings)}
+    if request.headers.get("if-none-match") == entry.etag:
+        return Response(status_code=304, headers=headers)
+    if len(entry.body) >= GZIP_MIN_BYTES and accepts_gzip(request.headers.get("accept-encoding")):
+        gz_started = time.perf_counter()
+        body = entry.gzipped()
+        timings["gzip"] = time.perf_counter() - gz_started
+        headers["Server-Timing"] = _server_timing(timings)
+        return Response(body, media_type="application/json",
+                        headers={**headers, "Content-Encoding": "gzip"})
+    return Response(entry.body, media_type="application/json", headers=headers)
 
 
 def _server_timing(timings: dict[str, float]) -> str:
@@ -143,27 +134,18 @@ def figures(job_id: Id, request: Request, db: DB, c: CallerDep, settings: Settin
     series_sha = next((a.sha256 for a in rows if a.name == svc.SERIES_FILE), None)
     key = (job_id, job.type, job.scenario_version_id, series_sha, t0, t1, n,
            dashboard.FIGURES_VERSION)
-    cache = _cache(request)
+    cache = figure_cache(request)
     entry = cache.get(key)
     timings: dict[str, float] = {}
     if entry is None:
-        etag = f'"fig-{hashlib.sha256(repr(key).encode()).hexdigest()[:24]}"'
-        entry = _stored(settings, rows, n, etag, timings) if t0 is None and t1 is None else None
+        etag = figure_etag(key)
+        whole = t0 is None and t1 is None
+        entry = stored_entry(settings, rows, dashboard.artifact_name(n), etag, timings) \
+            if whole else None
         if entry is None:
-            entry = Entry(body=_build(db, settings, c.team_id, job_id, result, job, t0, t1, n,
-                                      timings), etag=etag)
+            entry = Entry(body=_build(db, settings, c.team_id, job_id, result, job, rows, t0,
+                                      t1, n, timings), etag=etag)
         entry = cache.put(key, entry)
     else:
         timings["cache"] = time.perf_counter() - started
-    headers = {"ETag": entry.etag, "Cache-Control": "private, no-cache",
-               "Vary": "Accept-Encoding", "Server-Timing": _server_timing(timings)}
-    if request.headers.get("if-none-match") == entry.etag:
-        return Response(status_code=304, headers=headers)
-    if len(entry.body) >= GZIP_MIN_BYTES and accepts_gzip(request.headers.get("accept-encoding")):
-        gz_started = time.perf_counter()
-        body = entry.gzipped()
-        timings["gzip"] = time.perf_counter() - gz_started
-        headers["Server-Timing"] = _server_timing(timings)
-        return Response(body, media_type="application/json",
-                        headers={**headers, "Content-Encoding": "gzip"})
-    return Response(entry.body, media_type="application/json", headers=headers)
+    return respond(request, entry, timings)

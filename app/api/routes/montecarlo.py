@@ -2,16 +2,20 @@
 
 from __future__ import annotations
 
+import time
 from typing import Any
 
-from fastapi import APIRouter
-from fastapi.responses import JSONResponse
+from fastapi import APIRouter, Request
+from fastapi.responses import Response
 
 from app.api.deps import DB, CallerDep, Id, SettingsDep
+from app.api.routes.figures import figure_cache, figure_etag, respond, stored_entry
+from app.models import ScenarioVersion
 from app.problems import Problem
 from app.services import jobs as jobs_svc
 from app.services import montecarlo as svc
 from app.services import results as results_svc
+from app.services.figcache import Entry
 
 router = APIRouter(prefix="/jobs", tags=["jobs"])
 
@@ -31,29 +35,37 @@ def campaign(job_id: Id, db: DB, c: CallerDep) -> dict[str, Any]:
 
 
 @router.get("/{job_id}/montecarlo/figures")
-def campaign_figures(job_id: Id, db: DB, c: CallerDep, settings: SettingsDep) -> JSONResponse:
-    """``[{title, figure}]`` of a finished campaign: requirement probabilities, histograms,
-    scatter matrix, injection dispersion ellipses, envelopes vs time and tornado charts (the
-    figures of its report.html), built from its samples, envelopes and summary files."""
-    import json
+def campaign_figures(job_id: Id, request: Request, db: DB, c: CallerDep,
+                     settings: SettingsDep) -> Response:
+    """``[{title, figure}]`` of a finished campaign: histograms, scatter matrix, injection
+    dispersion ellipses, envelopes vs time and tornado charts (the figures of its report.html).
+    The aggregation stored them (``app.services.campaign_figures``): they are answered as
+    stored, gzipped when the client accepts it, with an ETag; a campaign stored without them
+    has them built from its samples, envelopes and summary, once per app."""
+    from app.services import campaign_figures as figs
+    from app.services.dashboard import FIGURES_VERSION, encode
 
-    import pyarrow.parquet as pq
-
-    from app.figures.montecarlo import montecarlo_figures
-
+    started = time.perf_counter()
     job = jobs_svc.get(db, c.team_id, job_id)
     if job.type != "montecarlo":
         raise Problem(404, f"job {job_id} is not a montecarlo job")
-
-    def path(name: str):
-        return results_svc.artifact_path(settings, results_svc.artifact(db, c.team_id, job_id,
-                                                                        name))
-
-    samples, envelopes = pq.read_table(path("samples.parquet")), pq.read_table(
-        path("envelopes.parquet"))
-    units = {f.name: (f.metadata or {}).get(b"unit", b"").decode() for f in samples.schema}
-    for f in envelopes.schema:
-        units[f.name.rsplit(".p", 1)[0]] = (f.metadata or {}).get(b"unit", b"").decode()
-    summary = json.loads(path("summary.json").read_text())
-    figures = montecarlo_figures(samples.to_pydict(), units, summary, envelopes.to_pydict())
-    return JSONResponse([{"title": t, "figure": f} for t, f in figures])
+    _, rows = results_svc.get(db, c.team_id, job_id)
+    key = ("montecarlo", job_id, job.scenario_version_id, FIGURES_VERSION)
+    cache = figure_cache(request)
+    entry = cache.get(key)
+    timings: dict[str, float] = {}
+    if entry is None:
+        etag = figure_etag(key)
+        entry = stored_entry(settings, rows, figs.CAMPAIGN_FIGURES, etag, timings)
+        if entry is None:
+            files = {n: results_svc.artifact_path(settings, results_svc.artifact(
+                db, c.team_id, job_id, n)) for n in figs.NEEDED}
+            version = db.get(ScenarioVersion, job.scenario_version_id)
+            built = figs.campaign_figures(files, figs.report_outputs(version.content
+                                                                     if version else None))
+            entry = Entry(body=encode(built), etag=etag)
+            timings["build"] = time.perf_counter() - started
+        entry = cache.put(key, entry)
+    else:
+        timings["cache"] = time.perf_counter() - started
+    return respond(request, entry, timings)

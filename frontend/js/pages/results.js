@@ -2,7 +2,8 @@
 // events, requirement checks, downloads, and for an optimize job its solve, parameters and constraints. Zooming a time axis re-queries the series for the window.
 import { api, artifactUrl } from "../api.js";
 import { card, clear, fmtBytes, fmtNumber, h, notice, table } from "../dom.js";
-import { attachZoom, drawFigure, plotly, purgeAll } from "../plots.js";
+import { attachZoom, drawFigure, plotly, purgeAll, resourceTiming } from "../plots.js";
+import { flightOf, isLinearization, isLoads, linearizationView, loadsView, verdictTable } from "./analyses.js";
 import { auditErrors, auditTable } from "./audit.js";
 import { isCampaign, montecarloView } from "./montecarlo.js";
 import { isOptimization, optimizationView, succeeded } from "./optimization.js";
@@ -60,29 +61,7 @@ function peaks(summary) {
     rows.push([`Propellant left: ${el}`, h("span", { class: "num" }, fmtNumber(toStep(kg, 1e-3))),
       "kg", "–"]);
   }
-  return table(["Quantity", "Value", "Unit", "At"], rows);
-}
-
-function withUnit(v, unit) {
-  if (v === null || v === undefined) return "–";
-  const text = Array.isArray(v) ? `${fmtNumber(v[0])} … ${fmtNumber(v[1])}` : fmtNumber(v);
-  return unit && unit !== "1" ? `${text} ${unit}` : text;
-}
-
-export function verdictTable(verdicts) {
-  const rows = (verdicts || []).map((v) => {
-    const passed = v.passed ?? v.pass;
-    const word = v.verdict === "error" ? "error" : (passed ? "pass" : "fail");
-    return [h("td", {}, h("div", {}, v.name || v.requirement || v.expression || "–"),
-      v.expression && v.expression !== v.name ? h("code", { class: "muted" }, v.expression) : null,
-      v.message ? h("div", { class: "bad" }, v.message) : null),
-    withUnit(v.value, v.unit), withUnit(v.limit, v.unit), withUnit(v.margin, v.unit),
-    h("span", { class: `badge ${passed ? "state-succeeded" : "state-failed"}` }, word)];
-  });
-  if (!rows.length) {
-    rows.push([h("td", { colspan: 5, class: "muted" }, "No requirements are defined for this scenario yet.")]);
-  }
-  return table(["Requirement", "Value", "Limit", "Margin", "Verdict"], rows, { id: "requirements" });
+  return table(["Quantity", "Value", "Unit", "At"], rows, { id: "peaks" });
 }
 
 function downloads(artifacts) {
@@ -99,17 +78,6 @@ async function drawAll(grid, figures, jobId) {
     attachZoom(divs[i], jobId);
   }));
   return divs;
-}
-
-// The Server-Timing of the last figures request (read, downsample, build, json; cache on a
-// hit), its size on the wire and decoded: the dashboard test reports them.
-function figuresTiming(jobId) {
-  const entries = performance.getEntriesByType("resource")
-    .filter((e) => e.name.includes(`/results/${jobId}/figures`));
-  const last = entries[entries.length - 1];
-  if (!last) return {};
-  return { serverTiming: (last.serverTiming || []).map((t) => `${t.name} ${Math.round(t.duration)}`).join(", "),
-    wireBytes: String(last.encodedBodySize), jsonBytes: String(last.decodedBodySize) };
 }
 
 export async function resultPage(root, { params, ctx, isCurrent, show }) {
@@ -130,20 +98,25 @@ export async function resultPage(root, { params, ctx, isCurrent, show }) {
     api(`/results/${id}/figures`, { query: { n: FIRST_POINTS } }), loading]);
   const fetched = performance.now();
   const grid = h("div", { class: "plots", id: "plots" }, h("p", { class: "muted" }, "Drawing…"));
+  const flight = flightOf(s); // a loads or linearize result: the flight it ran on
+  const audit = s.audit ?? flight.audit;
   const events = (s.events || []).map((e) => [h("span", { class: "num" }, fmtNumber(e.time_s, 6)), e.name, e.reason || ""]);
   clear(root,
     h("div", { class: "editor-head" }, h("h1", {}, `Result of job #${id}`),
-      h("span", { class: "badge" }, s.scenario || ""), h("span", { class: "badge" }, `${s.dof || 3}-DoF`),
-      h("span", { class: `badge ${succeeded(s) ? "state-succeeded" : "state-failed"}` }, s.status || ""),
-      auditErrors(s.audit) ? h("span", { class: "badge sev-error", id: "audit-badge" },
-        `audit: ${auditErrors(s.audit)} error${auditErrors(s.audit) === 1 ? "" : "s"}`) : null,
+      h("span", { class: "badge" }, s.scenario || ""), h("span", { class: "badge" }, `${flight.dof || s.dof || 3}-DoF`),
+      h("span", { class: `badge ${succeeded(flight) ? "state-succeeded" : "state-failed"}`, id: "result-status" },
+        flight.status || s.status || ""),
+      auditErrors(audit) ? h("span", { class: "badge sev-error", id: "audit-badge" },
+        `audit: ${auditErrors(audit)} error${auditErrors(audit) === 1 ? "" : "s"}`) : null,
       h("a", { class: "button", href: `#/compare?jobs=${id}` }, "Compare with…"),
       h("a", { class: "button", id: "result-job", href: `#/jobs/${id}` }, "Job")),
     h("div", { class: "cards" },
-      wideCard("Flight audit", auditTable(s.audit)),
+      wideCard("Flight audit", auditTable(audit)),
       isOptimization(s) ? wideCard("Optimization", optimizationView(s)) : null,
-      card("Orbit at injection", orbitTable(s.injection)),
-      card("Peaks", peaks(s)),
+      isLoads(s) ? wideCard("Loads", loadsView(s)) : null,
+      isLinearization(s) ? wideCard("Linearization", linearizationView(s)) : null,
+      card("Orbit at injection", orbitTable(flight.injection)),
+      card("Peaks", peaks(flight)),
       card("Events", table(["t [s]", "Event", "Reason"], events, { id: "events" })),
       wideCard("Requirement checks", verdictTable(result.verdicts)),
       card("Downloads", downloads(result.artifacts))),
@@ -153,7 +126,7 @@ export async function resultPage(root, { params, ctx, isCurrent, show }) {
   const divs = await drawAll(grid, figures, id);
   const release = () => purgeAll(divs);
   if (!isCurrent()) return release;
-  Object.assign(grid.dataset, figuresTiming(id));
+  Object.assign(grid.dataset, resourceTiming(`/results/${id}/figures`));
   grid.dataset.fetchMs = String(Math.round(fetched - started));
   grid.dataset.renderMs = String(Math.round(performance.now() - started));
   grid.dataset.ready = "1";

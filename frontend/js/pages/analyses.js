@@ -1,0 +1,69 @@
+// The parts of a result particular to an analysis run on a trajectory: requirement and
+// load-indicator verdicts, the loads facts (critical station, indicators), the linearization
+// facts (points, margins, stability). Loads and linearize results carry the flight they ran on
+// under ``trajectory`` (injection, peaks, status), shown as a simulation's.
+import { fmtNumber, h, table } from "../dom.js";
+
+export function flightOf(summary) {
+  return summary.trajectory || summary;
+}
+
+export function isLoads(summary) {
+  return Boolean(summary && summary.max_indicator !== undefined && summary.critical);
+}
+
+export function isLinearization(summary) {
+  return Boolean(summary && summary.min_phase_margin_deg !== undefined && summary.ltv !== undefined);
+}
+
+function withUnit(v, unit) {
+  if (v === null || v === undefined) return "–";
+  const text = Array.isArray(v) ? `${fmtNumber(v[0])} … ${fmtNumber(v[1])}` : fmtNumber(v);
+  return unit && unit !== "1" ? `${text} ${unit}` : text;
+}
+
+export function verdictTable(verdicts, { id = "requirements", empty } = {}) {
+  const rows = (verdicts || []).map((v) => {
+    const passed = v.passed ?? v.pass;
+    const word = v.verdict === "error" ? "error" : (passed ? "pass" : "fail");
+    return [h("td", {}, h("div", {}, v.name || v.requirement || v.expression || "–"),
+      v.expression && v.expression !== v.name ? h("code", { class: "muted" }, v.expression) : null,
+      v.message ? h("div", { class: "bad" }, v.message) : null),
+    withUnit(v.value, v.unit), withUnit(v.limit, v.unit), withUnit(v.margin, v.unit),
+    h("span", { class: `badge ${passed ? "state-succeeded" : "state-failed"}` }, word)];
+  });
+  if (!rows.length) {
+    rows.push([h("td", { colspan: 5, class: "muted" },
+      empty || "No requirements are defined for this scenario yet.")]);
+  }
+  return table(["Requirement", "Value", "Limit", "Margin", "Verdict"], rows, { id });
+}
+
+const num = (v, digits = 6) => h("span", { class: "num" }, fmtNumber(v, digits));
+
+export function loadsView(s) {
+  const c = s.critical || {};
+  return h("div", { id: "loads" },
+    table(["Quantity", "Value", "Unit"], [
+      ["Peak load indicator", num(s.max_indicator), "–"],
+      ["Least margin of safety", num(s.min_margin_of_safety), "–"],
+      ["Critical station", num(c.station_m), "m"],
+      ["Time of the peak", num(c.time_s), "s"],
+      ["Load case", `${c.gust_case || "–"} (${c.kind || "–"})`, ""],
+      ["Peak Qα", num((s.max_qalpha?.value_Pa_deg ?? NaN) * 1e-3), "kPa·deg"],
+      ["Stations × analysis times", `${s.n_stations} × ${s.n_times}`, ""],
+    ], { id: "loads-facts" }),
+    verdictTable(s.verdicts, { id: "loads-verdicts", empty: "No load indicators." }));
+}
+
+export function linearizationView(s) {
+  return h("div", { id: "linearization" },
+    table(["Quantity", "Value", "Unit"], [
+      ["Points", num(s.points), ""],
+      ["First / last point", `${fmtNumber(s.t_first_s)} / ${fmtNumber(s.t_last_s)}`, "s"],
+      ["Least rigid-body phase margin", num(s.min_phase_margin_deg), "deg"],
+      ["Every loop stable", s.all_stable ? "yes" : "no", ""],
+      ["Effects", (s.effects || []).join(", ") || "–", ""],
+    ], { id: "linearization-facts" }),
+    (s.notes || []).length ? h("ul", { class: "small" }, s.notes.map((n) => h("li", {}, n))) : null);
+}

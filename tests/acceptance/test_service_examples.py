@@ -1,0 +1,215 @@
+"""Every bundled example, every job type that applies, through the service and the browser.
+
+The jobs of the CLI tests (``test_whole_missions.py``) run here as a user of the service runs
+them: submitted over REST to an embedded app with a real Celery worker (two processes on the
+filesystem broker, as ``ascent serve`` starts them), on short options (a coarse linearization
+grid, a few Monte Carlo samples, one gust case). All jobs are submitted at once, so the worker
+stays busy while the browser checks the results that are done. For each job:
+- the job succeeds on its first attempt;
+- headless Chromium opens its result page from the job page and finds no console error and
+  no failed request, every figure with data, no line across a gap of the stored series longer
+  than twice the scenario's output step, the requirement table with one row per requirement of
+  the scenario, and the values it shows equal to the result's summary.json.
+
+The time from the click on "Open the result" to the last figure drawn is printed (never
+asserted: it depends on the machine's load); screenshots go to var/test-artifacts/screenshots.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import secrets
+import time
+from pathlib import Path
+
+import pytest
+
+try:
+    from playwright.sync_api import expect
+except ImportError:  # a laptop without the test extras; CI has them and must not skip
+    if os.environ.get("CI", "").lower() == "true":
+        raise
+    pytest.skip("playwright is not installed (pip install -e '.[test]')", allow_module_level=True)
+
+from acceptance.shown import check_shown  # noqa: E402
+from support.ui_steps import (  # noqa: E402
+    DONE,
+    DONE_TEXT,
+    assert_no_line_across_gaps,
+    login,
+    raw_series,
+    watch_failures,
+)
+
+EXAMPLES = sorted((Path(__file__).resolve().parents[2] / "examples").glob("*.json"))
+MC = {"samples": 8, "seed": 3, "chunk_size": 4}  # two chunks: the fan-out and its aggregation
+LINEARIZE = {"step_s": 50.0}  # a coarse grid, the events and the verification as by default
+
+
+def _jobs(content: dict) -> list[tuple[str, dict]]:
+    """(label, job) of every job type that applies to ``content``, quickest first."""
+    jobs = [("simulate-3dof", {"type": "simulate", "options": {"dof": 3}})]
+    if content.get("loads"):
+        jobs.append(("loads", {"type": "loads", "options": {}}))  # cases: set at submit
+    if content.get("optimization"):
+        jobs.append(("optimize", {"type": "optimize", "options": {}}))
+    jobs.append(("simulate-6dof", {"type": "simulate", "options": {"dof": 6}}))
+    jobs.append(("linearize", {"type": "linearize", "options": dict(LINEARIZE)}))
+    if content.get("dispersions"):
+        jobs.append(("montecarlo", {"type": "montecarlo", "options": dict(MC)}))
+    return jobs
+
+
+def _cases() -> list[tuple[str, str, dict]]:
+    """(example, label, job) in the order of submission: each example's quick jobs first."""
+    by_example = {p.stem: _jobs(json.loads(p.read_text())) for p in EXAMPLES}
+    rounds = max(len(j) for j in by_example.values())
+    return [(stem, *jobs[i]) for i in range(rounds)
+            for stem, jobs in by_example.items() if i < len(jobs)]
+
+
+CASES = _cases()
+
+
+def _output_step(content: dict) -> float:
+    """The longest output step of the scenario's series (coasts are written coarser)."""
+    from engine.spec import scenario_from_dict
+
+    sim = scenario_from_dict(content).simulation
+    return max(sim.output_step_s, sim.coast_output_step_s)
+
+
+def _selected(session) -> list[tuple[str, str, dict]]:
+    """The cases of this module that the session runs (all, or those ``-k`` picked)."""
+    ids = {item.callspec.id for item in session.items
+           if item.module.__name__ == __name__ and hasattr(item, "callspec")}
+    return [c for c in CASES if f"{c[0]}-{c[1]}" in ids]
+
+
+@pytest.fixture(scope="module")
+def service(request, tmp_path_factory, chromium):
+    """An embedded app with a two-process worker, a member, and every selected case
+    submitted: yields (base URL, member, {(example, label): job id}, {example: content})."""
+    import httpx
+
+    from app.db import make_engine
+    from support.accounts import make_member
+    from support.browser import serving, ui_settings_in
+
+    # the service's own heartbeat timeout (the browser tests' 10 s re-queued a loads job
+    # whose first simulation compiled its step functions on a loaded machine)
+    settings = ui_settings_in(tmp_path_factory.mktemp("acceptance"), job_time_limit_s=900,
+                              heartbeat_interval_s=0.5, heartbeat_timeout_s=30.0)
+    log = tmp_path_factory.mktemp("worker") / "worker.log"
+    db = make_engine(settings.database_url)
+    member = make_member(db, "editor")
+    with serving(settings, log, processes=2) as base, httpx.Client(base_url=base, timeout=60) as http:
+        contents = {p.stem: json.loads(p.read_text()) for p in EXAMPLES}
+        versions = {}
+        for stem, content in contents.items():
+            r = http.post("/api/v1/scenarios", headers=member.headers, json={
+                "content": content, "name": f"{content['name']} {secrets.token_hex(3)}"})
+            assert r.status_code == 201, r.text
+            versions[stem] = r.json()["version"]["id"]
+        cases = http.get("/api/v1/jobs/types", headers=member.headers).json()["loads"]["options"]["properties"]["cases"]
+        jobs = {}
+        for stem, label, job in _selected(request.session):
+            if label == "loads":  # one gust case of the default set
+                job = {**job, "options": {"cases": cases["default_choices"][:1]}}
+            r = http.post("/api/v1/jobs", headers=member.headers,
+                          json={**job, "scenario_version": versions[stem]})
+            assert r.status_code == 201, r.text
+            jobs[stem, label] = r.json()["id"]
+        yield base, member, jobs, contents
+    db.dispose()
+
+
+@pytest.fixture(scope="module")
+def browser_context(chromium, service):
+    base, member, _, _ = service
+    context = chromium.new_context(viewport={"width": 1440, "height": 900})
+    page = context.new_page()
+    page.set_default_timeout(30_000)
+    login(page, base, member)
+    page.close()
+    yield context
+    context.close()
+
+
+def _finished(http, member, job_id: int, timeout_s: float = 600) -> dict:
+    deadline = time.monotonic() + timeout_s
+    while True:
+        job = http.get(f"/api/v1/jobs/{job_id}", headers=member.headers).json()
+        if job["state"] not in ("queued", "running") or time.monotonic() > deadline:
+            return job
+        time.sleep(0.25)
+
+
+def _figures_with_data(page, box: str) -> list[tuple[str, int]]:
+    """(title, numbers drawn) of every plot in ``box``; each plot div must be drawn."""
+    return page.evaluate("""(box) => [...document.querySelectorAll(`${box} .plot`)].map((d) => {
+        const count = (a) => (Array.isArray(a) ? a.flat(3).filter((v) => v !== null
+          && v !== undefined && v !== "").length : 0);
+        const n = (d.data || []).reduce((s, t) => s + count(t.x) + count(t.y) + count(t.z)
+          + count(t.values) + count(t.cells && t.cells.values), 0);
+        return [d.getAttribute('aria-label'), d.classList.contains('js-plotly-plot') ? n : -1];
+    })""", box)
+
+
+def _open_result(page, base: str, job_id: int, box: str) -> tuple[float, str]:
+    """From the job page, click "Open the result": seconds until every figure is drawn, and
+    how the page spent them."""
+    page.goto(f"{base}/ui/#/jobs/{job_id}")
+    expect(page.locator("#job-state [data-state]")).to_have_text(DONE_TEXT, timeout=30_000)
+    expect(page.locator("html[data-plotly=ready]")).to_be_attached(timeout=30_000)  # idle preload
+    started = time.perf_counter()
+    page.click("#open-result")
+    expect(page.locator(f'{box}[data-ready="1"]')).to_be_attached(timeout=90_000)
+    elapsed = time.perf_counter() - started
+    d = page.evaluate("(box) => ({...document.querySelector(box).dataset})", box)
+    return elapsed, (f"in page {d.get('renderMs')} ms, of which {d.get('fetchMs')} ms until the "
+                     f"figures arrived (server ms: {d.get('serverTiming') or '?'}; "
+                     f"{d.get('wireBytes')} B on the wire, {d.get('jsonBytes')} B of JSON)")
+
+
+@pytest.mark.parametrize("example,label", [(e, lab) for e, lab, _ in CASES],
+                         ids=[f"{e}-{lab}" for e, lab, _ in CASES])
+def test_job_and_dashboard(service, browser_context, shots, capsys, example, label):
+    import httpx
+
+    base, member, jobs, contents = service
+    content, job_id = contents[example], jobs[example, label]
+    with httpx.Client(base_url=base, timeout=60) as http:
+        job = _finished(http, member, job_id)
+        assert job["state"] in DONE, (job["state"], job["error"])
+        assert job["attempts"] == 1, job
+        result = http.get(f"/api/v1/results/{job_id}", headers=member.headers).json()
+        names = {a["name"] for a in result["artifacts"]}
+        summary = http.get(f"/api/v1/results/{job_id}/artifacts/summary.json",
+                           headers=member.headers).json()
+        page = browser_context.new_page()
+        page.set_default_timeout(30_000)
+        failures = watch_failures(page)
+        errors: list[str] = []
+        page.on("pageerror", lambda exc: errors.append(str(exc)))
+        try:
+            campaign = label == "montecarlo"
+            box = "#mc-plots" if campaign else "#plots"
+            drawn, spent = _open_result(page, base, job_id, box)
+            figures = _figures_with_data(page, box)
+            assert figures and all(n > 0 for _, n in figures), figures
+            if "trajectory.parquet" in names:
+                t = raw_series(http, member, job_id, ["time_s"])["time_s"]
+                assert_no_line_across_gaps(page, t, _output_step(content))
+            table = "#mc-requirements" if campaign else "#requirements"
+            expect(page.locator(f"{table} tbody tr")).to_have_count(len(content["requirements"]))
+            check_shown(page, label, summary, result)
+            shots(page, f"50-{example}-{label}")
+        finally:
+            page.close()
+        assert not errors, f"JavaScript errors on the page: {errors}"
+        assert not failures, failures
+    with capsys.disabled():  # reported, never asserted
+        print(f"\n{example} {label}: job page click to last figure drawn "  # noqa: T201
+              f"{drawn * 1000:.0f} ms, {len(figures)} figures; {spent}")
