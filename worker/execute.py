@@ -38,7 +38,8 @@ def execute_job(engine: Engine, settings: Settings, job_id: int, send=None) -> s
         return _fan_out(engine, job_id, attempt, send)
     mon = Monitor(engine, job_id, attempt, settings.heartbeat_interval_s, settings.job_time_limit_s)
     try:
-        output = _run(engine, settings, job_id, mon)
+        with mon.beating():
+            output = _run(engine, settings, job_id, mon)
     except LostOwnership:
         log.warning("job %s attempt %s lost ownership; stopping", job_id, attempt)
         return "lost"

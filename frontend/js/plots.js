@@ -37,6 +37,35 @@ export function resourceTiming(part) {
     wireBytes: String(last.encodedBodySize), jsonBytes: String(last.decodedBodySize) };
 }
 
+const nextTask = () => new Promise((resolve) => setTimeout(resolve, 0));
+
+function inView(div) {
+  const r = div.getBoundingClientRect();
+  return r.bottom > 0 && r.top < window.innerHeight;
+}
+
+// Draw each figure into its div, those in the window first, one at a time with a task
+// between them: the page paints and scrolls while the rest draw, and a figure scrolled to is
+// drawn next. Each plot costs about the same whatever its points (Plotly's axes, legend and
+// text layout), so the order decides what a user waits for. ``after(div, i)`` runs once
+// figure i is drawn. Resolves with the ms until the figures first in view were drawn.
+export async function drawInOrder(divs, figures, after = () => {}) {
+  const started = performance.now();
+  divs.forEach((div, i) => { div.style.height = `${figures[i].layout.height || 430}px`; });
+  const left = divs.map((_, i) => i);
+  let firstView = divs.filter(inView).length;
+  let firstMs = firstView ? null : 0;
+  while (left.length) {
+    const k = Math.max(left.findIndex((i) => inView(divs[i])), 0);
+    const [i] = left.splice(k, 1);
+    await drawFigure(divs[i], figures[i]);
+    await after(divs[i], i);
+    if (firstMs === null && --firstView <= 0) firstMs = performance.now() - started;
+    if (left.length) await nextTask();
+  }
+  return Math.round(firstMs ?? performance.now() - started);
+}
+
 // Release the plots of a page being left: a responsive plot keeps a window "resize" listener,
 // which holds the plot (and its data) in memory until purged.
 export function purgeAll(divs) {
@@ -69,15 +98,13 @@ function masked(series, m) {
   });
 }
 
-// Traces tagged meta.channel (and meta.scale, meta.job) are redrawn from /series on zoom. With
-// refine, a plot that opens on a window (the powered ascent) is redrawn at once from the samples
-// of that window: the first draw's samples span the whole flight (returns when redrawn).
-export function attachZoom(div, defaultJob, { refine = false } = {}) {
+// Traces tagged meta.channel (and meta.scale, meta.job) are redrawn from /series on zoom.
+export function attachZoom(div, defaultJob) {
   const tagged = div.data.map((tr, i) => [i, tr.meta || {}]).filter(([, m]) => m.channel);
-  if (!tagged.length) return Promise.resolve();
+  if (!tagged.length) return;
   let sequence = 0;
   div.dataset.zoomQueries = "0";
-  const load = async (win, counted) => {
+  const load = async (win) => {
     const mine = ++sequence;
     const byJob = new Map();
     for (const [i, m] of tagged) {
@@ -103,13 +130,10 @@ export function attachZoom(div, defaultJob, { refine = false } = {}) {
     const Plotly = await plotly();
     await Plotly.restyle(div, { x: xs, y: ys }, indices);
     div.dataset.window = win.t0 === null ? "all" : `${win.t0},${win.t1}`;
-    if (counted) div.dataset.zoomQueries = String(Number(div.dataset.zoomQueries) + 1);
+    div.dataset.zoomQueries = String(Number(div.dataset.zoomQueries) + 1);
   };
   div.on("plotly_relayout", async (ev) => {
     const win = zoomWindow(ev);
-    if (win !== undefined) await load(win, true);
+    if (win !== undefined) await load(win);
   });
-  const range = div.layout.xaxis && div.layout.xaxis.autorange === false && div.layout.xaxis.range;
-  return refine && range ? load({ t0: Number(range[0]), t1: Number(range[1]) }, false)
-    : Promise.resolve();
 }

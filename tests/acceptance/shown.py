@@ -155,6 +155,15 @@ def check_campaign(page, summary: dict) -> None:
         assert r[5] == req["verdict"], (r, req)
 
 
+def check_header(page, flight: dict) -> None:
+    """The scenario's name, the DoF, the status and the scenario hash of the flight."""
+    badges = page.evaluate("""() => [...document.querySelectorAll('.editor-head .badge')]
+        .map((b) => b.innerText.trim())""")
+    assert badges[:3] == [flight["scenario"], f"{flight.get('dof', 3)}-DoF", flight["status"]], badges
+    hashes = page.locator("p.muted.small", has_text="Scenario hash").inner_text()
+    assert flight["scenario_hash"] in hashes, hashes
+
+
 def check_shown(page, label: str, summary: dict, result: dict) -> None:
     """Every value the result page of a ``label`` job shows equals its ``summary`` (the
     summary.json file) and ``result`` (the result row: verdicts)."""
@@ -167,6 +176,7 @@ def check_shown(page, label: str, summary: dict, result: dict) -> None:
         flight = row["trajectory"]  # summary.json is the linearization's own
     else:
         flight = summary.get("trajectory", summary)
+    check_header(page, flight)
     check_orbit(page, flight)
     check_peaks(page, flight)
     check_events(page, row.get("events") or [])

@@ -97,8 +97,7 @@ def service(request, tmp_path_factory, chromium):
     from support.accounts import make_member
     from support.browser import serving, ui_settings_in
 
-    # the service's own heartbeat timeout (the browser tests' 10 s re-queued a loads job
-    # whose first simulation compiled its step functions on a loaded machine)
+    # the service's own heartbeat settings (one attempt per job is checked under them)
     settings = ui_settings_in(tmp_path_factory.mktemp("acceptance"), job_time_limit_s=900,
                               heartbeat_interval_s=0.5, heartbeat_timeout_s=30.0)
     log = tmp_path_factory.mktemp("worker") / "worker.log"
@@ -168,7 +167,8 @@ def _open_result(page, base: str, job_id: int, box: str) -> tuple[float, str]:
     expect(page.locator(f'{box}[data-ready="1"]')).to_be_attached(timeout=90_000)
     elapsed = time.perf_counter() - started
     d = page.evaluate("(box) => ({...document.querySelector(box).dataset})", box)
-    return elapsed, (f"in page {d.get('renderMs')} ms, of which {d.get('fetchMs')} ms until the "
+    return elapsed, (f"in page {d.get('renderMs')} ms, the figures in the window drawn at "
+                     f"{d.get('firstViewMs')} ms, {d.get('fetchMs')} ms until the "
                      f"figures arrived (server ms: {d.get('serverTiming') or '?'}; "
                      f"{d.get('wireBytes')} B on the wire, {d.get('jsonBytes')} B of JSON)")
 

@@ -69,7 +69,8 @@ def run_simulation(page: Page) -> int:
     page.click("#run-dialog #run-submit")
     page.wait_for_url("**/#/jobs/*")
     expect(page.locator("#job-percent")).to_have_text("100 %", timeout=120_000)
-    expect(page.locator("#job-state [data-state]")).to_have_text(DONE_TEXT)
+    # after 100 %: the files, the stored figures and the result row (seconds under load)
+    expect(page.locator("#job-state [data-state]")).to_have_text(DONE_TEXT, timeout=60_000)
     return int(page.url.rsplit("/", 1)[1].split("?")[0])
 
 
@@ -91,9 +92,11 @@ def open_dashboard(page: Page, url: str | None = None) -> str:
     elapsed = time.perf_counter() - started
     plots = page.locator("#plots")
     in_page, fetch = plots.get_attribute("data-render-ms"), plots.get_attribute("data-fetch-ms")
+    first = plots.get_attribute("data-first-view-ms")
     server = plots.get_attribute("data-server-timing") or "?"
     wire, body = plots.get_attribute("data-wire-bytes"), plots.get_attribute("data-json-bytes")
-    return (f"{elapsed * 1000:.0f} ms (in page: {in_page} ms, of which {fetch} ms fetching "
+    return (f"{elapsed * 1000:.0f} ms (in page: {in_page} ms, those in the window at {first} ms, "
+            f"{fetch} ms fetching "
             f"figures and plotly.js; figures server ms: {server}; {wire} B on the wire, "
             f"{body} B of JSON)")
 

@@ -1,7 +1,7 @@
 // Compare runs: the same channels of two or more results overlaid, and their summary differences.
 import { api } from "../api.js";
 import { card, clear, fmtNumber, h, notice, table } from "../dom.js";
-import { attachZoom, drawFigure } from "../plots.js";
+import { attachZoom, drawInOrder } from "../plots.js";
 import { jobRows } from "./jobs.js";
 
 const CHANNELS = [
@@ -184,6 +184,10 @@ export async function comparePage(root, { query, ctx, isCurrent, show }) {
   const series = chosen.length ? await Promise.all(jobs.map((j) => api(`/results/${j}/series`,
     { query: { channels: asked2.join(","), n: 1500 } }))) : [];
   const ascent = series.length ? ascentWindow(series) : null;
+  // the overlays open on the ascent: drawn from one query of that window per run (a zoom
+  // re-queries per figure; the first draw refined each figure alone: 2 x 8 queries, 8 redraws)
+  const shown = ascent ? await Promise.all(jobs.map((j) => api(`/results/${j}/series`,
+    { query: { channels: chosen.join(","), t0: ascent[0], t1: ascent[1], n: 1000 } }))) : series;
   const relink = (picked) => ctx.navigate(`/compare?jobs=${jobs.join(",")}`
     + `&channels=${picked.join(",")}`
     + (query.team ? `&team=${query.team}` : ""));
@@ -198,10 +202,8 @@ export async function comparePage(root, { query, ctx, isCurrent, show }) {
   const divs = chosen.map((ch) => h("div", { class: "plot", "aria-label": ch }));
   clear(grid, divs.length ? divs : notice("Pick at least one channel."));
   show(); // plotly measures its box: draw into the page
-  await Promise.all(chosen.map(async (ch, i) => {
-    const [label, unit, scale] = describe(ch, units, descriptions);
-    await drawFigure(divs[i], overlay(ch, label, unit, scale, jobs, series, ascent));
-    await attachZoom(divs[i], jobs[0], { refine: true });
-  }));
+  const figures = chosen.map((ch) => overlay(ch, ...describe(ch, units, descriptions), jobs,
+    shown, ascent));
+  await drawInOrder(divs, figures, (div) => attachZoom(div, jobs[0]));
   if (isCurrent()) grid.dataset.ready = "1";
 }

@@ -3,7 +3,7 @@
 // tornado charts from /jobs/{id}/montecarlo/figures; re-run of one sample as a simulate job.
 import { api, artifactUrl } from "../api.js";
 import { card, clear, fmtNumber, h, notice, table } from "../dom.js";
-import { drawFigure, resourceTiming } from "../plots.js";
+import { drawInOrder, resourceTiming } from "../plots.js";
 import { campaignAuditTable } from "./audit.js";
 
 const VERDICT_CLASS = { met: "state-succeeded", "not met": "state-failed" };
@@ -42,8 +42,8 @@ async function drawCampaignFigures(box, id) {
   const figures = await api(`/jobs/${id}/montecarlo/figures`);
   box.dataset.fetchMs = String(Math.round(performance.now() - started));
   clear(box, figures.map(({ title }) => h("div", { class: "plot", "aria-label": title })));
-  const divs = [...box.children];
-  for (let i = 0; i < figures.length; i += 1) await drawFigure(divs[i], figures[i].figure);
+  const firstMs = await drawInOrder([...box.children], figures.map((f) => f.figure));
+  box.dataset.firstViewMs = String(Math.round(Number(box.dataset.fetchMs) + firstMs));
   Object.assign(box.dataset, resourceTiming(`/jobs/${id}/montecarlo/figures`));
   box.dataset.renderMs = String(Math.round(performance.now() - started));
   box.dataset.ready = "1";

@@ -2,7 +2,7 @@
 // events, requirement checks, downloads, and for an optimize job its solve, parameters and constraints. Zooming a time axis re-queries the series for the window.
 import { api, artifactUrl } from "../api.js";
 import { card, clear, fmtBytes, fmtNumber, h, notice, table } from "../dom.js";
-import { attachZoom, drawFigure, plotly, purgeAll, resourceTiming } from "../plots.js";
+import { attachZoom, drawInOrder, plotly, purgeAll, resourceTiming } from "../plots.js";
 import { flightOf, isLinearization, isLoads, linearizationView, loadsView, verdictTable } from "./analyses.js";
 import { auditErrors, auditTable } from "./audit.js";
 import { isCampaign, montecarloView } from "./montecarlo.js";
@@ -73,11 +73,8 @@ function downloads(artifacts) {
 async function drawAll(grid, figures, jobId) {
   const divs = figures.map(({ title }) => h("div", { class: "plot", "aria-label": title }));
   clear(grid, divs);
-  await Promise.all(figures.map(async ({ figure }, i) => {
-    await drawFigure(divs[i], figure);
-    attachZoom(divs[i], jobId);
-  }));
-  return divs;
+  const firstMs = await drawInOrder(divs, figures.map((f) => f.figure), (div) => attachZoom(div, jobId));
+  return [divs, firstMs];
 }
 
 export async function resultPage(root, { params, ctx, isCurrent, show }) {
@@ -103,7 +100,8 @@ export async function resultPage(root, { params, ctx, isCurrent, show }) {
   const events = (s.events || []).map((e) => [h("span", { class: "num" }, fmtNumber(e.time_s, 6)), e.name, e.reason || ""]);
   clear(root,
     h("div", { class: "editor-head" }, h("h1", {}, `Result of job #${id}`),
-      h("span", { class: "badge" }, s.scenario || ""), h("span", { class: "badge" }, `${flight.dof || s.dof || 3}-DoF`),
+      h("span", { class: "badge" }, s.scenario || flight.scenario || ""),
+      h("span", { class: "badge" }, `${flight.dof || s.dof || 3}-DoF`),
       h("span", { class: `badge ${succeeded(flight) ? "state-succeeded" : "state-failed"}`, id: "result-status" },
         flight.status || s.status || ""),
       auditErrors(audit) ? h("span", { class: "badge sev-error", id: "audit-badge" },
@@ -120,14 +118,15 @@ export async function resultPage(root, { params, ctx, isCurrent, show }) {
       card("Events", table(["t [s]", "Event", "Reason"], events, { id: "events" })),
       wideCard("Requirement checks", verdictTable(result.verdicts)),
       card("Downloads", downloads(result.artifacts))),
-    h("p", { class: "muted small" }, `Scenario hash ${s.scenario_hash || "–"} · engine ${s.engine_version || "–"}`),
+    h("p", { class: "muted small" }, `Scenario hash ${s.scenario_hash || flight.scenario_hash || "–"} · engine ${s.engine_version || flight.engine_version || "–"}`),
     grid);
   show(); // plotly measures its box: draw into the page, not a detached box
-  const divs = await drawAll(grid, figures, id);
+  const [divs, firstMs] = await drawAll(grid, figures, id);
   const release = () => purgeAll(divs);
   if (!isCurrent()) return release;
   Object.assign(grid.dataset, resourceTiming(`/results/${id}/figures`));
   grid.dataset.fetchMs = String(Math.round(fetched - started));
+  grid.dataset.firstViewMs = String(Math.round(fetched - started + firstMs));
   grid.dataset.renderMs = String(Math.round(performance.now() - started));
   grid.dataset.ready = "1";
   ctx.lastDashboardMs = Number(grid.dataset.renderMs);
