@@ -7,6 +7,7 @@ from contextlib import asynccontextmanager
 from fastapi import FastAPI
 
 from app import api_docs, problems, web
+from app.api.csrf import CrossOrigin
 from app.api.deps import editor_in_team
 from app.api.fast_submit import FastSubmit
 from app.api.finite_json import FiniteJSON
@@ -53,4 +54,6 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.add_middleware(FastSubmit)  # inside the body limit
     app.add_middleware(FiniteJSON)  # NaN and Infinity bounce before any route reads the body
     app.add_middleware(BodyLimit, max_bytes=settings.max_request_bytes)
+    # outermost: a cross-origin request that a browser sent with the cookie bounces first
+    app.add_middleware(CrossOrigin, trusted_origins=settings.trusted_origin_set)
     return app

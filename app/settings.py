@@ -37,6 +37,12 @@ class Settings(BaseSettings):
 
     secret: str = "change-me"
     session_max_age_s: int = 14 * 24 * 3600
+    # the session cookie's Secure flag: unset, on when the request came over https (its scheme
+    # or X-Forwarded-Proto); true or false to force it
+    session_cookie_secure: bool | None = None
+    # origins (scheme://host[:port], comma-separated) besides the server's own from which a
+    # browser may send state-changing requests with the session cookie (app/api/csrf.py)
+    trusted_origins: str = ""
     # who may create teams (POST /teams) and accounts (POST /teams/{id}/members with a
     # password): site admins only, unless opened to every user (teams) or team admin (accounts)
     open_team_creation: bool = False
@@ -57,6 +63,11 @@ class Settings(BaseSettings):
     def broker_dir(self) -> Path:
         """Folder of the filesystem broker (used when BROKER_URL is ``filesystem://``)."""
         return self.var_dir.resolve() / "broker"
+
+    @property
+    def trusted_origin_set(self) -> frozenset[str]:
+        return frozenset(o.strip().rstrip("/").lower() for o in self.trusted_origins.split(",")
+                         if o.strip())
 
     @property
     def cores(self) -> int:

@@ -13,12 +13,24 @@ from app.models.base import utcnow
 from app.problems import Problem
 from app.security import token_hash, verify_password
 from app.services import accounts
+from app.settings import Settings
 
 router = APIRouter(prefix="/auth", tags=["auth"])
 
 
-def _set_cookie(response: Response, token: str, max_age: int) -> None:
-    response.set_cookie(SESSION_COOKIE, token, max_age=max_age, httponly=True, samesite="lax")
+def cookie_secure(request: Request, settings: Settings) -> bool:
+    """The session cookie's ``Secure`` flag: ``SESSION_COOKIE_SECURE`` when set, else on for a
+    request that came over https (its scheme, or the ``X-Forwarded-Proto`` of a proxy that ends
+    TLS). A forged header can only add the flag, which keeps the cookie off plain http."""
+    if settings.session_cookie_secure is not None:
+        return settings.session_cookie_secure
+    forwarded = request.headers.get("x-forwarded-proto", "").split(",")[0].strip().lower()
+    return request.url.scheme == "https" or forwarded == "https"
+
+
+def _set_cookie(request: Request, response: Response, settings: Settings, token: str) -> None:
+    response.set_cookie(SESSION_COOKIE, token, max_age=settings.session_max_age_s, httponly=True,
+                        samesite="lax", secure=cookie_secure(request, settings))
 
 
 def _me(db, user: User) -> Me:
@@ -28,18 +40,19 @@ def _me(db, user: User) -> Me:
 
 
 @router.post("/login")
-def login(body: Login, response: Response, db: DB, settings: SettingsDep) -> Me:
+def login(body: Login, request: Request, response: Response, db: DB,
+          settings: SettingsDep) -> Me:
     user = db.exec(select(User).where(User.username == body.username)).first()
     if user is None or not verify_password(body.password, user.password_hash):
         raise Problem(401, "wrong user name or password")
     token = accounts.create_session(db, settings.secret, user.id, settings.session_max_age_s)
     db.commit()
-    _set_cookie(response, token, settings.session_max_age_s)
+    _set_cookie(request, response, settings, token)
     return _me(db, user)
 
 
 @router.get("/token-login", response_class=RedirectResponse, status_code=303)
-def token_login(db: DB, settings: SettingsDep,
+def token_login(request: Request, db: DB, settings: SettingsDep,
                 token: str = Query(min_length=1, max_length=200)) -> RedirectResponse:
     """One-time sign-in link (printed by ``ascent serve``); sets the session, then redirects."""
     user_id = accounts.redeem_signin(db, settings.secret, token)
@@ -48,7 +61,7 @@ def token_login(db: DB, settings: SettingsDep,
     session = accounts.create_session(db, settings.secret, user_id, settings.session_max_age_s)
     db.commit()
     resp = RedirectResponse("/ui/", status_code=303)
-    _set_cookie(resp, session, settings.session_max_age_s)
+    _set_cookie(request, resp, settings, session)
     return resp
 
 
@@ -59,7 +72,8 @@ def logout(request: Request, response: Response, db: DB, settings: SettingsDep) 
         db.exec(delete(UserSession).where(
             UserSession.token_hash == token_hash(settings.secret, token)))
         db.commit()
-    response.delete_cookie(SESSION_COOKIE)
+    response.delete_cookie(SESSION_COOKIE, httponly=True, samesite="lax",
+                           secure=cookie_secure(request, settings))
 
 
 @router.get("/me")
