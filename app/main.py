@@ -7,6 +7,7 @@ from contextlib import asynccontextmanager
 from fastapi import FastAPI
 
 from app import api_docs, problems, web
+from app.api import openapi
 from app.api.csrf import CrossOrigin
 from app.api.deps import editor_in_team
 from app.api.fast_submit import FastSubmit
@@ -51,6 +52,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     include_api(app)
     web.install(app)
     api_docs.install(app)
+    openapi.install(app)
     app.add_middleware(FastSubmit)  # inside the body limit
     app.add_middleware(FiniteJSON)  # NaN and Infinity bounce before any route reads the body
     app.add_middleware(BodyLimit, max_bytes=settings.max_request_bytes)

@@ -72,8 +72,28 @@ def known_response(exc: Exception) -> JSONResponse | None:
     return None
 
 
-async def _known(_request: Request, exc: Exception) -> JSONResponse:
-    return known_response(exc)
+def allowed_methods(request: Request) -> str:
+    """The ``Allow`` of a 405: every method that some route of the request's path answers
+    (Starlette names those of the first route whose path matched only: ``OPTIONS /jobs``
+    answered ``Allow: POST`` although ``GET /jobs`` lists the jobs)."""
+    from fastapi.routing import iter_route_contexts
+
+    path, root = request.scope["path"], request.scope.get("root_path", "")
+    if root and path.startswith(root):
+        path = path[len(root):]
+    methods: set[str] = set()
+    for route in iter_route_contexts(request.app.routes):
+        regex = getattr(route, "path_regex", None)
+        if regex is not None and route.methods and regex.match(path):
+            methods |= route.methods
+    return ", ".join(sorted(methods))
+
+
+async def _known(request: Request, exc: Exception) -> JSONResponse:
+    response = known_response(exc)
+    if response.status_code == 405:
+        response.headers["Allow"] = allowed_methods(request)
+    return response
 
 
 async def _unhandled(request: Request, exc: Exception) -> JSONResponse:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import os
 from functools import lru_cache
 from pathlib import Path
+from typing import Any
 
 from pydantic import model_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
@@ -72,6 +73,31 @@ class Settings(BaseSettings):
     @property
     def cores(self) -> int:
         return os.cpu_count() or 1
+
+
+# JSON Schema key of a number whose largest value is a setting (``setting_maximum``)
+SETTING_MAXIMUM = "x-maximum-setting"
+
+
+def setting_maximum(name: str) -> dict[str, str]:
+    """``json_schema_extra`` of a number bounded by setting ``name``: the served schemas state
+    the app's value as the ``maximum`` (``resolve_maxima``); the route or service checks it."""
+    return {SETTING_MAXIMUM: name}
+
+
+def resolve_maxima(node: Any, settings: Settings) -> Any:
+    """``node`` (a JSON Schema, changed in place) with each ``SETTING_MAXIMUM`` marker replaced
+    by ``maximum``: that setting's value."""
+    if isinstance(node, dict):
+        name = node.pop(SETTING_MAXIMUM, None)
+        if name is not None:
+            node["maximum"] = getattr(settings, name)
+        for value in node.values():
+            resolve_maxima(value, settings)
+    elif isinstance(node, list):
+        for value in node:
+            resolve_maxima(value, settings)
+    return node
 
 
 @lru_cache(maxsize=1)

@@ -16,7 +16,7 @@ from app.models.auth import ROLE_RANK, Role
 from app.problems import Problem
 from app.services import accounts
 from app.services.accounts import Principal
-from app.settings import Settings
+from app.settings import Settings, setting_maximum
 
 SESSION_COOKIE = "ascent_session"
 T = TypeVar("T")
@@ -177,3 +177,22 @@ Limit = Annotated[int, Query(ge=1, le=500)]
 Offset = Annotated[int, Query(ge=0, le=10**9)]
 MAX_ID = 2**31 - 1
 Id = Annotated[int, PathParam(ge=1, le=MAX_ID)]
+
+# A time window's ends (s): the scenarios' largest time (engine.spec.base.MAX_MAGNITUDE["s"])
+WINDOW_S = 1e6
+TimeQuery = Annotated[float | None, Query(ge=-WINDOW_S, le=WINDOW_S, allow_inf_nan=False)]
+
+
+def samples_query(default: int) -> Callable[..., object]:
+    """A dependency reading ``?n=`` (default ``default``): at least 3 samples and at most
+    ``MAX_SAMPLES``, a 422 at ``n`` beyond it (the OpenAPI states the app's limit)."""
+
+    async def samples(settings: SettingsDep, n: Annotated[int, Query(
+            ge=3, json_schema_extra=setting_maximum("max_samples"),
+            description="about this many samples (at most MAX_SAMPLES)")] = default) -> int:
+        if n > settings.max_samples:
+            raise Problem(422, f"n = {n} exceeds the limit of {settings.max_samples} samples",
+                          errors=[{"path": "n", "message": f"must be <= {settings.max_samples}"}])
+        return n
+
+    return samples

@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from app.settings import setting_maximum
 
 
 def _from(path: str) -> dict[str, Any]:
@@ -29,18 +31,32 @@ def _gust_choices(schema: dict[str, Any]) -> None:
 DOF = "Degrees of freedom: 3 (point mass, attitude steered) or 6 (closed loop: autopilot, TVC)"
 
 
+
+def _together(*names: str) -> dict[str, Any]:
+    """JSON Schema: when one of ``names`` is an integer, all are (null is absent)."""
+
+    def integer(*keys: str) -> dict[str, Any]:
+        return {"properties": {k: {"type": "integer"} for k in keys}, "required": list(keys)}
+
+    return {"allOf": [{"if": integer(name), "then": integer(*names)} for name in names]}
+
+
 class SimulateOptions(BaseModel):
     """``sample``, ``seed`` and ``samples`` together re-run sample k of a Monte Carlo campaign
     of the scenario (its scalars equal the campaign's row k)."""
 
-    model_config = ConfigDict(extra="forbid")
+    # the three come together (``_campaign``), as the JSON Schema says
+    model_config = ConfigDict(extra="forbid",
+                              json_schema_extra=_together("sample", "seed", "samples"))
     dof: Literal[3, 6] = Field(3, title="DoF", description=DOF)
-    sample: int | None = Field(default=None, ge=0, title="Re-run sample",
+    sample: int | None = Field(default=None, ge=0, json_schema_extra=setting_maximum(
+                                   "max_samples"), title="Re-run sample",
                                description="Re-run this sample of a Monte Carlo campaign "
                                "(give seed and samples too); empty: the nominal flight")
     seed: int | None = Field(default=None, ge=0, le=2**63 - 1, title="Campaign seed",
                              description="The campaign's seed (with sample)")
-    samples: int | None = Field(default=None, ge=1, title="Campaign samples",
+    samples: int | None = Field(default=None, ge=1, json_schema_extra=setting_maximum(
+                                    "max_samples"), title="Campaign samples",
                                 description="The campaign's number of samples (with sample)")
 
     @model_validator(mode="after")
@@ -66,7 +82,8 @@ class MonteCarloOptions(BaseModel):
     model_config = ConfigDict(extra="forbid")
     samples: int | None = Field(default=None, ge=1, title="Samples",
                                 description="Number of dispersed flights",
-                                json_schema_extra=_from("dispersions.samples"))
+                                json_schema_extra={**_from("dispersions.samples"),
+                                                   **setting_maximum("max_samples")})
     seed: int | None = Field(default=None, ge=0, le=2**63 - 1, title="Seed",
                              description="Campaign seed (the same seed draws the same samples)",
                              json_schema_extra=_from("dispersions.seed"))
@@ -94,9 +111,9 @@ class LinearizeOptions(BaseModel):
     model_config = ConfigDict(extra="forbid")
     step_s: float = Field(default=5.0, gt=0, le=1000, title="Step [s]",
                           description="Points every step along the trajectory")
-    times_s: list[float] | None = Field(default=None, max_length=1000, title="Times [s]",
-                                        description="Points at these times instead of every "
-                                        "step; empty: every step")
+    times_s: list[Annotated[float, Field(ge=-1e6, le=1e6)]] | None = Field(
+        default=None, max_length=1000, title="Times [s]",
+        description="Points at these times instead of every step; empty: every step")
     events: bool = Field(True, title="At events", description="Add points at the events "
                          "(staging, burnouts)")
     verify: bool = Field(True, title="Verify", description="Frozen-point and LTV verification "
@@ -125,6 +142,10 @@ _TYPES: tuple[JobType, ...] = (
             "ascent structural loads (station N, V, M, gusts, combination, load indicators) "
             "on the 3-DoF trajectory"),
 )
+
+JOB_TYPE_NAMES = tuple(t.name for t in _TYPES)
+# The name of a job type, one of the registry's (a request naming another is a 422 at its path)
+JobTypeName = Literal[JOB_TYPE_NAMES]
 
 
 def type_schemas() -> dict[str, dict[str, Any]]:

@@ -36,7 +36,9 @@ def test_malformed_json_and_wrong_types(client, member):
     assert body["errors"][0]["path"] == "content"
     _is_problem(client.post("/api/v1/jobs", json={"type": "simulate",
                                                   "scenario_version": "x"}, headers=m.headers), 422)
-    _is_problem(client.get("/api/v1/scenarios/abc", headers=m.headers), 422)
+    # an id is digits (the route's path takes no other): "abc" names no scenario; so
+    # PUT /scenarios/validate is a 405, not a PUT on scenario "validate"
+    _is_problem(client.get("/api/v1/scenarios/abc", headers=m.headers), 404)
     _is_problem(client.get("/api/v1/scenarios/99999999999999999999", headers=m.headers), 422)
     _is_problem(client.get("/api/v1/nowhere", headers=m.headers), 404)
 

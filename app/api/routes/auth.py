@@ -7,6 +7,7 @@ from fastapi.responses import RedirectResponse
 from sqlmodel import delete, select
 
 from app.api.deps import DB, SESSION_COOKIE, Id, SettingsDep, UserDep
+from app.api.openapi import problem_responses
 from app.api.schemas.auth import ApiKeyCreate, ApiKeyCreated, ApiKeyOut, Login, Me, TeamRole
 from app.models import ApiKey, User, UserSession
 from app.models.base import utcnow
@@ -39,7 +40,7 @@ def _me(db, user: User) -> Me:
     return Me(id=user.id, username=user.username, teams=teams)
 
 
-@router.post("/login")
+@router.post("/login", responses=problem_responses(401))
 def login(body: Login, request: Request, response: Response, db: DB,
           settings: SettingsDep) -> Me:
     user = db.exec(select(User).where(User.username == body.username)).first()
@@ -51,7 +52,8 @@ def login(body: Login, request: Request, response: Response, db: DB,
     return _me(db, user)
 
 
-@router.get("/token-login", response_class=RedirectResponse, status_code=303)
+@router.get("/token-login", response_class=RedirectResponse, status_code=303,
+            responses=problem_responses(401))
 def token_login(request: Request, db: DB, settings: SettingsDep,
                 token: str = Query(min_length=1, max_length=200)) -> RedirectResponse:
     """One-time sign-in link (printed by ``ascent serve``); sets the session, then redirects."""
@@ -94,7 +96,7 @@ def list_keys(db: DB, user: UserDep) -> list[ApiKeyOut]:
     return [ApiKeyOut(**r.model_dump()) for r in rows]
 
 
-@router.delete("/api-keys/{key_id}", status_code=204)
+@router.delete("/api-keys/{key_id:int}", status_code=204)
 def revoke_key(key_id: Id, db: DB, user: UserDep) -> None:
     row = db.get(ApiKey, key_id)
     if row is None or row.user_id != user.id:

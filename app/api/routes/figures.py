@@ -9,14 +9,14 @@ import time
 import zlib
 from typing import Annotated, Any
 
-from fastapi import APIRouter, Query, Request
+from fastapi import APIRouter, Depends, Request
 from fastapi.responses import Response
 from pydantic import BaseModel
 from sqlmodel import Session
 
-from app.api.deps import DB, CallerDep, Id, SettingsDep
+from app.api.deps import DB, CallerDep, Id, SettingsDep, TimeQuery, samples_query
+from app.api.openapi import problem_responses
 from app.models import Artifact, ScenarioVersion
-from app.problems import Problem
 from app.services import dashboard
 from app.services import jobs as jobs_svc
 from app.services import results as svc
@@ -121,11 +121,11 @@ def _server_timing(timings: dict[str, float]) -> str:
     return ", ".join(f"{k};dur={v * 1000:.1f}" for k, v in timings.items())
 
 
-@router.get("/{job_id}/figures", response_model=list[FigureOut])
+@router.get("/{job_id:int}/figures", response_model=list[FigureOut],
+            responses=problem_responses(410))
 def figures(job_id: Id, request: Request, db: DB, c: CallerDep, settings: SettingsDep,
-            t0: Annotated[float | None, Query(allow_inf_nan=False)] = None,
-            t1: Annotated[float | None, Query(allow_inf_nan=False)] = None,
-            n: Annotated[int, Query(ge=3)] = 2000) -> Response:
+            t0: TimeQuery = None, t1: TimeQuery = None,
+            n: Annotated[int, Depends(samples_query(2000))] = 2000) -> Response:
     """``[{title, figure}]``: Plotly figures of the series between ``t0`` and ``t1`` (s),
     downsampled to about ``n`` points; time traces carry ``meta.channel`` and ``meta.scale``.
 
@@ -134,9 +134,6 @@ def figures(job_id: Id, request: Request, db: DB, c: CallerDep, settings: Settin
     of the whole run that the job stored when it finished (``dashboard.write_figures``) are
     read, not built. The ``Server-Timing`` header splits the time: read, downsample, build and
     json on a miss, ``stored`` for stored figures, ``cache`` on a hit."""
-    if n > settings.max_samples:
-        raise Problem(422, f"n = {n} exceeds the limit of {settings.max_samples} samples",
-                      errors=[{"path": "n", "message": f"must be <= {settings.max_samples}"}])
     started = time.perf_counter()
     result, rows = svc.get(db, c.team_id, job_id)  # 404 outside the caller's team
     job = jobs_svc.get(db, c.team_id, job_id)

@@ -17,26 +17,29 @@ from app.api.deps import (
     Id,
     Limit,
     Offset,
+    SettingsDep,
     chosen_team,
     credential,
     has_credential,
 )
+from app.api.openapi import problem_responses
 from app.api.schemas.jobs import JobIn, JobOut, JobPage, JobTypeOut
 from app.api.sse import job_events
 from app.models import Job, JobState, ScenarioVersion
 from app.services import jobs as svc
-from app.services.jobtypes import type_schemas
+from app.services.jobtypes import JobTypeName, type_schemas
 from app.services.submissions import Submission
+from app.settings import resolve_maxima
 
 router = APIRouter(prefix="/jobs", tags=["jobs"])
 
 
 @router.get("/types")
-def list_types() -> dict[str, JobTypeOut]:
+def list_types(settings: SettingsDep) -> dict[str, JobTypeOut]:
     """Supported job types: what each does, and the JSON Schema of its ``options`` (titles,
     descriptions, bounds, defaults; ``scenario_default`` names the scenario field a default
     comes from), from which the UI builds its run dialog."""
-    return {name: JobTypeOut(**t) for name, t in type_schemas().items()}
+    return {name: JobTypeOut(**resolve_maxima(t, settings)) for name, t in type_schemas().items()}
 
 
 def _out(db: Session, rows: list[Job]) -> list[JobOut]:
@@ -53,7 +56,8 @@ def _out(db: Session, rows: list[Job]) -> list[JobOut]:
 
 
 @router.post("", status_code=201, dependencies=[Depends(has_credential)],
-             openapi_extra={"parameters": TEAM_PARAMETERS})
+             openapi_extra={"parameters": TEAM_PARAMETERS},
+             responses=problem_responses(404, 503))
 async def submit(body: JobIn, request: Request) -> JobOut:
     """Validate and enqueue (needs the editor role). Concurrent submissions are written
     together, see ``app.services.submissions``. A hot route: its one dependency only checks
@@ -67,7 +71,7 @@ async def submit(body: JobIn, request: Request) -> JobOut:
 
 @router.get("")
 def list_jobs(db: DB, c: CallerDep,
-              type: Annotated[str | None, Query(max_length=40)] = None,
+              type: JobTypeName | None = None,
               state: JobState | None = None,
               scenario: Annotated[int | None, Query(ge=1, le=MAX_ID)] = None,
               limit: Limit = 50, offset: Offset = 0) -> JobPage:
@@ -77,12 +81,12 @@ def list_jobs(db: DB, c: CallerDep,
                    items=_out(db, rows))
 
 
-@router.get("/{job_id}")
+@router.get("/{job_id:int}")
 def read(job_id: Id, db: DB, c: CallerDep) -> JobOut:
     return _out(db, [svc.get(db, c.team_id, job_id)])[0]
 
 
-@router.post("/{job_id}/cancel", status_code=202)
+@router.post("/{job_id:int}/cancel", status_code=202)
 def cancel(job_id: Id, db: DB, c: EditorDep) -> JobOut:
     job = svc.get(db, c.team_id, job_id)
     if job.state in (JobState.queued.value, JobState.running.value):
@@ -90,7 +94,7 @@ def cancel(job_id: Id, db: DB, c: EditorDep) -> JobOut:
     return _out(db, [job])[0]
 
 
-@router.get("/{job_id}/events", response_class=StreamingResponse,
+@router.get("/{job_id:int}/events", response_class=StreamingResponse,
             responses={200: {"content": {"text/event-stream": {}}}})
 def events(job_id: Id, request: Request, db: DB, c: CallerDep) -> StreamingResponse:
     """``event: progress`` with the job as JSON on each change, then ``event: end``."""

@@ -8,6 +8,7 @@ from fastapi import APIRouter
 from fastapi.responses import JSONResponse
 
 from app.api.deps import DB, CallerDep, Id, SettingsDep
+from app.api.openapi import problem_responses
 from app.problems import Problem
 from app.services import jobs as jobs_svc
 from app.services import montecarlo as svc
@@ -16,7 +17,7 @@ from app.services import results as results_svc
 router = APIRouter(prefix="/jobs", tags=["jobs"])
 
 
-@router.get("/{job_id}/montecarlo")
+@router.get("/{job_id:int}/montecarlo")
 def campaign(job_id: Id, db: DB, c: CallerDep) -> dict[str, Any]:
     """Samples and chunks done, and the running mean and σ of each scalar output over the
     chunks finished so far (``partial``). The merged statistics are in ``/results/{id}``."""
@@ -30,7 +31,7 @@ def campaign(job_id: Id, db: DB, c: CallerDep) -> dict[str, Any]:
     return {"job_id": job_id, "state": job.state, **status}
 
 
-@router.get("/{job_id}/montecarlo/figures")
+@router.get("/{job_id:int}/montecarlo/figures", responses=problem_responses(410))
 def campaign_figures(job_id: Id, db: DB, c: CallerDep, settings: SettingsDep) -> JSONResponse:
     """``[{title, figure}]`` of a finished campaign: requirement probabilities, histograms,
     scatter matrix, injection dispersion ellipses, envelopes vs time and tornado charts (the

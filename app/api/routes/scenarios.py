@@ -20,6 +20,7 @@ from app.api.deps import (
     SettingsDep,
     run_read,
 )
+from app.api.openapi import problem_responses
 from app.api.schemas.scenarios import (
     DiffOut,
     ScenarioHead,
@@ -68,7 +69,7 @@ def validate(content: Annotated[dict[str, Any], Body()], c: CallerDep,
     return Validation(valid=True, content_hash=scn.content_hash())
 
 
-@router.post("/scenarios", status_code=201)
+@router.post("/scenarios", status_code=201, responses=problem_responses(409))
 def create(body: ScenarioIn, db: DB, c: EditorDep, settings: SettingsDep) -> ScenarioOut:
     spec = svc.check_content(body.content, settings.max_scenario_bytes)
     name = body.name or spec.name
@@ -118,7 +119,7 @@ def _read(state, team_id: int, scenario_id: int, version: int | None) -> Respons
                     media_type="application/json")
 
 
-@router.get("/scenarios/{scenario_id}", response_model=ScenarioOut)
+@router.get("/scenarios/{scenario_id:int}", response_model=ScenarioOut)
 async def read(scenario_id: Id, request: Request, c: CallerDep,
                version: VersionNo | None = None) -> Response:
     """A scenario with one version (default: the latest). A hot route: one query without the
@@ -127,7 +128,7 @@ async def read(scenario_id: Id, request: Request, c: CallerDep,
     return await run_read(request, _read, request.app.state, c.team_id, scenario_id, version)
 
 
-@router.put("/scenarios/{scenario_id}")
+@router.put("/scenarios/{scenario_id:int}", responses=problem_responses(409))
 def update(scenario_id: Id, body: ScenarioIn, db: DB, c: EditorDep,
            settings: SettingsDep) -> ScenarioOut:
     """Save a new immutable version (unless the content equals the latest one)."""
@@ -147,7 +148,7 @@ def update(scenario_id: Id, body: ScenarioIn, db: DB, c: EditorDep,
     return _out(scn, ver)
 
 
-@router.delete("/scenarios/{scenario_id}", status_code=204)
+@router.delete("/scenarios/{scenario_id:int}", status_code=204)
 def delete(scenario_id: Id, db: DB, c: EditorDep) -> None:
     """Hide the scenario; its versions stay, so the jobs that ran them stay readable."""
     scn = svc.get(db, c.team_id, scenario_id)
@@ -156,7 +157,7 @@ def delete(scenario_id: Id, db: DB, c: EditorDep) -> None:
     db.commit()
 
 
-@router.get("/scenarios/{scenario_id}/versions")
+@router.get("/scenarios/{scenario_id:int}/versions")
 def versions(scenario_id: Id, db: DB, c: CallerDep) -> list[VersionOut]:
     scn = svc.get(db, c.team_id, scenario_id)
     rows = db.exec(select(ScenarioVersion).where(ScenarioVersion.scenario_id == scn.id)
@@ -164,7 +165,7 @@ def versions(scenario_id: Id, db: DB, c: CallerDep) -> list[VersionOut]:
     return [VersionOut(**r.model_dump()) for r in rows]
 
 
-@router.get("/scenarios/{scenario_id}/diff")
+@router.get("/scenarios/{scenario_id:int}/diff")
 def diff(scenario_id: Id, a: VersionNo, b: VersionNo, db: DB, c: CallerDep) -> DiffOut:
     """Field paths changed from version ``a`` to version ``b``."""
     scn = svc.get(db, c.team_id, scenario_id)

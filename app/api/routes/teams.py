@@ -6,6 +6,7 @@ from fastapi import APIRouter
 from sqlmodel import select
 
 from app.api.deps import DB, AdminDep, CallerDep, Id, SettingsDep, UserDep
+from app.api.openapi import problem_responses
 from app.api.schemas.teams import MemberAdd, MemberOut, MemberUpdate, TeamCreate, TeamOut
 from app.models import Membership, Role, User
 from app.problems import Problem
@@ -19,7 +20,7 @@ def list_teams(db: DB, user: UserDep) -> list[TeamOut]:
     return [TeamOut(id=t.id, name=t.name, role=m.role) for m, t in accounts.memberships(db, user.id)]
 
 
-@router.post("", status_code=201)
+@router.post("", status_code=201, responses=problem_responses(409))
 def create_team(body: TeamCreate, db: DB, user: UserDep, settings: SettingsDep) -> TeamOut:
     """A site admin's (or, with ``OPEN_TEAM_CREATION``, anyone's) new team; they are its admin."""
     team = teams.create_team(db, settings, user, body.name)
@@ -39,13 +40,13 @@ def _members(db, team_id: int) -> list[MemberOut]:
             for m, u in rows]
 
 
-@router.get("/{team_id}/members")
+@router.get("/{team_id:int}/members")
 def list_members(team_id: Id, db: DB, c: CallerDep) -> list[MemberOut]:
     _own_team(c, team_id)
     return _members(db, team_id)
 
 
-@router.post("/{team_id}/members", status_code=201)
+@router.post("/{team_id:int}/members", status_code=201, responses=problem_responses(409))
 def add_member(team_id: Id, body: MemberAdd, db: DB, c: AdminDep,
                settings: SettingsDep) -> MemberOut:
     """Add a user by name (a site admin may create them with a password); re-adding a member
@@ -57,7 +58,7 @@ def add_member(team_id: Id, body: MemberAdd, db: DB, c: AdminDep,
     return MemberOut(user_id=user.id, username=user.username, role=m.role, since=m.created_at)
 
 
-@router.patch("/{team_id}/members/{user_id}")
+@router.patch("/{team_id:int}/members/{user_id:int}", responses=problem_responses(409))
 def change_role(team_id: Id, user_id: Id, body: MemberUpdate, db: DB, c: AdminDep) -> MemberOut:
     _own_team(c, team_id)
     if db.exec(select(Membership.id).where(Membership.team_id == team_id,
@@ -69,7 +70,8 @@ def change_role(team_id: Id, user_id: Id, body: MemberUpdate, db: DB, c: AdminDe
                      since=m.created_at)
 
 
-@router.delete("/{team_id}/members/{user_id}", status_code=204)
+@router.delete("/{team_id:int}/members/{user_id:int}", status_code=204,
+               responses=problem_responses(409))
 def remove_member(team_id: Id, user_id: Id, db: DB, c: AdminDep) -> None:
     _own_team(c, team_id)
     teams.change_membership(db, team_id, user_id, None)

@@ -1,16 +1,32 @@
 from __future__ import annotations
 
 from datetime import datetime
-from typing import Any
+from typing import Annotated, Any
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, WithJsonSchema
 
 from app.api.schemas.scenarios import Page
+from app.services.jobtypes import JOB_TYPE_NAMES, job_types
+
+
+def _options_by_type(schema: dict[str, Any]) -> None:
+    """The JSON Schema of a submission states the ``options`` of each job type: one branch per
+    type, its ``type`` constant and its options model's schema. The route checks the options
+    with that model (``services.jobs.check_options``, which names the field of an error)."""
+    branches = []
+    for name, job_type in job_types().items():
+        options = job_type.options.model_json_schema()
+        if "$defs" in options:  # an inline branch cannot hold definitions of its own
+            raise ValueError(f"the options of job type {name!r} must be flat")
+        branches.append({"properties": {"type": {"const": name}, "options": options}})
+    schema["oneOf"] = branches
 
 
 class JobIn(BaseModel):
-    model_config = ConfigDict(extra="forbid")
-    type: str = Field(min_length=1, max_length=40, examples=["simulate"])
+    model_config = ConfigDict(extra="forbid", json_schema_extra=_options_by_type)
+    # one of the registry's names; another is refused by ``check_options`` (a 422 that lists them)
+    type: Annotated[str, WithJsonSchema({"type": "string", "enum": list(JOB_TYPE_NAMES)})] = \
+        Field(examples=["simulate"])
     scenario_version: int = Field(ge=1, le=2**31 - 1, description="id of a scenario version")
     options: dict[str, Any] = Field(default_factory=dict)
 
