@@ -23,7 +23,7 @@ from app.models import Result
 from app.settings import Settings
 from support.accounts import make_member
 from support.jobs import make_job
-from support.live import ROOT, live_api
+from support.live import live_api
 from support.scenarios import small
 
 CONFIG = Path(__file__).with_name("schemathesis.toml")
@@ -48,7 +48,7 @@ def fuzz_site(tmp_path_factory):
     return Settings(var_dir=tmp / "var", database_url=url, max_request_bytes=100_000), member
 
 
-def test_the_server_conforms_to_its_openapi(fuzz_site):
+def test_the_server_conforms_to_its_openapi(fuzz_site, tmp_path):
     settings, member = fuzz_site
     with live_api(settings) as base:
         run = subprocess.run(
@@ -56,7 +56,7 @@ def test_the_server_conforms_to_its_openapi(fuzz_site):
              f"{base}/openapi.json", "-H", f"Authorization: Bearer {member.key}",
              "--max-examples", str(EXAMPLES), "--seed", "1", "--workers", "1",
              "--no-color"],
-            cwd=ROOT, capture_output=True, text=True, timeout=600)
+            cwd=tmp_path, capture_output=True, text=True, timeout=600)  # its cache: there
     out = run.stdout + run.stderr
     assert run.returncode == 0, out[-20000:]
     assert " passed" in out and "failure" not in out.split("SUMMARY")[-1], out[-5000:]
