@@ -5,6 +5,7 @@ from __future__ import annotations
 import os
 from functools import lru_cache
 from pathlib import Path
+from typing import Any
 
 from pydantic import model_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
@@ -37,6 +38,12 @@ class Settings(BaseSettings):
 
     secret: str = "change-me"
     session_max_age_s: int = 14 * 24 * 3600
+    # the session cookie's Secure flag: unset, on when the request came over https (its scheme
+    # or X-Forwarded-Proto); true or false to force it
+    session_cookie_secure: bool | None = None
+    # origins (scheme://host[:port], comma-separated) besides the server's own from which a
+    # browser may send state-changing requests with the session cookie (app/api/csrf.py)
+    trusted_origins: str = ""
     # who may create teams (POST /teams) and accounts (POST /teams/{id}/members with a
     # password): site admins only, unless opened to every user (teams) or team admin (accounts)
     open_team_creation: bool = False
@@ -59,8 +66,38 @@ class Settings(BaseSettings):
         return self.var_dir.resolve() / "broker"
 
     @property
+    def trusted_origin_set(self) -> frozenset[str]:
+        return frozenset(o.strip().rstrip("/").lower() for o in self.trusted_origins.split(",")
+                         if o.strip())
+
+    @property
     def cores(self) -> int:
         return os.cpu_count() or 1
+
+
+# JSON Schema key of a number whose largest value is a setting (``setting_maximum``)
+SETTING_MAXIMUM = "x-maximum-setting"
+
+
+def setting_maximum(name: str) -> dict[str, str]:
+    """``json_schema_extra`` of a number bounded by setting ``name``: the served schemas state
+    the app's value as the ``maximum`` (``resolve_maxima``); the route or service checks it."""
+    return {SETTING_MAXIMUM: name}
+
+
+def resolve_maxima(node: Any, settings: Settings) -> Any:
+    """``node`` (a JSON Schema, changed in place) with each ``SETTING_MAXIMUM`` marker replaced
+    by ``maximum``: that setting's value."""
+    if isinstance(node, dict):
+        name = node.pop(SETTING_MAXIMUM, None)
+        if name is not None:
+            node["maximum"] = getattr(settings, name)
+        for value in node.values():
+            resolve_maxima(value, settings)
+    elif isinstance(node, list):
+        for value in node:
+            resolve_maxima(value, settings)
+    return node
 
 
 @lru_cache(maxsize=1)

@@ -9,6 +9,7 @@ from fastapi import APIRouter, Request
 from fastapi.responses import Response
 
 from app.api.deps import DB, CallerDep, Id, SettingsDep
+from app.api.openapi import problem_responses
 from app.api.routes.figures import figure_cache, figure_etag, respond, stored_entry
 from app.models import ScenarioVersion
 from app.problems import Problem
@@ -20,7 +21,7 @@ from app.services.figcache import Entry
 router = APIRouter(prefix="/jobs", tags=["jobs"])
 
 
-@router.get("/{job_id}/montecarlo")
+@router.get("/{job_id:int}/montecarlo")
 def campaign(job_id: Id, db: DB, c: CallerDep) -> dict[str, Any]:
     """Samples and chunks done, and the running mean and σ of each scalar output over the
     chunks finished so far (``partial``). The merged statistics are in ``/results/{id}``."""
@@ -34,7 +35,7 @@ def campaign(job_id: Id, db: DB, c: CallerDep) -> dict[str, Any]:
     return {"job_id": job_id, "state": job.state, **status}
 
 
-@router.get("/{job_id}/montecarlo/figures")
+@router.get("/{job_id:int}/montecarlo/figures", responses=problem_responses(410))
 def campaign_figures(job_id: Id, request: Request, db: DB, c: CallerDep,
                      settings: SettingsDep) -> Response:
     """``[{title, figure}]`` of a finished campaign: histograms, scatter matrix, injection
