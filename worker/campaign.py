@@ -16,9 +16,10 @@ import time
 import traceback
 from collections.abc import Callable
 from dataclasses import dataclass
+from datetime import timedelta
 from typing import Any
 
-from sqlalchemy import and_, update
+from sqlalchemy import and_, or_, update
 from sqlalchemy.engine import Engine
 from sqlalchemy.exc import IntegrityError
 from sqlmodel import Session, select
@@ -29,6 +30,7 @@ from app.models.montecarlo import pooled
 from app.services.artifacts import ArtifactStore
 from app.settings import Settings
 from worker.celery_app import MC_AGGREGATE, MC_CHUNK
+from worker.monitor import LostOwnership
 
 log = logging.getLogger(__name__)
 
@@ -114,11 +116,14 @@ def _create_rows(engine: Engine, job_id: int, n: int, ranges: list[tuple[int, in
 
 
 class ParentWatch:
-    """``should_cancel()`` for a chunk: at most once per interval it beats the parent and reads
-    its cancel flag and state; True once the parent is cancelled or ended."""
+    """``should_cancel()`` for a chunk: at most once per interval it reads the parent's cancel
+    flag and state and the chunk's owner; True once the parent is cancelled or ended, and
+    ``LostOwnership`` once another attempt took the chunk (the heartbeat process beats)."""
 
-    def __init__(self, engine: Engine, job_id: int, interval_s: float, clock=time.monotonic):
-        self.engine, self.job_id, self.interval_s, self.clock = engine, job_id, interval_s, clock
+    def __init__(self, engine: Engine, job_id: int, a: int, attempt: int, interval_s: float,
+                 clock=time.monotonic):
+        self.engine, self.job_id, self.a, self.attempt = engine, job_id, a, attempt
+        self.interval_s, self.clock = interval_s, clock
         self._last = -float("inf")
         self.cancel_requested = False
         self.ended = False
@@ -127,20 +132,49 @@ class ParentWatch:
         now = self.clock()
         if now - self._last >= self.interval_s:
             self._last = now
-            touch(self.engine, self.job_id)
             with Session(self.engine) as db:
                 state, flag = db.exec(select(Job.state, Job.cancel_requested)
                                       .where(Job.id == self.job_id)).one()
+                owner = db.exec(select(McChunk.attempts).where(
+                    McChunk.job_id == self.job_id, McChunk.a == self.a)).one()
             self.cancel_requested = bool(flag)
             self.ended = state in TERMINAL_STATES
+            if owner != self.attempt:
+                raise LostOwnership(f"chunk {self.a} taken by attempt {owner}")
         return self.cancel_requested or self.ended
 
 
-def is_counted(engine: Engine, job_id: int, a: int) -> bool:
+def claim_chunk(engine: Engine, job_id: int, a: int, timeout_s: float,
+                max_attempts: int) -> int | None:
+    """Claim chunk ``a`` for a new attempt of its own: it is not done, no live attempt holds
+    it (its heartbeat is older than ``timeout_s``) and it has attempts left. The attempt
+    number, or None."""
+    stale = utcnow() - timedelta(seconds=timeout_s)
+    free = or_(McChunk.heartbeat_at.is_(None), McChunk.heartbeat_at < stale)
+    return _claim(engine, update(McChunk).where(
+        McChunk.job_id == job_id, McChunk.a == a, McChunk.done.is_(False),
+        McChunk.attempts < max_attempts, free).values(
+        attempts=McChunk.attempts + 1, heartbeat_at=utcnow()).returning(McChunk.attempts))
+
+
+def claim_aggregate(engine: Engine, job_id: int, timeout_s: float,
+                    max_attempts: int) -> int | None:
+    """Claim the aggregation of a fully counted campaign, as ``claim_chunk`` claims a chunk."""
+    stale = utcnow() - timedelta(seconds=timeout_s)
+    free = or_(McCampaign.aggregate_heartbeat_at.is_(None),
+               McCampaign.aggregate_heartbeat_at < stale)
+    return _claim(engine, update(McCampaign).where(
+        McCampaign.job_id == job_id, McCampaign.chunks_done == McCampaign.chunks_total,
+        McCampaign.aggregate_attempts < max_attempts, free).values(
+        aggregate_attempts=McCampaign.aggregate_attempts + 1,
+        aggregate_heartbeat_at=utcnow()).returning(McCampaign.aggregate_attempts))
+
+
+def _claim(engine: Engine, statement) -> int | None:
     with Session(engine) as db:
-        done = db.exec(select(McChunk.done).where(McChunk.job_id == job_id,
-                                                  McChunk.a == a)).first()
-    return bool(done)
+        row = db.execute(statement).first()
+        db.commit()
+    return None if row is None else int(row[0])
 
 
 @dataclass(frozen=True)

@@ -24,13 +24,33 @@ def broker_options(settings: Settings) -> dict[str, Any]:
     messages, the exchange tables (``control_folder``, which kombu otherwise creates as
     ``./control`` in the working directory) and, if kept, processed messages."""
     if not settings.broker_url.startswith("filesystem"):
-        return {"visibility_timeout": max(settings.job_time_limit_s * 2, 3600)}
+        return {"visibility_timeout": visibility_timeout_s(settings),
+                # a producer that cannot connect gives up after about 1 s, as its publish
+                # does (``task_publish_retry_policy``): a submission answers 503 then, not
+                # after kombu's default 7 s of retries (a worker's consumer keeps its own)
+                "max_retries": 3, "interval_start": 0, "interval_step": 0.2,
+                "interval_max": 0.5}
     folder = settings.broker_dir
     for sub in ("queue", "processed", "control"):
         (folder / sub).mkdir(parents=True, exist_ok=True)
     return {"data_folder_in": str(folder / "queue"), "data_folder_out": str(folder / "queue"),
             "processed_folder": str(folder / "processed"), "store_processed": False,
             "control_folder": str(folder / "control"), "polling_interval": 0.05}
+
+
+def hard_time_limit_s(settings: Settings) -> float:
+    """Celery's ``task_time_limit``: the job time limit, then the soft limit's 30 s to stop."""
+    return settings.job_time_limit_s + 60
+
+
+def visibility_timeout_s(settings: Settings) -> float:
+    """How long Redis keeps a taken, unacknowledged message before it hands it out again.
+    Longer than a message can rightly stay taken: reserved behind one running task, then run
+    itself, each up to the hard time limit. Shorter, Redis would hand a running task to a
+    second worker. Recovery after a worker dies does not wait for it: the reaper re-sends lost
+    work within a heartbeat timeout (``worker.reaper``), and the copy Redis restores later is
+    skipped by the claim."""
+    return 2 * hard_time_limit_s(settings)
 
 
 def celery_config(settings: Settings) -> dict[str, Any]:
@@ -46,7 +66,7 @@ def celery_config(settings: Settings) -> dict[str, Any]:
         "task_acks_late": True,
         "task_reject_on_worker_lost": True,
         "worker_prefetch_multiplier": 1,
-        "task_time_limit": limit + 60,
+        "task_time_limit": hard_time_limit_s(settings),
         "task_soft_time_limit": limit + 30,
         "task_serializer": "json",
         "accept_content": ["json"],

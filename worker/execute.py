@@ -9,19 +9,33 @@ from sqlalchemy.engine import Engine
 from sqlalchemy.exc import IntegrityError
 from sqlmodel import Session, select
 
-from app.models import TERMINAL_STATES, Artifact, Job, JobState, Result, ScenarioVersion
+from app.models import (
+    TERMINAL_STATES,
+    Artifact,
+    Job,
+    JobState,
+    McCampaign,
+    Result,
+    ScenarioVersion,
+)
 from app.services.artifacts import ArtifactStore
 from app.settings import Settings
 from worker import lifecycle
+from worker.beats import job_target
+from worker.heartbeat import Heartbeat, shared_heartbeat
 from worker.monitor import LostOwnership, Monitor
 from worker.runners import RunOutput, runner_for
 
 log = logging.getLogger(__name__)
 
 
-def execute_job(engine: Engine, settings: Settings, job_id: int, send=None) -> str:
+def execute_job(engine: Engine, settings: Settings, job_id: int, send=None,
+                heart: Heartbeat | None = None) -> str:
     """Idempotent: a terminal or foreign-owned job is skipped. Returns what happened. With
-    ``send(task_name, args)``, a montecarlo job fans out into chunk tasks (``worker.campaign``)."""
+    ``send(task_name, args)``, a montecarlo job fans out into chunk tasks (``worker.campaign``);
+    once it has, its chunks and its aggregation are the campaign's tasks, and a re-delivered
+    parent message is skipped (``worker.campaign_reaper`` recovers what was lost). ``heart``
+    beats the claimed attempt whatever the engine does (default: this process's heartbeat)."""
     with Session(engine) as db:
         job = db.get(Job, job_id)
         if job is None:
@@ -29,13 +43,21 @@ def execute_job(engine: Engine, settings: Settings, job_id: int, send=None) -> s
         if job.state in TERMINAL_STATES:
             return "skipped"
         fan_out = job.type == "montecarlo" and send is not None
+        if fan_out and db.get(McCampaign, job_id) is not None:
+            return "skipped"
     if lifecycle.cancel_if_queued(engine, job_id):
         return "cancelled"
     attempt = lifecycle.claim(engine, job_id, settings.heartbeat_timeout_s, settings.max_attempts)
     if attempt is None:
         return "skipped"
-    if fan_out:
-        return _fan_out(engine, job_id, attempt, send)
+    heart = heart or shared_heartbeat(settings.database_url, settings.heartbeat_interval_s)
+    with heart.beating(job_target(job_id, attempt)):
+        if fan_out:
+            return _fan_out(engine, job_id, attempt, send)
+        return _run_attempt(engine, settings, job_id, attempt)
+
+
+def _run_attempt(engine: Engine, settings: Settings, job_id: int, attempt: int) -> str:
     mon = Monitor(engine, job_id, attempt, settings.heartbeat_interval_s, settings.job_time_limit_s)
     try:
         output = _run(engine, settings, job_id, mon)

@@ -1,11 +1,17 @@
-"""The reaper: running jobs whose heartbeat stopped are re-queued, or failed after N attempts.
+"""The reaper: running jobs whose heartbeat stopped are re-queued, or failed after N attempts;
+the tasks of a fanned-out Monte Carlo campaign are recovered one by one
+(``worker.campaign_reaper``); queued jobs whose message may not exist are published again
+(``worker.outbox``).
 
-A Monte Carlo parent that has fanned out beats only while one of its chunks runs. When every
-worker is busy with other work its chunks wait in the broker's queue and the parent's heartbeat
-stops although nothing is lost; re-queueing it would send its chunks again, and after N attempts
-fail a campaign that was only waiting. So a stale fanned-out parent with chunks to do is kept
-alive while the broker's queue holds messages, and re-queued (which re-sends its undone chunks)
-only once the queue is empty: then its chunks can no longer be waiting, they were lost.
+A heartbeat that stopped means the attempt's process died: every running task is beaten by a
+heartbeat process its engine cannot block (``worker.heartbeat``).
+
+Why the reaper, and not the broker, recovers lost work. On Redis a message taken by a worker
+that dies stays unacknowledged until the transport's visibility timeout, which must outlast the
+longest task (the hard time limit, ``worker.celery_app.broker_options``) or Redis would hand a
+running task to a second worker. Recovery that waited for it would wait an hour; the filesystem
+broker has no redelivery at all. The reaper recovers within a heartbeat timeout on both, and
+the redelivered copy that comes later is skipped by the claim.
 """
 
 from __future__ import annotations
@@ -14,18 +20,21 @@ import logging
 import threading
 from collections.abc import Callable
 from datetime import timedelta
+from typing import Any
 
 from sqlalchemy import and_, update
 from sqlalchemy.engine import Engine
 from sqlmodel import Session, select
 
-from app.models import Job, JobState, McCampaign
+from app.models import Job, JobState
 from app.models.base import utcnow
 from app.settings import Settings
+from worker import outbox
+from worker.campaign_reaper import fanned_out, reap_campaign
 
 log = logging.getLogger(__name__)
 
-
+Send = Callable[[str, list[Any]], None]
 QueueDepth = Callable[[], "int | None"]
 
 
@@ -48,79 +57,73 @@ def queue_depth(app, queue: str) -> int | None:
         return None
 
 
-def _waiting_chunks(db: Session, job_id: int) -> tuple[int, int] | None:
-    """(chunks done, chunks total) of a fanned-out campaign with chunks still to do."""
-    camp = db.get(McCampaign, job_id)
-    if camp is None or camp.chunks_done >= camp.chunks_total:
-        return None
-    return camp.chunks_done, camp.chunks_total
+class _Once:
+    """The queue's depth, read at most once per pass."""
+
+    def __init__(self, depth: QueueDepth | None):
+        self.depth, self.read, self.value = depth, False, None
+
+    def __call__(self) -> int | None:
+        if not self.read:
+            self.read, self.value = True, (self.depth() if self.depth else None)
+        return self.value
 
 
-def _keep_waiting(engine: Engine, job_id: int, where, depth: int) -> bool:
-    """Refresh the heartbeat of a campaign whose chunks wait for a worker."""
-    with Session(engine) as db:
-        waiting = _waiting_chunks(db, job_id)
-        if waiting is None:
-            return False
-        done, total = waiting
-        msg = (f"waiting for a worker: {done} of {total} chunk(s) done, "
-               f"{depth} message(s) queued")
-        changed = db.execute(update(Job).where(where).values(heartbeat_at=utcnow(),
-                                                             message=msg)).rowcount
-        db.commit()
-    if changed:
-        log.info("job %s: chunks queued behind other work (%s messages), kept", job_id, depth)
-    return changed > 0
-
-
-def reap_once(engine: Engine, settings: Settings, enqueue: Callable[[int], None],
+def reap_once(engine: Engine, settings: Settings, send: Send,
               depth: QueueDepth | None = None) -> list[int]:
-    """One pass; returns the ids of the jobs re-queued or failed. ``depth`` reads how many
-    messages wait in the broker (see the module's note on Monte Carlo parents)."""
+    """One pass; returns the ids of the jobs re-queued, failed, recovered or published again.
+    ``send(task_name, args)`` publishes a task; ``depth()`` reads how many messages wait in
+    the broker (see ``worker.campaign_reaper`` and ``worker.outbox``)."""
     stale = utcnow() - timedelta(seconds=settings.heartbeat_timeout_s)
     with Session(engine) as db:
         rows = db.exec(select(Job.id, Job.attempts, Job.type).where(
             Job.state == JobState.running.value, Job.heartbeat_at < stale)).all()
+    depth_once = _Once(depth)
     touched = []
-    queued: int | None = None
     for job_id, attempts, kind in rows:
-        where = and_(Job.id == job_id, Job.attempts == attempts,
-                     Job.state == JobState.running.value, Job.heartbeat_at < stale)
-        if kind == "montecarlo" and depth is not None:
-            queued = depth() if queued is None else queued
-            if queued and _keep_waiting(engine, job_id, where, queued):
-                continue
-        if attempts >= settings.max_attempts:
-            values = {"state": JobState.failed.value, "finished_at": utcnow(),
-                      "message": "failed", "error": f"worker lost: no heartbeat for "
-                      f"{settings.heartbeat_timeout_s:g} s after {attempts} attempt(s)"}
-        else:
-            values = {"state": JobState.queued.value, "message": "re-queued after worker loss"}
-        with Session(engine) as db:
-            changed = db.execute(update(Job).where(where).values(**values)).rowcount
-            db.commit()
-        if changed:
+        if kind == "montecarlo" and fanned_out(engine, job_id):
+            if reap_campaign(engine, settings, job_id, send, depth_once) != "waiting":
+                touched.append(job_id)
+        elif _reap_job(engine, settings, job_id, attempts, stale, send):
             touched.append(job_id)
-            if values["state"] == JobState.queued.value:
-                log.warning("job %s: heartbeat stopped, re-queued (attempt %s)", job_id, attempts)
-                enqueue(job_id)
-            else:
-                log.warning("job %s: heartbeat stopped, failed after %s attempts", job_id, attempts)
-    return touched
+    return touched + outbox.republish(engine, settings, send, depth_once)
 
 
-def reaper_loop(engine: Engine, settings: Settings, enqueue: Callable[[int], None],
-                stop: threading.Event, depth: QueueDepth | None = None) -> None:
+def _reap_job(engine: Engine, settings: Settings, job_id: int, attempts: int, stale,
+              send: Send) -> bool:
+    where = and_(Job.id == job_id, Job.attempts == attempts,
+                 Job.state == JobState.running.value, Job.heartbeat_at < stale)
+    if attempts >= settings.max_attempts:
+        values = {"state": JobState.failed.value, "finished_at": utcnow(),
+                  "message": "failed", "error": f"worker lost: no heartbeat for "
+                  f"{settings.heartbeat_timeout_s:g} s after {attempts} attempt(s)"}
+    else:
+        values = {"state": JobState.queued.value, "message": "re-queued after worker loss"}
+    with Session(engine) as db:
+        changed = db.execute(update(Job).where(where).values(**values)).rowcount
+        db.commit()
+    if not changed:
+        return False
+    if values["state"] == JobState.queued.value:
+        log.warning("job %s: heartbeat stopped, re-queued (attempt %s)", job_id, attempts)
+        outbox.publish(engine, send, job_id)
+    else:
+        log.warning("job %s: heartbeat stopped, failed after %s attempts", job_id, attempts)
+    return True
+
+
+def reaper_loop(engine: Engine, settings: Settings, send: Send, stop: threading.Event,
+                depth: QueueDepth | None = None) -> None:
     while not stop.wait(settings.reaper_interval_s):
         try:
-            reap_once(engine, settings, enqueue, depth)
+            reap_once(engine, settings, send, depth)
         except Exception:  # keep the loop alive across transient database errors
             log.exception("reaper pass failed")
 
 
-def start_reaper_thread(engine: Engine, settings: Settings, enqueue: Callable[[int], None],
+def start_reaper_thread(engine: Engine, settings: Settings, send: Send,
                         depth: QueueDepth | None = None) -> threading.Event:
     stop = threading.Event()
-    threading.Thread(target=reaper_loop, args=(engine, settings, enqueue, stop, depth),
+    threading.Thread(target=reaper_loop, args=(engine, settings, send, stop, depth),
                      name="ascent-reaper", daemon=True).start()
     return stop

@@ -22,6 +22,13 @@ def _engine(url: str, pid: int):
     return make_engine(url)
 
 
+def _heart(settings: Settings):
+    """The heartbeat process of this pool process (``worker.heartbeat``)."""
+    from worker.heartbeat import shared_heartbeat
+
+    return shared_heartbeat(settings.database_url, settings.heartbeat_interval_s)
+
+
 def register(app: Celery, settings: Settings) -> None:
     def send(name: str, args: list) -> None:
         app.send_task(name, args=args, queue=settings.queue)
@@ -31,7 +38,7 @@ def register(app: Celery, settings: Settings) -> None:
         from worker.execute import execute_job
 
         outcome = execute_job(_engine(settings.database_url, os.getpid()), settings, int(job_id),
-                              send=send)
+                              send=send, heart=_heart(settings))
         log.info("job %s: %s", job_id, outcome)
         return outcome
 
@@ -42,11 +49,8 @@ def register(app: Celery, settings: Settings) -> None:
     def _start(**_kw) -> None:
         from worker.reaper import queue_depth, start_reaper_thread
 
-        def enqueue(job_id: int) -> None:
-            app.send_task(RUN_JOB, args=[job_id], queue=settings.queue)
-
         stops.append(start_reaper_thread(_engine(settings.database_url, os.getpid()), settings,
-                                         enqueue, lambda: queue_depth(app, settings.queue)))
+                                         send, lambda: queue_depth(app, settings.queue)))
 
     def _stop(**_kw) -> None:
         for stop in stops:
@@ -59,6 +63,7 @@ def register(app: Celery, settings: Settings) -> None:
 
         with _engine(settings.database_url, os.getpid()).connect():
             pass
+        _heart(settings).start()
 
     worker_process_init.connect(_warm, weak=False)
     worker_ready.connect(_start, weak=False)
@@ -71,7 +76,7 @@ def _register_montecarlo(app: Celery, settings: Settings, send) -> None:
         from worker.campaign_run import run_chunk
 
         outcome = run_chunk(_engine(settings.database_url, os.getpid()), settings, int(job_id),
-                            int(a), int(b), send)
+                            int(a), int(b), send, heart=_heart(settings))
         log.info("montecarlo job %s chunk %s-%s: %s", job_id, a, b, outcome)
         return outcome
 
@@ -79,6 +84,7 @@ def _register_montecarlo(app: Celery, settings: Settings, send) -> None:
     def montecarlo_aggregate(job_id: int) -> str:
         from worker.campaign_run import aggregate
 
-        outcome = aggregate(_engine(settings.database_url, os.getpid()), settings, int(job_id))
+        outcome = aggregate(_engine(settings.database_url, os.getpid()), settings, int(job_id),
+                            heart=_heart(settings))
         log.info("montecarlo job %s aggregation: %s", job_id, outcome)
         return outcome

@@ -168,10 +168,10 @@ def cmd_reaper(args: argparse.Namespace) -> int:
     dispatcher = Dispatcher(settings)
     depth = lambda: queue_depth(dispatcher.celery, settings.queue)  # noqa: E731
     if args.once:
-        print(f"reaped jobs: {reap_once(engine, settings, dispatcher.enqueue, depth)}")
+        print(f"reaped jobs: {reap_once(engine, settings, dispatcher.send, depth)}")
         return 0
     try:
-        reaper_loop(engine, settings, dispatcher.enqueue, threading.Event(), depth)
+        reaper_loop(engine, settings, dispatcher.send, threading.Event(), depth)
     except KeyboardInterrupt:
         pass
     return 0

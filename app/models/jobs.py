@@ -47,3 +47,6 @@ class Job(SQLModel, table=True):
     created_at: datetime = Field(default_factory=utcnow)
     started_at: datetime | None = None
     finished_at: datetime | None = None
+    # when the job's task message was last handed to the broker (None: not yet); the reaper
+    # publishes a queued job again when its message may not exist (``worker.outbox``)
+    published_at: datetime | None = None

@@ -20,10 +20,14 @@ class McCampaign(SQLModel, table=True):
     samples_done: int = 0
     chunks_total: int
     chunks_done: int = 0
+    # the aggregation's own attempts and heartbeat (a lost one re-runs from the stored parts)
+    aggregate_attempts: int = 0
+    aggregate_heartbeat_at: datetime | None = None
 
 
 class McChunk(SQLModel, table=True):
-    """Samples [a, b) of a campaign; ``done`` flips once, with the chunk's partial statistics."""
+    """Samples [a, b) of a campaign; ``done`` flips once, with the chunk's partial statistics.
+    A chunk task claims the row (``attempts`` + 1) before it runs, as a job claims its row."""
 
     __tablename__ = "mc_chunks"
     __table_args__ = (UniqueConstraint("job_id", "a"),)
@@ -34,6 +38,10 @@ class McChunk(SQLModel, table=True):
     done: bool = False
     stats: dict[str, Any] = Field(default_factory=dict, sa_column=Column(JSON, nullable=False))
     finished_at: datetime | None = None
+    # the chunk's own attempts and heartbeat: a lost chunk costs itself an attempt, never its
+    # parent job one
+    attempts: int = 0
+    heartbeat_at: datetime | None = None
 
 
 def pooled(stats: list[dict[str, Any]]) -> dict[str, dict[str, float | int | None]]:

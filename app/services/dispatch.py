@@ -31,12 +31,18 @@ class Dispatcher:
         from worker.celery_app import RUN_JOB
 
         celery, queue = self.celery, self.settings.queue
+        policy = celery.conf.task_publish_retry_policy  # as send_task retries: about 1 s
         with celery.producer_or_acquire() as producer:
-            producer.maybe_declare(celery.amqp.queues[queue])  # as send_task does, once
+            producer.maybe_declare(celery.amqp.queues[queue], retry=True,
+                                   **policy)  # as send_task does, once
             for job_id in job_ids:
                 msg = celery.amqp.as_task_v2(str(uuid4()), RUN_JOB, args=[job_id], kwargs={},
                                              ignore_result=True)
                 producer.publish(msg.body, exchange="", routing_key=queue, serializer="json",
                                  delivery_mode=2, headers=msg.headers, retry=True,
-                                 **msg.properties)
+                                 retry_policy=policy, **msg.properties)
         log.debug("enqueued jobs %s", job_ids)
+
+    def send(self, name: str, args: list) -> None:
+        """Any task by name (the reaper's re-sends), through Celery's ``send_task``."""
+        self.celery.send_task(name, args=args, queue=self.settings.queue)

@@ -59,12 +59,15 @@ def check_cases(version: ScenarioVersion, cases: list[str], settings: Settings) 
 
 def new_job(team_id: int, user_id: int, job_type: str, version_id: int,
             options: dict[str, Any]) -> dict[str, Any]:
-    """Every column of a queued job but its id."""
+    """Every column of a queued job but its id. ``published_at`` is set with the row: its
+    message is published right after the commit, and a failed publish fails the row
+    (``not_published``); a message lost even so is re-sent by the reaper (``worker.outbox``)."""
+    now = utcnow()
     return {"team_id": team_id, "type": job_type, "state": JobState.queued.value,
             "progress": 0.0, "message": "queued", "heartbeat_at": None, "attempts": 0,
             "cancel_requested": False, "error": None, "options": options,
-            "scenario_version_id": version_id, "created_by": user_id, "created_at": utcnow(),
-            "started_at": None, "finished_at": None}
+            "scenario_version_id": version_id, "created_by": user_id, "created_at": now,
+            "started_at": None, "finished_at": None, "published_at": now}
 
 
 def prepare(db: Session, settings: Settings, team_id: int, user_id: int, job_type: str,
@@ -96,6 +99,19 @@ def insert(db: Session, rows: list[dict[str, Any]]) -> list[int]:
         return []
     stmt = insert_stmt(Job).returning(Job.id, sort_by_parameter_order=True)
     return list(db.connection().execute(stmt, rows).scalars())
+
+
+def not_published(db: Session, job_ids: list[int], err: Exception) -> list[int]:
+    """Fail the still-queued jobs among ``job_ids`` whose message could not be published;
+    their ids (a job a worker claimed meanwhile was published after all). The caller
+    commits."""
+    if not job_ids:
+        return []
+    stmt = update(Job).where(Job.id.in_(job_ids), Job.state == JobState.queued.value).values(
+        state=JobState.failed.value, finished_at=utcnow(), message="not queued",
+        error=f"the broker is unavailable ({type(err).__name__}: {err}); submit again"
+    ).returning(Job.id)
+    return list(db.execute(stmt).scalars())
 
 
 def get(db: Session, team_id: int, job_id: int) -> Job:

@@ -5,7 +5,8 @@ submissions that arrive queue up and go as the next batch. A lone client takes t
 before, a batch of one. Twenty concurrent clients share one threadpool hop, one transaction, one
 commit and one broker connection per batch instead of one each, which is what bounds submission
 latency under load. Each submission keeps its own answer: one refused (401, 403, 404, 422) or
-failing does not affect the others of its batch.
+failing does not affect the others of its batch. When the broker cannot take the messages,
+the batch's jobs are failed (not left queued) and each answers 503 with ``Retry-After``.
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ from sqlalchemy.exc import SQLAlchemyError
 from sqlmodel import Session
 from starlette.concurrency import run_in_threadpool
 
+from app.problems import Problem
 from app.services import jobs
 from app.services.dispatch import Dispatcher
 from app.services.validated import ValidatedVersions
@@ -29,6 +31,14 @@ from app.settings import Settings
 log = logging.getLogger(__name__)
 
 MAX_BATCH = 64
+RETRY_AFTER_S = 5
+
+
+def broker_unavailable() -> Problem:
+    """The answer to a submission whose message could not be published: its job was failed,
+    not left queued, so a retry submits it once."""
+    return Problem(503, "the job queue is unavailable; the job was not queued, submit it "
+                   "again", headers={"Retry-After": str(RETRY_AFTER_S)})
 
 
 @dataclass(frozen=True)
@@ -99,14 +109,21 @@ class Submissions:
         done = [(k, row) for (k, row), job_id in zip(ready, ids, strict=True) if job_id is not None]
         try:
             self.dispatcher.enqueue_many([row["id"] for _, row in done])
-        except Exception as err:  # the rows stay queued; the reaper settles them
-            log.exception("publishing %d jobs failed", len(done))
-            for k, _ in done:
-                out[k] = err
+        except Exception as err:
+            log.warning("publishing %d jobs failed: %s", len(done), err)
+            failed = set(self._not_published([row["id"] for _, row in done], err))
+            for k, row in done:
+                out[k] = broker_unavailable() if row["id"] in failed else row
         else:
             for k, row in done:
                 out[k] = row
         return out
+
+    def _not_published(self, job_ids: list[int], err: Exception) -> list[int]:
+        with Session(self.engine) as db, self.gate:
+            failed = jobs.not_published(db, job_ids, err)
+            db.commit()
+        return failed
 
     def _prepare(self, db: Session, batch, out) -> list[tuple[int, dict[str, Any]]]:
         """The rows of the accepted submissions, by batch index; refusals go into ``out``."""

@@ -51,19 +51,20 @@ def test_reaper_requeues_then_fails(fs_settings, engine_of):
     job_id = make_job(engine, m.team_id, small())
     old = utcnow() - timedelta(seconds=fs_settings.heartbeat_timeout_s + 5)
     queued = []
+    send = lambda name, args: queued.append(args[0])  # noqa: E731
     with Session(engine) as db:
         job = db.get(Job, job_id)
         job.state, job.attempts, job.heartbeat_at = "running", 1, old
         db.add(job)
         db.commit()
-    assert reap_once(engine, fs_settings, queued.append) == [job_id] and queued == [job_id]
+    assert reap_once(engine, fs_settings, send) == [job_id] and queued == [job_id]
     with Session(engine) as db:
         job = db.get(Job, job_id)
         assert job.state == "queued"
         job.state, job.attempts, job.heartbeat_at = "running", fs_settings.max_attempts, old
         db.add(job)
         db.commit()
-    assert reap_once(engine, fs_settings, queued.append) == [job_id] and queued == [job_id]
+    assert reap_once(engine, fs_settings, send) == [job_id] and queued == [job_id]
     with Session(engine) as db:
         job = db.get(Job, job_id)
         assert job.state == "failed" and "no heartbeat" in job.error
