@@ -34,7 +34,8 @@ def execute_job(engine: Engine, settings: Settings, job_id: int, send=None,
     """Idempotent: a terminal or foreign-owned job is skipped. Returns what happened. With
     ``send(task_name, args)``, a montecarlo job fans out into chunk tasks (``worker.campaign``);
     once it has, its chunks and its aggregation are the campaign's tasks, and a re-delivered
-    parent message is skipped (``worker.campaign_reaper`` recovers what was lost). ``heart``
+    message of the running parent is skipped (``worker.campaign_reaper`` recovers what was
+    lost; a queued parent fans out again, re-sending the chunks not done). ``heart``
     beats the claimed attempt whatever the engine does (default: this process's heartbeat)."""
     with Session(engine) as db:
         job = db.get(Job, job_id)
@@ -43,7 +44,8 @@ def execute_job(engine: Engine, settings: Settings, job_id: int, send=None,
         if job.state in TERMINAL_STATES:
             return "skipped"
         fan_out = job.type == "montecarlo" and send is not None
-        if fan_out and db.get(McCampaign, job_id) is not None:
+        if (fan_out and job.state == JobState.running.value
+                and db.get(McCampaign, job_id) is not None):
             return "skipped"
     if lifecycle.cancel_if_queued(engine, job_id):
         return "cancelled"

@@ -42,20 +42,29 @@ class Heartbeat:
     def __init__(self, database_url: str, interval_s: float):
         self.database_url, self.interval_s = database_url, interval_s
         self._proc: subprocess.Popen | None = None
+        self._ready = False
 
     def start(self) -> None:
-        """Start the child now (a pool process does at its start, off a task's time)."""
-        self._child()
+        """Start the child now, without waiting for it (a pool process does at its start:
+        Celery gives a new pool process a few seconds to report, and the child's imports
+        take that long on a loaded machine)."""
+        self._spawn()
 
-    def _child(self) -> subprocess.Popen:
+    def _spawn(self) -> subprocess.Popen:
         if self._proc is None or self._proc.poll() is not None:
             proc = subprocess.Popen([sys.executable, "-m", "worker.heartbeat"],
                                     stdin=subprocess.PIPE, stdout=subprocess.PIPE,
                                     close_fds=True)
             self._write(proc, {"url": self.database_url, "interval_s": self.interval_s})
-            self._proc = proc
-            self._wait_ready(proc)
+            self._proc, self._ready = proc, False
         return self._proc
+
+    def _child(self) -> subprocess.Popen:
+        proc = self._spawn()
+        if not self._ready:
+            self._wait_ready(proc)
+            self._ready = True
+        return proc
 
     @staticmethod
     def _wait_ready(proc: subprocess.Popen) -> None:

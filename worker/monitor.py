@@ -7,7 +7,7 @@ import time
 from sqlalchemy.engine import Engine
 from sqlmodel import Session, select
 
-from app.models import Job
+from app.models import Job, JobState
 from worker import lifecycle
 
 
@@ -21,8 +21,9 @@ class JobTimeLimit(TimeoutError):
 
 class Monitor:
     """``progress(fraction, message)`` writes at most ``1/interval`` times per second;
-    ``should_cancel()`` heartbeats and reads ``cancel_requested`` at the same rate, and raises
-    when the attempt lost the job or ran past the job time limit."""
+    ``should_cancel()`` reads ``cancel_requested`` and the job's owner at the same rate, and
+    raises when the attempt lost the job or ran past the job time limit. The heartbeat is the
+    heartbeat process's (``worker.heartbeat``): these run only while the engine steps."""
 
     def __init__(self, engine: Engine, job_id: int, attempt: int, interval_s: float,
                  time_limit_s: float, clock=time.monotonic):
@@ -50,9 +51,11 @@ class Monitor:
         if now - self._last_check < self.interval_s:
             return self._cancel
         self._last_check = now
-        if not lifecycle.beat(self.engine, self.job_id, self.attempt):
-            raise LostOwnership("job no longer owned by this attempt")
         with Session(self.engine) as db:
-            self._cancel = bool(db.exec(select(Job.cancel_requested)
-                                        .where(Job.id == self.job_id)).one())
+            state, attempts, cancel = db.exec(select(Job.state, Job.attempts,
+                                                     Job.cancel_requested)
+                                              .where(Job.id == self.job_id)).one()
+        if state != JobState.running.value or attempts != self.attempt:
+            raise LostOwnership("job no longer owned by this attempt")
+        self._cancel = bool(cancel)
         return self._cancel

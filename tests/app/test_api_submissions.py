@@ -155,3 +155,19 @@ def test_a_batch_that_breaks_fails_its_own_requests_and_the_next_batch_works(
     again = asyncio.run(_post_all(app, [(body, m.headers)] * 3))
     assert [r.status_code for r in again] == [201] * 3
     assert len(spy.published) == 3
+
+
+def test_broker_down_answers_503_and_leaves_no_job_queued(settings, member, db_engine):
+    """No broker listens: the submission answers 503 problem+json with Retry-After, and its
+    job is failed, not left queued for ever (it answered 500 and stayed queued)."""
+    app = create_app(settings.model_copy(update={"broker_url": "redis://127.0.0.1:1/0"}))
+    m = member()
+    version = _scenario_version(app, m)
+    body = {"type": "simulate", "scenario_version": version}
+    (r,) = asyncio.run(_post_all(app, [(body, m.headers)]))
+    assert r.status_code == 503, r.text
+    assert r.headers["content-type"] == "application/problem+json"
+    assert int(r.headers["retry-after"]) > 0
+    assert "not queued" in r.json()["detail"]
+    (job,) = _jobs_of(db_engine, m.team_id)
+    assert job.state == "failed" and "broker is unavailable" in job.error

@@ -5,9 +5,12 @@ from __future__ import annotations
 import secrets
 
 import pytest
+from sqlalchemy import update
+from sqlmodel import Session
 
 from app.db import make_engine
 from app.migrate import upgrade
+from app.models import Job
 from app.settings import Settings
 
 
@@ -27,7 +30,16 @@ def fs_settings(tmp_path):
 
 @pytest.fixture
 def redis_settings(tmp_path, redis_url, postgres_url):
+    """Redis and the session's PostgreSQL database, which the tests share: the live jobs an
+    earlier test left are ended first, or this test's worker would run them (its reaper
+    publishes queued jobs again, ``worker.outbox``)."""
     upgrade(postgres_url)
+    engine = make_engine(postgres_url)
+    with Session(engine) as db:
+        db.execute(update(Job).where(Job.state.in_(("queued", "running"))).values(
+            state="cancelled", message="left by an earlier test"))
+        db.commit()
+    engine.dispose()
     return _settings(tmp_path, postgres_url, redis_url)
 
 

@@ -3,23 +3,28 @@ merged table equals a local campaign of the same seed, cancel stops the remainin
 
 from __future__ import annotations
 
+import contextlib
 import threading
+from datetime import timedelta
 
 import numpy as np
 import pytest
+from sqlalchemy import update
 from sqlmodel import Session, select
 
 from app.migrate import upgrade
 from app.models import Artifact, Job, McCampaign, McChunk, Result
+from app.models.base import utcnow
 from app.models.montecarlo import pooled
 from support.accounts import make_member
 from support.jobs import make_job
 from support.montecarlo import assert_same_table
 from support.scenarios import montecarlo_small
-from worker.campaign import chunk_ranges, count_done, start
+from worker.campaign import chunk_ranges, claim_aggregate, count_done, start
 from worker.campaign_run import _runner, aggregate, run_chunk
 from worker.celery_app import MC_AGGREGATE, MC_CHUNK
 from worker.execute import execute_job
+from worker.reaper import reap_once
 
 OPTIONS = {"samples": 12, "seed": 7, "chunk_size": 5, "dof": 3}
 
@@ -138,3 +143,50 @@ def test_concurrent_chunks_see_the_count_complete_once(db_settings, engine_of):
     with Session(engine) as db:
         camp = db.get(McCampaign, job_id)
         assert (camp.chunks_done, camp.samples_done) == (20, 40)
+
+
+class _Heart:
+    """Records what a task asks its heartbeat to beat."""
+
+    def __init__(self):
+        self.targets: list[dict] = []
+
+    @contextlib.contextmanager
+    def beating(self, target):
+        self.targets.append(target)
+        yield
+
+
+def test_lost_aggregation_reruns_from_the_stored_parts(fs_settings, engine_of):
+    """The aggregation claims and beats an attempt of its own: one lost with its worker is
+    sent again by the reaper and re-runs from the chunks' stored parts; the parent keeps its
+    one attempt."""
+    s = fs_settings
+    engine = engine_of(s)
+    m = make_member(engine)
+    content = montecarlo_small()
+    job_id = _job(engine, m.team_id, content, OPTIONS)
+    sent: list = []
+    send = lambda name, args: sent.append((name, args))  # noqa: E731
+    heart = _Heart()
+    execute_job(engine, s, job_id, send=send, heart=heart)
+    for _, (j, a, b) in list(sent):
+        assert run_chunk(engine, s, j, a, b, send, heart=heart) == "counted"
+    assert sent[-1] == (MC_AGGREGATE, [job_id])
+    assert claim_aggregate(engine, job_id, s.heartbeat_timeout_s, s.max_attempts) == 1
+    old = utcnow() - timedelta(seconds=s.heartbeat_timeout_s + 5)  # its worker died
+    with Session(engine) as db:
+        db.execute(update(McCampaign).where(McCampaign.job_id == job_id)
+                   .values(aggregate_heartbeat_at=old))
+        db.execute(update(Job).where(Job.id == job_id).values(heartbeat_at=old))
+        db.commit()
+    sent.clear()
+    assert reap_once(engine, s, send, lambda: 0) == [job_id]
+    assert sent == [(MC_AGGREGATE, [job_id])]
+    assert aggregate(engine, s, job_id, heart=heart) == "succeeded"
+    assert [t["kind"] for t in heart.targets] == ["job", "chunk", "chunk", "chunk", "aggregate"]
+    assert heart.targets[-1]["attempt"] == 2
+    with Session(engine) as db:
+        assert db.get(Job, job_id).attempts == 1
+    assert_same_table(s.artifact_root / str(m.team_id) / str(job_id) / "samples.parquet",
+                      content, OPTIONS)
