@@ -6,7 +6,7 @@ re-queued, and a lost task never costs it one of its attempts:
 
 - a claimed chunk (or aggregation) whose heartbeat stopped was lost with its worker: it is
   sent again at once, whatever the queue holds, and fails the campaign only after its own
-  ``max_attempts``;
+  ``max_attempts``; then it counts as never claimed (below) until a worker claims it;
 - a chunk (or aggregation) never claimed is waiting in the broker's queue, or its message was
   lost (a worker killed between taking and claiming it, a broker that lost it). While the
   queue holds messages it may be waiting behind other work, and the parent is kept alive;
@@ -21,9 +21,11 @@ from __future__ import annotations
 
 import logging
 from collections.abc import Callable
+from dataclasses import dataclass
 from datetime import datetime, timedelta
 from typing import Any
 
+from sqlalchemy import update
 from sqlmodel import Session, select
 
 from app.models import JobState, McCampaign, McChunk
@@ -43,44 +45,73 @@ def fanned_out(engine, job_id: int) -> bool:
         return db.get(McCampaign, job_id) is not None
 
 
-def _is_lost(heartbeat_at: datetime | None, stale: datetime) -> bool:
-    return heartbeat_at is not None and heartbeat_at < stale
+@dataclass(frozen=True)
+class _Task:
+    name: str
+    args: list[Any]
+    what: str
+    attempts: int
+    heartbeat_at: datetime | None
 
 
-def reap_campaign(engine, settings: Settings, job_id: int, send: Send, depth: Depth) -> str:
-    """Recover the lost tasks of campaign ``job_id``; what was done."""
-    stale = utcnow() - timedelta(seconds=settings.heartbeat_timeout_s)
+def _tasks(engine, job_id: int) -> tuple[McCampaign, list[_Task]]:
+    """The campaign and its tasks still to do: the chunks not done, or else the aggregation."""
     with Session(engine) as db:
         camp = db.get(McCampaign, job_id)
         chunks = db.exec(select(McChunk.a, McChunk.b, McChunk.attempts, McChunk.heartbeat_at)
                          .where(McChunk.job_id == job_id, McChunk.done.is_(False))
                          .order_by(McChunk.a)).all()
     if chunks:
-        tasks = [((MC_CHUNK, [job_id, int(a), int(b)]), f"chunk {a}-{b}", n, hb)
-                 for a, b, n, hb in chunks]
-    else:
-        tasks = [((MC_AGGREGATE, [job_id]), "aggregation", camp.aggregate_attempts,
-                  camp.aggregate_heartbeat_at)]
-    lost = [t for t in tasks if _is_lost(t[3], stale)]
-    exhausted = [t for t in lost if t[2] >= settings.max_attempts]
+        return camp, [_Task(MC_CHUNK, [job_id, int(a), int(b)], f"chunk {a}-{b}", n, hb)
+                      for a, b, n, hb in chunks]
+    return camp, [_Task(MC_AGGREGATE, [job_id], "aggregation", camp.aggregate_attempts,
+                        camp.aggregate_heartbeat_at)]
+
+
+def _release(engine, job_id: int, task: _Task, stale: datetime) -> None:
+    """A lost task, sent again, counts as unclaimed until a worker claims it: it is not sent
+    once more while its message may be waiting."""
+    with Session(engine) as db:
+        if task.name == MC_CHUNK:
+            db.execute(update(McChunk).where(
+                McChunk.job_id == job_id, McChunk.a == task.args[1],
+                McChunk.heartbeat_at < stale).values(heartbeat_at=None))
+        else:
+            db.execute(update(McCampaign).where(
+                McCampaign.job_id == job_id, McCampaign.aggregate_heartbeat_at < stale)
+                .values(aggregate_heartbeat_at=None))
+        db.commit()
+
+
+def reap_campaign(engine, settings: Settings, job_id: int, send: Send, depth: Depth) -> str:
+    """Recover the lost tasks of campaign ``job_id``; what was done."""
+    stale = utcnow() - timedelta(seconds=settings.heartbeat_timeout_s)
+    camp, tasks = _tasks(engine, job_id)
+    lost = [t for t in tasks if t.heartbeat_at is not None and t.heartbeat_at < stale]
+    exhausted = [t for t in lost if t.attempts >= settings.max_attempts]
     if exhausted:
-        _, what, attempts, _ = exhausted[0]
+        t = exhausted[0]
         mc.end(engine, job_id, JobState.failed, "failed",
-               error=f"worker lost: {what} had no heartbeat for "
-                     f"{settings.heartbeat_timeout_s:g} s after {attempts} attempt(s)")
-        log.warning("montecarlo job %s: %s lost after %s attempts; failed", job_id, what,
-                    attempts)
+               error=f"worker lost: {t.what} had no heartbeat for "
+                     f"{settings.heartbeat_timeout_s:g} s after {t.attempts} attempt(s)")
+        log.warning("montecarlo job %s: %s lost after %s attempts; failed", job_id, t.what,
+                    t.attempts)
         return "failed"
-    unclaimed = [t for t in tasks if t[3] is None]
+    unclaimed = [t for t in tasks if t.heartbeat_at is None]
     queued = depth() if unclaimed else None
-    resend = lost + (unclaimed if not queued else [])
-    for (name, args), what, attempts, _ in resend:
-        log.warning("montecarlo job %s: %s %s, sent again", job_id, what,
-                    "lost" if attempts else "never claimed")
-        send(name, args)
+    for t in lost:
+        log.warning("montecarlo job %s: %s lost (attempt %s), sent again", job_id, t.what,
+                    t.attempts)
+        send(t.name, t.args)
+        _release(engine, job_id, t, stale)
+    resent = [] if queued else unclaimed
+    for t in resent:
+        log.warning("montecarlo job %s: %s not claimed and the queue empty, sent again",
+                    job_id, t.what)
+        send(t.name, t.args)
     message = None
     if unclaimed and queued:
         message = (f"waiting for a worker: {camp.chunks_done} of {camp.chunks_total} "
                    f"chunk(s) done, {queued} message(s) queued")
     mc.touch(engine, job_id, **({"message": message} if message else {}))
-    return f"sent {len(resend)}" if resend else "waiting"
+    return f"sent {len(lost) + len(resent)}" if lost or resent else "waiting"

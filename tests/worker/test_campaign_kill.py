@@ -15,7 +15,7 @@ from support.live import kill_worker, start_worker, wait_for
 from support.montecarlo import assert_same_table
 from support.scenarios import montecarlo_small
 
-OPTIONS = {"samples": 32, "seed": 11, "chunk_size": 4, "dof": 3}
+OPTIONS = {"samples": 16, "seed": 11, "chunk_size": 2, "dof": 3}
 KILLS = 3
 
 

@@ -89,6 +89,9 @@ def test_lost_chunk_is_sent_again_at_once_on_its_own_attempts(fs_settings, engin
         if attempt < s.max_attempts:
             assert sent == [(MC_CHUNK, [job_id, 10, 20])]
             assert (job.state, job.attempts) == ("running", s.max_attempts)
+            # sent again, it waits for a claim: not sent once more while messages wait
+            _age(engine, s, job_id)
+            assert reap_once(engine, s, send, lambda: 7) == [] and len(sent) == 1
     assert sent == [] and job.state == "failed"
     assert f"chunk 10-20 had no heartbeat for 5 s after {s.max_attempts}" in job.error
 
