@@ -1,7 +1,8 @@
-"""Fault injection: kill -9 of the worker three times, spaced, during a Monte Carlo campaign on
-Redis and PostgreSQL. Each kill loses the chunk that was running; the chunk is sent again on
-its own attempts (``worker.campaign_reaper``), the parent job keeps its one attempt, and the
-campaign's table equals an undisturbed local run of the same seed, bit for bit."""
+"""Fault injection: kill -9 of a worker three times, spaced, during a Monte Carlo campaign on
+Redis and PostgreSQL. Two workers share the campaign; each kill takes the whole of a worker
+that runs a chunk, and a new worker takes its place. The chunk it ran is sent again on its own
+attempts (``worker.campaign_reaper``), the parent job keeps its one attempt, and the campaign's
+table equals an undisturbed local run of the same seed, bit for bit."""
 
 from __future__ import annotations
 
@@ -31,20 +32,21 @@ def test_three_worker_kills_during_a_redis_campaign(redis_settings, engine_of, t
     m = make_member(engine)
     content = montecarlo_small()
     job_id = make_job(engine, m.team_id, content, "montecarlo", OPTIONS, name="mc")
-    logs = [tmp_path / f"worker{i}.log" for i in range(KILLS + 1)]
-    worker = start_worker(s, logs[0])
+    logs = [tmp_path / f"worker{i}.log" for i in range(KILLS + 2)]
+    workers = {logs[i]: start_worker(s, logs[i]) for i in range(2)}
     try:
         Dispatcher(s).enqueue_many([job_id])
         for kill in range(KILLS):
-            def running(done_at_least=2 * kill):  # spaced: more chunks done before each
+            def victim(done_at_least=2 * kill):  # spaced: more chunks done before each
                 chunks = _chunks(engine, job_id)
-                done = sum(c.done for c in chunks)
-                return done >= done_at_least and any(
-                    c.heartbeat_at is not None and not c.done for c in chunks)
+                if sum(c.done for c in chunks) < done_at_least or not any(
+                        c.heartbeat_at is not None and not c.done for c in chunks):
+                    return None
+                return next((log for log in workers if _running(log)), None)
 
-            wait_for(running, 120, f"a running chunk before kill {kill + 1}")
-            kill_worker(worker)  # kill -9 of the whole worker, mid-chunk
-            worker = start_worker(s, logs[kill + 1])
+            log = wait_for(victim, 120, f"a worker running a chunk before kill {kill + 1}")
+            kill_worker(workers.pop(log))  # kill -9 of the whole worker, mid-chunk
+            workers[logs[kill + 2]] = start_worker(s, logs[kill + 2])
 
         def ended():
             with Session(engine) as db:
@@ -53,7 +55,8 @@ def test_three_worker_kills_during_a_redis_campaign(redis_settings, engine_of, t
 
         job = wait_for(ended, 180, "the campaign to end")
     finally:
-        kill_worker(worker)
+        for w in workers.values():
+            kill_worker(w)
     text = "".join(p.read_text()[-3000:] for p in logs if p.exists())
     assert job.state == "succeeded", (job.error, text)
     assert job.attempts == 1  # no chunk re-queue cost the parent an attempt
@@ -63,3 +66,12 @@ def test_three_worker_kills_during_a_redis_campaign(redis_settings, engine_of, t
     assert "sent again" in text
     out = s.artifact_root / str(m.team_id) / str(job_id)
     assert_same_table(out / "samples.parquet", content, OPTIONS)
+
+
+def _running(log) -> bool:
+    """Whether the worker writing ``log`` is running a chunk: it logged more chunks received
+    than chunks finished."""
+    lines = log.read_text().splitlines()
+    received = sum("montecarlo_chunk[" in x and x.endswith("received") for x in lines)
+    finished = sum("montecarlo_chunk[" in x and "succeeded in" in x for x in lines)
+    return received > finished
