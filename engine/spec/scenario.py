@@ -33,6 +33,11 @@ class SimulationSettings(SpecModel):
         "burns (never finer than output_step_s)", gt=0
     )
     max_step_s: float = quantity(20.0, unit="s", description="Largest integration step", gt=0)
+    max_steps_per_s: float = quantity(
+        1000.0, unit="1/s", description="Runaway guard of the 3-DoF integrator: at most this "
+        "many steps per second of a phase's flight, after a grace of a minute's worth (an "
+        "ascent takes a few per second; a stiff or discontinuous right-hand side thousands)",
+        gt=0, le=1e6)
     compiled: bool = text(
         True, description="Generate C for the step functions and compile it (falls back if no compiler)"
     )
@@ -157,7 +162,8 @@ def _check_gnc(s: Scenario) -> None:
     for j, pg in enumerate(g.guidance.phases):
         if pg.phase not in phases:
             raise ValueError(f"gnc.guidance.phases[{j}].phase: no phase named {pg.phase!r}")
-        if pg.mode == "peg" and s.mission.target_orbit is None and pg.target is None:
+        if (pg.mode == "peg" and s.mission.target_orbit is None and pg.target is None
+                and pg.state is None):
             raise ValueError(f"gnc.guidance.phases[{j}].mode: PEG needs mission.target_orbit")
     sub = g.sixdof.dynamics_rate_hz / g.autopilot.rate_hz
     if abs(sub - round(sub)) > 1e-9 or round(sub) < 1:

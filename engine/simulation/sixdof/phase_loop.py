@@ -20,6 +20,7 @@ from scipy.optimize import brentq
 
 from engine.simulation.conditions import flatten
 from engine.simulation.fastcall import FastCall
+from engine.simulation.limits import STOPS, phase_stop
 from engine.vehicle.model import VehicleModel
 
 from .batch import Mapped, columns, totals
@@ -62,9 +63,12 @@ class Onboard(Protocol):
 
 
 class PhaseRunner:
-    def __init__(self, prep: Prepared6, i: int, tree, t_max: float, per_block: int,
-                 stride: int):
-        self.prep, self.i, self.tree, self.t_max = prep, i, tree, t_max
+    def __init__(self, prep: Prepared6, i: int, tree, per_block: int, stride: int,
+                 armable: list[bool] | None = None):
+        self.prep, self.i, self.tree = prep, i, tree
+        # leaves that may arm (``conditions.armable``), a column over the batch
+        self.armable = np.ones((len(flatten(tree)) + 2, 1), dtype=bool) if armable is None \
+            else np.asarray(armable, dtype=bool)[:, None]
         self.K, self.stride = per_block, stride
         fs: PhaseSet = prep.phases[i]
         self.mapped, self.cond, self.summ = Mapped(fs.block), Mapped(fs.cond), Mapped(fs.summ)
@@ -90,7 +94,11 @@ class PhaseRunner:
         K = self.K
         self._set_kinks(st, idx)
         self.t_start = st.a[0].copy()  # per sample: where this phase's output grid starts
-        armed = self._g(st.a[:, idx], st.p[:, idx]) < 0
+        # per sample: where the phase stops at the latest, and why (``limits.phase_stop``)
+        stops = [phase_stop(self.prep.scenario, self.i, float(t)) for t in self.t_start]
+        self.t_stop = np.array([t for t, _ in stops])
+        self.stop_reason = [why for _, why in stops]
+        armed = (self._g(st.a[:, idx], st.p[:, idx]) < 0) & self.armable
         active = idx.copy()
         blocks = 0
         while active.size:
@@ -101,11 +109,11 @@ class PhaseRunner:
             self.kinks.repair(active, a0, a_all, y_all, gv, g, p, self._block, self._g)
             t_all = a_all[0]
             neg = np.cumsum(gv < 0, axis=2) > 0
-            arm_k = armed[:, :, None] | np.concatenate(
-                [np.zeros_like(neg[:, :, :1]), neg[:, :, :-1]], axis=2)
+            arm_k = (armed[:, :, None] | np.concatenate(
+                [np.zeros_like(neg[:, :, :1]), neg[:, :, :-1]], axis=2)) & self.armable[:, :, None]
             total, why = totals(self.tree, self.n_leaves, gv, arm_k)
             guided = t_all >= cutoff[:, None] - 1e-12
-            fired = (total >= 0) | guided | (t_all >= self.t_max - 1e-9)
+            fired = (total >= 0) | guided | (t_all >= self.t_stop[active][:, None] - 1e-9)
             keep = np.ones(n, dtype=bool)
             if onboard is not None:
                 periods = np.where(fired.any(axis=1), np.argmax(fired, axis=1), K)
@@ -124,7 +132,7 @@ class PhaseRunner:
             self._peaks(st, active, y_all, fired)
             cont = np.nonzero(keep)[0]
             st.a[:, active[cont]] = a_all[:, cont, K - 1]
-            armed = (armed | neg[:, :, K - 1])[:, keep]
+            armed = ((armed | neg[:, :, K - 1]) & self.armable)[:, keep]
             self._record_block(st, active[cont], a_all[:, cont])
             active = active[keep]
             blocks += 1
@@ -202,7 +210,7 @@ class PhaseRunner:
         if guided:
             tau, reason = min(max(cut - t0, 0.0), h_full), "guidance"
         elif not cond_fired:
-            tau, reason = min(max(self.t_max - t0, 0.0), h_full), "max_duration"
+            tau, reason = min(max(self.t_stop[s] - t0, 0.0), h_full), self.stop_reason[s]
         else:
             def f(tau: float) -> float:
                 xa = np.concatenate([[t0 + tau], state(tau), z_after])[:, None]
@@ -216,6 +224,6 @@ class PhaseRunner:
         x_end = state(tau)
         st.a[:, s] = np.concatenate([[t0 + tau], x_end, z_after])
         st.outcomes[s].append(PhaseOutcome(t0 + tau, reason))
-        if reason in ("impact", "max_duration"):
+        if reason in STOPS:
             st.finished[s] = True
         self._record(st, [s], st.a[:, s:s + 1])
