@@ -63,8 +63,7 @@ def execute_job(engine: Engine, settings: Settings, job_id: int, send=None,
 def _run_attempt(engine: Engine, settings: Settings, job_id: int, attempt: int) -> str:
     mon = Monitor(engine, job_id, attempt, settings.heartbeat_interval_s, settings.job_time_limit_s)
     try:
-        with mon.beating():
-            output = _run(engine, settings, job_id, mon)
+        output = _run(engine, settings, job_id, mon)
     except LostOwnership:
         log.warning("job %s attempt %s lost ownership; stopping", job_id, attempt)
         return "lost"

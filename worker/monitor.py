@@ -2,9 +2,7 @@
 
 from __future__ import annotations
 
-import contextlib
 import logging
-import threading
 import time
 
 from sqlalchemy.engine import Engine
@@ -38,7 +36,6 @@ class Monitor:
         self._last_progress = -float("inf")
         self._last_check = clock()
         self._cancel = False
-        self._lost = False  # set by the heartbeat thread of ``beating``
 
     def progress(self, fraction: float, message: str = "") -> None:
         now = self.clock()
@@ -50,39 +47,10 @@ class Monitor:
                               message=str(message)[:500]):
             raise LostOwnership("job no longer owned by this attempt")
 
-    @contextlib.contextmanager
-    def beating(self):
-        """Heartbeat from a thread while the body runs: the row says this process is alive
-        even where the engine calls back seldom (a C compile of its step functions, a 6-DoF
-        flight's set-up: over 30 s without a callback on a loaded two-core machine, and the
-        reaper re-queued healthy jobs). A dead process stops beating, so the reaper still
-        re-queues it; a hung one is ended by Celery's task time limit. A lost ownership is
-        raised at the next callback."""
-        stop = threading.Event()
-
-        def run() -> None:
-            while not stop.wait(self.interval_s):
-                try:
-                    if not lifecycle.beat(self.engine, self.job_id, self.attempt):
-                        self._lost = True
-                        return
-                except Exception:  # a locked database: the next beat retries
-                    log.warning("job %s: heartbeat failed", self.job_id, exc_info=True)
-
-        thread = threading.Thread(target=run, name=f"heartbeat-{self.job_id}", daemon=True)
-        thread.start()
-        try:
-            yield self
-        finally:
-            stop.set()
-            thread.join()
-
     def should_cancel(self) -> bool:
         now = self.clock()
         if now > self.deadline:
             raise JobTimeLimit("job time limit exceeded")
-        if self._lost:
-            raise LostOwnership("job no longer owned by this attempt")
         if now - self._last_check < self.interval_s:
             return self._cancel
         self._last_check = now
