@@ -1,21 +1,35 @@
-"""6-DoF closed-loop figures: one compiled run, against the coarse-rate rule and the interpreted
-path in the same process, the time per trajectory-step, and a batch of dispersed runs on 1 and 2
+"""6-DoF closed-loop figures: one compiled run, against two baselines in the same process, the
+interpreted path, the time per trajectory-step, and a batch of dispersed runs on 1 and 2
 processes.
 
 Targets (issue 6), control loop at 100 Hz over a full ascent:
 - one compiled run <= 0.5 s, that is >= 1,000x real time (issue 18: still, with every burning
   phase at the dynamics rate);
 - a batch of 1,000 dispersed runs <= 60 s on this 2-core machine.
-The coarse-rate baseline flies the rule before issue 18 (a burning phase without a gimbal, the
-small launcher's kick-stage burn, at the coast rate), built in this process by handing the
-builder the old rates; its runs alternate with the compiled runs so both see the same load.
+
+The baselines, built in this process, alternate run by run with the compiled run so that all
+see the same load (on a shared machine read the ratios; the seconds are what the load left):
+- "before speed-up": the code path before the speed-up of issue 18 (``before_speedup``): the
+  generated C compiled as it was (every helper exported, so none inlined, and min/max as calls
+  of the C library), open-loop coasts in blocks of 10 s, the end conditions evaluated by a
+  second call over each block's states. It flies the same trajectory to the bit;
+- "coarse rates": the rule before issue 18 (a burning phase without a gimbal, the small
+  launcher's kick-stage burn, at the coast rate), built by handing the builder the old rates.
+
+Instructions, repeatable under load: ``--callgrind`` counts one compiled run (after a warm-up)
+alone, under
+    valgrind --tool=callgrind --instr-atstart=no python benchmarks/simulate_6dof.py --callgrind
+("I refs" at the end; valgrind's headers needed); run it on two commits to compare.
 Usage: python benchmarks/simulate_6dof.py [example.json] [batch size, 0: no batch]
+       python benchmarks/simulate_6dof.py --callgrind [example.json]
 """
 
 from __future__ import annotations
 
+import ctypes
 import multiprocessing
 import statistics
+import subprocess
 import sys
 import time
 from contextlib import contextmanager
@@ -23,7 +37,9 @@ from pathlib import Path
 
 import numpy as np
 
+from engine.simulation import compiled
 from engine.simulation.sixdof import functions as sixdof_functions
+from engine.simulation.sixdof import phase_loop, prepare
 from engine.simulation.sixdof.run import Simulator6
 from engine.spec import load_scenario
 from engine.vehicle.model import VehicleModel
@@ -63,41 +79,120 @@ def coarse_rates():
         rates_cls.of = staticmethod(of)
 
 
+def _old_block(self, n, a0, g, p):
+    """``PhaseRunner._block`` before the speed-up: the leaves by a second call."""
+    K = self.K
+    a_res, y_res = self.mapped(n, a0, g, p)
+    a_all = phase_loop.columns(a_res, a0.shape[0]).reshape(a0.shape[0], n, K)
+    gv = self._g(a_all.reshape(a0.shape[0], n * K), np.repeat(p, K, axis=1))
+    y_all = phase_loop.columns(y_res, phase_loop.N_PERIOD_OUT)
+    return a_all, y_all.reshape(phase_loop.N_PERIOD_OUT, n, K), gv.reshape(-1, n, K)
+
+
+@contextmanager
+def _patched(*changes):
+    """Set (object, attribute, value) for the duration; restore after."""
+    saved = [(obj, name, getattr(obj, name)) for obj, name, _ in changes]
+    for obj, name, value in changes:
+        setattr(obj, name, value)
+    try:
+        yield
+    finally:
+        for obj, name, value in saved:
+            setattr(obj, name, value)
+
+
+def before_speedup():
+    """The code path before the speed-up of issue 18 (module docstring), while active."""
+    return _patched(
+        (compiled, "CFLAGS", ("-O1", "-fPIC", "-shared", "-fno-math-errno")),
+        (compiled, "fast_min_max", lambda source: source),
+        (sixdof_functions, "COAST_BLOCK_S", 10.0),
+        (prepare, "period_with_conditions", lambda period, cond, n3: period),
+        (phase_loop.PhaseRunner, "_block", _old_block))
+
+
 def _periods(prep, res) -> int:
     return sum(round((e["time_s"] - s["time_s"]) / prep.rates.phase_step(prep.scenario, i)[0])
                for i, (s, e) in enumerate(zip(res.events, res.events[1:], strict=False)))
 
 
-def against_coarse(scn, repeats: int = 7) -> tuple[float, int]:
-    """Best and median of compiled runs, alternating with the coarse-rate baseline's."""
-    sim = Simulator6(scn, compiled=True)
-    prep = sim.prepare()
+def _same(a, b) -> str:
+    """Whether two runs flew the same trajectory: the largest state difference."""
+    if a.full_states["x"].shape != b.full_states["x"].shape:
+        return "different record counts"
+    return f"max |state difference| {np.max(np.abs(a.full_states['x'] - b.full_states['x'])):.1e}"
+
+
+def against_baselines(scn, repeats: int = 7) -> tuple[float, int]:
+    """Best and median of compiled runs, alternating with the two baselines' runs."""
+    sims = {"now": Simulator6(scn, compiled=True)}
+    with before_speedup():
+        sims["before"] = Simulator6(scn, compiled=True)
+        sims["before"].prepare()
     with coarse_rates():
-        base = Simulator6(scn, compiled=True)
-        base_prep = base.prepare()
-    res, res_b = sim.run(), base.run()  # warm-up
-    wall: dict[str, list[float]] = {"now": [], "coarse": []}
-    cpu: dict[str, list[float]] = {"now": [], "coarse": []}
+        sims["coarse"] = Simulator6(scn, compiled=True)
+        sims["coarse"].prepare()
+    runs = {"now": lambda: sims["now"].run(), "coarse": lambda: sims["coarse"].run()}
+
+    def before_run():
+        with before_speedup():
+            return sims["before"].run()
+
+    runs["before"] = before_run
+    res = {k: f() for k, f in runs.items()}  # warm-up
+    wall: dict[str, list[float]] = {k: [] for k in runs}
+    cpu: dict[str, list[float]] = {k: [] for k in runs}
     for _ in range(repeats):
-        for key, s in (("now", sim), ("coarse", base)):
+        for key, f in runs.items():
             t0, c0 = time.perf_counter(), time.process_time()
-            s.run()
+            f()
             wall[key].append(time.perf_counter() - t0)
             cpu[key].append(time.process_time() - c0)
-    n, n_b = _periods(prep, res), _periods(base_prep, res_b)
-    for key, label, periods in (("now", "compiled run", n), ("coarse", "coarse rates", n_b)):
+    n = {k: _periods(sims[k].prepare(), res[k]) for k in runs}
+    for key, label in (("now", "compiled run   "), ("before", "before speed-up"),
+                       ("coarse", "coarse rates   ")):
         print(f"{label}  wall best {min(wall[key]):.3f} s  median "
               f"{statistics.median(wall[key]):.3f} s  CPU best {min(cpu[key]):.3f} s  "
-              f"({periods} control periods)")
+              f"({n[key]} control periods)")
     best, best_c = min(wall["now"]), min(cpu["now"])
-    print(f"ratio dynamics-rate / coarse-rate: wall best {best / min(wall['coarse']):.2f}x, "
-          f"median {statistics.median(wall['now']) / statistics.median(wall['coarse']):.2f}x, "
-          f"CPU best {best_c / min(cpu['coarse']):.2f}x (periods {n / n_b:.2f}x)")
+    for key, label in (("before", "now / before speed-up"), ("coarse", "dynamics-rate / coarse-rate")):
+        print(f"ratio {label}: wall best {best / min(wall[key]):.2f}x, median "
+              f"{statistics.median(wall['now']) / statistics.median(wall[key]):.2f}x, "
+              f"CPU best {best_c / min(cpu[key]):.2f}x (periods {n['now'] / n[key]:.2f}x)")
+    print(f"now against before speed-up: {_same(res['now'], res['before'])}")
     print(f"target one compiled run <= 0.5 s: wall best {best:.3f} s, CPU best {best_c:.3f} s "
-          f"({float(res.time_s[-1]) / best_c:,.0f}x real time; "
+          f"({float(res['now'].time_s[-1]) / best_c:,.0f}x real time; "
           f"{'met' if min(best, best_c) <= 0.5 else 'NOT met'}; wall time counts on an idle "
-          f"machine, CPU time where other processes share the cores)  compiled={prep.compiled}")
-    return best, n
+          f"machine, CPU time where other processes share the cores)  "
+          f"compiled={sims['now'].prepare().compiled}")
+    return best, n["now"]
+
+
+_CALLGRIND_C = """#include <valgrind/callgrind.h>
+void start(void) { CALLGRIND_START_INSTRUMENTATION; }
+void stop(void) { CALLGRIND_STOP_INSTRUMENTATION; }
+"""
+
+
+def callgrind_run(path: str) -> None:
+    """One compiled run (after a warm-up), callgrind's instrumentation on for it alone (run
+    under ``valgrind --tool=callgrind --instr-atstart=no``: the build runs uninstrumented,
+    much faster); the client requests come from a two-line C helper built here."""
+    import tempfile
+
+    sim = Simulator6(load_scenario(path), compiled=True)
+    sim.prepare()
+    sim.run()
+    with tempfile.TemporaryDirectory() as tmp:
+        src, lib = Path(tmp) / "cg.c", Path(tmp) / "cg.so"
+        src.write_text(_CALLGRIND_C)
+        subprocess.run([compiled.compiler() or "cc", "-shared", "-fPIC", str(src), "-o",
+                        str(lib)], check=True)
+        helper = ctypes.CDLL(str(lib))
+    helper.start()
+    sim.run()
+    helper.stop()
 
 
 def _dispersed(scn, n: int, seed: int = 1) -> np.ndarray:
@@ -147,7 +242,7 @@ def batch(path: str, scn, n: int, periods: int, n_base: int = 24) -> None:
 def main(example: str = "small_launcher_2stage.json", n_batch: int = 1000) -> None:
     path = str(ROOT / "examples" / example)
     scn = load_scenario(path)
-    best, periods = against_coarse(scn)
+    best, periods = against_baselines(scn)
     sim = Simulator6(scn, compiled=False)
     t0 = time.perf_counter()
     sim.prepare()
@@ -161,4 +256,8 @@ def main(example: str = "small_launcher_2stage.json", n_batch: int = 1000) -> No
 
 
 if __name__ == "__main__":
-    main(*(sys.argv[1:2] or []), *(int(a) for a in sys.argv[2:3]))
+    if sys.argv[1:2] == ["--callgrind"]:
+        callgrind_run(str(ROOT / "examples" / (sys.argv[2] if len(sys.argv) > 2
+                                              else "small_launcher_2stage.json")))
+    else:
+        main(*(sys.argv[1:2] or []), *(int(a) for a in sys.argv[2:3]))

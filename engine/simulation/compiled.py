@@ -4,6 +4,16 @@ The cache directory is ``$ASCENT_CACHE_DIR`` or ``~/.cache/ascent/codegen``. A l
 by the sha256 of its generated source, so the same functions are compiled once per machine.
 If no compiler is found or compilation fails, the interpreted functions are returned and a
 warning is logged.
+
+Two choices take about 30 % off the generated C's time (the 6-DoF example's blocks of
+periods; benchmarks/simulate_6dof.py) at the same compile time, with the same results to the
+bit:
+- only the functions' entry points are exported (``-fvisibility=hidden`` with CasADi's
+  ``GCC_HASCLASSVISIBILITY``): in a shared library an exported helper (``casadi_sq``,
+  ``casadi_copy``, ...) may be replaced at load time, so the compiler called each through the
+  procedure linkage table and inlined none;
+- min and max are written as comparisons (``fast_min_max``), as the SIMD lane code writes
+  them, instead of calls of the C library's fmin and fmax.
 """
 
 from __future__ import annotations
@@ -20,7 +30,11 @@ import casadi as ca
 
 log = logging.getLogger(__name__)
 
-CFLAGS = ("-O1", "-fPIC", "-shared", "-fno-math-errno")
+CFLAGS = ("-O1", "-fPIC", "-shared", "-fno-math-errno", "-fvisibility=hidden",
+          "-DGCC_HASCLASSVISIBILITY")
+# CasADi's runtime helpers for min and max, and the comparisons that replace them
+_MIN_MAX = (("return fmin(x, y);", "return x<y ? x : y;"),
+            ("return fmax(x, y);", "return x>y ? x : y;"))
 
 
 def cache_dir() -> Path:
@@ -47,6 +61,17 @@ def generate_source(funcs: list[ca.Function], options: dict | None = None) -> st
         return (Path(tmp) / "ascent_gen.c").read_text()
 
 
+def fast_min_max(source: str) -> str:
+    """The source with CasADi's fmin/fmax helpers as comparisons (x < y ? x : y), which the
+    compiler turns into single instructions; C's fmin and fmax are library calls. The two
+    differ only where the second argument is NaN (fmin returns the first) and in the sign of
+    a zero, and they are what ``engine.simulation.lanes`` computes. Source without these
+    helpers is returned as is."""
+    for old, new in _MIN_MAX:
+        source = source.replace(old, new)
+    return source
+
+
 def compile_functions(funcs: list[ca.Function]) -> tuple[dict[str, ca.Function], bool]:
     """Compiled versions of ``funcs`` by name, and whether compilation succeeded."""
     interpreted = {f.name(): f for f in funcs}
@@ -54,7 +79,7 @@ def compile_functions(funcs: list[ca.Function]) -> tuple[dict[str, ca.Function],
     if cc is None:
         log.warning("no C compiler found; using interpreted CasADi functions")
         return interpreted, False
-    source = generate_source(funcs)
+    source = fast_min_max(generate_source(funcs))
     digest = hashlib.sha256((source + " ".join(CFLAGS)).encode()).hexdigest()[:24]
     lib = cache_dir() / f"ascent_{digest}.so"
     if not lib.exists():

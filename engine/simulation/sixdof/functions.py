@@ -34,7 +34,9 @@ from engine.vehicle.model import VehicleModel
 N_PERIOD_OUT = 9  # commands, deflections, deflection rates
 
 
-BURN_BLOCK_S, COAST_BLOCK_S = 1.0, 10.0  # open-loop phases: Python runs once per block
+# open-loop phases: Python runs once per block, and a block runs on past its phase's end by
+# up to its length (the periods after the end are dropped)
+BURN_BLOCK_S, COAST_BLOCK_S = 1.0, 60.0
 
 
 @dataclass(frozen=True)
@@ -68,7 +70,8 @@ class Rates:
 
     def per_block(self, scn: Scenario, i: int) -> int:
         """Periods per block of phase i: the guidance period in closed-loop phases and with
-        navigation on, else 1 s (burning) or 10 s (coast), in whole guidance periods."""
+        navigation on, else ``BURN_BLOCK_S`` (burning) or ``COAST_BLOCK_S`` (coast), in whole
+        guidance periods."""
         name = scn.mission.phases[i].name
         guided = any(pg.phase == name and pg.mode != "open_loop"
                      for pg in scn.gnc.guidance.phases)
@@ -202,7 +205,9 @@ def period_function(scn: Scenario, model: VehicleModel, i: int, rhs: ca.Function
 
 def period_with_conditions(period: ca.Function, cond: ca.Function, n3: int) -> ca.Function:
     """The period function with the end-condition leaves at the period's end appended to y:
-    (a, g, p) -> (a_next, [y; leaves]), for the lane blocks (``engine.simulation.lanes``)."""
+    (a, g, p) -> (a_next, [y; leaves]), the period of the blocks and of the lane blocks
+    (``engine.simulation.lanes``): one call of a block then also says where its conditions
+    fire, with no second call over its K states."""
     a, g, p = (ca.MX.sym(n, period.size_in(j)) for j, n in enumerate(("a", "g", "p")))
     a_next, y = period(a, g, p)
     leaves = cond(a_next[0], a_next[1:1 + n3], p)
@@ -211,7 +216,7 @@ def period_with_conditions(period: ca.Function, cond: ca.Function, n3: int) -> c
 
 
 def block_function(period: ca.Function, per_block: int, i: int) -> ca.Function:
-    """K periods: (a, g, p) -> (a after each period (n_acc x K), period outputs (9 x K))."""
+    """K periods: (a, g, p) -> (a after each period (n_acc x K), period outputs (y x K))."""
     acc = period.mapaccum(per_block)
     a, g, p = (ca.MX.sym(n, period.size_in(j)) for j, n in enumerate(("a", "g", "p")))
     a_all, y = acc(a, g, p)

@@ -70,6 +70,7 @@ class PhaseRunner:
         self.mapped, self.cond, self.summ = Mapped(fs.block), Mapped(fs.cond), Mapped(fs.summ)
         self.step, self.ctrl = FastCall(fs.step), FastCall(fs.ctrl)
         self.n_leaves = len(flatten(tree))
+        self.n_y = N_PERIOD_OUT + self.n_leaves + 2  # y of a period: outputs, then leaves
         self.lay = prep.sizes.lay
         scn = prep.scenario
         dt, n_sub = prep.rates.phase_step(scn, i)
@@ -141,17 +142,17 @@ class PhaseRunner:
 
     def _block(self, n, a0, g, p):
         """a after each period (n_acc, n, K), outputs (9, n, K) and end-condition leaves
-        (n_leaves + 2, n, K) of K periods from a0."""
+        (n_leaves + 2, n, K) of K periods from a0 (one call: the blocks evaluate the leaves
+        at each period's end, ``functions.period_with_conditions``)."""
         K = self.K
         lanes = self.prep.lanes()[self.i] if n >= LANES_FROM else None  # None: not compiled
         if lanes is not None:
             a_all, y_all = lanes(n, a0, g, p)
-            return a_all, y_all[:N_PERIOD_OUT], y_all[N_PERIOD_OUT:]
-        a_res, y_res = self.mapped(n, a0, g, p)
-        a_all = columns(a_res, a0.shape[0]).reshape(a0.shape[0], n, K)
-        gv = self._g(a_all.reshape(a0.shape[0], n * K), np.repeat(p, K, axis=1))
-        y_all = columns(y_res, N_PERIOD_OUT).reshape(N_PERIOD_OUT, n, K)
-        return a_all, y_all, gv.reshape(-1, n, K)
+        else:
+            a_res, y_res = self.mapped(n, a0, g, p)
+            a_all = columns(a_res, a0.shape[0]).reshape(a0.shape[0], n, K)
+            y_all = columns(y_res, self.n_y).reshape(self.n_y, n, K)
+        return a_all, y_all[:N_PERIOD_OUT], y_all[N_PERIOD_OUT:]
 
     def _peaks(self, st, active, y_all, fired):
         valid = ~(np.cumsum(fired, axis=1) > 0)

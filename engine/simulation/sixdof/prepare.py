@@ -79,7 +79,7 @@ def build(scn: Scenario, compiled: bool, lanes: bool = True) -> Prepared6:
         period = period_function(scn, model, i, rhs, ctrl)
         cond = conditions_function(scn, model, i)
         periods.append(period_with_conditions(period, cond, sizes.lay.n3))
-        funcs += [block_function(period, rates.per_block(scn, i), i),
+        funcs += [block_function(periods[-1], rates.per_block(scn, i), i),
                   step_function(rhs, sizes.lay, sizes.n_p, i, phase_tvc(model, model.phase(i))), ctrl,
                   cond, outputs_function(scn, model, i),
                   period_summary_function(scn, model, i)]

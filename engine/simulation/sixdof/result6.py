@@ -34,25 +34,27 @@ def _full_states(rows, phase_p: dict, p) -> dict[str, np.ndarray]:
     """Every recorded sample's full 6-DoF state x, controller state z and guidance vector g,
     and the p of each phase (rows of ``phase_params``, phase ``phase_params_index``)."""
     phases = sorted(phase_p)
-    return {"time_s": np.array([r[0] for r in rows]), "phase": np.array([r[4] for r in rows]),
+    return {"time_s": np.array([r[0] for r in rows]),
+            "phase": np.array([r[4] for r in rows], dtype=int),
             "x": np.array([r[1] for r in rows]), "z": np.array([r[2] for r in rows]),
             "g": np.array([r[3] for r in rows]),
             "phase_params_index": np.array(phases, dtype=int),
             "phase_params": np.array([phase_p[i] for i in phases]) if phases else p[None, :]}
 
 
-def _outputs(prep, rows, phase_p: dict, p) -> np.ndarray:
-    """The output channels of every recorded row, phase by phase."""
-    n_ch = prep.phases[0].out.size1_out(0)
-    y = np.empty((len(rows), n_ch))
-    phase = np.array([r[4] for r in rows], dtype=int)
+def _outputs(prep, full: dict, phase_p: dict, p) -> np.ndarray:
+    """The output channels of every recorded sample, phase by phase, one call per sample (a
+    function mapped over a run's samples, built per run, costs more to build than it saves)."""
+    phase = full["phase"]
+    y = np.empty((phase.size, prep.phases[0].out.size1_out(0)))
     for i in np.unique(phase):
         o = FastCall(prep.phases[i].out)
         t_in, x_in, z_in, g_in, p_in = o.args
         p_in[:] = phase_p.get(int(i), p)
         out = o.res[0]
         for j in np.nonzero(phase == i)[0]:
-            t_in[0], x_in[:], z_in[:], g_in[:] = rows[j][0:4]
+            t_in[0] = full["time_s"][j]
+            x_in[:], z_in[:], g_in[:] = full["x"][j], full["z"][j], full["g"][j]
             o()
             y[j] = out
     return y
@@ -64,18 +66,19 @@ def assemble(sim, batch, s: int) -> SimulationResult:
     st = batch.state
     rows = st.records[s]
     p = st.p[:, s]
-    y = _outputs(prep, rows, st.phase_p[s], p)
+    full = _full_states(rows, st.phase_p[s], p)
+    y = _outputs(prep, full, st.phase_p[s], p)
     lay = prep.sizes.lay
-    states = np.array([r[1][:lay.n3] for r in rows])
     outcomes = st.outcomes[s]
     last = outcomes[-1].reason if outcomes else "completed"
     status = last if last in ("impact", "max_duration") else "completed"
     res = SimulationResult(
-        time_s=np.array([r[0] for r in rows]), phase_index=np.array([r[4] for r in rows]),
-        states=states, outputs=y, events=_events(scn, outcomes), params=p.copy(), scenario=scn,
+        time_s=full["time_s"].copy(), phase_index=full["phase"].copy(),
+        states=full["x"][:, :lay.n3].copy(),
+        outputs=y, events=_events(scn, outcomes), params=p.copy(), scenario=scn,
         status=status, stats=dict(batch.stats), dof=6, extra_channels=extra_channels(scn, lay),
         guided_phases=tuple(k for k in peg_phases(scn) if k < len(outcomes)))
-    res.full_states = _full_states(rows, st.phase_p[s], p)
+    res.full_states = full
     res.summary = summarize(res)
     res.summary["max_tvc_deflection_deg"] = math.degrees(float(st.peaks["tvc_deflection"][s]))
     res.summary["max_tvc_rate_deg_s"] = math.degrees(float(st.peaks["tvc_rate"][s]))
