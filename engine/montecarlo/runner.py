@@ -21,6 +21,7 @@ import numpy as np
 
 from engine.requirements.evaluate import evaluate_all, namespace_from_result
 from engine.results import SimulationResult
+from engine.simulation.program import calm_air_program
 from engine.simulation.run import Simulator
 from engine.spec import Scenario, ScenarioError
 from engine.spec.dispersions import Dispersions
@@ -73,6 +74,7 @@ class SampleRunner:
     _sim: Simulator | None = field(default=None, init=False, repr=False)
     _grid: np.ndarray | None = field(default=None, init=False, repr=False)
     _stations: np.ndarray | None = field(default=None, init=False, repr=False)
+    _flown: dict | None = field(default=None, init=False, repr=False)
 
     def __post_init__(self) -> None:
         self.spec = self.scenario.dispersions or Dispersions()
@@ -110,6 +112,16 @@ class SampleRunner:
         if self.with_loads and self._stations is None:
             self._stations = station_grid_m(self.scenario)
         return self._stations
+
+    def _flown_data(self) -> dict:
+        """The nominal scenario as flown, for the samples the slow path rebuilds: each flies
+        the nominal's calm-air program (``engine.simulation.program``), as the fast path's do,
+        not a program designed on its own dispersed vehicle (a flight program is made once,
+        before flight)."""
+        if self._flown is None:
+            flown = calm_air_program(self.scenario, self.compiled)[0]
+            self._flown = flown.model_dump(mode="json")
+        return self._flown
 
     def _simulator_class(self):
         if self.dof == 6:
@@ -149,7 +161,8 @@ class SampleRunner:
         """Sample k's field values and its run (None with a status when it could not run)."""
         values = self.sampler.values(k)
         try:
-            modified = apply(self._data, self.targets, values.tolist()) if self.targets \
+            data = self._data if self.fast else self._flown_data()
+            modified = apply(data, self.targets, values.tolist()) if self.targets \
                 else self.scenario
         except ScenarioError as err:
             return values, None, "invalid", "; ".join(str(p) for p in err.problems)

@@ -24,6 +24,7 @@ from .guided import fly_guided, guidance_slice
 from .integrate import PhaseFunctions, PhaseIntegrator, Tolerances
 from .kinks import time_kinks
 from .phase_functions import phase_functions, step_function
+from .program import calm_air_program
 
 log = logging.getLogger(__name__)
 
@@ -38,6 +39,8 @@ class _Prepared:
     out: list
     compiled: bool
     build_s: float
+    scenario: Scenario  # as flown (``program``)
+    programmed: tuple[str, ...]  # phases flown on their calm-air program
 
 
 @dataclass
@@ -48,6 +51,7 @@ class Simulator:
     The phases that ``gnc.guidance.phases`` flies in mode "peg" are guided by PEG, as in 6-DoF
     (``guided``); ``guidance=False`` flies every phase on its own attitude law instead (an
     open-loop replay: the optimizer's guess and its replay of the optimal program).
+    A gravity turn that meets moving air flies its calm-air attitude program (``program``).
     """
 
     scenario: Scenario
@@ -68,20 +72,21 @@ class Simulator:
 
     def _build(self) -> _Prepared:
         t0 = time.perf_counter()
-        scn, model = self.scenario, self.model
+        want = self.scenario.simulation.compiled if self.compiled is None else self.compiled
+        scn, programmed = calm_air_program(self.scenario, want)
+        model = VehicleModel(scn)
         n, n_p = model.n_states, model.layout.size
         funcs: list = []
         for i in range(len(scn.mission.phases)):
             rhs, cond, out = phase_functions(scn, model, i)
             funcs += [step_function(rhs, n, n_p, i), cond, out]
-        want = scn.simulation.compiled if self.compiled is None else self.compiled
         by_name, ok = compile_functions(funcs) if want else ({f.name(): f for f in funcs}, False)
         k = len(scn.mission.phases)
         return _Prepared(
             step=[by_name[f"step_{i}"] for i in range(k)],
             cond=[by_name[f"cond_{i}"] for i in range(k)],
             out=[by_name[f"out_{i}"] for i in range(k)],
-            compiled=ok, build_s=time.perf_counter() - t0,
+            compiled=ok, build_s=time.perf_counter() - t0, scenario=scn, programmed=programmed,
         )
 
     def initial_state(self, p: np.ndarray) -> np.ndarray:
@@ -112,7 +117,7 @@ class Simulator:
         run gives, to the last bit.
         """
         prep = self.prepare()
-        scn, model = self.scenario, self.model
+        scn, model = prep.scenario, self.model
         p = model.nominal_params() if params is None else np.array(params, dtype=float)
         x = self.initial_state(p) if x0 is None else np.array(x0, dtype=float)
         if x.shape != (model.n_states,):
@@ -160,7 +165,7 @@ class Simulator:
     def _fly_phase(self, prep: _Prepared, model: VehicleModel, fl: _Flight, outs, i: int,
                    phase_params, samples, should_cancel) -> str:
         """Phase i from the flight's state; the flight moves to the phase's end."""
-        scn = self.scenario
+        scn = prep.scenario
         L, ph, p = model.layout, scn.mission.phases[i], fl.p
         for k in model.phase(i).burning:
             if k not in fl.ignited:
@@ -287,6 +292,7 @@ def _result(sim: Simulator, prep: _Prepared, outs, fl: _Flight, status) -> Simul
         outs[k].args[2][:] = pk
     stats["compiled"] = prep.compiled
     stats["build_s"] = prep.build_s
+    stats["calm_air_program"] = list(prep.programmed)
     res = SimulationResult(
         time_s=np.array(rows_t), phase_index=np.array(rows_ph), states=np.array(rows_x),
         outputs=y, events=fl.events, params=fl.p.copy(), scenario=sim.scenario, status=status,

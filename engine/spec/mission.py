@@ -38,7 +38,9 @@ class PitchKick(SpecModel):
 
 
 class GravityTurn(SpecModel):
-    """Vehicle axis along the air-relative velocity (zero angle of attack)."""
+    """Vehicle axis along the air-relative velocity (zero angle of attack). Where the wind
+    blows, the phase flies the turn's calm-air program instead: the attitude of the same
+    flight in calm air, as an open-loop table (``engine.simulation.program``)."""
 
     law: Literal["gravity_turn"] = "gravity_turn"
 

@@ -16,6 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from engine.results import SimulationResult
+from engine.simulation.program import attitude_table
 from engine.spec import Scenario, scenario_from_dict
 
 CONVERTED = ("vertical", "kick", "gravity_turn")
@@ -38,30 +39,14 @@ def steering_tables(scn: Scenario, res: SimulationResult, node_s: float = 4.0) -
         end = (float(pitch[rows[-1]]), float(yaw[rows[-1]]))
         if ph.attitude.law in CONVERTED and ph.burning and t1 > t0:
             nodes = np.unique(np.append(np.arange(t0, t1, node_s), t1))
-            p_tab = np.interp(nodes, t[rows], pitch[rows])
-            y_tab = np.unwrap(np.radians(np.interp(nodes, t[rows], yaw[rows])))
-            if previous_end is not None:
-                p_tab[0], y_tab[0] = previous_end[0], np.radians(previous_end[1])
-            _vertical_yaw(p_tab, y_tab)
+            p_tab, y_tab = attitude_table(nodes, t[rows], pitch[rows], yaw[rows],
+                                          start=previous_end)
             data["mission"]["phases"][i]["attitude"] = {
                 "law": "table", "schedule": "time", "x": nodes.tolist(),
-                "pitch_deg": p_tab.tolist(), "yaw_deg": np.degrees(y_tab).tolist()}
+                "pitch_deg": p_tab.tolist(), "yaw_deg": y_tab.tolist()}
         previous_end = end
     _preorient_coasts(scn, res, data)
     return scenario_from_dict(data)
-
-
-def _vertical_yaw(p_tab: np.ndarray, y_tab: np.ndarray) -> None:
-    """A node on the vertical (pitch 90 deg) has no heading: its yaw takes that of the next
-    node off the vertical. Interpolating toward an arbitrary yaw would swing the axis out of
-    the launch plane during the kick (a 68 deg yaw sweep over the first node interval of a
-    pitch-over), a lateral manoeuvre the 3-DoF reference never flew."""
-    off = np.nonzero(np.abs(p_tab - 90.0) > 1e-6)[0]
-    if not off.size:
-        return
-    for k in range(off[-1]):
-        if abs(p_tab[k] - 90.0) <= 1e-6:
-            y_tab[k] = y_tab[off[off > k][0]]
 
 
 def _preorient_coasts(scn: Scenario, res: SimulationResult, data: dict) -> None:

@@ -16,6 +16,7 @@ import numpy as np
 from engine.gnc.autopilot import N_GUIDANCE
 from engine.gnc.navigation.rotations import dcm_to_quat
 from engine.results import SimulationResult
+from engine.simulation.program import calm_air_program
 from engine.simulation.run import Simulator as Simulator3
 from engine.spec import Scenario
 from engine.vehicle.model import VehicleModel
@@ -63,10 +64,12 @@ class Simulator6:
 
     def flown_scenario(self, compiled: bool) -> Scenario:
         """The scenario, or with gnc.guidance.open_loop = "reference_tables" its vertical, kick
-        and gravity-turn phases replaced by tables from its 3-DoF run (``reference``)."""
+        and gravity-turn phases replaced by tables from its 3-DoF run (``reference``); with
+        "laws", a gravity turn that meets moving air flies its calm-air program as in 3-DoF
+        (``engine.simulation.program``)."""
         g = self.scenario.gnc.guidance
         if g.open_loop != "reference_tables":
-            return self.scenario
+            return calm_air_program(self.scenario, compiled)[0]
         from .reference import steering_tables
 
         ref = Simulator3(self.scenario, compiled=compiled).run()

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from engine.simulation.sixdof.reference import _vertical_yaw
+from engine.simulation.program import vertical_yaw as _vertical_yaw
 
 
 def _axis(p_deg, y_deg):
