@@ -105,6 +105,18 @@ def steering(g, t, b_law):
     return ca.if_else(g[7] > 0.5, d, b_law)
 
 
+def engagement_blend(b_start, b_guided, tau):
+    """The commanded axis a fraction ``tau`` (0..1) through closed-loop guidance's engagement:
+    unit((1 - s) b_start + s b_guided) with s = 3 tau^2 - 2 tau^3, which leaves the axis at
+    engagement and meets the guidance direction at zero rate. The commanded axis stepping onto the first
+    guidance direction (a 19 deg step on the small example) drove the TVC to its stop and the
+    command to 32 deg; a ramp at a constant rate instead jolts the rate feed-forward at both
+    of its ends."""
+    s = tau * tau * (3.0 - 2.0 * tau)
+    b = (1.0 - s) * b_start + s * b_guided
+    return b / ca.sqrt(ca.dot(b, b) + 1e-30)
+
+
 MAX_REFERENCE_RATE = 0.1  # rad/s: a jump of the reference (phase change) is not fed forward
 
 

@@ -127,6 +127,11 @@ class Guidance(SpecModel):
         "3-DoF run of the scenario (reference 000 §3.3)")
     table_node_s: float = quantity(
         4.0, unit="s", description="reference_tables: spacing of the table nodes", gt=0)
+    engagement_blend_s: float | None = quantity(
+        None, unit="s", description="6-DoF: where PEG engages after an open-loop phase, the "
+        "commanded axis passes from the phase's own law to the guidance direction over this "
+        "time, smoothly (zero rate at both ends), instead of stepping onto it. None: a step",
+        gt=0, le=60)
 
 
 class Blocks(SpecModel):

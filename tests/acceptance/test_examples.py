@@ -107,3 +107,23 @@ def test_a_burn_after_a_coast_lights_oriented(example, runs):
             continue
         first = rows[res.time_s[rows] <= res.time_s[rows[0]] + TRANSIENT_S]
         assert err[first].max() < 5.0, (phases[i].name, float(err[first].max()))
+
+
+def test_peg_engages_without_a_step(example, runs):
+    """Where PEG takes over from an open-loop phase, the commanded axis passes onto its first
+    direction over ``gnc.guidance.engagement_blend_s`` instead of stepping onto it (6-DoF):
+    stepping, the small example's command reached 31.9 deg against the 6 deg stop and its
+    attitude error 17.3 deg; blended over 6 s, 0.26 deg and 0.15 deg (boosted example: 3.8 ->
+    0.5 deg). TVC command within 1 deg over the first 10 s of the engagement."""
+    from engine.gnc.peg_onboard import peg_phases
+
+    guided = peg_phases(example)
+    engaging = [i for i in guided if i - 1 not in guided]
+    if not engaging:
+        pytest.skip("no phase guided by PEG")
+    res = runs[6]
+    cmd = np.maximum(np.abs(res.channel("tvc_cmd_pitch_deg")), np.abs(res.channel("tvc_cmd_yaw_deg")))
+    for i in engaging:
+        rows = np.nonzero(res.phase_index == i)[0]
+        first = rows[res.time_s[rows] <= res.time_s[rows[0]] + 10.0]
+        assert cmd[first].max() < 1.0, (example.mission.phases[i].name, float(cmd[first].max()))

@@ -25,9 +25,11 @@ from engine.gnc.autopilot import (
     NAV_ATTITUDE,
     ControllerLayout,
     autopilot_step,
+    engagement_blend,
     reference_frame,
     steering,
 )
+from engine.gnc.peg_onboard import peg_phases
 from engine.spec import Scenario
 from engine.vehicle.model import VehicleModel
 
@@ -116,6 +118,20 @@ def steering_phase(scn: Scenario, i: int) -> int:
     return i + 1 if nxt.burning and nxt.attitude.law == "gravity_turn" else i
 
 
+def engagement_blend_s(scn: Scenario, i: int) -> float | None:
+    """``gnc.guidance.engagement_blend_s`` where phase i engages PEG after a phase PEG did not
+    guide (PEG engages at the phase start), else None: a guided phase after a guided one
+    continues the guidance command. The blend starts from the vehicle's axis at the phase
+    start (the phase's hold axis, ``start.set_phase_params``), where the previous phase's
+    command left it; the guided phase's own law is no start (an optimizer's table for it
+    lay 30 deg off on the boosted example)."""
+    blend = scn.gnc.guidance.engagement_blend_s
+    guided = peg_phases(scn)
+    if blend is None or i not in guided or (i - 1) in guided:
+        return None
+    return blend
+
+
 def _controller(scn, model, sz: Sizes, i, t, x, z, g, p):
     """(z_next, commands, attitude error) from the state (ideal navigation)."""
     lay = sz.lay
@@ -125,6 +141,12 @@ def _controller(scn, model, sz: Sizes, i, t, x, z, g, p):
     u_law = attitude_law(scn, model, steering_phase(scn, i), t, x3, p, c_il, ev.fr.v_air_I,
                          ev.fr.alt)
     b_ref = steering(g, t, u_law[0:3])
+    blend = engagement_blend_s(scn, i)
+    if blend is not None:
+        L = model.layout
+        tau = ca.fmin(ca.fmax((t - p[L.ph("t_start_s")]) / blend, 0.0), 1.0)
+        axis0 = ca.vertcat(p[L.ph("hold_x")], p[L.ph("hold_y")], p[L.ph("hold_z")])
+        b_ref = engagement_blend(axis0, b_ref, tau)
     c_ri = reference_frame(b_ref, c_il, p[model.layout.g("launch_azimuth_rad")])
     omega = x[lay.omega]
     slope = g[NAV_ATTITUDE]
