@@ -7,6 +7,7 @@ from typing import Any
 
 import numpy as np
 
+from engine.simulation.program import air_moves, attitude_table
 from engine.spec import Scenario, scenario_from_dict
 from engine.spec.mission import AnyOf
 from engine.vehicle.model import VehicleModel
@@ -32,6 +33,24 @@ def _table(sol: PhaseSolution, piecewise_constant: bool) -> dict[str, Any]:
             "x": [float(v) for v in t[keep]],
             "pitch_deg": [float(v) for v in u[keep, 0]],
             "yaw_deg": [float(v) for v in u[keep, 1]]}
+
+
+def _turn_in_wind(scn: Scenario, sol: PhaseSolution, ch_values) -> dict[str, Any] | None:
+    """The attitude table of a gravity turn the optimum flies through moving air, or None.
+    The optimizer turns it onto the air-relative velocity in the scenario's wind: a program
+    biased for that wind. Written as the program it is, the replay flies it; left a gravity
+    turn, the replay would fly the turn's calm-air program instead
+    (``engine.simulation.program``), another flight (401 x 599 km against the optimum's
+    500 x 500 km on the Monte Carlo example, in a 0.5 m/s wind)."""
+    rows = [ch_values(sol, k) for k in range(len(sol.t))]
+    if not air_moves(scn, np.array([r["alt_m"] for r in rows])):
+        return None
+    t = np.asarray(sol.t, dtype=float)
+    keep = np.concatenate([[True], np.diff(t) > 1e-9])
+    pitch, yaw = attitude_table(t[keep], t, np.array([r["pitch_deg"] for r in rows]),
+                                np.array([r["yaw_deg"] for r in rows]))
+    return {"law": "table", "schedule": "time", "time_reference": "mission",
+            "x": t[keep].tolist(), "pitch_deg": pitch.tolist(), "yaw_deg": yaw.tolist()}
 
 
 def _burnouts(prob: LauncherProblem, mi: int) -> list[dict]:
@@ -84,6 +103,8 @@ def optimal_scenario(prob: LauncherProblem, phases: list[PhaseSolution], p_ext: 
                 out["attitude"]["rate_deg_s"] = kick / ph.end.condition.value
         if prob.controlled[j]:
             out["attitude"] = _table(sol, piecewise_constant)
+        elif ph.burning and ph.attitude.law == "gravity_turn":
+            out["attitude"] = _turn_in_wind(scn, sol, ch_values) or out["attitude"]
         duration = float(sol.t[-1] - sol.t[0])
         cond = ph.end.condition
         if mi == prob.phase_index[-1]:

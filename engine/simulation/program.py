@@ -74,7 +74,9 @@ def _calm(scn: Scenario) -> Scenario:
     return scenario_from_dict(data)
 
 
-def _air_moves(scn: Scenario, alt_m: np.ndarray) -> bool:
+def air_moves(scn: Scenario, alt_m: np.ndarray) -> bool:
+    """Whether the scenario's wind table blows anywhere at the altitudes [m] (its scale
+    ignored: Monte Carlo disperses it)."""
     w = scn.environment.wind
     return bool(np.any(wind_ned_np(alt_m, w.altitude_m, w.speed_m_s, w.direction_deg) != 0.0))
 
@@ -100,7 +102,7 @@ def calm_air_program(scn: Scenario, compiled: bool | None = None
     data, flown = scn.model_dump(mode="json"), []
     for i in turns:
         rows = np.nonzero(ref.phase_index == i)[0]
-        if rows.size < 2 or not _air_moves(scn, alt[rows]):
+        if rows.size < 2 or not air_moves(scn, alt[rows]):
             continue
         t0 = float(t[rows[0]])
         nodes = np.unique(t[rows] - t0)

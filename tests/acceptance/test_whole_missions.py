@@ -45,6 +45,11 @@ def _run(args: list[str]) -> int:
         return int(err.code or 0)
 
 
+def _guided(content: dict) -> bool:
+    return any(g.get("mode") == "peg"
+               for g in (content.get("gnc") or {}).get("guidance", {}).get("phases", []))
+
+
 def _summary(folder: Path) -> dict:
     return json.loads((folder / "summary.json").read_text())
 
@@ -58,22 +63,25 @@ def test_simulate(mission, dof):
     assert "audit" in s and _errors(s) == [], _errors(s)
     inj = s["injection"]
     assert inj["perigee_alt_m"] is not None and inj["perigee_alt_m"] > 100e3, inj
-    guided = any(g.get("mode") == "peg"
-                 for g in (content.get("gnc") or {}).get("guidance", {}).get("phases", []))
-    if guided and dof == 6:
+    if _guided(content) and dof == 6:
         assert s["guidance_margin_s"] is not None and s["guidance_margin_s"] >= 2.0
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "open (issue 'Whole missions right'): the optimal program flown in 6-DoF misses the 3-DoF "
-    "replay's orbit. Flown open loop, the 6-DoF's attitude dynamics leave the Monte Carlo "
-    "example's stage-2 cutoff 9 km higher in apogee (26 km by the coast's end), and the "
-    "circularization cut on the semi-major axis ends at 472 x 528 km against 500 x 500 km; "
-    "where the scenario names PEG, the 6-DoF flies it to the gnc targets, not the optimum's"))
-def test_optimize_then_fly_in_6dof(mission):
+GUIDED_OPTIMUM_XFAIL = pytest.mark.xfail(strict=True, reason=(
+    "open (issue 'Whole missions right'): where the scenario names PEG, the 6-DoF flies the "
+    "optimum's guided phases to the gnc targets, not the optimum's, and misses the 3-DoF "
+    "replay's orbit"))
+
+
+def test_optimize_then_fly_in_6dof(mission, request):
+    """The Monte Carlo example (no PEG) meets it: its optimum flown in 6-DoF reaches 495.2 x
+    504.8 km against the replay's 500.0 x 500.0 km (472 x 528 km while its stage-1 gravity turn
+    was left to the 6-DoF's reference tables; it is now the optimum's own wind-biased table)."""
     path, content, tmp = mission
     if "optimization" not in content:
         pytest.skip(f"{path.name} states no optimization problem")
+    if _guided(content):
+        request.applymarker(GUIDED_OPTIMUM_XFAIL)
     out = tmp / "opt"
     assert _run(["optimize", str(path), "--out", str(out)]) == 0
     s = _summary(out)
