@@ -46,6 +46,11 @@ def _run(args: list[str]) -> int:
         return int(err.code or 0)
 
 
+def _guided(content: dict) -> bool:
+    return any(g.get("mode") == "peg"
+               for g in (content.get("gnc") or {}).get("guidance", {}).get("phases", []))
+
+
 def _summary(folder: Path) -> dict:
     return json.loads((folder / "summary.json").read_text())
 
@@ -59,9 +64,7 @@ def test_simulate(mission, dof):
     assert "audit" in s and _errors(s) == [], _errors(s)
     inj = s["injection"]
     assert inj["perigee_alt_m"] is not None and inj["perigee_alt_m"] > 100e3, inj
-    guided = any(g.get("mode") == "peg"
-                 for g in (content.get("gnc") or {}).get("guidance", {}).get("phases", []))
-    if guided and dof == 6:
+    if _guided(content) and dof == 6:
         assert s["guidance_margin_s"] is not None and s["guidance_margin_s"] >= 2.0
 
 
