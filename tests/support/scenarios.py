@@ -46,3 +46,14 @@ def montecarlo_small() -> dict:
     data = json.loads(_example("small_launcher_montecarlo.json"))
     data["simulation"] = {**data["simulation"], "compiled": False}
     return data
+
+
+def problems_of(content) -> list[str]:
+    """The problem lines of a scenario document that must not validate."""
+    import pytest
+
+    from engine.spec import ScenarioError, scenario_from_dict
+
+    with pytest.raises(ScenarioError) as exc:
+        scenario_from_dict(content)
+    return [str(p) for p in exc.value.problems]

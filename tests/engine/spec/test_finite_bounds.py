@@ -2,27 +2,16 @@
 
 from __future__ import annotations
 
-import json
 import math
 from pathlib import Path
 
 import pytest
 
-from engine.spec import ScenarioError, json_schema, load_scenario, scenario_from_dict
+from engine.spec import json_schema, load_scenario
 from engine.spec.base import MAX_MAGNITUDE
+from support.scenarios import problems_of
 
 EXAMPLES = Path(__file__).resolve().parents[3] / "examples"
-
-
-def _problems(content) -> list[str]:
-    with pytest.raises(ScenarioError) as exc:
-        scenario_from_dict(content)
-    return [str(p) for p in exc.value.problems]
-
-
-@pytest.fixture()
-def data() -> dict:
-    return json.loads((EXAMPLES / "small_launcher_2stage.json").read_text())
 
 
 @pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf])
@@ -30,7 +19,7 @@ def test_nonfinite_numbers_are_refused_at_their_path(data, bad):
     """NaN and infinity passed validation (a job on one failed with a step size underflow)."""
     data["vehicle"]["elements"][1]["engines"][0]["thrust_vac_N"] = bad
     data["mission"]["launch_site"]["latitude_deg"] = bad
-    assert sorted(_problems(data)) == [
+    assert sorted(problems_of(data)) == [
         "mission.launch_site.latitude_deg: must be a finite number",
         "vehicle.elements[1].engines[0].thrust_vac_N: must be a finite number"]
 
@@ -42,22 +31,22 @@ def test_nonfinite_numbers_are_refused_at_their_path(data, bad):
 def test_masses_are_bounded(data, field, value, message):
     """A dry mass of 1e308 kg "succeeded"; the heaviest flown stack is about 5e6 kg."""
     data["vehicle"]["elements"][0][field] = value
-    assert _problems(data) == [f"vehicle.elements[0].{field}: {message}"]
+    assert problems_of(data) == [f"vehicle.elements[0].{field}: {message}"]
 
 
 def test_thrust_isp_and_durations_are_bounded(data):
     """An Isp of 1e308 s failed with a bare ZeroDivisionError; 1e4 s is past any rocket."""
     eng = data["vehicle"]["elements"][1]["engines"][0]
     eng["isp_vac_s"] = 1e308
-    assert _problems(data) == [
+    assert problems_of(data) == [
         "vehicle.elements[1].engines[0].isp_vac_s: must be at most 10000 s in magnitude"]
     eng["isp_vac_s"] = 340.0
     eng["thrust_vac_N"] = 1e10
-    assert _problems(data) == [
+    assert problems_of(data) == [
         "vehicle.elements[1].engines[0].thrust_vac_N: must be at most 1e+09 N in magnitude"]
     eng["thrust_vac_N"] = 1e5
     data["mission"]["max_duration_s"] = 1e308
-    assert _problems(data) == ["mission.max_duration_s: must be at most 1e+06 s in magnitude"]
+    assert problems_of(data) == ["mission.max_duration_s: must be at most 1e+06 s in magnitude"]
 
 
 def test_the_schema_states_the_bounds():

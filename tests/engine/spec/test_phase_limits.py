@@ -3,31 +3,14 @@ maximum duration, every condition value within its unit's bound, an Isp of at le
 
 from __future__ import annotations
 
-import json
-from pathlib import Path
-
-import pytest
-
-from engine.spec import ScenarioError, json_schema, scenario_from_dict
-
-EXAMPLES = Path(__file__).resolve().parents[3] / "examples"
-
-
-def _problems(content) -> list[str]:
-    with pytest.raises(ScenarioError) as exc:
-        scenario_from_dict(content)
-    return [str(p) for p in exc.value.problems]
-
-
-@pytest.fixture()
-def data() -> dict:
-    return json.loads((EXAMPLES / "small_launcher_2stage.json").read_text())
+from engine.spec import json_schema, scenario_from_dict
+from support.scenarios import problems_of
 
 
 def test_a_phase_of_1e308_s_is_an_input_error(data):
     """From the CLI a first phase of 1e308 s flew 3,255,774 steps to an impact at 713 s."""
     data["mission"]["phases"][0]["end"]["condition"]["value"] = 1e308
-    assert _problems(data) == [
+    assert problems_of(data) == [
         "mission.phases[0].end.condition.value: must be at most 1e+06 s in magnitude for kind "
         "time"]
 
@@ -35,25 +18,25 @@ def test_a_phase_of_1e308_s_is_an_input_error(data):
 def test_time_conditions_lie_within_the_phase_limit(data):
     phases = data["mission"]["phases"]
     phases[0]["end"]["condition"]["value"] = 5000.0
-    assert _problems(data) == [
+    assert problems_of(data) == [
         "mission.phases[0].end.condition.value: 5000 s is beyond the phase's maximum duration, "
         "mission.max_phase_duration_s = 3600 s"]
     phases[0]["max_duration_s"] = 6000.0  # the phase's own limit overrides the mission's
     scenario_from_dict(data)
     data["mission"]["max_phase_duration_s"] = 2e6
-    assert _problems(data) == [
+    assert problems_of(data) == [
         "mission.max_phase_duration_s: must be at most 1e+06 s in magnitude"]
 
 
 def test_backup_timers_and_nested_leaves_are_checked(data):
     phases = data["mission"]["phases"]
     phases[5]["end"]["backup_time_s"] = 4000.0
-    assert _problems(data) == [
+    assert problems_of(data) == [
         "mission.phases[5].end.backup_time_s: 4000 s is beyond the phase's maximum duration, "
         "mission.max_phase_duration_s = 3600 s"]
     phases[5]["end"]["backup_time_s"] = 3000.0
     phases[4]["end"]["condition"]["any"][1]["value"] = 1e300  # an apogee never reached
-    assert _problems(data) == [
+    assert problems_of(data) == [
         "mission.phases[4].end.condition.any[1].value: must be at most 1e+09 m in magnitude "
         "for kind apogee_altitude"]
 
@@ -61,7 +44,7 @@ def test_backup_timers_and_nested_leaves_are_checked(data):
 def test_isp_below_1_s_is_refused(data):
     """An Isp of 1e-300 s ended in a bare 'step size underflow at t = 0.000000 s'."""
     data["vehicle"]["elements"][1]["engines"][0]["isp_vac_s"] = 1e-300
-    assert _problems(data) == ["vehicle.elements[1].engines[0].isp_vac_s: must be >= 1"]
+    assert problems_of(data) == ["vehicle.elements[1].engines[0].isp_vac_s: must be >= 1"]
 
 
 def test_the_schema_states_the_guards():
