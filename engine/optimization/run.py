@@ -176,10 +176,11 @@ def _guide(res: OptimizationResult, replay) -> None:
     """Keep the open-loop replay; the optimal scenario carries the closed-loop targets taken
     from it (``guide``), and so does the replay's scenario (open loop, it flies the same);
     its summary is read again with them (the audit takes a cut in a guided burn for the
-    guidance reserve it is, not for propellant thrown away)."""
+    guidance reserve it is, not for propellant thrown away), its requirements checked again."""
     res.optimal = guide_to_replay(replay.scenario, replay)
     res.trajectory = dataclasses.replace(replay, scenario=res.optimal)
     res.trajectory.summary = summarize(res.trajectory)
+    res.trajectory.check_requirements()
 
 
 def _resimulate(res: OptimizationResult, prob: LauncherProblem) -> None:

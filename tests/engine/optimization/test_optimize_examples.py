@@ -209,6 +209,16 @@ def test_outputs_hold_tables_and_constraints(small):
     assert s["optimal_scenario_hash"] == small.scenario().content_hash() != s["scenario_hash"]
 
 
+def test_the_replay_checks_the_scenario_requirements(small, boosted):
+    """Every result checks the scenario's requirements, the optimization's replay included:
+    one verdict per requirement, read on the replay flown with its guidance entries."""
+    for res in (small, boosted):
+        verdicts = res.summary()["requirements"]
+        names = [r.name for r in res.input_scenario.requirements]
+        assert [v["name"] for v in verdicts] == names
+        assert all(v["verdict"] == "met" for v in verdicts), verdicts
+
+
 def test_infeasible_target_fails_clearly():
     """A 20,000 km circular orbit is beyond this launcher: a clear status, no exception."""
     data = json.loads((EXAMPLES / "small_launcher_2stage.json").read_text())
