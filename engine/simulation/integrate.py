@@ -131,7 +131,10 @@ class PhaseIntegrator:
             total, reason = self._total(g1, armed)
             if total >= 0:
                 tau = self._locate(t, x, h, armed)
-                next_out = self._sample(out, t, x, t + tau, next_out)
+                # grid times up to the event, none past it: the event row closes the phase, and
+                # a grid time a rounding error after it (8.0 after 7.999999999999999) would
+                # follow it out of order
+                next_out = self._sample(out, t, x, t + tau - 1e-12, next_out)
                 out.t_end, out.x_end, out.reason = t + tau, self._step(t, x, tau)[0], reason
                 out.armed, out.h_next = armed, h
                 return out

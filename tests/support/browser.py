@@ -31,9 +31,12 @@ def _unavailable(reason: str) -> None:
     pytest.skip(reason)
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="module")
 def chromium():
-    """A headless Chromium launched by Playwright (module ``playwright.sync_api``)."""
+    """A headless Chromium launched by Playwright (module ``playwright.sync_api``), one per test
+    module: Playwright's sync API runs an event loop on the main thread while it is open, so a
+    browser kept for the session would break every later test that starts a loop of its own
+    (``asyncio.run``), and a second directory's ``sync_playwright`` with it."""
     if not Path(CHROMIUM).exists():
         _unavailable(f"no Chromium at {CHROMIUM} (apt-get install -y chromium)")
     try:

@@ -297,3 +297,12 @@ def test_the_optimum_flown_closed_loop_in_3dof_reaches_the_replay_orbit(name, re
     cuts = [e for e in guided.events if e.get("reason") == "guidance cutoff"]
     assert len(cuts) == 2
     assert [f for f in guided.summary["audit"] if f["severity"] == "error"] == []
+
+
+def test_the_replay_time_never_runs_backwards(small, boosted):
+    """A time condition is located by root finding to EVENT_TOL_S, so a phase may end a
+    rounding error before a grid time: the boosted optimum's replay ended its vertical rise at
+    7.999999999999999 s after a grid row at 8.0 s. No grid row may follow a phase end."""
+    for res in (small, boosted):
+        t = res.trajectory.time_s
+        assert np.all(np.diff(t) >= 0), t[np.flatnonzero(np.diff(t) < 0)[:3]]
