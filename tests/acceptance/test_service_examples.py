@@ -18,19 +18,15 @@ asserted: it depends on the machine's load); screenshots go to var/test-artifact
 from __future__ import annotations
 
 import json
-import os
 import secrets
 import time
 from pathlib import Path
 
 import pytest
 
-try:
-    from playwright.sync_api import expect
-except ImportError:  # a laptop without the test extras; CI has them and must not skip
-    if os.environ.get("CI", "").lower() == "true":
-        raise
-    pytest.skip("playwright is not installed (pip install -e '.[test]')", allow_module_level=True)
+from support.browser import playwright_api
+
+expect = playwright_api().expect
 
 from acceptance.shown import check_shown  # noqa: E402
 from support.ui_steps import (  # noqa: E402

@@ -3,21 +3,16 @@
 from __future__ import annotations
 
 import json
-import os
 import re
 import time
 from pathlib import Path
 
 import pytest
 
+from support.browser import playwright_api
 from support.scenarios import long_running, small, weak_launcher
 
-try:
-    from playwright.sync_api import expect
-except ImportError:  # a laptop without the test extras; CI has them and must not skip
-    if os.environ.get("CI", "").lower() == "true":
-        raise
-    pytest.skip("playwright is not installed (pip install -e '.[test]')", allow_module_level=True)
+expect = playwright_api().expect
 
 from support.ui_steps import (  # noqa: E402
     ascent_cutoff,

@@ -2,20 +2,14 @@
 
 from __future__ import annotations
 
-import os
 import time
 
-import pytest
-
+from support.browser import playwright_api
 from support.scenarios import montecarlo_small
 
-try:
-    from playwright.sync_api import TimeoutError as PlaywrightTimeout
-    from playwright.sync_api import expect
-except ImportError:  # a laptop without the test extras; CI has them and must not skip
-    if os.environ.get("CI", "").lower() == "true":
-        raise
-    pytest.skip("playwright is not installed (pip install -e '.[test]')", allow_module_level=True)
+_pw = playwright_api()
+PlaywrightTimeout = _pw.TimeoutError
+expect = _pw.expect
 
 from support.ui_steps import DONE_TEXT, at_widths, login, watch_failures  # noqa: E402
 

@@ -6,17 +6,11 @@ server's errors at the option's field)."""
 from __future__ import annotations
 
 import json
-import os
 from pathlib import Path
 
-import pytest
+from support.browser import playwright_api
 
-try:
-    from playwright.sync_api import expect
-except ImportError:  # a laptop without the test extras; CI has them and must not skip
-    if os.environ.get("CI", "").lower() == "true":
-        raise
-    pytest.skip("playwright is not installed (pip install -e '.[test]')", allow_module_level=True)
+expect = playwright_api().expect
 
 from support.ui_steps import login, open_groups  # noqa: E402
 

@@ -8,19 +8,12 @@ and evaluated on the way: about a second here).
 
 from __future__ import annotations
 
-import os
 import re
 
-import pytest
-
+from support.browser import playwright_api
 from support.scenarios import small
 
-try:
-    from playwright.sync_api import expect
-except ImportError:  # a laptop without the test extras; CI has them and must not skip
-    if os.environ.get("CI", "").lower() == "true":
-        raise
-    pytest.skip("playwright is not installed (pip install -e '.[test]')", allow_module_level=True)
+expect = playwright_api().expect
 
 from support.ui_steps import (  # noqa: E402
     DONE_TEXT,

@@ -3,19 +3,12 @@ reads) and the caller's API keys (created in the UI, used from Python, revoked i
 
 from __future__ import annotations
 
-import os
 import secrets
 
-import pytest
-
 from support.accounts import make_member
+from support.browser import playwright_api
 
-try:
-    from playwright.sync_api import expect
-except ImportError:  # a laptop without the test extras; CI has them and must not skip
-    if os.environ.get("CI", "").lower() == "true":
-        raise
-    pytest.skip("playwright is not installed (pip install -e '.[test]')", allow_module_level=True)
+expect = playwright_api().expect
 
 from support.ui_steps import login  # noqa: E402
 

@@ -31,6 +31,19 @@ def _unavailable(reason: str) -> None:
     pytest.skip(reason)
 
 
+def playwright_api():
+    """Playwright's sync API module, for a test module to import before its steps: a laptop
+    without the test extras skips the module; CI has them and must not skip."""
+    try:
+        from playwright import sync_api
+    except ImportError:
+        if os.environ.get("CI", "").lower() == "true":
+            raise
+        pytest.skip("playwright is not installed (pip install -e '.[test]')",
+                    allow_module_level=True)
+    return sync_api
+
+
 @pytest.fixture(scope="module")
 def chromium():
     """A headless Chromium launched by Playwright (module ``playwright.sync_api``), one per test
