@@ -1,0 +1,50 @@
+"""The documentation site builds with ``mkdocs build --strict``: a broken link, a missing page
+in the nav, a docstring mkdocstrings cannot render or a schema the reference hook cannot read
+fails the build, and so this test (CI runs it; the docs extra is part of the test extra)."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+
+def require_docs_extra() -> None:
+    """Skip without the docs extra on a laptop; fail under CI=true, which installs it."""
+    try:
+        import material  # noqa: F401
+        import mkdocs  # noqa: F401
+        import mkdocstrings  # noqa: F401
+    except ImportError as err:
+        if os.environ.get("CI", "").lower() == "true":
+            pytest.fail(f"the docs extra is not installed (CI=true): {err}")
+        pytest.skip(f"the docs extra is not installed: {err}")
+
+
+def test_docs_build_strict(tmp_path):
+    require_docs_extra()
+    site = tmp_path / "site"
+    env = {**os.environ, "NO_MKDOCS_2_WARNING": "1"}
+    proc = subprocess.run(
+        [sys.executable, "-m", "mkdocs", "build", "--strict", "--site-dir", str(site)],
+        cwd=ROOT, env=env, capture_output=True, text=True, timeout=300,
+    )
+    log = proc.stdout + proc.stderr
+    assert proc.returncode == 0, log
+    warnings = [line for line in log.splitlines() if "WARNING" in line]
+    assert not warnings, "\n".join(warnings)
+    # the generated pages are there and hold what they are generated from
+    scenario = (site / "reference" / "scenario" / "index.html").read_text()
+    assert "thrust_vac_N" in scenario and "isp_vac_s" in scenario
+    assert (site / "reference" / "scenario.schema.json").stat().st_size > 1000
+    python = (site / "reference" / "python" / "index.html").read_text()
+    assert 'id="engine.spec.load_scenario"' in python
+    # nothing is fetched from the internet when the site is read
+    index = (site / "index.html").read_text()
+    assert "fonts.googleapis" not in index and "cdn.jsdelivr" not in index
