@@ -56,8 +56,10 @@ markdown_extensions:
 extra_css:
   - css/extra.css
 
-not_in_nav: |
+# build-time code, not pages
+exclude_docs: |
   /hooks/
+  /make_figures.py
 
 nav:
   - Home: index.md
