@@ -11,10 +11,9 @@ Two forms of the same piecewise-linear function, which agree to rounding:
   beyond. Derivatives decide it: an SX expression differentiates a call node by calling the
   interpolant's derivative once per direction, so the Jacobian of the 3-DoF dynamics (17
   inputs) held 68 calls and its Hessian 136 for four small tables (aerodynamics, wind, the
-  US76 molecular-weight ratio, the upper atmosphere). As ramps, the collocation derivatives of
-  the two-stage ascent cost 40 % less and IPOPT takes the same path (10 iterations) to the same
-  optimum (benchmarks/optimize.py). A long table (the 607-row upper atmosphere) stays an
-  interpolant, whose search is logarithmic.
+  US76 molecular-weight ratio, the upper atmosphere). As ramps, the collocation derivatives
+  cost less and IPOPT takes the same path to the same optimum (benchmarks/optimize.py). A long
+  table (the 607-row upper atmosphere) stays an interpolant, whose search is logarithmic.
 """
 from __future__ import annotations
 

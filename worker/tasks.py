@@ -58,7 +58,7 @@ def register(app: Celery, settings: Settings) -> None:
 
     def _warm(**_kw) -> None:
         """A new pool process loads the job code and opens its database connection now, so
-        its first job does not wait for them (about 150 ms of dispatch latency)."""
+        its first job does not wait for them (they would add to its dispatch latency)."""
         import worker.execute  # noqa: F401
 
         with _engine(settings.database_url, os.getpid()).connect():

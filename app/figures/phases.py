@@ -62,7 +62,7 @@ def _hover_trace(spans: list[tuple[str, float, float]], t_min: float, t_max: flo
     labels = [html.escape(f"phase: {name} ({a:.1f} to {b:.1f} s)") for name, a, b in spans]
     return {"type": "scatter", "x": x, "y": np.ones(x.size), "text": [labels[i] for i in index],
             # an undrawn line: hover still finds its points, and the browser draws no marker
-            # per point (400 SVG nodes a figure took a third of the dashboard's draw)
+            # per point (hundreds of SVG nodes per figure slow the dashboard's draw)
             "mode": "lines", "yaxis": PHASE_AXIS, "name": "Phase", "showlegend": False,
             "line": {"width": 0, "color": _style.EVENT_COLOR},
             "hovertemplate": "%{text}<extra></extra>"}

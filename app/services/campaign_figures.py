@@ -3,8 +3,8 @@ files.
 
 The aggregation builds them once, for both, and stores them gzipped as the artifact
 ``CAMPAIGN_FIGURES``; the route answers those bytes, and builds (then keeps in memory) only the
-figures of a campaign stored without them. Building took 3.8-5.1 s for 100 samples on a
-loaded two-core machine (Plotly's graph objects), on every visit.
+figures of a campaign stored without them. Building them (Plotly's graph objects) takes
+seconds for a campaign of a hundred samples, too long for every visit.
 """
 
 from __future__ import annotations

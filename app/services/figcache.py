@@ -13,7 +13,7 @@ from collections import OrderedDict
 from collections.abc import Hashable
 from dataclasses import dataclass, field
 
-GZIP_LEVEL = 5  # a 1.3 MB figures body: ~25 ms, about a fifth of the size
+GZIP_LEVEL = 5  # a figures body shrinks to about a fifth, in a small share of a request's time
 GZIP_MIN_BYTES = 1024
 
 

@@ -12,9 +12,8 @@ summary gains ``loads``:
   the requirement language does not read; the campaign keeps them as a samples x stations array
   for its per-station percentile envelope.
 
-The gust cases are recomputed for every sample: on the bundled examples they take about 7 ms of
-the 23-28 ms that ``compute_loads`` takes, so skipping them would save little and lose the
-governing case of most stations.
+The gust cases are recomputed for every sample: they are a small part of ``compute_loads``'s
+time, so skipping them would save little and lose the governing case of most stations.
 """
 
 from __future__ import annotations

@@ -13,8 +13,8 @@ Two rules follow:
   whose configuration has no aerodynamics. It is screened as the other limits are
   (``screening``): left out where the guess stays below a tenth of it, checked at the
   solution's nodes, and imposed in a second solve if the solution comes within half of it.
-  Imposed where it could not bind, it still bent IPOPT's path (the two-stage examples took
-  13-360 iterations instead of 11, one to a worse local optimum);
+  Imposed where it cannot bind, it still bends IPOPT's path (more iterations, and a worse
+  local optimum at worst), hence the screening;
 - an error threshold, ``NO_AERO_Q_PA`` (10 Pa, or the limit if that is larger): a nominal
   flight (the initial guess) above it in such a phase is a scenario error, raised with the
   phase's and the configuration's paths; a replay of the optimum above it is not accepted

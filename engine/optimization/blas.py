@@ -2,10 +2,10 @@
 
 CasADi's IPOPT factorizes with MUMPS, which calls the OpenBLAS bundled with CasADi. On the small
 dense fronts of a transcribed ascent, OpenBLAS's worker threads have next to nothing to do, and
-they spin between calls: on a 2-core machine they took 3.2 s of system time out of 4.8 s of CPU
-in the three-stage solve, slowing the function evaluations too, which compete for the cores.
-With one thread the same solve takes 30 % less wall time, with the same iterates
-(benchmarks/optimize.py). The thread count is restored afterwards.
+they spin between calls, taking system time from the function evaluations, which compete for
+the same cores. With one thread the solve is faster, with the same iterates
+(benchmarks/optimize.py; figures in benchmarks/README.md). The thread count is restored
+afterwards.
 """
 
 from __future__ import annotations

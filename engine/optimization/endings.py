@@ -140,7 +140,7 @@ def phase_ending(scn: Scenario, model: VehicleModel, opt: Optimization, fr: Phas
     elif solid_burnout(model, ph.end.condition):
         # a solid injection stage burns to its end (it cannot be cut off): as a bound, the
         # burn time would be active with a zero multiplier (the thrust tails off to 0 there),
-        # a degenerate constraint on which IPOPT converged slowly (8 more iterations)
+        # a degenerate constraint on which IPOPT converges slowly
         cons = _leaf(model, ph.end.condition, j, ch, fixed, ph.name)
     else:
         cons = _solid_limit(scn, model, mi, j)

@@ -290,8 +290,8 @@ def _ocp_phase(scn: Scenario, model: VehicleModel, opt: Optimization, fr: PhaseF
 
 def _thrust_ends_at_zero(model: VehicleModel, mph) -> bool:
     """The phase ends at the burnout of a solid motor whose table ends at zero thrust: steering
-    at its last instant moves nothing (with a free last control, IPOPT wandered along it for
-    6 iterations on the three-stage example)."""
+    at its last instant moves nothing (a free last control is a direction IPOPT wanders along
+    for nothing)."""
     c = mph.end.condition
     if not solid_burnout(model, c):
         return False

@@ -3,7 +3,7 @@
 A max-q or max-Qα limit binds in the dense atmosphere. In the upper stages and the coasts the
 guess keeps q at a few percent of the limit or less, yet every node of those phases would pay
 for the constraint's first and second derivatives, and its channel function carries the whole
-atmosphere and aerodynamics. On the two-stage example that is about a third of the solve.
+atmosphere and aerodynamics: a large share of the solve, for constraints that cannot bind.
 
 So an upper-bounded path constraint (bound > 0) is left out of a phase's NLP when the guess's
 largest value of its channel in that phase is below ``SCREEN_FRACTION`` of the bound. After the

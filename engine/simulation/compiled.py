@@ -5,9 +5,8 @@ by the sha256 of its generated source, so the same functions are compiled once p
 If no compiler is found or compilation fails, the interpreted functions are returned and a
 warning is logged.
 
-Two choices take about 30 % off the generated C's time (the 6-DoF example's blocks of
-periods; benchmarks/simulate_6dof.py) at the same compile time, with the same results to the
-bit:
+Two choices make the generated C faster (benchmarks/simulate_6dof.py) at the same compile time,
+with the same results to the bit:
 - only the functions' entry points are exported (``-fvisibility=hidden`` with CasADi's
   ``GCC_HASCLASSVISIBILITY``): in a shared library an exported helper (``casadi_sq``,
   ``casadi_copy``, ...) may be replaced at load time, so the compiler called each through the

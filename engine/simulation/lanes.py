@@ -5,16 +5,16 @@ repeats every operation once per trajectory. Here the same algorithm (the functi
 instruction list: ``instruction_id``, ``instruction_input``, ``instruction_output``,
 ``instruction_constant``) is written on GCC/Clang vector types of L doubles, so that each
 operation is one vector instruction over L trajectories (L = 4: one AVX2 register; the
-compiler splits it on narrower machines). Measured on the 6-DoF example, per trajectory: 4
-lanes 98 ms, 8 lanes 109 ms (a 30 KB work array per call, beyond the first-level cache), 2
-lanes 118 ms, 16 lanes 145 ms. Arithmetic, comparisons, min/max and selects
+compiler splits it on narrower machines). Four lanes are the fastest per trajectory: fewer
+leave vector width unused, and eight or more make the work array of a call outgrow the
+first-level cache (benchmarks/README.md). Arithmetic, comparisons, min/max and selects
 are vector operations (sqrt too, once the compiler vectorizes its lane loop); transcendental
 functions run lane by lane on the C library's scalar functions, and calls of other functions
 (interpolant tables) run lane by lane through CasADi's own generated C. Every lane therefore
 computes, bit for bit, what CasADi's generated C computes for one trajectory: a batch equals
 its samples run one at a time, and a Monte Carlo sample re-run alone reproduces its row
-exactly. (glibc's vector math library would make a batch about a third faster, but its
-last-bit differences grow, over a whole mission's coasts and attitude-control pulses, into
+exactly. (glibc's vector math library would make a batch faster, but its last-bit
+differences grow, over a whole mission's coasts and attitude-control pulses, into
 percent-level differences of the attitude states, so it is not used.)
 
 The emitted ``<name>_block`` applies a period function ``(a, g, p) -> (a_next, y)`` K times,

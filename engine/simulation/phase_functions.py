@@ -199,8 +199,7 @@ def outputs_function(scn: Scenario, model: VehicleModel, i: int, loop=None) -> c
     t, x, p, built = loop or _phase_loop(scn, model, i)
     values = _channel_values(scn, model, i, t, x, p, None, built=built)
     # no cse: the channels are evaluated at samples only, and eliminating their common
-    # subexpressions cost a fifth of a simulator's build (0.06 s of 0.31 s for the two-stage
-    # example) for no measurable gain in a run
+    # subexpressions lengthens a simulator's build for no measurable gain in a run
     return ca.Function(f"out_{i}", [t, x, p], [values], ["t", "x", "p"], ["y"])
 
 

@@ -80,7 +80,8 @@ def gravity_function(planet, model: str) -> Callable[[np.ndarray], np.ndarray]:
     """g_I(r_I) [m/s^2] of ``engine.environment.gravity`` for a Planet spec, as a fast call.
 
     The CasADi expression of ``gravity_accel`` is wrapped with its constants in a
-    ``FastCall`` (about 1 us per call instead of tens through ``gravity_accel_np``).
+    ``FastCall``, without the per-call conversions of ``gravity_accel_np`` (it runs once per
+    IMU period).
     """
     r = ca.SX.sym("r", 3)
     expr = gravity_accel(r, planet.mu_m3_s2, planet.equatorial_radius_m, planet.j2, planet.j3,

@@ -40,10 +40,9 @@ class RadauCollocation(Transcription):
 
     def duration_scale(self, guess_s: float, t_scale: float) -> float:
         """Between the phase's own length and the time unit (their geometric mean). With the
-        time unit alone, a 2,470 s coast weighed 15 times a 166 s circularization burn in the
-        two-stage example's scaled durations; at degree 4 IPOPT's third step cut the coast
-        by 500 s and the burn to 34 s, and it ended in a failed restoration. With the phase's
-        own length alone, degree 3 took 10 iterations instead of 8."""
+        time unit alone, a long coast outweighs a short burn in the scaled durations, and
+        IPOPT's first steps can cut both far enough to end in a failed restoration; with the
+        phase's own length alone the solve takes more iterations."""
         return math.sqrt(max(guess_s, 1.0) * t_scale)
 
     def _differentiation(self, N: int) -> np.ndarray:

@@ -74,8 +74,8 @@ def _hessian(t: NodeTerm, w: ca.MX, lam_g: ca.MX) -> tuple[np.ndarray, np.ndarra
 
 def _mapped(fn: ca.Function, n: int) -> ca.Function:
     """fn over n nodes; a long map runs on two threads (the nodes are independent, so the
-    values are those of a serial map): IPOPT's Jacobian and Hessian evaluations take a quarter
-    less time on the two-stage example and a sixth less on the three-stage, on 2 cores."""
+    values are those of a serial map), so IPOPT's Jacobian and Hessian evaluations use both
+    cores of a small machine."""
     return fn.map(n, "thread", THREADS) if n >= MIN_THREADED_NODES else fn.map(n)
 
 

@@ -5,16 +5,16 @@ A phase's start time and duration, and the entries of p that depend on decision 
 dynamics at every node. Passed as they are, each is a dense row and column of the Hessian of the
 Lagrangian, coupled to every node of the phase and of the phases after it. CasADi's star
 colouring of that Hessian, when the NLP is built, then costs O(n) per dense row and column
-(0.8 s of the three-stage problem's 1.6 s set-up), and the factorization carries them too.
+(a large part of a problem's set-up), and the factorization carries them too.
 
 Here each interval of the phase gets its own copy of these quantities as decision variables,
 chained by linear equalities (copy 0 equals the quantities, copy k+1 equals copy k), the usual
 device of direct transcription that trades a few variables for sparsity (Betts, Practical
 Methods for Optimal Control Using Nonlinear Programming, 2nd ed., SIAM 2010). Every nonlinear
 row then involves one interval's states, controls and copy only. The problem is the same: the
-equalities are linear and hold at the initial guess. Radau collocation uses it (set-up 0.82 ->
-0.41 s and 1.60 -> 0.60 s on the two examples); multiple shooting, whose cost is the RK4
-derivatives, gained nothing from it and does not.
+equalities are linear and hold at the initial guess. Radau collocation uses it (a shorter set-up;
+benchmarks/README.md); multiple shooting, whose cost is the RK4
+derivatives, gains nothing from it and does not.
 """
 
 from __future__ import annotations

@@ -33,8 +33,8 @@ class MultipleShooting(Transcription):
 
     name = "multiple_shooting"
     # The simulated guess meets the continuity constraints but for RK4's error, and a small
-    # monotone barrier starts close to it: 13 and 15 iterations on the two examples, against
-    # 34 and 41 with the adaptive strategy collocation solves best with (benchmarks/optimize.py)
+    # monotone barrier starts close to it: fewer iterations than with the adaptive strategy
+    # collocation solves best with (benchmarks/optimize.py)
     ipopt_defaults = {"mu_strategy": "monotone", "mu_init": 1e-4}
 
     def __init__(self, steps: int = 4):
