@@ -51,8 +51,11 @@ markdown_extensions:
   - pymdownx.superfences
   - pymdownx.inlinehilite
 
-# Equations are arithmatex blocks (LaTeX); no MathJax is loaded (nothing from a CDN), so they
-# read as LaTeX text, set apart by docs/css/extra.css.
+# Equations are arithmatex blocks (LaTeX), typeset by the vendored MathJax (docs/js/mathjax,
+# from npm): nothing is loaded from a CDN.
+extra_javascript:
+  - js/mathjax-config.js
+  - js/mathjax/tex-svg-full.js
 extra_css:
   - css/extra.css
 
@@ -60,6 +63,7 @@ extra_css:
 exclude_docs: |
   /hooks/
   /make_figures.py
+  /js/mathjax/VENDOR.md
 
 nav:
   - Home: index.md

@@ -5,6 +5,7 @@ fails the build, and so this test (CI runs it; the docs extra is part of the tes
 from __future__ import annotations
 
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -45,6 +46,12 @@ def test_docs_build_strict(tmp_path):
     assert (site / "reference" / "scenario.schema.json").stat().st_size > 1000
     python = (site / "reference" / "python" / "index.html").read_text()
     assert 'id="engine.spec.load_scenario"' in python
-    # nothing is fetched from the internet when the site is read
-    index = (site / "index.html").read_text()
-    assert "fonts.googleapis" not in index and "cdn.jsdelivr" not in index
+    # nothing is fetched from the internet when the site is read: no web fonts, and the
+    # equations' MathJax is the vendored copy
+    page = (site / "engine" / "dynamics" / "index.html").read_text()
+    assert 'class="arithmatex"' in page
+    assert (site / "js" / "mathjax" / "tex-svg-full.js").stat().st_size > 1_000_000
+    scripts = re.findall(r'<script[^>]+src="([^"]+)"', page)
+    links = re.findall(r'<link[^>]+href="([^"]+)"', page)
+    remote = [u for u in scripts + links if re.match(r"(https?:)?//", u)]
+    assert not remote, remote

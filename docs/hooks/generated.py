@@ -5,8 +5,8 @@
   ``GET /api/v1/schema``), with units, defaults and bounds; and the schema itself as
   ``reference/scenario.schema.json``.
 - ``reference/python.md``: the API reference of the ``engine`` facade, one mkdocstrings block
-  per entry of its lazy table (``engine._LAZY``), so a module that moves behind the facade
-  moves here too, and of ``engine.spec``.
+  per entry of ``engine.__all__`` at the path it resolves to, so a module that moves behind the
+  facade moves here too, and of ``engine.spec``.
 
 The pages are built in memory (``File.generated``); nothing is written into ``docs/``.
 """
@@ -142,8 +142,23 @@ def cell(text: str) -> str:
 # -- the Python API reference ---------------------------------------------------------------
 
 
-def python_page() -> str:
+def facade_entries() -> list[tuple[str, str]]:
+    """(name, dotted path of its definition) of every entry of ``engine.__all__``, found by
+    resolving it (so the page follows the facade however it loads its entries); the scenario
+    models are left to the ``engine.spec`` section."""
     import engine
+    import engine.spec
+
+    entries = []
+    for name in engine.__all__:
+        if name.startswith("__") or name in engine.spec.__all__:
+            continue
+        obj = getattr(engine, name)
+        entries.append((name, f"{obj.__module__}.{obj.__qualname__}"))
+    return entries
+
+
+def python_page() -> str:
 
     lines = [
         "# Python API",
@@ -163,10 +178,8 @@ def python_page() -> str:
         "## The `engine` facade",
         "",
     ]
-    for name, (module, attr) in engine._LAZY.items():
-        if module == "engine.spec":
-            continue  # documented with engine.spec below
-        lines += [f"::: {module}.{attr}", "    options:", f"      heading: engine.{name}", ""]
+    for name, path in facade_entries():
+        lines += [f"::: {path}", "    options:", f"      heading: engine.{name}", ""]
     lines += [
         "## Scenario models: `engine.spec`",
         "",
