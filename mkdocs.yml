@@ -3,6 +3,12 @@ site_description: Open launch-vehicle trajectory and GNC workbench
 repo_name: ascent
 docs_dir: docs
 strict: true
+# every broken link or anchor is a warning, so --strict fails on it
+validation:
+  omitted_files: warn
+  absolute_links: warn
+  unrecognized_links: warn
+  anchors: warn
 
 theme:
   name: material
