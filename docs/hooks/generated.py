@@ -126,8 +126,13 @@ def default_of(spec: dict[str, Any]) -> str:
 def bounds_of(spec: dict[str, Any]) -> str:
     found = []
     for s in [spec, *spec.get("anyOf", []), spec.get("items") or {}]:
-        found += [fmt.format(s[k]) for k, fmt in BOUNDS if k in s]
+        found += [fmt.format(number(s[k])) for k, fmt in BOUNDS if k in s]
     return cell(", ".join(dict.fromkeys(found)))
+
+
+def number(value: Any) -> str:
+    """1e+09 for 1000000000.0, 1 for 1.0: bounds read as a person writes them."""
+    return f"{value:g}" if isinstance(value, float) else str(value)
 
 
 def one_line(text: str) -> str:
