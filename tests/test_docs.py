@@ -55,3 +55,25 @@ def test_docs_build_strict(tmp_path):
     links = re.findall(r'<link[^>]+href="([^"]+)"', page)
     remote = [u for u in scripts + links if re.match(r"(https?:)?//", u)]
     assert not remote, remote
+
+
+def code_blocks_after(text: str, heading: str) -> list[str]:
+    """The fenced code blocks of one section of a Markdown text."""
+    section = text.split(f"\n## {heading}\n", 1)[1].split("\n## ", 1)[0]
+    return re.findall(r"```[a-z]*\n(.*?)```", section, flags=re.S)
+
+
+def test_readme_commands_are_what_ci_runs():
+    """The README's test command is the one .ci/run runs, character for character, and its
+    run command installs the package and starts the embedded service; the README stays a
+    user guide (the rest lives in docs/)."""
+    readme = (ROOT / "README.md").read_text()
+    ci = (ROOT / ".ci" / "run").read_text()
+    (tests,) = code_blocks_after(readme, "Run the tests")
+    command = tests.strip()
+    assert command == 'python3 -m venv .venv && .venv/bin/pip install -q -e ".[test]" && .venv/bin/python -m pytest'
+    assert command in ci.splitlines()
+    assert '"Run the tests"' in ci  # .ci/run's comment names the README section
+    (run,) = code_blocks_after(readme, "Run it")
+    assert run.strip() == "python3 -m venv .venv && .venv/bin/pip install -e . && .venv/bin/ascent serve"
+    assert len(readme.splitlines()) <= 200
