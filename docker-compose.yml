@@ -75,7 +75,7 @@ services:
       api:
         condition: service_healthy
     healthcheck:
-      test: ["CMD-SHELL", "celery -A worker.celery_app inspect ping -d celery@$$HOSTNAME --timeout 5"]
+      test: ["CMD-SHELL", "celery -A worker.main inspect ping -d celery@$$HOSTNAME --timeout 5"]
       interval: 30s
       timeout: 10s
       retries: 5

@@ -24,7 +24,7 @@ def prepare(settings: Settings) -> None:
 
 def worker_command(settings: Settings, concurrency: int | None = None,
                    pool: str = "prefork") -> list[str]:
-    return [sys.executable, "-m", "celery", "-A", "worker.celery_app", "worker",
+    return [sys.executable, "-m", "celery", "-A", "worker.main", "worker",
             "-P", pool, "-c", str(concurrency or settings.cores), "-Q", settings.queue,
             "--without-gossip", "--without-mingle", "--without-heartbeat", "-l", "INFO"]
 

@@ -14,6 +14,7 @@ from app.settings import Settings
 from worker import campaign as mc
 from worker.beats import aggregate_target, chunk_target
 from worker.celery_app import MC_AGGREGATE
+from worker.execute import final_state, store_result
 from worker.heartbeat import Heartbeat, shared_heartbeat
 from worker.monitor import LostOwnership
 from worker.runners import montecarlo as files
@@ -118,7 +119,6 @@ def _merge(engine: Engine, settings: Settings, parent: mc.Parent, job_id: int,
            chunks: list[tuple[int, int]]) -> str:
     from engine.montecarlo import merge
     from engine.spec import scenario_from_dict
-    from worker.execute import final_state, store_result
 
     n = int(parent.options["samples"])
     mc.touch(engine, job_id, message=f"merging {n} samples")

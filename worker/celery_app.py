@@ -1,13 +1,12 @@
-"""The Celery application, configured lazily from the shared settings.
+"""The Celery application's configuration and construction, from the shared settings.
 
-``celery -A worker.celery_app worker`` finds ``app`` through the module ``__getattr__``, so no
-settings are read and nothing is built at import time. The API uses ``create_celery`` only to
-send tasks by name; it never imports ``worker.tasks`` (which imports the engine).
+The API uses ``create_celery`` only to send tasks by name. The worker's entry
+(``worker.main``) builds its app here and registers the tasks on it (``worker.tasks``); this
+module never imports them, so the tasks may import the task names from here.
 """
 
 from __future__ import annotations
 
-from functools import lru_cache
 from typing import Any
 
 from celery import Celery
@@ -75,24 +74,9 @@ def celery_config(settings: Settings) -> dict[str, Any]:
     }
 
 
-def create_celery(settings: Settings | None = None, *, with_tasks: bool = False) -> Celery:
-    """A Celery app on ``settings``; ``with_tasks`` registers the worker's tasks."""
+def create_celery(settings: Settings | None = None, *, set_as_current: bool = False) -> Celery:
+    """A Celery app on ``settings`` (the current app with ``set_as_current``: the worker's)."""
     settings = settings or get_settings()
-    app = Celery("ascent", set_as_current=with_tasks)
+    app = Celery("ascent", set_as_current=set_as_current)
     app.conf.update(celery_config(settings))
-    if with_tasks:
-        from worker.tasks import register
-
-        register(app, settings)
     return app
-
-
-@lru_cache(maxsize=1)
-def worker_app() -> Celery:
-    return create_celery(get_settings(), with_tasks=True)
-
-
-def __getattr__(name: str) -> Any:
-    if name in ("app", "celery"):
-        return worker_app()
-    raise AttributeError(name)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import logging
 import math
 import traceback
+from collections.abc import Mapping
 
 from sqlalchemy.engine import Engine
 from sqlalchemy.exc import IntegrityError
@@ -21,20 +22,24 @@ from app.models import (
 )
 from app.services.artifacts import ArtifactStore
 from app.settings import Settings
+from contract.jobtypes import JOB_TYPES, JobType, entry
 from worker import lifecycle
 from worker.beats import job_target
 from worker.heartbeat import Heartbeat, shared_heartbeat
 from worker.monitor import LostOwnership, Monitor
-from worker.runners import RunOutput, runner_for
+from worker.runners import runner_for
+from worker.runners.output import RunOutput
 
 log = logging.getLogger(__name__)
 
 
 def execute_job(engine: Engine, settings: Settings, job_id: int, send=None,
-                heart: Heartbeat | None = None) -> str:
-    """Idempotent: a terminal or foreign-owned job is skipped. Returns what happened. With
-    ``send(task_name, args)``, a montecarlo job fans out into chunk tasks (``worker.campaign``);
-    once it has, its chunks and its aggregation are the campaign's tasks, and a re-delivered
+                heart: Heartbeat | None = None,
+                types: Mapping[str, JobType] = JOB_TYPES) -> str:
+    """Idempotent: a terminal or foreign-owned job is skipped. Returns what happened. The
+    job's entry in ``types`` names its runner. With ``send(task_name, args)``, a job whose
+    entry fans out (montecarlo) hands its runner the sender, which splits it into tasks of its
+    own (``worker.campaign``); once it has, those tasks carry the job, and a re-delivered
     message of the running parent is skipped (``worker.campaign_reaper`` recovers what was
     lost; a queued parent fans out again, re-sending the chunks not done). ``heart``
     beats the claimed attempt whatever the engine does (default: this process's heartbeat)."""
@@ -44,7 +49,8 @@ def execute_job(engine: Engine, settings: Settings, job_id: int, send=None,
             return "missing"
         if job.state in TERMINAL_STATES:
             return "skipped"
-        fan_out = job.type == "montecarlo" and send is not None
+        kind = types.get(job.type)
+        fan_out = kind is not None and kind.fan_out and send is not None
         if (fan_out and job.state == JobState.running.value
                 and db.get(McCampaign, job_id) is not None):
             return "skipped"
@@ -56,14 +62,15 @@ def execute_job(engine: Engine, settings: Settings, job_id: int, send=None,
     heart = heart or shared_heartbeat(settings.database_url, settings.heartbeat_interval_s)
     with heart.beating(job_target(job_id, attempt)):
         if fan_out:
-            return _fan_out(engine, job_id, attempt, send)
-        return _run_attempt(engine, settings, job_id, attempt)
+            return _fan_out(engine, job_id, attempt, send, runner_for(kind.name, types))
+        return _run_attempt(engine, settings, job_id, attempt, types)
 
 
-def _run_attempt(engine: Engine, settings: Settings, job_id: int, attempt: int) -> str:
+def _run_attempt(engine: Engine, settings: Settings, job_id: int, attempt: int,
+                 types: Mapping[str, JobType]) -> str:
     mon = Monitor(engine, job_id, attempt, settings.heartbeat_interval_s, settings.job_time_limit_s)
     try:
-        output = _run(engine, settings, job_id, mon)
+        output = _run(engine, settings, job_id, mon, types)
     except LostOwnership:
         log.warning("job %s attempt %s lost ownership; stopping", job_id, attempt)
         return "lost"
@@ -117,9 +124,8 @@ def final_state(summary: dict) -> tuple[JobState, str]:
         message[:497] + "..."
 
 
-def _fan_out(engine: Engine, job_id: int, attempt: int, send) -> str:
-    from worker.campaign import start
-
+def _fan_out(engine: Engine, job_id: int, attempt: int, send, start) -> str:
+    """Split the claimed job with its entry's runner, ``start(engine, job_id, send)``."""
     try:
         return start(engine, job_id, send)
     except Exception as err:
@@ -128,14 +134,18 @@ def _fan_out(engine: Engine, job_id: int, attempt: int, send) -> str:
         return "failed"
 
 
-def _run(engine: Engine, settings: Settings, job_id: int, mon: Monitor) -> RunOutput:
+def _run(engine: Engine, settings: Settings, job_id: int, mon: Monitor,
+         types: Mapping[str, JobType]) -> RunOutput:
     with Session(engine) as db:
         job = db.get(Job, job_id)
         version = db.get(ScenarioVersion, job.scenario_version_id)
         content, options, job_type, team_id = version.content, job.options, job.type, job.team_id
+    if entry(job_type, types).fan_out:
+        raise LookupError(f"job type {job_type!r} fans out: it runs through the worker's "
+                          "tasks, which send its parts")
     out_dir = ArtifactStore(settings.artifact_root).job_dir(team_id, job_id)
-    return runner_for(job_type)(content, options, out_dir, progress=mon.progress,
-                                should_cancel=mon.should_cancel)
+    return runner_for(job_type, types)(content, options, out_dir, progress=mon.progress,
+                                       should_cancel=mon.should_cancel)
 
 
 def store_result(engine: Engine, settings: Settings, job_id: int, output: RunOutput) -> None:

@@ -1,4 +1,8 @@
-"""Celery tasks: thin adapters around ``worker.execute``. Registered on an app by ``register``."""
+"""Celery tasks: thin adapters around ``worker.execute`` and ``worker.campaign_run``.
+
+``register`` puts them on a Celery app; the worker's entry (``worker.main``) calls it, so the
+module that builds and configures Celery never imports the tasks (which import the job code).
+"""
 
 from __future__ import annotations
 
@@ -11,7 +15,11 @@ from celery.signals import worker_process_init, worker_ready, worker_shutdown
 
 from app.db import make_engine
 from app.settings import Settings
+from worker.campaign_run import aggregate, run_chunk
 from worker.celery_app import MC_AGGREGATE, MC_CHUNK, RUN_JOB
+from worker.execute import execute_job
+from worker.heartbeat import shared_heartbeat
+from worker.reaper import queue_depth, start_reaper_thread
 
 log = logging.getLogger(__name__)
 
@@ -24,8 +32,6 @@ def _engine(url: str, pid: int):
 
 def _heart(settings: Settings):
     """The heartbeat process of this pool process (``worker.heartbeat``)."""
-    from worker.heartbeat import shared_heartbeat
-
     return shared_heartbeat(settings.database_url, settings.heartbeat_interval_s)
 
 
@@ -35,8 +41,6 @@ def register(app: Celery, settings: Settings) -> None:
 
     @app.task(name=RUN_JOB, ignore_result=True)
     def run_job(job_id: int) -> str:
-        from worker.execute import execute_job
-
         outcome = execute_job(_engine(settings.database_url, os.getpid()), settings, int(job_id),
                               send=send, heart=_heart(settings))
         log.info("job %s: %s", job_id, outcome)
@@ -47,8 +51,6 @@ def register(app: Celery, settings: Settings) -> None:
     stops = []
 
     def _start(**_kw) -> None:
-        from worker.reaper import queue_depth, start_reaper_thread
-
         stops.append(start_reaper_thread(_engine(settings.database_url, os.getpid()), settings,
                                          send, lambda: queue_depth(app, settings.queue)))
 
@@ -57,10 +59,9 @@ def register(app: Celery, settings: Settings) -> None:
             stop.set()
 
     def _warm(**_kw) -> None:
-        """A new pool process loads the job code and opens its database connection now, so
-        its first job does not wait for them (about 150 ms of dispatch latency)."""
-        import worker.execute  # noqa: F401
-
+        """A new pool process opens its database connection and starts its heartbeat now, so
+        its first job does not wait for them (the job code is imported with this module,
+        before the pool forks)."""
         with _engine(settings.database_url, os.getpid()).connect():
             pass
         _heart(settings).start()
@@ -73,8 +74,6 @@ def register(app: Celery, settings: Settings) -> None:
 def _register_montecarlo(app: Celery, settings: Settings, send) -> None:
     @app.task(name=MC_CHUNK, ignore_result=True)
     def montecarlo_chunk(job_id: int, a: int, b: int) -> str:
-        from worker.campaign_run import run_chunk
-
         outcome = run_chunk(_engine(settings.database_url, os.getpid()), settings, int(job_id),
                             int(a), int(b), send, heart=_heart(settings))
         log.info("montecarlo job %s chunk %s-%s: %s", job_id, a, b, outcome)
@@ -82,8 +81,6 @@ def _register_montecarlo(app: Celery, settings: Settings, send) -> None:
 
     @app.task(name=MC_AGGREGATE, ignore_result=True)
     def montecarlo_aggregate(job_id: int) -> str:
-        from worker.campaign_run import aggregate
-
         outcome = aggregate(_engine(settings.database_url, os.getpid()), settings, int(job_id),
                             heart=_heart(settings))
         log.info("montecarlo job %s aggregation: %s", job_id, outcome)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any
 
 from pydantic import ValidationError
@@ -13,13 +14,17 @@ from app.models import Job, JobState, ScenarioVersion
 from app.models.base import utcnow
 from app.problems import Problem, loc_path
 from app.services import montecarlo, scenarios
-from app.services.jobtypes import job_types, sample_estimate, with_cases
+from app.services.jobtypes import sample_estimate
 from app.services.validated import ValidatedVersions
 from app.settings import Settings
+from contract.jobtypes import JOB_TYPES, JobType
+from contract.options import with_cases
 
 
-def check_options(job_type: str, options: dict[str, Any]) -> dict[str, Any]:
-    types = job_types()
+def check_options(job_type: str, options: dict[str, Any],
+                  types: Mapping[str, JobType] = JOB_TYPES) -> dict[str, Any]:
+    """``options`` validated by the options model of ``job_type``'s entry in ``types``, as
+    stored (defaults filled in, nulls left out); a 422 at the field otherwise."""
     if job_type not in types:
         supported = ", ".join(sorted(types))
         raise Problem(422, f"unknown job type {job_type!r}; supported: {supported}",

@@ -128,7 +128,7 @@ def test_loads_runner_keeps_the_chosen_cases():
     """The loads job flies only the chosen gust cases (all of them without a choice)."""
     import pytest
 
-    from app.services.jobtypes import with_cases
+    from contract.options import with_cases
     from engine.spec import scenario_from_dict
 
     scn = scenario_from_dict(small())

@@ -6,7 +6,7 @@ import pytest
 from fastapi.testclient import TestClient
 
 from app.main import create_app
-from app.services.jobtypes import job_types
+from contract.jobtypes import JOB_TYPES
 
 
 @pytest.fixture(scope="module")
@@ -52,14 +52,14 @@ def test_declared_statuses(doc, operation, statuses):
 
 def test_job_type_is_an_enum_and_options_follow_it(doc):
     job_in = doc["components"]["schemas"]["JobIn"]
-    assert job_in["properties"]["type"]["enum"] == list(job_types())
+    assert job_in["properties"]["type"]["enum"] == list(JOB_TYPES)
     branches = {b["properties"]["type"]["const"]: b["properties"]["options"]
                 for b in job_in["oneOf"]}
-    assert branches.keys() == job_types().keys()
+    assert branches.keys() == JOB_TYPES.keys()
     assert branches["montecarlo"]["properties"]["samples"]["maximum"] == 4321
     listed = dict(_operations(doc))["GET /api/v1/jobs"]["parameters"]
     kinds = next(p for p in listed if p["name"] == "type")["schema"]["anyOf"][0]
-    assert kinds["enum"] == list(job_types())
+    assert kinds["enum"] == list(JOB_TYPES)
 
 
 def test_sample_counts_are_bounded_by_the_setting(doc):

@@ -11,7 +11,8 @@ import pytest
 from sqlmodel import Session, select
 
 from app.models import Artifact, Job, Result
-from app.services.jobtypes import LinearizeOptions, job_types
+from contract.jobtypes import JOB_TYPES
+from contract.options import LinearizeOptions
 from support.accounts import make_member
 from support.jobs import make_job
 from support.scenarios import small
@@ -25,7 +26,7 @@ def _job(engine, team_id, content, options) -> int:
 
 
 def test_linearize_job_type_is_registered():
-    jt = job_types()["linearize"]
+    jt = JOB_TYPES["linearize"]
     assert jt.options is LinearizeOptions and LinearizeOptions().step_s == 5.0
     with pytest.raises(ValueError):
         LinearizeOptions.model_validate({"step_s": 0})

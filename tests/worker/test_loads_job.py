@@ -10,7 +10,8 @@ import pytest
 from sqlmodel import Session, select
 
 from app.models import Artifact, Job, Result
-from app.services.jobtypes import LoadsOptions, job_types
+from contract.jobtypes import JOB_TYPES
+from contract.options import LoadsOptions
 from support.accounts import make_member
 from support.jobs import DONE, make_job
 from support.scenarios import small
@@ -22,7 +23,7 @@ def _job(engine, team_id, content, job_type="loads") -> int:
 
 
 def test_loads_job_type_is_registered():
-    jt = job_types()["loads"]
+    jt = JOB_TYPES["loads"]
     assert jt.options is LoadsOptions and LoadsOptions().dof == 3
     with pytest.raises(ValueError):
         LoadsOptions.model_validate({"dof": 6})

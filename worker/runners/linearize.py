@@ -11,7 +11,7 @@ from typing import Any
 from engine.linearization.pipeline import linearize
 from engine.results import write_mat, write_parquet
 from engine.spec import scenario_from_dict
-from worker.runners import RunOutput, stored_figures, with_flight
+from worker.runners.output import RunOutput, stored_figures, with_flight
 
 
 def run(content: dict[str, Any], options: dict[str, Any], out_dir: Path, *, progress,

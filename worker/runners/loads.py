@@ -7,12 +7,12 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from app.services.jobtypes import with_cases
+from contract.options import with_cases
 from engine.loads.run import compute_loads
 from engine.results import write_mat, write_parquet
 from engine.simulation.run import simulate
 from engine.spec import scenario_from_dict
-from worker.runners import RunOutput, stored_figures, with_flight, write_summary
+from worker.runners.output import RunOutput, stored_figures, with_flight, write_summary
 
 
 def run(content: dict[str, Any], options: dict[str, Any], out_dir: Path, *, progress,

@@ -12,7 +12,7 @@ import numpy as np
 
 from engine.montecarlo import CampaignInfo, CampaignResult
 from engine.spec import Scenario
-from worker.runners import RunOutput
+from worker.runners.output import RunOutput
 
 _ARRAYS = ("sample", "inputs", "outputs", "passed", "margins", "grid_s")
 

@@ -8,7 +8,7 @@ from typing import Any
 
 from engine.optimization.run import optimize
 from engine.spec import scenario_from_dict
-from worker.runners import RunOutput, stored_figures
+from worker.runners.output import RunOutput, stored_figures
 
 
 def run(content: dict[str, Any], options: dict[str, Any], out_dir: Path, *, progress,

@@ -6,7 +6,8 @@ from typing import Annotated, Any
 from pydantic import BaseModel, ConfigDict, Field, WithJsonSchema
 
 from app.api.schemas.scenarios import Page
-from app.services.jobtypes import JOB_TYPE_NAMES, job_types
+from app.services.jobtypes import JOB_TYPE_NAMES
+from contract.jobtypes import JOB_TYPES
 
 
 def _options_by_type(schema: dict[str, Any]) -> None:
@@ -14,7 +15,7 @@ def _options_by_type(schema: dict[str, Any]) -> None:
     type, its ``type`` constant and its options model's schema. The route checks the options
     with that model (``services.jobs.check_options``, which names the field of an error)."""
     branches = []
-    for name, job_type in job_types().items():
+    for name, job_type in JOB_TYPES.items():
         options = job_type.options.model_json_schema()
         if "$defs" in options:  # an inline branch cannot hold definitions of its own
             raise ValueError(f"the options of job type {name!r} must be flat")
@@ -59,8 +60,23 @@ class JobPage(Page):
     items: list[JobOut]
 
 
+class JobMenuEntryOut(BaseModel):
+    """An entry of the editor's Run menu: it opens the type's run dialog with ``preset``."""
+
+    key: str = Field(description="unique among the menu's entries")
+    title: str
+    description: str
+    preset: dict[str, Any] = Field(description="options the dialog starts from")
+
+
 class JobTypeOut(BaseModel):
-    """A job type: what it does and the JSON Schema of its ``options``."""
+    """A job type of the job-type table (``contract.jobtypes``): what it does, the JSON Schema
+    of its ``options``, whether it fans out into tasks of its own, the dashboard figure
+    builders of its result, the files it writes and its Run menu entries."""
 
     description: str
     options: dict[str, Any] = Field(description="JSON Schema of the job's options")
+    fan_out: bool = Field(description="the job splits into tasks of its own (Monte Carlo)")
+    figures: list[str] = Field(description="the dashboard's figure builders of its result")
+    artifacts: list[str] = Field(description="the files a successful run always writes")
+    menu: list[JobMenuEntryOut] = Field(description="the Run menu's entries of this type")
