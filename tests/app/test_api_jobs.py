@@ -99,6 +99,11 @@ def test_job_types_serve_their_options_schemas(client, member):
     assert {"times_s", "step_s", "verify"} <= props["linearize"].keys()
     assert "cases" in props["loads"]
     assert all(p.get("title") for opts in props.values() for p in opts.values())
+    # the table's other columns: fan-out, the Run menu's entries (simulate: 3-DoF and 6-DoF)
+    assert [n for n, t in types.items() if t["fan_out"]] == ["montecarlo"]
+    assert [(e["key"], e["preset"]) for e in types["simulate"]["menu"]] == [
+        ("simulate", {}), ("simulate-6dof", {"dof": 6})]
+    assert all(t["figures"] and t["artifacts"] for t in types.values())
 
 
 def test_loads_cases_are_checked_at_submit(client, member):

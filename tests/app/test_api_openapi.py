@@ -62,6 +62,19 @@ def test_job_type_is_an_enum_and_options_follow_it(doc):
     assert kinds["enum"] == list(JOB_TYPES)
 
 
+def test_job_types_route_states_the_table(doc):
+    """GET /jobs/types answers each table entry: options schema, fan-out, figures, files and
+    Run menu entries, as its OpenAPI schema says."""
+    op = dict(_operations(doc))["GET /api/v1/jobs/types"]
+    answer = op["responses"]["200"]["content"]["application/json"]["schema"]
+    assert answer["additionalProperties"] == {"$ref": "#/components/schemas/JobTypeOut"}
+    schemas = doc["components"]["schemas"]
+    assert {"description", "options", "fan_out", "figures", "artifacts", "menu"} <= set(
+        schemas["JobTypeOut"]["required"])
+    assert set(schemas["JobMenuEntryOut"]["required"]) == {"key", "title", "description",
+                                                           "preset"}
+
+
 def test_sample_counts_are_bounded_by_the_setting(doc):
     for path in ("/api/v1/results/{job_id}/series", "/api/v1/results/{job_id}/figures"):
         params = {p["name"]: p["schema"] for p in doc["paths"][path]["get"]["parameters"]}

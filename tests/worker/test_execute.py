@@ -8,6 +8,7 @@ from sqlmodel import Session, select
 
 from app.models import Job, Result
 from app.models.base import utcnow
+from contract.jobtypes import JOB_TYPES
 from support.accounts import make_member
 from support.jobs import make_job
 from support.scenarios import small
@@ -28,7 +29,7 @@ def test_rerun_is_idempotent(fs_settings, engine_of):
         job = db.get(Job, job_id)
         assert job.state == outcome and job.attempts == 1 and job.progress == 1.0
     out = fs_settings.artifact_root / str(m.team_id) / str(job_id)
-    assert {p.name for p in out.iterdir()} >= {"trajectory.parquet", "trajectory.mat"}
+    assert {p.name for p in out.iterdir()} >= set(JOB_TYPES["simulate"].artifacts)
 
 
 def test_engine_failure_fails_the_job(fs_settings, engine_of):

@@ -53,7 +53,7 @@ def test_linearize_job_writes_models_summary_and_trajectory(fs_settings, engine_
         stored = {a.name for a in db.exec(select(Artifact).where(
             Artifact.result_id == result.id)).all()}
         assert db.get(Job, job_id).progress == 1.0
-    assert stored >= {"linear_models.mat", "summary.json", "trajectory.parquet"}
+    assert stored >= set(JOB_TYPES["linearize"].artifacts)  # the files the table says it writes
     summary = json.loads((out / "summary.json").read_text())
     assert [p["time_s"] for p in summary["points"]] == pytest.approx([10.0, 20.0, 30.0])
     assert result.summary["points"] == 3 and result.summary["all_stable"]

@@ -43,7 +43,7 @@ def test_loads_job_writes_files_and_verdicts(fs_settings, engine_of):
         stored = {a.name for a in db.exec(select(Artifact).where(
             Artifact.result_id == result.id)).all()}
         assert db.get(Job, job_id).progress == 1.0
-    assert stored >= {"loads.parquet", "summary.json", "trajectory.parquet"}
+    assert stored >= set(JOB_TYPES["loads"].artifacts)  # the files the table says it writes
     summary = json.loads((out / "summary.json").read_text())
     assert 0 < summary["max_indicator"] < 1
     assert result.summary["max_indicator"] == pytest.approx(summary["max_indicator"])

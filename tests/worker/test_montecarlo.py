@@ -16,6 +16,7 @@ from app.migrate import upgrade
 from app.models import Artifact, Job, McCampaign, McChunk, Result
 from app.models.base import utcnow
 from app.models.montecarlo import pooled
+from contract.jobtypes import JOB_TYPES
 from support.accounts import make_member
 from support.jobs import make_job
 from support.montecarlo import assert_same_table
@@ -77,7 +78,7 @@ def test_fan_out_counts_once_and_aggregates(db_settings, engine_of):
         result = db.exec(select(Result).where(Result.job_id == job_id)).one()
         names = {a.name for a in db.exec(select(Artifact).where(
             Artifact.result_id == result.id)).all()}
-    assert {"samples.parquet", "samples.csv", "summary.json", "report.html"} <= names
+    assert set(JOB_TYPES["montecarlo"].artifacts) <= names  # the files the table says it writes
     assert result.summary["samples"] == 12
     out = db_settings.artifact_root / str(m.team_id) / str(job_id)
     assert {p.name for p in (out / "chunks").iterdir()} == {"0-5", "5-10", "10-12"}

@@ -5,27 +5,24 @@ import { memberNames } from "../members.js";
 import { jobRows } from "./jobs.js";
 import { openRunDialog } from "./rundialog.js";
 
-// The Run menu: one entry per job type (simulate twice: 3-DoF and 6-DoF); an entry opens the
-// run dialog generated from the type's options schema.
+// The Run menu: the entries each job type's row of the job-type table offers (GET /jobs/types:
+// simulate has two, 3-DoF and 6-DoF); an entry opens the run dialog generated from the type's
+// options schema, starting from the entry's preset options.
 export function runMenu(ctx, scenario, isDirty, schema) {
   const list = h("div", { class: "menu-list", role: "menu" }, h("span", { class: "muted" }, "loading…"));
   const menu = h("details", { class: "menu", id: "run-menu" },
     h("summary", { class: "button" }, "Run ▾"), list);
   const message = h("span", { class: "bad" });
-  const entries = (types) => Object.entries(types).flatMap(([type, info]) => (type === "simulate"
-    ? [["simulate", type, info, "3-DoF simulation", {}, "simulate"],
-      ["simulate-6dof", type, info, "6-DoF closed loop: autopilot, TVC, slosh, bending", { dof: 6 },
-        "simulate 6-DoF"]]
-    : [[type, type, info, info.description, {}, type]]));
+  const item = (type, info, { key, title, description, preset }) => h("button", {
+    type: "button", role: "menuitem", class: "menu-item", dataset: { type: key },
+    onclick: () => {
+      menu.open = false;
+      if (isDirty()) { message.textContent = "Save first: runs use a saved version."; return; }
+      message.textContent = "";
+      openRunDialog({ ctx, scenario, schema, type, info, preset, title });
+    } }, h("strong", {}, title), h("span", { class: "muted small" }, description));
   api("/jobs/types").then((types) => {
-    clear(list, entries(types).map(([key, type, info, description, preset, title]) => h("button", {
-      type: "button", role: "menuitem", class: "menu-item", dataset: { type: key },
-      onclick: () => {
-        menu.open = false;
-        if (isDirty()) { message.textContent = "Save first: runs use a saved version."; return; }
-        message.textContent = "";
-        openRunDialog({ ctx, scenario, schema, type, info, preset, title });
-      } }, h("strong", {}, title), h("span", { class: "muted small" }, description))));
+    clear(list, Object.entries(types).flatMap(([type, info]) => info.menu.map((m) => item(type, info, m))));
   });
   return h("span", { class: "run" }, menu, message);
 }
