@@ -4,7 +4,6 @@ analysis, the summary file, the dashboard's stored figures)."""
 from __future__ import annotations
 
 import logging
-from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -18,8 +17,6 @@ class RunOutput:
     verdicts: list[Any] = field(default_factory=list)
     files: list[tuple[Path, str]] = field(default_factory=list)  # (path, kind)
 
-
-Runner = Callable[..., RunOutput]
 
 
 def with_flight(summary: dict[str, Any], flight: dict[str, Any]) -> dict[str, Any]:
