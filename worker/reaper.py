@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import logging
 import threading
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from datetime import timedelta
 from typing import Any
 
@@ -29,6 +29,7 @@ from sqlmodel import Session, select
 from app.models import Job, JobState
 from app.models.base import utcnow
 from app.settings import Settings
+from contract.jobtypes import JOB_TYPES, JobType
 from worker import outbox
 from worker.campaign_reaper import fanned_out, reap_campaign
 
@@ -70,10 +71,12 @@ class _Once:
 
 
 def reap_once(engine: Engine, settings: Settings, send: Send,
-              depth: QueueDepth | None = None) -> list[int]:
+              depth: QueueDepth | None = None,
+              types: Mapping[str, JobType] = JOB_TYPES) -> list[int]:
     """One pass; returns the ids of the jobs re-queued, failed, recovered or published again.
     ``send(task_name, args)`` publishes a task; ``depth()`` reads how many messages wait in
-    the broker (see ``worker.campaign_reaper`` and ``worker.outbox``)."""
+    the broker (see ``worker.campaign_reaper`` and ``worker.outbox``). A job whose entry in
+    ``types`` fans out and has fanned out is recovered through its campaign's tasks."""
     stale = utcnow() - timedelta(seconds=settings.heartbeat_timeout_s)
     with Session(engine) as db:
         rows = db.exec(select(Job.id, Job.attempts, Job.type).where(
@@ -81,7 +84,7 @@ def reap_once(engine: Engine, settings: Settings, send: Send,
     depth_once = _Once(depth)
     touched = []
     for job_id, attempts, kind in rows:
-        if kind == "montecarlo" and fanned_out(engine, job_id):
+        if kind in types and types[kind].fan_out and fanned_out(engine, job_id):
             if reap_campaign(engine, settings, job_id, send, depth_once) != "waiting":
                 touched.append(job_id)
         elif _reap_job(engine, settings, job_id, attempts, stale, send):
