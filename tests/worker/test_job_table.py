@@ -5,6 +5,7 @@ runner and dashboard figure builders exist."""
 from __future__ import annotations
 
 import inspect
+from pathlib import Path
 
 import pytest
 from pydantic import BaseModel
@@ -112,3 +113,16 @@ def test_fan_out_is_the_entry_flag(table, fs_settings, engine_of):
     with Session(engine) as db:
         assert "fans out" in db.get(Job, alone).error
         assert "unknown job type 'echo'" in db.get(Job, unknown).error
+
+
+def test_the_table_imports_neither_the_worker_nor_the_numerics():
+    """The app reads the table without importing the worker, Celery, the engine's numerics or
+    plotly: runners and figure builders are names until the worker resolves them."""
+    import subprocess
+    import sys
+
+    code = ("import sys, contract.jobtypes; print(sorted({m.split('.')[0] for m in sys.modules"
+            " if m.split('.')[0] in ('worker', 'celery', 'casadi', 'numpy', 'plotly')}))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True, cwd=Path(__file__).resolve().parents[2])
+    assert out.stdout.strip() == "[]"
