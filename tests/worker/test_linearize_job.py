@@ -11,7 +11,8 @@ import pytest
 from sqlmodel import Session, select
 
 from app.models import Artifact, Job, Result
-from app.services.jobtypes import LinearizeOptions, job_types
+from contract.jobtypes import JOB_TYPES
+from contract.options import LinearizeOptions
 from support.accounts import make_member
 from support.jobs import make_job
 from support.scenarios import small
@@ -25,7 +26,7 @@ def _job(engine, team_id, content, options) -> int:
 
 
 def test_linearize_job_type_is_registered():
-    jt = job_types()["linearize"]
+    jt = JOB_TYPES["linearize"]
     assert jt.options is LinearizeOptions and LinearizeOptions().step_s == 5.0
     with pytest.raises(ValueError):
         LinearizeOptions.model_validate({"step_s": 0})
@@ -52,7 +53,7 @@ def test_linearize_job_writes_models_summary_and_trajectory(fs_settings, engine_
         stored = {a.name for a in db.exec(select(Artifact).where(
             Artifact.result_id == result.id)).all()}
         assert db.get(Job, job_id).progress == 1.0
-    assert stored >= {"linear_models.mat", "summary.json", "trajectory.parquet"}
+    assert stored >= set(JOB_TYPES["linearize"].artifacts)  # the files the table says it writes
     summary = json.loads((out / "summary.json").read_text())
     assert [p["time_s"] for p in summary["points"]] == pytest.approx([10.0, 20.0, 30.0])
     assert result.summary["points"] == 3 and result.summary["all_stable"]
