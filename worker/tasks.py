@@ -60,9 +60,8 @@ def register(app: Celery, settings: Settings) -> None:
 
     def _warm(**_kw) -> None:
         """A new pool process opens its database connection and starts its heartbeat now, so
-        its first job does not wait for them (the job code is imported with this module,
-        before the pool forks; they
-        would add to its dispatch latency)."""
+        that its first job does not wait for them, which would add to its dispatch latency
+        (the job code is imported with this module, before the pool forks)."""
         with _engine(settings.database_url, os.getpid()).connect():
             pass
         _heart(settings).start()
