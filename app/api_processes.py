@@ -16,7 +16,7 @@ import signal
 import socket
 import time
 
-from app.settings import Settings
+from contract.settings import Settings
 
 log = logging.getLogger(__name__)
 

@@ -13,13 +13,13 @@ from app.api.deps import editor_in_team
 from app.api.fast_submit import FastSubmit
 from app.api.finite_json import FiniteJSON
 from app.api.routes import include_api
-from app.db import WriteGate, make_engine
 from app.limits import BodyLimit
 from app.services.dispatch import Dispatcher
 from app.services.figcache import BytesCache
 from app.services.submissions import Submissions
 from app.services.validated import ValidatedVersions
-from app.settings import Settings, get_settings
+from contract.settings import Settings, get_settings
+from storage.db import WriteGate, make_engine
 
 
 def create_app(settings: Settings | None = None) -> FastAPI:

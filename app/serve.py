@@ -9,14 +9,14 @@ import signal
 import subprocess
 import sys
 
-from app.settings import Settings
+from contract.settings import Settings
 
 log = logging.getLogger(__name__)
 
 
 def prepare(settings: Settings) -> None:
     """Create the var folders and migrate the database."""
-    from app.migrate import upgrade
+    from storage.migrate import upgrade
 
     settings.artifact_root.mkdir(parents=True, exist_ok=True)
     upgrade(settings.database_url)

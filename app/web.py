@@ -73,8 +73,8 @@ def _warm_figures() -> None:
     import numpy as np
     import pyarrow.parquet  # noqa: F401  (the series reader: ~0.15 s to import)
 
-    from app.figures.sixdof import CHANNELS
-    from app.figures.web import FIGURE_CHANNELS, web_figures
+    from presentation.figures.sixdof import CHANNELS
+    from presentation.figures.web import FIGURE_CHANNELS, web_figures
 
     t = np.linspace(0.0, 2.0, 3)
     series = {"time_s": t.tolist(), **{k: (t + 1.0).tolist() for k in FIGURE_CHANNELS + CHANNELS}}

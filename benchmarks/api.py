@@ -26,10 +26,10 @@ import httpx
 ROOT = Path(__file__).resolve().parents[1]
 sys.path[:0] = [str(ROOT), str(ROOT / "tests")]
 
-from app.db import make_engine  # noqa: E402
-from app.migrate import upgrade  # noqa: E402
 from app.serve import settings_env  # noqa: E402
-from app.settings import Settings  # noqa: E402
+from contract.settings import Settings  # noqa: E402
+from storage.db import make_engine  # noqa: E402
+from storage.migrate import upgrade  # noqa: E402
 from support.accounts import make_member  # noqa: E402
 from support.live import free_port, kill_worker, start_worker  # noqa: E402
 from support.scenarios import small  # noqa: E402

@@ -28,7 +28,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path[:0] = [str(ROOT)]
 
-from app.services import campaign_figures, dashboard  # noqa: E402
+from presentation import campaign_figures, dashboard  # noqa: E402
 
 EXAMPLE = ROOT / "examples" / "small_launcher_2stage.json"
 MC_EXAMPLE = ROOT / "examples" / "small_launcher_montecarlo.json"

@@ -7,7 +7,7 @@ from pathlib import Path
 import yaml
 
 from app.cli import build_parser
-from app.settings import Settings
+from contract.settings import Settings
 
 COMPOSE = Path(__file__).resolve().parents[1] / "docker-compose.yml"
 

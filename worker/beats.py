@@ -11,8 +11,8 @@ from sqlalchemy import and_, update
 from sqlalchemy.engine import Engine
 from sqlmodel import Session
 
-from app.models import Job, JobState, McCampaign, McChunk
-from app.models.base import utcnow
+from storage.models import Job, JobState, McCampaign, McChunk
+from storage.models.base import utcnow
 
 LIVE = (JobState.queued.value, JobState.running.value)
 

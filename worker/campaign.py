@@ -24,11 +24,11 @@ from sqlalchemy.engine import Engine
 from sqlalchemy.exc import IntegrityError
 from sqlmodel import Session, select
 
-from app.models import TERMINAL_STATES, Job, JobState, McCampaign, McChunk, ScenarioVersion
-from app.models.base import utcnow
-from app.models.montecarlo import pooled
-from app.services.artifacts import ArtifactStore
-from app.settings import Settings
+from contract.settings import Settings
+from storage.artifacts import ArtifactStore
+from storage.models import TERMINAL_STATES, Job, JobState, McCampaign, McChunk, ScenarioVersion
+from storage.models.base import utcnow
+from storage.models.montecarlo import pooled
 from worker.celery_app import MC_AGGREGATE, MC_CHUNK
 from worker.monitor import LostOwnership
 

@@ -28,9 +28,9 @@ from typing import Any
 from sqlalchemy import update
 from sqlmodel import Session, select
 
-from app.models import JobState, McCampaign, McChunk
-from app.models.base import utcnow
-from app.settings import Settings
+from contract.settings import Settings
+from storage.models import JobState, McCampaign, McChunk
+from storage.models.base import utcnow
 from worker import campaign as mc
 from worker.celery_app import MC_AGGREGATE, MC_CHUNK
 

@@ -9,8 +9,8 @@ from functools import lru_cache
 from sqlalchemy.engine import Engine
 from sqlmodel import Session, select
 
-from app.models import TERMINAL_STATES, JobState, McChunk
-from app.settings import Settings
+from contract.settings import Settings
+from storage.models import TERMINAL_STATES, JobState, McChunk
 from worker import campaign as mc
 from worker.beats import aggregate_target, chunk_target
 from worker.celery_app import MC_AGGREGATE

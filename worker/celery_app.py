@@ -12,7 +12,7 @@ from typing import Any
 
 from celery import Celery
 
-from app.settings import Settings, get_settings
+from contract.settings import Settings, get_settings
 
 RUN_JOB = "ascent.run_job"
 MC_CHUNK = "ascent.montecarlo_chunk"

@@ -10,7 +10,9 @@ from sqlalchemy.engine import Engine
 from sqlalchemy.exc import IntegrityError
 from sqlmodel import Session, select
 
-from app.models import (
+from contract.settings import Settings
+from storage.artifacts import ArtifactStore
+from storage.models import (
     TERMINAL_STATES,
     Artifact,
     Job,
@@ -19,8 +21,6 @@ from app.models import (
     Result,
     ScenarioVersion,
 )
-from app.services.artifacts import ArtifactStore
-from app.settings import Settings
 from worker import lifecycle
 from worker.beats import job_target
 from worker.heartbeat import Heartbeat, shared_heartbeat

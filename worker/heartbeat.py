@@ -139,7 +139,7 @@ class _Lines:
 
 def run_child(fd: int) -> None:
     """The child's loop: beat the current target every interval until end of file."""
-    from app.db import make_engine
+    from storage.db import make_engine
     from worker.beats import beat
 
     lines = _Lines(fd)

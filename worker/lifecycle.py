@@ -11,8 +11,8 @@ from sqlalchemy import and_, or_, update
 from sqlalchemy.engine import Engine
 from sqlmodel import Session
 
-from app.models import Job, JobState
-from app.models.base import utcnow
+from storage.models import Job, JobState
+from storage.models.base import utcnow
 
 
 def _update(engine: Engine, where, **values) -> int:

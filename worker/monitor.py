@@ -8,7 +8,7 @@ import time
 from sqlalchemy.engine import Engine
 from sqlmodel import Session, select
 
-from app.models import Job, JobState
+from storage.models import Job, JobState
 from worker import lifecycle
 
 log = logging.getLogger(__name__)

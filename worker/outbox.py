@@ -25,9 +25,9 @@ from sqlalchemy import or_, update
 from sqlalchemy.engine import Engine
 from sqlmodel import Session, select
 
-from app.models import Job, JobState
-from app.models.base import utcnow
-from app.settings import Settings
+from contract.settings import Settings
+from storage.models import Job, JobState
+from storage.models.base import utcnow
 from worker.celery_app import RUN_JOB
 
 log = logging.getLogger(__name__)

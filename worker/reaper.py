@@ -12,10 +12,14 @@ longest task (the hard time limit, ``worker.celery_app.broker_options``) or Redi
 running task to a second worker. Recovery that waited for it would wait an hour; the filesystem
 broker has no redelivery at all. The reaper recovers within a heartbeat timeout on both, and
 the redelivered copy that comes later is skipped by the claim.
+
+``python -m worker.reaper [--once]`` runs it alone (``ascent reaper`` starts that), so the CLI
+need not import the worker.
 """
 
 from __future__ import annotations
 
+import argparse
 import logging
 import threading
 from collections.abc import Callable
@@ -26,9 +30,9 @@ from sqlalchemy import and_, update
 from sqlalchemy.engine import Engine
 from sqlmodel import Session, select
 
-from app.models import Job, JobState
-from app.models.base import utcnow
-from app.settings import Settings
+from contract.settings import Settings
+from storage.models import Job, JobState
+from storage.models.base import utcnow
 from worker import outbox
 from worker.campaign_reaper import fanned_out, reap_campaign
 
@@ -127,3 +131,36 @@ def start_reaper_thread(engine: Engine, settings: Settings, send: Send,
     threading.Thread(target=reaper_loop, args=(engine, settings, send, stop, depth),
                      name="ascent-reaper", daemon=True).start()
     return stop
+
+
+def main(argv: list[str] | None = None) -> int:
+    """The reaper alone, on the settings of the environment: one pass (``--once``, logging the
+    ids it touched), or a pass every ``REAPER_INTERVAL_S`` until interrupted."""
+    from contract.settings import get_settings
+    from storage.db import make_engine
+    from worker.celery_app import create_celery
+
+    parser = argparse.ArgumentParser(prog="python -m worker.reaper", description=main.__doc__)
+    parser.add_argument("--once", action="store_true", help="one pass, then exit")
+    args = parser.parse_args(argv)
+    logging.basicConfig(level=logging.INFO, format="%(message)s")
+    settings = get_settings()
+    engine = make_engine(settings.database_url)
+    app = create_celery(settings)
+    send = lambda name, task_args: app.send_task(name, args=task_args,  # noqa: E731
+                                                 queue=settings.queue)
+    depth = lambda: queue_depth(app, settings.queue)  # noqa: E731
+    try:
+        if args.once:
+            log.info("reaped jobs: %s", reap_once(engine, settings, send, depth))
+        else:
+            reaper_loop(engine, settings, send, threading.Event(), depth)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        engine.dispose()
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -9,8 +9,8 @@ from functools import lru_cache
 from celery import Celery
 from celery.signals import worker_process_init, worker_ready, worker_shutdown
 
-from app.db import make_engine
-from app.settings import Settings
+from contract.settings import Settings
+from storage.db import make_engine
 from worker.celery_app import MC_AGGREGATE, MC_CHUNK, RUN_JOB
 
 log = logging.getLogger(__name__)

@@ -11,12 +11,12 @@ from fastapi import Path as PathParam
 from sqlmodel import Session
 from starlette.concurrency import run_in_threadpool
 
-from app.db import reads_inline
-from app.models.auth import ROLE_RANK, Role
 from app.problems import Problem
 from app.services import accounts
 from app.services.accounts import Principal
-from app.settings import Settings, setting_maximum
+from contract.settings import Settings, setting_maximum
+from storage.db import reads_inline
+from storage.models.auth import ROLE_RANK, Role
 
 SESSION_COOKIE = "ascent_session"
 T = TypeVar("T")

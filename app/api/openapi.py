@@ -15,7 +15,7 @@ therefore finished here, once per app, from what each route is made of:
 - and what a route declares itself with ``responses=problem_responses(409, ...)``.
 
 Each is a problem+json response with the ``Problem`` schema. A parameter or field whose largest
-value is a setting (``app.settings.setting_maximum``) gets that app's value as its ``maximum``.
+value is a setting (``contract.settings.setting_maximum``) gets that app's value as its ``maximum``.
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ from fastapi.routing import APIRoute, RouteContext, iter_route_contexts
 from pydantic import BaseModel, Field
 
 from app.problems import MEDIA_TYPE
-from app.settings import resolve_maxima
+from contract.settings import resolve_maxima
 
 PROBLEM_REF = {"$ref": "#/components/schemas/Problem"}
 UNSAFE = frozenset({"POST", "PUT", "PATCH", "DELETE"})

@@ -12,7 +12,7 @@ from sqlmodel import Session, select
 from starlette.concurrency import run_in_threadpool
 
 from app.api.schemas.jobs import JobOut
-from app.models import TERMINAL_STATES, Job, ScenarioVersion
+from storage.models import TERMINAL_STATES, Job, ScenarioVersion
 
 POLL_S = 0.2
 KEEPALIVE_S = 15.0

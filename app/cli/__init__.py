@@ -57,9 +57,9 @@ def cmd_simulate(args: argparse.Namespace) -> int:
 
 def _simulate_to(scn, out: Path, quiet: bool = False, dof: int = 3) -> int:
     from app.cli.audit import audit_lines, km, requirement_lines
-    from app.report import write_report
     from engine.simulation.run import simulate
     from engine.simulation.sixdof.run import simulate6
+    from presentation.report import write_report
 
     bar = TerminalProgress(f"simulate {scn.name} ({dof}-DoF)", enabled=not quiet)
     try:
@@ -105,11 +105,11 @@ def cmd_serve(args: argparse.Namespace) -> int:
 
     from app.serve import prepare, run_api, start_worker, stop_worker
     from app.services.bootstrap import ensure_admin
-    from app.settings import get_settings
+    from contract.settings import get_settings
 
     settings = get_settings()
     prepare(settings)
-    from app.db import make_engine
+    from storage.db import make_engine
 
     engine = make_engine(settings.database_url)
     token = ensure_admin(engine, settings.secret)
@@ -134,7 +134,7 @@ def cmd_serve(args: argparse.Namespace) -> int:
 def cmd_api(args: argparse.Namespace) -> int:
     """The API alone (distributed mode); migrates first."""
     from app.serve import prepare, run_api
-    from app.settings import get_settings
+    from contract.settings import get_settings
 
     settings = get_settings()
     prepare(settings)
@@ -147,7 +147,7 @@ def cmd_worker(args: argparse.Namespace) -> int:
     import os
 
     from app.serve import worker_command
-    from app.settings import get_settings
+    from contract.settings import get_settings
 
     cmd = worker_command(get_settings(), args.concurrency, args.pool)
     os.execv(cmd[0], cmd)
@@ -155,25 +155,13 @@ def cmd_worker(args: argparse.Namespace) -> int:
 
 
 def cmd_reaper(args: argparse.Namespace) -> int:
-    """Re-queue or fail the jobs whose heartbeat stopped (once, or every interval)."""
-    import threading
+    """Re-queue or fail the jobs whose heartbeat stopped (once, or every interval): the
+    worker's reaper, run as its own process (``python -m worker.reaper``), so that the CLI
+    imports nothing of the worker."""
+    import os
 
-    from app.db import make_engine
-    from app.services.dispatch import Dispatcher
-    from app.settings import get_settings
-    from worker.reaper import queue_depth, reap_once, reaper_loop
-
-    settings = get_settings()
-    engine = make_engine(settings.database_url)
-    dispatcher = Dispatcher(settings)
-    depth = lambda: queue_depth(dispatcher.celery, settings.queue)  # noqa: E731
-    if args.once:
-        print(f"reaped jobs: {reap_once(engine, settings, dispatcher.send, depth)}")
-        return 0
-    try:
-        reaper_loop(engine, settings, dispatcher.send, threading.Event(), depth)
-    except KeyboardInterrupt:
-        pass
+    cmd = [sys.executable, "-m", "worker.reaper", *(["--once"] if args.once else [])]
+    os.execv(cmd[0], cmd)
     return 0
 
 
@@ -234,7 +222,7 @@ def _print_loads(summary: dict) -> None:
 
 
 def _montecarlo_report(out: Path, scn) -> None:
-    from app.services.campaign_figures import write_report
+    from presentation.campaign_figures import write_report
 
     write_report(out, f"{scn.name}: Monte Carlo campaign", scn.dispersions.report_outputs)
 
@@ -259,7 +247,7 @@ def _montecarlo_rerun(campaign_dir: Path, k: int | None, out: Path) -> int:
         print(f"re-run of sample {k} failed: {err}", file=sys.stderr)
         return 1
     from app.cli.audit import audit_lines
-    from app.report import write_report
+    from presentation.report import write_report
 
     paths = res.save(out)
     series = {name: v.tolist() for name, v in res.series().items()}

@@ -30,13 +30,13 @@ def _password() -> str | None:
 def cmd_create_user(args: argparse.Namespace) -> int:
     from sqlmodel import Session, select
 
-    from app.db import make_engine
-    from app.migrate import upgrade
-    from app.models import Role, Team, User
     from app.problems import Problem
     from app.services import accounts, teams
     from app.services.bootstrap import signin_token
-    from app.settings import get_settings
+    from contract.settings import get_settings
+    from storage.db import make_engine
+    from storage.migrate import upgrade
+    from storage.models import Role, Team, User
 
     for what, value in (("name", args.name), ("team", args.team)):
         if not 1 <= len(value) <= 100:

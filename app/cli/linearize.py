@@ -69,7 +69,7 @@ def cmd_linearize(args: argparse.Namespace) -> int:
 def _report(path: Path, name: str, res) -> None:
     import plotly.io as pio
 
-    from app.figures.linearization import figures_of
+    from presentation.figures.linearization import figures_of
 
     parts = [f"<h1>{name}: linearization</h1>"]
     for title, fig in figures_of(res.summary()).items():

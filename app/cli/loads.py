@@ -96,9 +96,9 @@ def _write(out: Path, scn, traj, res, dof: int) -> list[Path]:
     """The loads files, the trajectory (Parquet with units, CSV) and report.html."""
     import pyarrow.parquet as pq
 
-    from app.figures.loads import loads_figures
-    from app.report import write_report
     from engine.results import write_parquet
+    from presentation.figures.loads import loads_figures
+    from presentation.report import write_report
 
     paths = res.save(out)
     series = write_parquet(traj.series(), traj.units, out / "trajectory.parquet",

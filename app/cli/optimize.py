@@ -36,8 +36,8 @@ def _tables_text(summary: dict) -> str:
 def cmd_optimize(args: argparse.Namespace) -> int:
     from app.cli import _load, out_dir
     from app.cli.audit import audit_lines
-    from app.report import write_report
     from engine.optimization.run import optimize
+    from presentation.report import write_report
 
     scn = _load(args.file)
     out = out_dir(args, scn, "-optimize")

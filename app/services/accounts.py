@@ -9,9 +9,9 @@ from functools import cache
 from sqlalchemy import Connection, Select, bindparam
 from sqlmodel import Session, delete, select
 
-from app.models import ApiKey, Membership, Role, Team, User, UserSession
-from app.models.base import utcnow
 from app.security import hash_password, new_api_key, new_token, sha256_hex, token_hash
+from storage.models import ApiKey, Membership, Role, Team, User, UserSession
+from storage.models.base import utcnow
 
 
 def create_user(db: Session, username: str, password: str | None = None,

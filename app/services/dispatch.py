@@ -6,7 +6,7 @@ import logging
 from functools import cached_property
 from uuid import uuid4
 
-from app.settings import Settings
+from contract.settings import Settings
 
 log = logging.getLogger(__name__)
 

@@ -13,7 +13,8 @@ from collections import OrderedDict
 from collections.abc import Hashable
 from dataclasses import dataclass, field
 
-GZIP_LEVEL = 5  # a 1.3 MB figures body: ~25 ms, about a fifth of the size
+from presentation.dashboard import GZIP_LEVEL
+
 GZIP_MIN_BYTES = 1024
 
 

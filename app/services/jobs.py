@@ -9,13 +9,13 @@ from sqlalchemy import and_, func, update
 from sqlalchemy import insert as insert_stmt
 from sqlmodel import Session, select
 
-from app.models import Job, JobState, ScenarioVersion
-from app.models.base import utcnow
 from app.problems import Problem, loc_path
 from app.services import montecarlo, scenarios
 from app.services.jobtypes import job_types, sample_estimate, with_cases
 from app.services.validated import ValidatedVersions
-from app.settings import Settings
+from contract.settings import Settings
+from storage.models import Job, JobState, ScenarioVersion
+from storage.models.base import utcnow
 
 
 def check_options(job_type: str, options: dict[str, Any]) -> dict[str, Any]:

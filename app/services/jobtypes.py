@@ -7,7 +7,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from app.settings import setting_maximum
+from contract.settings import setting_maximum
 
 
 def _from(path: str) -> dict[str, Any]:

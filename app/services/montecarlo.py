@@ -7,10 +7,10 @@ from typing import Any
 
 from sqlmodel import Session, select
 
-from app.models import McCampaign, McChunk, ScenarioVersion
-from app.models.montecarlo import pooled
 from app.problems import Problem
-from app.settings import Settings
+from contract.settings import Settings
+from storage.models import McCampaign, McChunk, ScenarioVersion
+from storage.models.montecarlo import pooled
 
 MAX_CHUNKS = 1000
 

@@ -9,9 +9,9 @@ from typing import Any
 from sqlalchemy import Select, and_, bindparam, func
 from sqlmodel import Session, select
 
-from app.models import Scenario, ScenarioVersion
-from app.models.base import utcnow
 from app.problems import Problem
+from storage.models import Scenario, ScenarioVersion
+from storage.models.base import utcnow
 
 
 def check_content(content: Any, max_bytes: int):

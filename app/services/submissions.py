@@ -26,7 +26,7 @@ from app.problems import Problem
 from app.services import jobs
 from app.services.dispatch import Dispatcher
 from app.services.validated import ValidatedVersions
-from app.settings import Settings
+from contract.settings import Settings
 
 log = logging.getLogger(__name__)
 

@@ -14,11 +14,11 @@ from __future__ import annotations
 
 from sqlmodel import Session, func, select
 
-from app.models import Membership, Role, Team, User
 from app.problems import Problem
 from app.services import accounts
 from app.services.accounts import Principal
-from app.settings import Settings
+from contract.settings import Settings
+from storage.models import Membership, Role, Team, User
 
 KEEP_AN_ADMIN = "a team keeps at least one admin"
 

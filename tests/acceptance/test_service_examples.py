@@ -89,7 +89,7 @@ def service(request, tmp_path_factory, chromium):
     submitted: yields (base URL, member, {(example, label): job id}, {example: content})."""
     import httpx
 
-    from app.db import make_engine
+    from storage.db import make_engine
     from support.accounts import make_member
     from support.browser import serving, ui_settings_in
 

@@ -5,10 +5,10 @@ from __future__ import annotations
 import pytest
 from fastapi.testclient import TestClient
 
-from app.db import make_engine
 from app.main import create_app
-from app.migrate import upgrade
-from app.settings import Settings
+from contract.settings import Settings
+from storage.db import make_engine
+from storage.migrate import upgrade
 
 
 @pytest.fixture(scope="session")

@@ -7,9 +7,9 @@ from pathlib import Path
 
 import numpy as np
 
-from app.figures import dashboard_figures
-from app.figures.web import FIGURE_CHANNELS, tag_channels, web_figures
 from app.web import plotly_js
+from presentation.figures import dashboard_figures
+from presentation.figures.web import FIGURE_CHANNELS, tag_channels, web_figures
 from support.jobs import DONE, make_job
 from support.scenarios import small
 from worker.execute import execute_job

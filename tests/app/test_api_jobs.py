@@ -64,7 +64,7 @@ def test_jobs_filter_by_succeeded_with_findings(client, member, db_engine):
     others, and a plain succeeded filter leaves it out; GET /jobs/types still answers."""
     from sqlmodel import Session
 
-    from app.models import Job
+    from storage.models import Job
 
     m = member()
     s = client.post("/api/v1/scenarios", json={"content": small()}, headers=m.headers).json()

@@ -11,7 +11,7 @@ from app.services.jobtypes import job_types
 
 @pytest.fixture(scope="module")
 def doc(tmp_path_factory):
-    from app.settings import Settings
+    from contract.settings import Settings
 
     settings = Settings(var_dir=tmp_path_factory.mktemp("var"), max_samples=4321)
     with TestClient(create_app(settings)) as c:

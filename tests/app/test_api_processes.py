@@ -16,9 +16,9 @@ from pathlib import Path
 import httpx
 import pytest
 
-from app.db import WriteGate, make_engine
 from app.serve import settings_env
-from app.settings import Settings
+from contract.settings import Settings
+from storage.db import WriteGate, make_engine
 from support.live import free_port, kill_worker, wait_for
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -7,12 +7,12 @@ from pathlib import Path
 from fastapi.testclient import TestClient
 from sqlmodel import Session
 
-from app.db import make_engine
 from app.main import create_app
-from app.migrate import upgrade
-from app.models import Job, Result
 from app.services.bootstrap import ensure_admin
-from app.settings import Settings
+from contract.settings import Settings
+from storage.db import make_engine
+from storage.migrate import upgrade
+from storage.models import Job, Result
 from support.scenarios import small
 
 
@@ -166,7 +166,7 @@ def test_report_opens_in_the_browser_sandboxed(client, member, db_engine, settin
 
     from sqlmodel import select
 
-    from app.models import Artifact
+    from storage.models import Artifact
 
     m = member()
     s = _scenario(client, m)

@@ -10,8 +10,8 @@ from sqlalchemy.exc import OperationalError
 from sqlmodel import Session, select
 
 from app.main import create_app
-from app.models import Job
 from app.services import jobs, submissions
+from storage.models import Job
 from support.scenarios import small
 
 

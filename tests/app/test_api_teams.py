@@ -9,7 +9,7 @@ from fastapi.testclient import TestClient
 from sqlmodel import Session, select
 
 from app.main import create_app
-from app.models import User
+from storage.models import User
 
 
 def _members(client, m) -> dict[str, str]:

@@ -10,7 +10,7 @@ from fastapi.testclient import TestClient
 
 from app.cli import main
 from app.main import create_app
-from app.settings import get_settings
+from contract.settings import get_settings
 
 
 @pytest.fixture

@@ -10,15 +10,15 @@ import pytest
 import scipy.io
 
 from app.cli import main
-from app.figures.linearization import (
+from engine.linearization.from_trajectory import gimballed
+from engine.spec import scenario_from_dict
+from presentation.figures.linearization import (
     TITLE_BODE,
     TITLE_FROZEN,
     TITLE_MARGINS,
     figures_of,
     margins_vs_time,
 )
-from engine.linearization.from_trajectory import gimballed
-from engine.spec import scenario_from_dict
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 

@@ -12,10 +12,10 @@ import pyarrow.parquet as pq
 import pytest
 
 from app.cli import main
-from app.figures.loads import TITLE_GUSTS, TITLE_INDICATOR
 from engine.loads.run import compute_loads
 from engine.simulation.run import simulate
 from engine.spec import scenario_from_dict
+from presentation.figures.loads import TITLE_GUSTS, TITLE_INDICATOR
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
@@ -90,8 +90,8 @@ def test_a_scenario_without_loads_is_refused(tmp_path, capsys):
 
 
 def test_montecarlo_with_loads_reports_the_station_envelope(tmp_path, capsys):
-    from app.figures.montecarlo import TITLE_LOADS, loads_indicator_envelope
     from engine.requirements.evaluate import flatten_summary
+    from presentation.figures.montecarlo import TITLE_LOADS, loads_indicator_envelope
 
     data = _example()
     disp = json.loads((EXAMPLES / "small_launcher_montecarlo.json").read_text())["dispersions"]

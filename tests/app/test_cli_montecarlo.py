@@ -10,9 +10,9 @@ from pathlib import Path
 import pandas as pd
 
 from app.cli import build_parser, main
-from app.figures.montecarlo import montecarlo_figures
 from engine.audit import CODES
 from engine.requirements.evaluate import flatten_summary
+from presentation.figures.montecarlo import montecarlo_figures
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 

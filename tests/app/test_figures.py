@@ -1,4 +1,4 @@
-"""Tests for the pure Plotly figure builders in app.figures."""
+"""Tests for the pure Plotly figure builders in presentation.figures."""
 
 from __future__ import annotations
 
@@ -11,8 +11,8 @@ import plotly.graph_objects as go
 import plotly.io as pio
 import pytest
 
-from app import figures
-from app.figures import timeseries, trajectory
+from presentation import figures
+from presentation.figures import timeseries, trajectory
 
 G0 = 9.80665
 

@@ -10,9 +10,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from app import figures
-from app.figures import gaps, phases
-from app.figures.web import web_figures
+from presentation import figures
+from presentation.figures import gaps, phases
+from presentation.figures.web import web_figures
 
 
 def flight(coast_rows: bool = True) -> dict[str, np.ndarray]:
@@ -131,7 +131,7 @@ def test_legend_below_the_plot_and_right_axis_ticks_its_own():
 def test_no_ellipse_across_clusters():
     """Two clusters 8 sigma apart: one ellipse over both would be centred in the empty space
     between them. Each cluster gets its own, centred on its own mean; one cluster gets one."""
-    from app.figures.montecarlo import injection_ellipses
+    from presentation.figures.montecarlo import injection_ellipses
 
     rng = np.random.default_rng(3)
     per = np.r_[rng.normal(495e3, 1e3, 30), rng.normal(503e3, 1e3, 20)]
@@ -151,7 +151,7 @@ def test_no_ellipse_across_clusters():
 
 
 def test_montecarlo_requirements_are_an_html_table_with_full_expressions():
-    from app.report_montecarlo import requirements_html
+    from presentation.report_montecarlo import requirements_html
 
     expression = "abs(injection.inclination_deg - 97.4) < 0.1 and more words to see it whole"
     out = requirements_html([{"name": "inc", "expression": expression, "required": 0.99,

@@ -6,13 +6,13 @@ import json
 
 import pytest
 
-from app.figures.loads import (
+from presentation.figures.loads import (
     TITLE_INDICATOR,
     envelope_vs_station,
     indicator_vs_station,
     loads_figures,
 )
-from app.figures.web import RESULT_FIGURES
+from presentation.figures.web import RESULT_FIGURES
 from support.scenarios import small
 
 

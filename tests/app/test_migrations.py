@@ -6,9 +6,9 @@ from alembic.autogenerate import compare_metadata
 from alembic.migration import MigrationContext
 from sqlmodel import SQLModel
 
-import app.models  # noqa: F401
-from app.db import make_engine
-from app.migrate import downgrade, upgrade
+import storage.models  # noqa: F401
+from storage.db import make_engine
+from storage.migrate import downgrade, upgrade
 
 
 def test_migrations_match_models(database_url):

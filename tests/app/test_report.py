@@ -1,4 +1,4 @@
-"""Tests for the self-contained HTML report in app.report."""
+"""Tests for the self-contained HTML report in presentation.report."""
 
 from __future__ import annotations
 
@@ -8,8 +8,8 @@ import pytest
 from plotly.offline import get_plotlyjs
 from test_figures import make_series  # sibling module; tests/app is on sys.path
 
-from app.figures import dashboard_figures
-from app.report import render_report, write_report
+from presentation.figures import dashboard_figures
+from presentation.report import render_report, write_report
 
 EVIL = "<script>alert('x')</script>"
 

@@ -17,10 +17,10 @@ from pathlib import Path
 import pytest
 from sqlmodel import Session
 
-from app.db import make_engine
-from app.migrate import upgrade
-from app.models import Result
-from app.settings import Settings
+from contract.settings import Settings
+from storage.db import make_engine
+from storage.migrate import upgrade
+from storage.models import Result
 from support.accounts import make_member
 from support.jobs import make_job
 from support.live import live_api

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from app.settings import Settings, get_settings
+from contract.settings import Settings, get_settings
 
 
 def test_defaults_under_var(tmp_path):

@@ -9,9 +9,9 @@ import json
 
 from sqlmodel import Session, select
 
-from app.models import Artifact, Result
-from app.services import dashboard
-from app.services.artifacts import ArtifactStore
+from presentation import dashboard
+from storage.artifacts import ArtifactStore
+from storage.models import Artifact, Result
 from support.jobs import DONE, make_job
 from support.scenarios import small
 from worker.execute import execute_job

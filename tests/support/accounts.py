@@ -8,8 +8,8 @@ from dataclasses import dataclass
 from sqlalchemy.engine import Engine
 from sqlmodel import Session
 
-from app.models import Role
 from app.services import accounts
+from storage.models import Role
 
 
 @dataclass(frozen=True)

@@ -15,8 +15,8 @@ from pathlib import Path
 import httpx
 import pytest
 
-from app.migrate import upgrade
-from app.settings import Settings
+from contract.settings import Settings
+from storage.migrate import upgrade
 
 CHROMIUM = os.environ.get("ASCENT_CHROMIUM", "/usr/bin/chromium")
 CHROMIUM_ARGS = ["--no-sandbox", "--disable-background-networking", "--disable-component-update",
@@ -103,7 +103,7 @@ def server(ui_settings, tmp_path_factory, chromium):
 
 @pytest.fixture(scope="module")
 def db_engine_ui(ui_settings):
-    from app.db import make_engine
+    from storage.db import make_engine
 
     engine = make_engine(ui_settings.database_url)
     yield engine

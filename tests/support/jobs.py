@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from sqlmodel import Session, select
 
-from app.models import Job, Scenario, ScenarioVersion
+from storage.models import Job, Scenario, ScenarioVersion
 
 # The end states of a job whose result is stored: succeeded_with_findings when the flight
 # audit found an error in it (engine.audit), as the bundled examples may have today.

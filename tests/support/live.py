@@ -15,7 +15,7 @@ import uvicorn
 
 from app.main import create_app
 from app.serve import settings_env, worker_command
-from app.settings import Settings
+from contract.settings import Settings
 
 ROOT = Path(__file__).resolve().parents[2]
 

@@ -8,10 +8,10 @@ import pytest
 from sqlalchemy import update
 from sqlmodel import Session
 
-from app.db import make_engine
-from app.migrate import upgrade
-from app.models import Job
-from app.settings import Settings
+from contract.settings import Settings
+from storage.db import make_engine
+from storage.migrate import upgrade
+from storage.models import Job
 
 
 def _settings(tmp_path, database_url: str, broker_url: str) -> Settings:

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from sqlmodel import Session, select
 
-from app.models import Job, Result
+from storage.models import Job, Result
 from support.accounts import make_member
 from support.jobs import make_job
 from support.scenarios import small, weak_launcher

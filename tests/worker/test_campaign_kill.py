@@ -8,8 +8,8 @@ from __future__ import annotations
 
 from sqlmodel import Session, select
 
-from app.models import Job, McChunk
 from app.services.dispatch import Dispatcher
+from storage.models import Job, McChunk
 from support.accounts import make_member
 from support.jobs import make_job
 from support.live import kill_worker, start_worker, wait_for

@@ -6,8 +6,8 @@ from datetime import timedelta
 
 from sqlmodel import Session, select
 
-from app.models import Job, Result
-from app.models.base import utcnow
+from storage.models import Job, Result
+from storage.models.base import utcnow
 from support.accounts import make_member
 from support.jobs import make_job
 from support.scenarios import small

@@ -12,7 +12,7 @@ import time
 
 from sqlmodel import Session
 
-from app.models import Job
+from storage.models import Job
 from support.accounts import make_member
 from support.jobs import make_job
 from support.live import wait_for

@@ -13,8 +13,8 @@ import json
 
 from sqlmodel import Session
 
-from app.models import Job
 from app.services.dispatch import Dispatcher
+from storage.models import Job
 from support.accounts import make_member
 from support.jobs import DONE, make_job
 from support.live import kill_worker, start_worker, wait_for

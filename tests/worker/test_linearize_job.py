@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 from sqlmodel import Session, select
 
-from app.models import Artifact, Job, Result
 from app.services.jobtypes import LinearizeOptions, job_types
+from storage.models import Artifact, Job, Result
 from support.accounts import make_member
 from support.jobs import make_job
 from support.scenarios import small

@@ -9,8 +9,8 @@ import json
 import pytest
 from sqlmodel import Session, select
 
-from app.models import Artifact, Job, Result
 from app.services.jobtypes import LoadsOptions, job_types
+from storage.models import Artifact, Job, Result
 from support.accounts import make_member
 from support.jobs import DONE, make_job
 from support.scenarios import small

@@ -8,9 +8,9 @@ from pathlib import Path
 
 import numpy as np
 
-from app.figures.montecarlo import TITLE_LOADS
 from engine.montecarlo import merge, run_campaign
 from engine.spec import scenario_from_dict
+from presentation.figures.montecarlo import TITLE_LOADS
 from worker.runners.montecarlo import load_part, save_part, write_campaign
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"

@@ -12,10 +12,10 @@ import pytest
 from sqlalchemy import update
 from sqlmodel import Session, select
 
-from app.migrate import upgrade
-from app.models import Artifact, Job, McCampaign, McChunk, Result
-from app.models.base import utcnow
-from app.models.montecarlo import pooled
+from storage.migrate import upgrade
+from storage.models import Artifact, Job, McCampaign, McChunk, Result
+from storage.models.base import utcnow
+from storage.models.montecarlo import pooled
 from support.accounts import make_member
 from support.jobs import make_job
 from support.montecarlo import assert_same_table

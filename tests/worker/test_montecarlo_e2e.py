@@ -12,7 +12,7 @@ import pyarrow as pa
 import pyarrow.csv as pcsv
 from sqlmodel import Session, select
 
-from app.models import Result
+from storage.models import Result
 from support.accounts import make_member
 from support.live import kill_worker, live_api, start_worker, wait_for
 from support.montecarlo import assert_same_table

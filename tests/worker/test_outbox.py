@@ -8,8 +8,8 @@ from datetime import timedelta
 from sqlalchemy import update
 from sqlmodel import Session
 
-from app.models import Job
-from app.models.base import utcnow
+from storage.models import Job
+from storage.models.base import utcnow
 from support.accounts import make_member
 from support.jobs import make_job
 from support.scenarios import small
@@ -58,7 +58,7 @@ def test_redis_visibility_timeout_outlasts_any_task(tmp_path):
     """Redis hands a taken message out again only after its visibility timeout: it must
     outlast a task reserved behind one running task and then run, each up to the hard time
     limit, or a running task would get a second worker."""
-    from app.settings import Settings
+    from contract.settings import Settings
     from worker.celery_app import celery_config
 
     s = Settings(var_dir=tmp_path, broker_url="redis://127.0.0.1:6379/0", job_time_limit_s=900)

@@ -11,8 +11,8 @@ from datetime import timedelta
 from sqlalchemy import update
 from sqlmodel import Session, select
 
-from app.models import Job, McCampaign, McChunk
-from app.models.base import utcnow
+from storage.models import Job, McCampaign, McChunk
+from storage.models.base import utcnow
 from support.accounts import make_member
 from support.jobs import make_job
 from support.scenarios import small

@@ -9,7 +9,7 @@ import time
 import httpx
 from sqlmodel import Session, select
 
-from app.models import Artifact, Result
+from storage.models import Artifact, Result
 from support.accounts import make_member
 from support.jobs import DONE
 from support.live import kill_worker, live_api, start_worker

@@ -72,7 +72,7 @@ def stored_figures(out_dir: Path, job_type: str, summary: dict[str, Any],
     """The dashboard's first figures, built from the run's files once now rather than on the
     first visit (``app.services.dashboard.write_figures``). An optimisation only: without them
     the figures route builds them on demand, so a builder's failure fails nothing."""
-    from app.services import dashboard
+    from presentation import dashboard
 
     try:
         return [(dashboard.write_figures(out_dir, job_type, summary, content), "figures")]

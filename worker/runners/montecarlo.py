@@ -61,7 +61,7 @@ def load_part(directory: Path, scenario: Scenario) -> CampaignResult:
 
 def partial_stats(res: CampaignResult) -> dict[str, dict[str, Any]]:
     """Per output over the chunk's completed samples: n, mean and the sum of squared
-    deviations (``app.models.montecarlo.pooled`` combines chunks)."""
+    deviations (``storage.models.montecarlo.pooled`` combines chunks)."""
     ok = np.array([s == "completed" for s in res.status], dtype=bool)
     out: dict[str, dict[str, Any]] = {}
     for j, name in enumerate(res.output_names):
@@ -88,7 +88,7 @@ def write_campaign(res: CampaignResult, out_dir: Path) -> RunOutput:
 
 def _report(out: Path, scn: Scenario) -> list[tuple[Path, str]]:
     """report.html and the dashboard's figures (the same, built once)."""
-    from app.services.campaign_figures import write_campaign_figures, write_report
+    from presentation.campaign_figures import write_campaign_figures, write_report
 
     outputs = scn.dispersions.report_outputs if scn.dispersions else None
     report, figures = write_report(out, f"{scn.name}: Monte Carlo campaign", outputs)

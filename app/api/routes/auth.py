@@ -9,12 +9,12 @@ from sqlmodel import delete, select
 from app.api.deps import DB, SESSION_COOKIE, Id, SettingsDep, UserDep
 from app.api.openapi import problem_responses
 from app.api.schemas.auth import ApiKeyCreate, ApiKeyCreated, ApiKeyOut, Login, Me, TeamRole
-from app.models import ApiKey, User, UserSession
-from app.models.base import utcnow
 from app.problems import Problem
 from app.security import token_hash, verify_password
 from app.services import accounts
-from app.settings import Settings
+from contract.settings import Settings
+from storage.models import ApiKey, User, UserSession
+from storage.models.base import utcnow
 
 router = APIRouter(prefix="/auth", tags=["auth"])
 

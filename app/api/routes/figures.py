@@ -16,14 +16,14 @@ from sqlmodel import Session
 
 from app.api.deps import DB, CallerDep, Id, SettingsDep, TimeQuery, samples_query
 from app.api.openapi import problem_responses
-from app.models import Artifact, ScenarioVersion
 from app.problems import Problem
-from app.services import dashboard
 from app.services import jobs as jobs_svc
 from app.services import results as svc
-from app.services.artifacts import ArtifactStore
 from app.services.figcache import GZIP_MIN_BYTES, BytesCache, Entry, accepts_gzip
-from app.settings import Settings
+from contract.settings import Settings
+from presentation import dashboard
+from storage.artifacts import ArtifactStore
+from storage.models import Artifact, ScenarioVersion
 
 router = APIRouter(prefix="/results", tags=["results"])
 log = logging.getLogger(__name__)

@@ -25,11 +25,11 @@ from app.api.deps import (
 from app.api.openapi import problem_responses
 from app.api.schemas.jobs import JobIn, JobOut, JobPage, JobTypeOut
 from app.api.sse import job_events
-from app.models import Job, JobState, ScenarioVersion
 from app.services import jobs as svc
 from app.services.jobtypes import JobTypeName, type_schemas
 from app.services.submissions import Submission
-from app.settings import resolve_maxima
+from contract.settings import resolve_maxima
+from storage.models import Job, JobState, ScenarioVersion
 
 router = APIRouter(prefix="/jobs", tags=["jobs"])
 

@@ -11,12 +11,12 @@ from fastapi.responses import Response
 from app.api.deps import DB, CallerDep, Id, SettingsDep
 from app.api.openapi import problem_responses
 from app.api.routes.figures import figure_cache, figure_etag, respond, stored_entry
-from app.models import ScenarioVersion
 from app.problems import Problem
 from app.services import jobs as jobs_svc
 from app.services import montecarlo as svc
 from app.services import results as results_svc
 from app.services.figcache import Entry
+from storage.models import ScenarioVersion
 
 router = APIRouter(prefix="/jobs", tags=["jobs"])
 
@@ -40,11 +40,11 @@ def campaign_figures(job_id: Id, request: Request, db: DB, c: CallerDep,
                      settings: SettingsDep) -> Response:
     """``[{title, figure}]`` of a finished campaign: histograms, scatter matrix, injection
     dispersion ellipses, envelopes vs time and tornado charts (the figures of its report.html).
-    The aggregation stored them (``app.services.campaign_figures``): they are answered as
+    The aggregation stored them (``presentation.campaign_figures``): they are answered as
     stored, gzipped when the client accepts it, with an ETag; a campaign stored without them
     has them built from its samples, envelopes and summary, once per app."""
-    from app.services import campaign_figures as figs
-    from app.services.dashboard import FIGURES_VERSION, encode
+    from presentation import campaign_figures as figs
+    from presentation.dashboard import FIGURES_VERSION, encode
 
     started = time.perf_counter()
     job = jobs_svc.get(db, c.team_id, job_id)

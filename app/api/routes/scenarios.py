@@ -31,12 +31,12 @@ from app.api.schemas.scenarios import (
     Validation,
     VersionOut,
 )
-from app.models import Scenario, ScenarioVersion
-from app.models.base import utcnow
 from app.problems import Problem
 from app.services import scenarios as svc
 from app.services.diff import json_diff
 from app.services.figcache import Entry
+from storage.models import Scenario, ScenarioVersion
+from storage.models.base import utcnow
 
 router = APIRouter(tags=["scenarios"])
 VersionNo = Annotated[int, Query(ge=1, le=MAX_ID)]

@@ -8,9 +8,9 @@ from sqlmodel import select
 from app.api.deps import DB, AdminDep, CallerDep, Id, SettingsDep, UserDep
 from app.api.openapi import problem_responses
 from app.api.schemas.teams import MemberAdd, MemberOut, MemberUpdate, TeamCreate, TeamOut
-from app.models import Membership, Role, User
 from app.problems import Problem
 from app.services import accounts, teams
+from storage.models import Membership, Role, User
 
 router = APIRouter(prefix="/teams", tags=["teams"])
 

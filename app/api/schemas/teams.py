@@ -4,7 +4,7 @@ from datetime import datetime
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from app.models.auth import Role
+from storage.models.auth import Role
 
 
 class TeamCreate(BaseModel):

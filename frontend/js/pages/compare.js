@@ -39,7 +39,7 @@ function differences(jobs, results) {
   return table(head, rows, { id: "summary-diff" });
 }
 
-// End of the powered ascent of a run (as app/figures/phases.py ascent_end): the end of the
+// End of the powered ascent of a run (as presentation/figures/phases.py ascent_end): the end of the
 // first burn that a coast longer than the flight so far follows, else of the last burn.
 function ascentEnd(t, thrust) {
   const arcs = [];

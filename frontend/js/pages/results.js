@@ -11,7 +11,7 @@ import { isOptimization, optimizationView, succeeded } from "./optimization.js";
 const KM = 1e-3;
 // Samples per trace of the first draw: enough for the whole flight; a zoom re-queries the window.
 // A simulate job stores its figures for this count when it finishes (FIRST_POINTS of
-// app/services/dashboard.py), so the first visit reads them rather than builds them.
+// presentation/dashboard.py), so the first visit reads them rather than builds them.
 const FIRST_POINTS = 1000;
 
 function wideCard(title, content) {

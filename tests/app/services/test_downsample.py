@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from app.services.downsample import downsample, lttb_indices, minmax_indices
+from presentation.downsample import downsample, lttb_indices, minmax_indices
 
 
 def test_minmax_keeps_spike():

@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 import plotly.graph_objects as go
 
-from app.figures import _style
+from presentation.figures import _style
 
 BAND_FILLS = ("rgba(0, 114, 178, 0.07)", "rgba(230, 159, 0, 0.09)")
 PHASE_AXIS = "y3"  # hidden axis of the hover trace, [0, 1]: its points sit at the plot's top
@@ -72,7 +72,7 @@ def mark_phases(fig: go.Figure, events: Sequence[Mapping[str, Any]] | None, t_mi
                 t_max: float) -> int:
     """Shade the phases in alternate colours, a dotted line at each event, and a hover trace
     that names them; returns the number of phases."""
-    from app.figures.timeseries import defer
+    from presentation.figures.timeseries import defer
 
     spans = phase_spans(events, t_min, t_max)
     if not spans:
@@ -136,7 +136,7 @@ def ascent_window(series: Mapping[str, Any], t_min: float, t_max: float
 
 def range_buttons(fig: go.Figure, window: tuple[float, float]) -> None:
     """Open the figure on ``window``, with buttons for it and for the whole flight."""
-    from app.figures.timeseries import defer
+    from presentation.figures.timeseries import defer
 
     defer(fig, {
         "xaxis": {"range": list(window), "autorange": False},

@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 import plotly.graph_objects as go
 
-from app.figures import _style
+from presentation.figures import _style
 
 FigureDict = dict[str, Any]
 QUANTITIES = {"axial_N": ("Axial force (compression +)", "kN", 1e-3),

@@ -12,7 +12,7 @@ from typing import Any
 
 from plotly.offline import get_plotlyjs
 
-from app.report import _CSS, _esc, _figures_html, _header, _number, _table
+from presentation.report import _CSS, _esc, _figures_html, _header, _number, _table
 
 
 def _overview_rows(summary: Mapping[str, Any]) -> list[tuple[str, str]]:

@@ -29,7 +29,7 @@ import numpy as np
 import plotly.graph_objects as go
 from plotly.subplots import make_subplots
 
-from app.figures import _style
+from presentation.figures import _style
 
 FigureDict = dict[str, Any]
 _DISPLAY = {"m": ("km", 1e-3), "Pa": ("kPa", 1e-3), "Pa*deg": ("kPa*deg", 1e-3),

@@ -17,8 +17,9 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from app.services.figcache import GZIP_LEVEL
-from app.services.results import SERIES_FILE, read_series
+from presentation.series import SERIES_FILE, read_series
+
+GZIP_LEVEL = 5  # a 1.3 MB figures body: ~25 ms, about a fifth of the size
 
 # Samples per trace of the dashboard's first draw (FIRST_POINTS in frontend/js/pages/results.js):
 # the figures a simulate job stores when it finishes.
@@ -51,8 +52,8 @@ def time_figures(series_path: Path, events: Sequence[Mapping[str, Any]],
     gets read, downsample and build (s)."""
     import pyarrow.parquet as pq
 
-    from app.figures.sixdof import CHANNELS as SIXDOF_CHANNELS
-    from app.figures.web import FIGURE_CHANNELS, web_figures
+    from presentation.figures.sixdof import CHANNELS as SIXDOF_CHANNELS
+    from presentation.figures.web import FIGURE_CHANNELS, web_figures
 
     available = set(pq.read_schema(series_path).names)
     names = [ch for ch in FIGURE_CHANNELS + SIXDOF_CHANNELS if ch in available]
@@ -65,7 +66,7 @@ def time_figures(series_path: Path, events: Sequence[Mapping[str, Any]],
 
 def needed_files(job_type: str) -> tuple[str, ...]:
     """The artifacts the dashboard figures of a ``job_type`` result are built from."""
-    from app.figures.web import RESULT_FIGURES, SUMMARY_FIGURES
+    from presentation.figures.web import RESULT_FIGURES, SUMMARY_FIGURES
 
     if job_type in RESULT_FIGURES:
         return SERIES_FILE, "loads.parquet", "envelopes.parquet"
@@ -84,7 +85,7 @@ def result_figures(job_type: str, files: Mapping[str, Path], summary: Mapping[st
     downsample and build (s)."""
     import pyarrow.parquet as pq
 
-    from app.figures.web import RESULT_FIGURES, SUMMARY_FIGURES
+    from presentation.figures.web import RESULT_FIGURES, SUMMARY_FIGURES
 
     built = time_figures(files[SERIES_FILE], summary.get("events") or [], limits, t0, t1, n,
                          timings)

@@ -14,7 +14,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from app.services.dashboard import FIGURES_VERSION, Figures, compress, encode
+from presentation.dashboard import FIGURES_VERSION, Figures, compress, encode
 
 CAMPAIGN_FIGURES = f"montecarlo-figures-v{FIGURES_VERSION}.json.gz"
 NEEDED = ("samples.parquet", "envelopes.parquet", "summary.json")
@@ -35,9 +35,9 @@ def campaign_inputs(files: Mapping[str, Path]) -> tuple[dict, dict[str, str], di
 
 
 def campaign_figures(files: Mapping[str, Path], outputs: Sequence[str] | None) -> Figures:
-    """``[(title, figure)]`` of the campaign (``app.figures.montecarlo.montecarlo_figures``
+    """``[(title, figure)]`` of the campaign (``presentation.figures.montecarlo.montecarlo_figures``
     of the scenario's ``dispersions.report_outputs``, or the default outputs)."""
-    from app.figures.montecarlo import montecarlo_figures
+    from presentation.figures.montecarlo import montecarlo_figures
 
     table, units, summary, envelopes = campaign_inputs(files)
     return montecarlo_figures(table, units, summary, envelopes, outputs or None)
@@ -58,7 +58,7 @@ def write_report(out_dir: Path, title: str, outputs: Sequence[str] | None
                  ) -> tuple[Path, Figures]:
     """The campaign's report.html in ``out_dir``, from its files; returns its path and the
     figures it holds (the dashboard's)."""
-    from app.report_montecarlo import write_montecarlo_report
+    from presentation.report_montecarlo import write_montecarlo_report
 
     files = {name: Path(out_dir) / name for name in NEEDED}
     figures = campaign_figures(files, outputs)

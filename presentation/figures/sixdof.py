@@ -9,7 +9,7 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
-from app.figures.timeseries import _as_dict, _time_figure
+from presentation.figures.timeseries import _as_dict, _time_figure
 
 Series = Mapping[str, Sequence[float | None]]
 FigureDict = dict[str, Any]

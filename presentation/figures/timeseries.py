@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 import plotly.graph_objects as go
 
-from app.figures import _style
+from presentation.figures import _style
 
 Series = Mapping[str, Any]
 Units = Mapping[str, str]
@@ -263,7 +263,7 @@ def _time_figure(
     opens on the powered ascent (``phases.ascent_window``) with a button to the whole flight;
     with ``valid_from`` (s) it draws nothing before that time and opens there instead.
     """
-    from app.figures import phases
+    from presentation.figures import phases
 
     t = _time(series)
     (left_label, left_channels), (right_label, right_channels) = left, right or ("", ())

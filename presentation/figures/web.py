@@ -14,9 +14,9 @@ from typing import Any
 
 import numpy as np
 
-from app.figures.linearization import linearization_figures
-from app.figures.loads import loads_figures
-from app.figures.trajectory import dashboard_figures
+from presentation.figures.linearization import linearization_figures
+from presentation.figures.loads import loads_figures
+from presentation.figures.trajectory import dashboard_figures
 
 _SCALES = (1.0, 1e-3, 180.0 / math.pi)
 # The channels the dashboard builders draw (tests/app/test_figures_web.py checks the list), so

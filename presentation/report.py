@@ -18,8 +18,8 @@ from typing import Any
 import plotly.io as pio
 from plotly.offline import get_plotlyjs
 
-from app.figures import dashboard_figures
-from app.figures.gaps import break_gaps
+from presentation.figures import dashboard_figures
+from presentation.figures.gaps import break_gaps
 
 _MISSING = "\u2014"
 _LONG_WORD = 24

@@ -1,8 +1,8 @@
 """Pure Plotly figure builders shared by the web dashboards and the HTML report."""
 
-from app.figures.linearization import linearization_figures
-from app.figures.loads import loads_figures
-from app.figures.trajectory import (
+from presentation.figures.linearization import linearization_figures
+from presentation.figures.loads import loads_figures
+from presentation.figures.trajectory import (
     altitude_velocity_vs_time,
     altitude_vs_downrange,
     attitude_vs_time,

@@ -30,8 +30,8 @@ from typing import Any
 import numpy as np
 import plotly.graph_objects as go
 
-from app.figures import _style
-from app.figures.timeseries import (
+from presentation.figures import _style
+from presentation.figures.timeseries import (
     Events,
     FigureDict,
     Series,
@@ -227,7 +227,7 @@ def orbital_elements_vs_time(
     insertion on (``phases.insertion_time``): before it the osculating "orbit" of a vehicle
     still climbing has a perigee thousands of km below the surface, which only hides the
     orbit's scale."""
-    from app.figures.phases import insertion_time
+    from presentation.figures.phases import insertion_time
 
     fig = _time_figure(
         TITLE_ORBIT,
@@ -270,7 +270,7 @@ def dashboard_figures(
 
     Figures for which none of the channels are present are left out.
     """
-    from app.figures.sixdof import BUILDERS as SIXDOF
+    from presentation.figures.sixdof import BUILDERS as SIXDOF
 
     figures: list[tuple[str, FigureDict]] = []
     for title, builder in _BUILDERS + SIXDOF:

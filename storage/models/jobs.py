@@ -9,7 +9,7 @@ from typing import Any
 from sqlalchemy import JSON, Column, Text
 from sqlmodel import Field, SQLModel
 
-from app.models.base import utcnow
+from storage.models.base import utcnow
 
 
 class JobState(StrEnum):

@@ -8,7 +8,7 @@ from typing import Any
 from sqlalchemy import JSON, Column, Index, UniqueConstraint, text
 from sqlmodel import Field, SQLModel
 
-from app.models.base import utcnow
+from storage.models.base import utcnow
 
 
 class Scenario(SQLModel, table=True):

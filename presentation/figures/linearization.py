@@ -11,7 +11,7 @@ from typing import Any
 
 import plotly.graph_objects as go
 
-from app.figures import _style
+from presentation.figures import _style
 
 FigureDict = dict[str, Any]
 TITLE_MARGINS = "Rigid-body stability margins vs time"

@@ -8,7 +8,7 @@ from typing import Any
 from sqlalchemy import JSON, Column, UniqueConstraint
 from sqlmodel import Field, SQLModel
 
-from app.models.base import utcnow
+from storage.models.base import utcnow
 
 
 class Result(SQLModel, table=True):

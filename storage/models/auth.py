@@ -8,7 +8,7 @@ from enum import StrEnum
 from sqlalchemy import UniqueConstraint
 from sqlmodel import Field, SQLModel
 
-from app.models.base import utcnow
+from storage.models.base import utcnow
 
 
 class Role(StrEnum):

@@ -1,12 +1,12 @@
-"""Alembic environment: the URL comes from the Config (set by app.migrate), batch mode for SQLite."""
+"""Alembic environment: the URL comes from the Config (set by storage.migrate), batch mode for SQLite."""
 
 from __future__ import annotations
 
 from alembic import context
 from sqlmodel import SQLModel
 
-import app.models  # noqa: F401  (registers the tables)
-from app.db import make_engine
+import storage.models  # noqa: F401  (registers the tables)
+from storage.db import make_engine
 
 config = context.config
 target_metadata = SQLModel.metadata
