@@ -1,4 +1,5 @@
-"""The storage layer: SQL tables, sessions and the artifact store.
+"""The storage layer: SQL tables (``models``) and their migrations (``migrate``), engines and
+sessions (``db``), and the artifact store (``artifacts``).
 
-Both the app and the worker use it; it imports neither of them.
+Both the app and the worker use it; it imports neither of them, nor the presentation layer.
 """
