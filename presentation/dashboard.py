@@ -19,7 +19,7 @@ from typing import Any
 
 from presentation.series import SERIES_FILE, read_series
 
-GZIP_LEVEL = 5  # a 1.3 MB figures body: ~25 ms, about a fifth of the size
+GZIP_LEVEL = 5  # a figures body shrinks to about a fifth, in a small share of a request's time
 
 # Samples per trace of the dashboard's first draw (FIRST_POINTS in frontend/js/pages/results.js):
 # the figures a simulate job stores when it finishes.

@@ -25,7 +25,8 @@ RULES = {
 }
 # (file, imported module) edges that break a rule and are removed on their own branches: the
 # job-type table moves to the contract (``with_cases`` with it) and the API sends by task
-# name through the contract. Delete an entry once its import is gone.
+# name through the contract. An entry whose import is gone fails the test: delete it then, so
+# that the edge cannot come back unseen.
 PENDING = {
     ("worker/runners/loads.py", "app.services.jobtypes"),
     ("app/services/dispatch.py", "worker.celery_app"),
@@ -53,25 +54,26 @@ def imports_of(source: str, module: str, is_package: bool = False) -> set[str]:
     return found
 
 
-def violations(part: str) -> list[tuple[str, str]]:
-    out = []
+def edges(part: str) -> set[tuple[str, str]]:
+    """(file, imported module) of every import in ``part`` that its rule forbids."""
+    out = set()
     for path in sorted((ROOT / part).rglob("*.py")):
         rel = path.relative_to(ROOT).as_posix()
         for name in imports_of(path.read_text(), module_of(path), path.name == "__init__.py"):
-            if name.split(".")[0] in RULES[part] and (rel, name) not in PENDING:
-                out.append((rel, name))
+            if name.split(".")[0] in RULES[part]:
+                out.add((rel, name))
     return out
 
 
 @pytest.mark.parametrize("part", sorted(RULES))
 def test_part_imports_only_downward(part):
     assert (ROOT / part / "__init__.py").is_file()
-    assert violations(part) == []
+    assert sorted(edges(part) - PENDING) == []
 
 
-def test_pending_edges_name_real_files():
-    for rel, _ in PENDING:
-        assert (ROOT / rel).is_file(), rel
+def test_pending_edges_are_still_there():
+    found = set().union(*(edges(part) for part in RULES))
+    assert sorted(PENDING - found) == [], "gone: delete these from PENDING"
 
 
 def test_deferred_and_relative_imports_are_seen():
