@@ -69,7 +69,7 @@ class JobType:
 
 # The dashboard's builders (the presentation layer): the time figures of a trajectory, and
 # those particular to a type.
-TIME_FIGURES = "app.figures.web:web_figures"
+TIME_FIGURES = "presentation.figures.web:web_figures"
 TRAJECTORY_FILES = ("trajectory.parquet", "trajectory.mat")
 
 _TYPES = (
@@ -91,7 +91,7 @@ _TYPES = (
         "montecarlo", MonteCarloOptions,
         "Monte Carlo campaign (3-DoF, or 6-DoF batched), fanned out in chunks over the workers",
         runner="worker.campaign:start", fan_out=True,
-        figures=("app.services.campaign_figures:campaign_figures",),
+        figures=("presentation.campaign_figures:campaign_figures",),
         artifacts=("samples.parquet", "samples.csv", "envelopes.parquet", "summary.json",
                    "campaign.json", "scenario.json", "report.html")),
     JobType(
@@ -99,7 +99,7 @@ _TYPES = (
         "linear models (analytic and Jacobian) along the 6-DoF trajectory, stability "
         "margins with the autopilot, frozen-point and LTV verification",
         runner="worker.runners.linearize:run",
-        figures=("app.figures.linearization:linearization_figures", TIME_FIGURES),
+        figures=("presentation.figures.linearization:linearization_figures", TIME_FIGURES),
         artifacts=(*TRAJECTORY_FILES, "summary.json", "linear_models.npz", "linear_models.mat",
                    "jacobian_models.npz", "jacobian_models.mat")),
     JobType(
@@ -107,7 +107,7 @@ _TYPES = (
         "ascent structural loads (station N, V, M, gusts, combination, load indicators) "
         "on the 3-DoF trajectory",
         runner="worker.runners.loads:run",
-        figures=("app.figures.loads:loads_figures", TIME_FIGURES),
+        figures=("presentation.figures.loads:loads_figures", TIME_FIGURES),
         artifacts=(*TRAJECTORY_FILES, "summary.json", "loads.parquet", "envelopes.parquet",
                    "stations.csv")),
 )

@@ -23,7 +23,7 @@ PACKAGES = ("app", "contract", "engine", "presentation", "storage", "worker")
 _ELSEWHERE = "being removed on another branch"
 SCOPES = [
     "app", "contract", "presentation", "storage", "worker",
-    pytest.param("app.figures", marks=pytest.mark.xfail(strict=True, reason=_ELSEWHERE)),
+    pytest.param("presentation.figures", marks=pytest.mark.xfail(strict=True, reason=_ELSEWHERE)),
     pytest.param("app.cli", marks=pytest.mark.xfail(strict=True, reason=(
         "the subcommand modules import app.cli's helpers inside functions; the CLI is "
         "another branch's"))),

@@ -11,7 +11,10 @@ from sqlalchemy.engine import Engine
 from sqlalchemy.exc import IntegrityError
 from sqlmodel import Session, select
 
-from app.models import (
+from contract.jobtypes import JOB_TYPES, JobType, entry
+from contract.settings import Settings
+from storage.artifacts import ArtifactStore
+from storage.models import (
     TERMINAL_STATES,
     Artifact,
     Job,
@@ -20,9 +23,6 @@ from app.models import (
     Result,
     ScenarioVersion,
 )
-from app.services.artifacts import ArtifactStore
-from app.settings import Settings
-from contract.jobtypes import JOB_TYPES, JobType, entry
 from worker import lifecycle
 from worker.beats import job_target
 from worker.heartbeat import Heartbeat, shared_heartbeat

@@ -12,7 +12,7 @@ from typing import Any
 
 from celery import Celery
 
-from app.settings import get_settings
+from contract.settings import get_settings
 from worker.celery_app import create_celery
 from worker.tasks import register
 

@@ -13,7 +13,8 @@ from collections import OrderedDict
 from collections.abc import Hashable
 from dataclasses import dataclass, field
 
-GZIP_LEVEL = 5  # a figures body shrinks to about a fifth, in a small share of a request's time
+from presentation.dashboard import GZIP_LEVEL
+
 GZIP_MIN_BYTES = 1024
 
 

@@ -10,15 +10,15 @@ from sqlalchemy import and_, func, update
 from sqlalchemy import insert as insert_stmt
 from sqlmodel import Session, select
 
-from app.models import Job, JobState, ScenarioVersion
-from app.models.base import utcnow
 from app.problems import Problem, loc_path
 from app.services import montecarlo, scenarios
 from app.services.jobtypes import sample_estimate
 from app.services.validated import ValidatedVersions
-from app.settings import Settings
 from contract.jobtypes import JOB_TYPES, JobType
 from contract.options import with_cases
+from contract.settings import Settings
+from storage.models import Job, JobState, ScenarioVersion
+from storage.models.base import utcnow
 
 
 def check_options(job_type: str, options: dict[str, Any],

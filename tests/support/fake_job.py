@@ -32,7 +32,7 @@ def start(engine, job_id: int, send) -> str:
     """A fan-out: one part task per line."""
     from sqlmodel import Session
 
-    from app.models import Job
+    from storage.models import Job
 
     with Session(engine) as db:
         times = int(db.get(Job, job_id).options["times"])

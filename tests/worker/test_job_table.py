@@ -11,11 +11,11 @@ import pytest
 from pydantic import BaseModel
 from sqlmodel import Session, select
 
-from app.models import Artifact, Job, Result
 from app.problems import Problem
 from app.services.jobs import check_options
 from app.services.jobtypes import type_schemas
 from contract.jobtypes import JOB_TYPES, JobType, MenuEntry, table_of
+from storage.models import Artifact, Job, Result
 from support.accounts import make_member
 from support.fake_job import PART_TASK, EchoOptions
 from support.jobs import make_job

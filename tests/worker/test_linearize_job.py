@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 from sqlmodel import Session, select
 
-from app.models import Artifact, Job, Result
 from contract.jobtypes import JOB_TYPES
 from contract.options import LinearizeOptions
+from storage.models import Artifact, Job, Result
 from support.accounts import make_member
 from support.jobs import make_job
 from support.scenarios import small

@@ -9,9 +9,9 @@ import json
 import pytest
 from sqlmodel import Session, select
 
-from app.models import Artifact, Job, Result
 from contract.jobtypes import JOB_TYPES
 from contract.options import LoadsOptions
+from storage.models import Artifact, Job, Result
 from support.accounts import make_member
 from support.jobs import DONE, make_job
 from support.scenarios import small

@@ -2,7 +2,7 @@
 
 The page embeds plotly.js from the installed ``plotly`` package once, inline, so
 it opens with no network access: there is no CDN link and no external script.
-The plots are the shared builders of :mod:`app.figures`, so the report shows
+The plots are the shared builders of :mod:`presentation.figures`, so the report shows
 exactly what the web dashboards show.
 """
 
@@ -18,8 +18,8 @@ from typing import Any
 import plotly.io as pio
 from plotly.offline import get_plotlyjs
 
-from app.figures import dashboard_figures
-from app.figures.gaps import break_gaps
+from presentation.figures import dashboard_figures
+from presentation.figures.gaps import break_gaps
 
 _MISSING = "\u2014"
 _LONG_WORD = 24

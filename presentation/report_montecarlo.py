@@ -1,7 +1,7 @@
 """Self-contained, offline HTML report of a Monte Carlo campaign (plotly.js inline).
 
-It shares the page machinery (styles, header, tables, figure sections) of ``app.report``; its
-figures are the campaign dashboard's (``app.services.campaign_figures``), built once for both.
+It shares the page machinery (styles, header, tables, figure sections) of ``presentation.report``; its
+figures are the campaign dashboard's (``presentation.campaign_figures``), built once for both.
 """
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ from typing import Any
 
 from plotly.offline import get_plotlyjs
 
-from app.report import _CSS, _esc, _figures_html, _header, _number, _table
+from presentation.report import _CSS, _esc, _figures_html, _header, _number, _table
 
 
 def _overview_rows(summary: Mapping[str, Any]) -> list[tuple[str, str]]:

@@ -1,7 +1,7 @@
 """Shared styling, event marking and limit lines for the Ascent figure builders.
 
 Everything here operates on a ``plotly.graph_objects.Figure`` that a builder is
-still assembling; the public builders in :mod:`app.figures.trajectory` stay pure
+still assembling; the public builders in :mod:`presentation.figures.trajectory` stay pure
 because they only ever mutate figures they created themselves.
 """
 

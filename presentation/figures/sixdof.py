@@ -1,6 +1,6 @@
 """6-DoF dashboard figures: attitude, body rates, TVC, attitude errors, slosh and bending.
 
-Pure functions of the time series, like ``app.figures.trajectory``; a 3-DoF result has none
+Pure functions of the time series, like ``presentation.figures.trajectory``; a 3-DoF result has none
 of these channels, so its dashboard leaves them out.
 """
 
@@ -9,7 +9,7 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
-from app.figures.timeseries import _as_dict, _time_figure
+from presentation.figures.timeseries import _as_dict, _time_figure
 
 Series = Mapping[str, Sequence[float | None]]
 FigureDict = dict[str, Any]
