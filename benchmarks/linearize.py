@@ -103,7 +103,7 @@ def jacobian_figures() -> None:
 
     from engine.linearization.from_trajectory import PointBuilder, effects_for
     from engine.linearization.jacobian import JacobianLinearizer
-    from engine.linearization.pipeline import linearize
+    from engine.linearization.run import linearize
     from engine.linearization.trajectory import fly
     from engine.spec import scenario_from_dict
 
@@ -149,7 +149,7 @@ def whole_flight_figures() -> None:
     import json
     from pathlib import Path
 
-    from engine.linearization.pipeline import linearize
+    from engine.linearization.run import linearize
     from engine.linearization.trajectory import fly
     from engine.spec import scenario_from_dict
 

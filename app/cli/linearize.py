@@ -37,7 +37,7 @@ def _text(summary: dict) -> str:
 
 def cmd_linearize(args: argparse.Namespace) -> int:
     from app.cli import _load, out_dir
-    from engine.linearization.pipeline import linearize
+    from engine.linearization.run import linearize
 
     scn = _load(args.file)
     out = out_dir(args, scn, "-linearize")

@@ -1,5 +1,5 @@
 """Pure Plotly figure builders for linearization results (the ``summary.json`` of a
-linearize run, ``engine.linearization.pipeline``): margins vs flight time with requirement
+linearize run, ``engine.linearization.run``): margins vs flight time with requirement
 lines, the pole map over time, Bode and Nichols plots of the loop at a chosen point, and the
 frozen-point error vs the horizon dt. Each returns a figure dict (``go.Figure.to_dict()``).
 """

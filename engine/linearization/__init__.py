@@ -34,7 +34,7 @@ _LAZY = {
     "JacobianLinearizer": "jacobian", "coordinate_map": "jacobian", "CoordinateMap": "jacobian",
     "frozen_point": "verify", "ltv_closed_loop": "verify", "FrozenPointResult": "verify",
     "LtvResult": "verify",
-    "linearize": "pipeline", "LinearizationResult": "pipeline",
+    "linearize": "run", "LinearizationResult": "run",
 }
 
 

@@ -6,7 +6,7 @@ the seeding rule and ``parameters`` for which fields take the fast path (p only)
 ``loads`` section every sample's loads are computed too (``loads``).
 """
 
-from .campaign import rerun_sample, run_campaign, run_in_batches, split
+from .run import rerun_sample, run_campaign, run_in_batches, split
 from .result import CampaignInfo, CampaignResult, merge
 from .runner import SampleRunner
 

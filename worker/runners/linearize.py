@@ -1,6 +1,6 @@
 """The linearize job: 6-DoF trajectory, analytic and Jacobian models at the points of interest,
 margins with the autopilot, frozen-point and LTV verification. Writes linear_models.npz/.mat,
-jacobian_models.npz/.mat, summary.json (``engine.linearization.pipeline``) and the 6-DoF
+jacobian_models.npz/.mat, summary.json (``engine.linearization.run``) and the 6-DoF
 trajectory it ran on (trajectory.parquet, trajectory.mat)."""
 
 from __future__ import annotations
@@ -8,7 +8,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from engine.linearization.pipeline import linearize
+from engine.linearization.run import linearize
 from engine.results import write_mat, write_parquet
 from engine.spec import scenario_from_dict
 from worker.runners import RunOutput, stored_figures, with_flight

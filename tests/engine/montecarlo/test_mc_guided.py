@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from engine.montecarlo.campaign import rerun_sample, run_campaign
+from engine.montecarlo.run import rerun_sample, run_campaign
 from engine.montecarlo.outputs import scalar_row
 from engine.spec import scenario_from_dict
 
