@@ -57,4 +57,4 @@ def audit_dicts(res) -> list[dict[str, Any]]:
 
 
 __all__ = ["CHECKS", "CODES", "Finding", "audit_dicts", "audit_flight", "counts",
-           "guidance_margin_s", "has_errors", "with_defined_elements"]
+           "has_errors", "with_defined_elements"]

@@ -67,6 +67,14 @@ class Correction:
     increment_cell_N: np.ndarray  # [T, n]: Delta f = eta g
 
 
+def bending_frequency_hz(bending, time_s: np.ndarray) -> np.ndarray:
+    """The first bending frequency [Hz] at the times [s]: the constant ``frequency_hz``, or
+    the ``frequency_vs_time_hz`` table interpolated in time."""
+    if bending.time_s is None:
+        return np.full(time_s.shape, bending.frequency_hz)
+    return np.interp(time_s, bending.time_s, bending.frequency_vs_time_hz)
+
+
 def mode_shape(bending, grid: StationGrid, mass: MassDistribution) -> ModeShape:
     """The shape of ``bending`` on ``grid``, rigid-body part removed with respect to ``mass``."""
     T = mass.cell_kg.shape[0]
@@ -110,8 +118,6 @@ def stel_correction(scn, model, flight, gimbal_weights: np.ndarray | None,
     """The modal deflection under the steady loads of ``model`` (a ``stel.Model``) and the
     normal-load increment it makes; ``gimbal_weights`` and ``tvc_force_N`` as given to
     ``lateral_loads`` for the rigid solve. Raises ValueError at static divergence."""
-    from .cases import bending_frequency_hz  # cases imports stel, which imports this module
-
     bending = scn.loads.bending
     grid, mass = model.grid, model.mass
     mode = mode_shape(bending, grid, mass)

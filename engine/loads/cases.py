@@ -10,6 +10,7 @@ import numpy as np
 from engine.spec.loadcases import NasaDiscreteGust, TunedCosineGust
 
 from . import gust as g
+from .aeroelastic import bending_frequency_hz
 from .flight import Flight
 from .quasi_static import Lateral, axial_loads
 from .stel import Model, thrust_nodes
@@ -26,12 +27,6 @@ class CaseLoads:
     alpha_rad: np.ndarray  # [T] gust angle of attack times its DLF (or k sigma)
     dlf: np.ndarray  # [T]
     length_m: np.ndarray  # [T]: tuned length or worst thickness (NaN for turbulence)
-
-
-def bending_frequency_hz(bending, time_s: np.ndarray) -> np.ndarray:
-    if bending.time_s is None:
-        return np.full(time_s.shape, bending.frequency_hz)
-    return np.interp(time_s, bending.time_s, bending.frequency_vs_time_hz)
 
 
 def gust_loads(scn, flight: Flight, unit: Lateral) -> list[CaseLoads]:

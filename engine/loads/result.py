@@ -129,7 +129,7 @@ class LoadsResult:
     def save(self, directory: str | Path) -> dict[str, Path]:
         """loads.parquet (time x case x station), envelopes.parquet, stations.csv and
         summary.json, with units in the Parquet column metadata."""
-        from engine.results import write_parquet
+        from engine.results import json_default, write_parquet
 
         d = Path(directory)
         d.mkdir(parents=True, exist_ok=True)
@@ -140,7 +140,7 @@ class LoadsResult:
         units = {k: _unit_of(k) for k in env}
         write_parquet(env, units, paths["envelopes"])
         _write_csv(self.stations_table(), paths["stations"])
-        paths["summary"].write_text(json.dumps(self.summary, indent=2, default=_json_default))
+        paths["summary"].write_text(json.dumps(self.summary, indent=2, default=json_default))
         return paths
 
 
@@ -177,14 +177,6 @@ def _write_csv(rows: list[dict[str, Any]], path: Path) -> None:
         w = csv.DictWriter(fh, fieldnames=list(rows[0]))
         w.writeheader()
         w.writerows(rows)
-
-
-def _json_default(o: Any) -> Any:
-    if isinstance(o, np.generic):
-        return o.item()
-    if isinstance(o, np.ndarray):
-        return o.tolist()
-    raise TypeError(f"not JSON serializable: {type(o).__name__}")
 
 
 def kind_name(k: int) -> str:

@@ -21,8 +21,7 @@ import numpy as np
 
 from engine.requirements.evaluate import evaluate_all, namespace_from_result
 from engine.results import SimulationResult
-from engine.simulation.program import calm_air_program
-from engine.simulation.run import Simulator
+from engine.simulation.run import Simulator, calm_air_program
 from engine.spec import Scenario, ScenarioError
 from engine.spec.dispersions import Dispersions
 from engine.vehicle.model import VehicleModel

@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from engine.results import SimulationResult, _json_default
+from engine.results import SimulationResult, json_default
 from engine.spec import Scenario
 
 from .solve import SolveReport
@@ -110,6 +110,6 @@ class OptimizationResult:
         if self.trajectory is not None:
             paths.update(self.trajectory.save(d))
         paths["summary"] = d / "summary.json"
-        paths["summary"].write_text(json.dumps(self.summary(), indent=2, default=_json_default))
+        paths["summary"].write_text(json.dumps(self.summary(), indent=2, default=json_default))
         return paths
 

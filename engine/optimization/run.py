@@ -10,11 +10,11 @@ from collections.abc import Callable
 
 import numpy as np
 
-from engine.results import summarize
 from engine.simulation.channels import NAMES
 from engine.simulation.run import Simulator
 from engine.spec import Scenario
 from engine.spec.optimization import Optimization
+from engine.summary import summarize
 from engine.vehicle.model import VehicleModel
 
 from . import air, screening

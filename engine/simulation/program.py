@@ -86,21 +86,24 @@ def _turns(scn: Scenario) -> list[int]:
             if ph.burning and ph.attitude.law == "gravity_turn"]
 
 
-def calm_air_program(scn: Scenario, compiled: bool | None = None
-                     ) -> tuple[Scenario, tuple[str, ...]]:
-    """(the scenario as flown, the names of the phases flown on their program): every burning
-    gravity-turn phase that meets moving air replaced by its calm-air attitude table (module
-    docstring). Without wind, or without such a phase, the scenario itself and ()."""
-    turns = _turns(scn)
-    if not turns or not any(s > 0 for s in scn.environment.wind.speed_m_s):
-        return scn, ()
-    from .run import Simulator
+def calm_reference(scn: Scenario) -> Scenario | None:
+    """The scenario in calm air, whose flight the calm-air program is read from, when a
+    burning gravity-turn phase may meet moving air; None when the law is flown as written."""
+    if not _turns(scn) or not any(s > 0 for s in scn.environment.wind.speed_m_s):
+        return None
+    return _calm(scn)
 
-    ref: SimulationResult = Simulator(_calm(scn), compiled=compiled).run()
+
+def on_program(scn: Scenario, ref: SimulationResult) -> tuple[Scenario, tuple[str, ...]]:
+    """(the scenario as flown, the names of the phases flown on their program): every burning
+    gravity-turn phase of ``scn`` that meets moving air replaced by its attitude table in
+    ``ref``, the 3-DoF flight of ``calm_reference(scn)`` (module docstring); the scenario
+    itself and () when no such phase meets moving air. ``engine.simulation.run`` flies the
+    reference (``calm_air_program``)."""
     pitch, yaw, t, alt = (ref.channel("pitch_deg"), ref.channel("yaw_deg"), ref.time_s,
                           ref.channel("alt_m"))
     data, flown = scn.model_dump(mode="json"), []
-    for i in turns:
+    for i in _turns(scn):
         rows = np.nonzero(ref.phase_index == i)[0]
         if rows.size < 2 or not air_moves(scn, alt[rows]):
             continue

@@ -12,8 +12,9 @@ import numpy as np
 
 from engine.dynamics.translation import launch_position
 from engine.gnc.peg_onboard import PhasePeg, peg_phases
-from engine.results import SimulationResult, summarize
+from engine.results import SimulationResult
 from engine.spec import Scenario
+from engine.summary import summarize
 from engine.vehicle.model import VehicleModel
 
 from .channels import NAMES
@@ -25,7 +26,7 @@ from .integrate import PhaseFunctions, PhaseIntegrator, Tolerances
 from .kinks import time_kinks
 from .limits import REASON_TEXT, STOPS, SimulationError, StepBudget, phase_path, phase_stop
 from .phase_functions import phase_functions, step_function
-from .program import calm_air_program
+from .program import calm_reference, on_program
 
 log = logging.getLogger(__name__)
 
@@ -320,6 +321,18 @@ def _result(sim: Simulator, prep: _Prepared, outs, fl: _Flight, status) -> Simul
     res.summary = summarize(res)
     res.check_requirements()
     return res
+
+
+def calm_air_program(scn: Scenario, compiled: bool | None = None
+                     ) -> tuple[Scenario, tuple[str, ...]]:
+    """(the scenario as flown, the names of the phases flown on their calm-air program):
+    ``program.on_program`` on the 3-DoF flight of the scenario in calm air, flown here since
+    it is a run of this simulator (``engine.simulation.program`` says why). Without wind, or
+    without a burning gravity turn, the scenario itself and ()."""
+    calm = calm_reference(scn)
+    if calm is None:
+        return scn, ()
+    return on_program(scn, Simulator(calm, compiled=compiled).run())
 
 
 def simulate(scenario: Scenario, *, progress: Progress | None = None,

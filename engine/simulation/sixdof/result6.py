@@ -8,10 +8,11 @@ import numpy as np
 
 from engine.audit import audit_dicts
 from engine.gnc.peg_onboard import peg_phases
-from engine.results import SimulationResult, summarize
+from engine.results import SimulationResult
 from engine.simulation.conditions import describe
 from engine.simulation.fastcall import FastCall
 from engine.simulation.limits import REASON_TEXT, STOPS
+from engine.summary import summarize
 
 from .channels6 import extra_channels
 

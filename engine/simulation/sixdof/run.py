@@ -18,8 +18,8 @@ from engine.gnc.navigation.rotations import dcm_to_quat
 from engine.gnc.peg_onboard import peg_phases
 from engine.results import SimulationResult
 from engine.simulation.conditions import armable
-from engine.simulation.program import calm_air_program
 from engine.simulation.run import Simulator as Simulator3
+from engine.simulation.run import calm_air_program
 from engine.spec import Scenario
 from engine.vehicle.model import VehicleModel
 

@@ -22,8 +22,8 @@ from audit_flights import (
 
 from engine.audit import CODES, audit_dicts, audit_flight, counts, has_errors
 from engine.audit.finding import Finding
-from engine.results import summarize
 from engine.simulation.sixdof.channels6 import _BASE as SIXDOF_CHANNELS
+from engine.summary import summarize
 
 G0 = 9.80665  # standard gravity, the Isp definition's (ISO 80000-3)
 
