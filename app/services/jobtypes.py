@@ -19,7 +19,7 @@ def _from(path: str) -> dict[str, Any]:
 def _gust_choices(schema: dict[str, Any]) -> None:
     """The loads cases offered: the scenario's ``loads.gusts`` names, else the default cases'
     (read when the schema is built, not at import)."""
-    from engine.spec.structure import _default_gusts
+    from engine.spec.structure import default_gusts as _default_gusts
 
     schema["scenario_choices"] = "loads.gusts[].name"
     schema["default_choices"] = [g.name for g in _default_gusts()]

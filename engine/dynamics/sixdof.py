@@ -57,7 +57,9 @@ class SixDofEval:
     slosh_hz: list = field(default_factory=list)
 
 
-def _x_cp(scn: Scenario, aero, mach):
+def centre_of_pressure(scn: Scenario, aero, mach):
+    """Centre-of-pressure station [m] of ``aero`` at ``mach`` (CasADi): the ``moments`` table,
+    else the ``slope`` one; the 6-DoF model and its linearization read it alike."""
     if aero.moments is not None:
         grid, xcp = aero.moments.mach, aero.moments.x_cp_m
     elif aero.slope is not None and aero.slope.x_cp_m is not None:
@@ -68,7 +70,7 @@ def _x_cp(scn: Scenario, aero, mach):
     return lookup("x_cp", grid, [xcp], mach, "ramps")[0]
 
 
-def _damping(aero, mach, q, speed, omega, enabled: bool = True):
+def damping_moment(aero, mach, q, speed, omega, enabled: bool = True):
     """C_lp / C_mq damping moments (body); zero with the ``aero_damping`` block off."""
     mom = aero.moments
     if not enabled or mom is None or (mom.cmq_per_rad is None and mom.clp_per_rad is None):
@@ -94,16 +96,16 @@ def _aero_velocity(scn, model, ph, air, x_cg, c_bi, omega, lam_rate_b):
     if ph.aero is None or not scn.gnc.sixdof.blocks.rate_alpha:
         return v
     mach = ca.norm_2(air.v_air_I) / air.sound_speed
-    r_cp = ca.vertcat(x_cg - _x_cp(scn, ph.aero, mach), 0, 0)
+    r_cp = ca.vertcat(x_cg - centre_of_pressure(scn, ph.aero, mach), 0, 0)
     return v + c_bi.T @ ca.cross(omega, r_cp)
 
 
 def _aero_moment(scn, ph, fr, f_aero_B, x_cg, speed, omega):
     if ph.aero is None:
         return ca.DM.zeros(3)
-    r_cp = ca.vertcat(x_cg - _x_cp(scn, ph.aero, fr.mach), 0, 0)
-    return ca.cross(r_cp, f_aero_B) + _damping(ph.aero, fr.mach, fr.q, speed, omega,
-                                               scn.gnc.sixdof.blocks.aero_damping)
+    r_cp = ca.vertcat(x_cg - centre_of_pressure(scn, ph.aero, fr.mach), 0, 0)
+    return ca.cross(r_cp, f_aero_B) + damping_moment(ph.aero, fr.mach, fr.q, speed, omega,
+                                                     scn.gnc.sixdof.blocks.aero_damping)
 
 
 def sixdof_eval(scn: Scenario, model: VehicleModel, lay: SixDofLayout, i: int, t, x, u,

@@ -10,7 +10,7 @@ import numpy as np
 
 from .autopilot import AutopilotPoint
 from .linear_model import LinearModel
-from .loop import _axes, closed_loop, discrete_plant, open_loop
+from .loop import closed_loop, control_axes, discrete_plant, open_loop
 from .margins import LoopMargins, loop_margins
 
 
@@ -50,7 +50,7 @@ def analyze_point(model: LinearModel, autopilot: AutopilotPoint,
     cl = closed_loop(model, autopilot, plant_d)
     modes = model.info.get("bending_frequencies_rad_s", {})
     margins = {}
-    for axis in _axes(model):
+    for axis in control_axes(model):
         named = [(f"{axis}_mode{i + 1}", w) for i, w in enumerate(modes.get(axis, []))]
         margins[axis] = loop_margins(open_loop(model, autopilot, axis, plant_d), named,
                                      rigid_band_rad_s=rigid_band_rad_s)

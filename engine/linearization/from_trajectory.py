@@ -58,7 +58,12 @@ def effects_for(scenario: Scenario) -> Effects:
 def _plant_function(scn: Scenario, i: int) -> ca.Function:
     """(t, x, p) -> the rigid coefficients (``_RIGID``), then 4 per tank, 7 per mode."""
     from engine.dynamics.bending import mode_data
-    from engine.dynamics.sixdof import _damping, _x_cp, sixdof_eval, sixdof_layout
+    from engine.dynamics.sixdof import (
+        centre_of_pressure,
+        damping_moment,
+        sixdof_eval,
+        sixdof_layout,
+    )
     from engine.dynamics.slosh import slosh_frequency, tank_data
     from engine.vehicle.aerodynamics import coefficients
     from engine.vehicle.mass_properties import vehicle_mass_state
@@ -77,9 +82,9 @@ def _plant_function(scn: Scenario, i: int) -> ca.Function:
     if ph.aero is not None:
         c_a, cna = coefficients(ph.aero, fr.mach, zero, ca.SX(1), zero)
         c_a, cna = c_a * p[L.g("ca_scale")], cna * p[L.g("cn_scale")]
-        x_cp = _x_cp(scn, ph.aero, fr.mach)
-        damp = _damping(ph.aero, fr.mach, fr.q, speed, ca.DM([0, 1, 0]),
-                        scn.gnc.sixdof.blocks.aero_damping)[1]
+        x_cp = centre_of_pressure(scn, ph.aero, fr.mach)
+        damp = damping_moment(ph.aero, fr.mach, fr.q, speed, ca.DM([0, 1, 0]),
+                              scn.gnc.sixdof.blocks.aero_damping)[1]
         area = ph.aero.reference_area_m2
     else:
         c_a = cna = damp = zero
@@ -252,7 +257,7 @@ def poi_indices(traj: Trajectory6, times: Sequence[float] | None = None, step_s:
     out: list[int] = []
     for t in sorted(set(float(v) for v in grid)):
         k = traj.index_at(t)
-        if burning_only and not _powered(traj, k):
+        if burning_only and not gimballed_at(traj, k):
             continue
         if k not in out:
             out.append(k)
@@ -370,9 +375,6 @@ def effects_at(effects: Effects, pt: PlantPoint) -> tuple[Effects, list[str]]:
     return (replace(effects, **drop) if drop else effects), notes
 
 
-def _powered(traj: Trajectory6, k: int) -> bool:
-    from engine.dynamics.tvc import phase_tvc
-    from engine.vehicle.model import VehicleModel
-
-    model = VehicleModel(traj.scenario)
-    return phase_tvc(model, model.phase(int(traj.phase[k]))) is not None and traj.time_s[k] > 0.5
+def gimballed_at(traj: Trajectory6, k: int) -> bool:
+    """Whether recorded sample ``k`` flies a ``gimballed`` phase, past ``MIN_TIME_S``."""
+    return gimballed(traj.scenario, int(traj.phase[k])) and traj.time_s[k] > MIN_TIME_S

@@ -120,7 +120,8 @@ def discretize(sys: StateSpace, dt: float) -> StateSpace:
     return e[:n, :n], e[:n, n:], c, d
 
 
-def _axes(model: LinearModel) -> tuple[str, ...]:
+def control_axes(model: LinearModel) -> tuple[str, ...]:
+    """The axes (pitch, yaw, in that order) with a control input in ``model``."""
     present = {s.axis for s in model.inputs if s.group == "control"}
     return tuple(a for a in ("pitch", "yaw") if a in present)
 
@@ -130,7 +131,7 @@ def discrete_plant(model: LinearModel, autopilot: AutopilotPoint, cache: dict | 
     plant discretized at the autopilot's sample time and the stacked controller (``cache``:
     controllers already made, by axis data, sample time and delay)."""
     autopilot.validate()
-    axes, dt = _axes(model), autopilot.sample_time_s
+    axes, dt = control_axes(model), autopilot.sample_time_s
     plant, _ = measured_plant(model, axes)
     cache = {} if cache is None else cache
     ks = []
@@ -150,7 +151,7 @@ def discrete_plant(model: LinearModel, autopilot: AutopilotPoint, cache: dict | 
 
 def _assemble(model: LinearModel, autopilot: AutopilotPoint, open_axis: int | None,
               plant_d=None) -> LoopSystem:
-    axes, dt = _axes(model), autopilot.sample_time_s
+    axes, dt = control_axes(model), autopilot.sample_time_s
     plant_d = plant_d if plant_d is not None else discrete_plant(model, autopilot)
     (ap, bp, cp, _), (ak, bk, ck, dk) = plant_d
     nk = ak.shape[0]
@@ -180,7 +181,7 @@ def open_loop(model: LinearModel, autopilot: AutopilotPoint, axis: str = "pitch"
     Sign: negative-feedback convention, the closed loop is stable iff 1 + L has no
     zeros outside the unit circle (``L = -K G``).
     """
-    axes = _axes(model)
+    axes = control_axes(model)
     if axis not in axes:
         raise ValueError(f"axis: {axis!r} not in the model's axes {axes}")
     return _assemble(model, autopilot, axes.index(axis), plant_d)

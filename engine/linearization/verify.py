@@ -218,14 +218,14 @@ def _law_is_timed(scn, i: int) -> bool:
 def ltv_window(traj: Trajectory6, duration_s: float = 5.0, after_start_s: float = 0.5):
     """(phase, t_start, t_end) of the longest powered phase with a time-only attitude law
     (window ``duration_s`` from ``after_start_s`` into it); None if there is none."""
-    from .from_trajectory import _powered
+    from .from_trajectory import gimballed_at
 
     best = None
     for i in sorted(set(int(v) for v in traj.phase)):
         if not _law_is_timed(traj.scenario, i):
             continue
         t_a, t_b = traj.phase_span(i)
-        if not _powered(traj, traj.index_at(t_b)) or t_b - t_a <= after_start_s + 0.5:
+        if not gimballed_at(traj, traj.index_at(t_b)) or t_b - t_a <= after_start_s + 0.5:
             continue
         if best is None or t_b - t_a > best[2] - best[1]:
             best = (i, t_a, t_b)

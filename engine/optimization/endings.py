@@ -75,18 +75,19 @@ def _leaf(model: VehicleModel, c: Condition, j: int, ch, fixed: list, name: str)
     return [BoundaryConstraint(tag, end_channel(ch, j, name), c.value, c.value, scale)]
 
 
-def _has_liquid_burnout(model: VehicleModel, c) -> bool:
+def has_liquid_burnout(model: VehicleModel, c) -> bool:
+    """Whether the phase-end condition ``c`` holds a burnout of a liquid element."""
     if isinstance(c, Condition):
         return c.kind == "burnout" and burn_time(model.elements[model.index(c.element)]) is None
     kids = c.any if isinstance(c, AnyOf) else c.all
-    return any(_has_liquid_burnout(model, k) for k in kids)
+    return any(has_liquid_burnout(model, k) for k in kids)
 
 
 def _condition(model: VehicleModel, c, j: int, ch, fixed: list, name: str) -> list[BoundaryConstraint]:
     if isinstance(c, Condition):
         return _leaf(model, c, j, ch, fixed, name)
     if isinstance(c, AnyOf):
-        if _has_liquid_burnout(model, c):
+        if has_liquid_burnout(model, c):
             return []  # a cutoff racing a burnout: free duration, propellant >= 0
         return _condition(model, c.any[0], j, ch, fixed, name)
     out = []

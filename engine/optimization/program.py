@@ -13,7 +13,7 @@ from engine.spec.mission import AnyOf
 from engine.vehicle.model import VehicleModel
 from engine.vehicle.propulsion import burn_time
 
-from .endings import _has_liquid_burnout
+from .endings import has_liquid_burnout
 from .problem import LauncherProblem
 from .transcription.base import PhaseSolution
 
@@ -111,7 +111,7 @@ def optimal_scenario(prob: LauncherProblem, phases: list[PhaseSolution], p_ext: 
             cut = _injection_cutoff(prob, sol, mi, ch_values)
             if cut is not None:
                 out["end"] = cut
-        elif isinstance(cond, AnyOf) and _has_liquid_burnout(VehicleModel(prob.scenario), cond):
+        elif isinstance(cond, AnyOf) and has_liquid_burnout(VehicleModel(prob.scenario), cond):
             out["end"] = {"condition": {"any": [{"kind": "time", "value": duration}] + _burnouts(prob, mi)}}
         elif getattr(cond, "kind", None) in ("time", "apoapsis"):
             out["end"] = {"condition": {"kind": "time", "value": duration},

@@ -185,7 +185,8 @@ class Allowables(SpecModel):
         return self
 
 
-def _default_gusts() -> list[GustCase]:
+def default_gusts() -> list[GustCase]:
+    """The gust cases of a loads section that names none: one of each kind, at its defaults."""
     return [NasaDiscreteGust(), TunedCosineGust(), VonKarmanTurbulence()]
 
 
@@ -214,7 +215,7 @@ class Loads(SpecModel):
     uncertainty: UncertaintyFactors = Field(
         default_factory=UncertaintyFactors, description="Uncertainty factors (reference 002 "
         "Table 1)")
-    gusts: list[GustCase] = Field(default_factory=_default_gusts, description="Gust cases")
+    gusts: list[GustCase] = Field(default_factory=default_gusts, description="Gust cases")
     bending: Bending = Field(default_factory=Bending, description="First bending mode")
     stel_aeroelastic: bool = text(
         False, description="Static aeroelastic correction of the STEL loads through the first "

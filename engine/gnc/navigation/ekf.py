@@ -27,7 +27,8 @@ import numpy as np
 from .rotations import skew
 
 N_STATES = 15
-_R, _V, _PSI, _BG, _BA = slice(0, 3), slice(3, 6), slice(6, 9), slice(9, 12), slice(12, 15)
+# the parts of the error state x (module docstring), shared with the navigator
+DR, DV, DPSI, DBG, DBA = slice(0, 3), slice(3, 6), slice(6, 9), slice(9, 12), slice(12, 15)
 
 
 class ErrorStateEkf:
@@ -107,11 +108,11 @@ def gnss_jacobian(C_IB: np.ndarray, lever_B: np.ndarray, omega_B: np.ndarray,
     """
     n = 6 if use_velocity else 3
     H = np.zeros((n, N_STATES))
-    H[0:3, _R] = np.eye(3)
+    H[0:3, DR] = np.eye(3)
     cl = C_IB @ lever_B
-    H[0:3, _PSI] = -skew(cl)
+    H[0:3, DPSI] = -skew(cl)
     if use_velocity:
-        H[3:6, _V] = np.eye(3)
-        H[3:6, _PSI] = -skew(C_IB @ np.cross(omega_B, lever_B))
-        H[3:6, _BG] = C_IB @ skew(lever_B)
+        H[3:6, DV] = np.eye(3)
+        H[3:6, DPSI] = -skew(C_IB @ np.cross(omega_B, lever_B))
+        H[3:6, DBG] = C_IB @ skew(lever_B)
     return H

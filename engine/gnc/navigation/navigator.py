@@ -19,7 +19,7 @@ import numpy as np
 from engine.spec.environment import Planet
 from engine.spec.sensors import Sensors
 
-from .ekf import _BA, _BG, _PSI, _R, _V, N_STATES, ErrorStateEkf, gnss_jacobian
+from .ekf import DBA, DBG, DPSI, DR, DV, N_STATES, ErrorStateEkf, gnss_jacobian
 from .gnss import GnssFix, GnssModel
 from .imu import ImuModel
 from .rotations import attitude_error_I, quat_conj, quat_from_rotvec, quat_mul
@@ -157,9 +157,9 @@ class Navigator:
             var += [spec.velocity_sigma_m_s**2] * 3
         R = np.diag(var) * self.spec.navigation.ekf.measurement_noise_scale
         dx = self.ekf.update(y, H, R)
-        ins.correct(dx[_R], dx[_V], dx[_PSI])
-        self.bias_gyro_rad_s = self.bias_gyro_rad_s - dx[_BG]
-        self.bias_accel_m_s2 = self.bias_accel_m_s2 - dx[_BA]
+        ins.correct(dx[DR], dx[DV], dx[DPSI])
+        self.bias_gyro_rad_s = self.bias_gyro_rad_s - dx[DBG]
+        self.bias_accel_m_s2 = self.bias_accel_m_s2 - dx[DBA]
         self.next_gnss_s += self.gnss_period_s
 
     def state(self) -> NavState:
@@ -190,10 +190,10 @@ class Navigator:
             w = np.zeros(3) if omega_B is None else np.asarray(omega_B, float)
             r, v = r + c @ lever, v + c @ cross3(w, lever)
         e = np.empty(N_STATES)
-        e[_R], e[_V] = self.ins.r_I - r, self.ins.v_I - v
-        e[_PSI] = attitude_error_I(self.ins.q_BI, np.asarray(true.q_BI, float))
-        e[_BG] = self.bias_gyro_rad_s - self.imu.gyro_bias_rad_s
-        e[_BA] = self.bias_accel_m_s2 - self.imu.accel_bias_m_s2
+        e[DR], e[DV] = self.ins.r_I - r, self.ins.v_I - v
+        e[DPSI] = attitude_error_I(self.ins.q_BI, np.asarray(true.q_BI, float))
+        e[DBG] = self.bias_gyro_rad_s - self.imu.gyro_bias_rad_s
+        e[DBA] = self.bias_accel_m_s2 - self.imu.accel_bias_m_s2
         return e
 
 
