@@ -26,7 +26,7 @@ def _runner(content: str, samples: int, seed: int, dof: int):
     """The campaign's SampleRunner, kept by this worker process for its next chunks: its
     simulator (phase functions built, compiled code loaded) and its envelope grid are then
     made once per process and campaign, not once per chunk."""
-    from engine.montecarlo import SampleRunner
+    from engine import SampleRunner
     from engine.spec import scenario_from_dict
 
     return SampleRunner(scenario_from_dict(json.loads(content)), samples, seed, dof=dof)
@@ -116,7 +116,7 @@ def aggregate(engine: Engine, settings: Settings, job_id: int,
 
 def _merge(engine: Engine, settings: Settings, parent: mc.Parent, job_id: int,
            chunks: list[tuple[int, int]]) -> str:
-    from engine.montecarlo import merge
+    from engine import merge_chunks as merge
     from engine.spec import scenario_from_dict
     from worker.execute import final_state, store_result
 

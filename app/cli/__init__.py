@@ -58,8 +58,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
 def _simulate_to(scn, out: Path, quiet: bool = False, dof: int = 3) -> int:
     from app.cli.audit import audit_lines, km, requirement_lines
     from app.report import write_report
-    from engine.simulation.run import simulate
-    from engine.simulation.sixdof.run import simulate6
+    from engine import simulate, simulate6
 
     bar = TerminalProgress(f"simulate {scn.name} ({dof}-DoF)", enabled=not quiet)
     try:
@@ -191,7 +190,7 @@ def cmd_montecarlo(args: argparse.Namespace) -> int:
         print(f"{args.file}: no 'dispersions' section; nothing to disperse", file=sys.stderr)
         return 2
     from app.cli.audit import campaign_lines
-    from engine.montecarlo import run_campaign
+    from engine import run_campaign
 
     bar = TerminalProgress(f"montecarlo {scn.name}", enabled=not args.quiet)
     try:
@@ -240,7 +239,7 @@ def _montecarlo_report(out: Path, scn) -> None:
 
 
 def _montecarlo_rerun(campaign_dir: Path, k: int | None, out: Path) -> int:
-    from engine.montecarlo import rerun_sample
+    from engine import rerun_sample
 
     if k is None:
         print("montecarlo rerun: --sample k is required", file=sys.stderr)

@@ -37,7 +37,7 @@ def _text(summary: dict) -> str:
 
 def cmd_linearize(args: argparse.Namespace) -> int:
     from app.cli import _load, out_dir
-    from engine.linearization.run import linearize
+    from engine import linearize
 
     scn = _load(args.file)
     out = out_dir(args, scn, "-linearize")
@@ -46,7 +46,7 @@ def cmd_linearize(args: argparse.Namespace) -> int:
     try:
         traj = None
         if args.trajectory:
-            from engine.linearization.trajectory import load_trajectory
+            from engine import load_trajectory
 
             traj = load_trajectory(scn, args.trajectory)
         res = linearize(scn, times=times, step_s=args.step, events=args.events,

@@ -56,8 +56,7 @@ def _stations_text(summary: dict) -> str:
 
 
 def _simulate(scn, dof: int, bar):
-    from engine.simulation.run import simulate
-    from engine.simulation.sixdof.run import simulate6
+    from engine import simulate, simulate6
 
     return (simulate6 if dof == 6 else simulate)(scn, progress=lambda f, m: bar(0.8 * f, m))
 
@@ -65,7 +64,7 @@ def _simulate(scn, dof: int, bar):
 def cmd_loads(args: argparse.Namespace) -> int:
     from app.cli import _load, out_dir
     from app.cli.audit import audit_lines
-    from engine.loads.run import compute_loads
+    from engine import compute_loads
 
     scn = _load(args.file)
     if scn.loads is None:
@@ -98,7 +97,7 @@ def _write(out: Path, scn, traj, res, dof: int) -> list[Path]:
 
     from app.figures.loads import loads_figures
     from app.report import write_report
-    from engine.results import write_parquet
+    from engine import write_parquet
 
     paths = res.save(out)
     series = write_parquet(traj.series(), traj.units, out / "trajectory.parquet",

@@ -37,7 +37,7 @@ def cmd_optimize(args: argparse.Namespace) -> int:
     from app.cli import _load, out_dir
     from app.cli.audit import audit_lines
     from app.report import write_report
-    from engine.optimization.run import optimize
+    from engine import optimize
 
     scn = _load(args.file)
     out = out_dir(args, scn, "-optimize")

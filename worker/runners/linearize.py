@@ -8,8 +8,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from engine.linearization.run import linearize
-from engine.results import write_mat, write_parquet
+from engine import linearize, write_mat, write_parquet
 from engine.spec import scenario_from_dict
 from worker.runners import RunOutput, stored_figures, with_flight
 

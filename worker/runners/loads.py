@@ -8,9 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from app.services.jobtypes import with_cases
-from engine.loads.run import compute_loads
-from engine.results import write_mat, write_parquet
-from engine.simulation.run import simulate
+from engine import compute_loads, simulate, write_mat, write_parquet
 from engine.spec import scenario_from_dict
 from worker.runners import RunOutput, stored_figures, with_flight, write_summary
 

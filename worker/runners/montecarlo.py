@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from engine.montecarlo import CampaignInfo, CampaignResult
+from engine import CampaignInfo, CampaignResult
 from engine.spec import Scenario
 from worker.runners import RunOutput
 

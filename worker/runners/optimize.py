@@ -6,7 +6,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from engine.optimization.run import optimize
+from engine import optimize
 from engine.spec import scenario_from_dict
 from worker.runners import RunOutput, stored_figures
 

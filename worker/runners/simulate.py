@@ -7,7 +7,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from engine.simulation.run import simulate
+from engine import simulate
 from engine.spec import scenario_from_dict
 from worker.runners import RunOutput, stored_figures
 
@@ -16,12 +16,12 @@ def run(content: dict[str, Any], options: dict[str, Any], out_dir: Path, *, prog
         should_cancel) -> RunOutput:
     scn = scenario_from_dict(content)
     if options.get("sample") is not None:
-        from engine.montecarlo import rerun_sample
+        from engine import rerun_sample
 
         res = rerun_sample(scn, int(options["sample"]), int(options["seed"]),
                            samples=int(options["samples"]), dof=int(options.get("dof", 3)))
     elif options.get("dof", 3) == 6:
-        from engine.simulation.sixdof.run import simulate6
+        from engine import simulate6
 
         res = simulate6(scn, progress=progress, should_cancel=should_cancel)
     else:
