@@ -6,8 +6,8 @@ the seeding rule and ``parameters`` for which fields take the fast path (p only)
 ``loads`` section every sample's loads are computed too (``loads``).
 """
 
-from .run import rerun_sample, run_campaign, run_in_batches, split
 from .result import CampaignInfo, CampaignResult, merge
+from .run import rerun_sample, run_campaign, run_in_batches, split
 from .runner import SampleRunner
 
 __all__ = ["CampaignInfo", "CampaignResult", "SampleRunner", "merge", "rerun_sample",

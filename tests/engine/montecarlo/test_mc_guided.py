@@ -10,8 +10,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from engine.montecarlo.run import rerun_sample, run_campaign
 from engine.montecarlo.outputs import scalar_row
+from engine.montecarlo.run import rerun_sample, run_campaign
 from engine.spec import scenario_from_dict
 
 EXAMPLES = Path(__file__).resolve().parents[3] / "examples"
