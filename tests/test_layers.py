@@ -6,10 +6,11 @@ inside functions (a deferred import is still a dependency), relative ones resolv
 
 from __future__ import annotations
 
-import ast
 from pathlib import Path
 
 import pytest
+
+from support.imports import imports, module_files
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -32,36 +33,11 @@ PENDING = {
 }
 
 
-def module_of(path: Path) -> str:
-    parts = list(path.relative_to(ROOT).with_suffix("").parts)
-    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
-
-
-def imports_of(source: str, module: str, is_package: bool = False) -> set[str]:
-    """The modules that ``source`` (the text of ``module``) imports, anywhere in it."""
-    here = module.split(".") if is_package else module.split(".")[:-1]
-    found = set()
-    for node in ast.walk(ast.parse(source)):
-        if isinstance(node, ast.Import):
-            found.update(alias.name for alias in node.names)
-        elif isinstance(node, ast.ImportFrom):
-            if node.level:
-                base = here[:len(here) - node.level + 1]
-                found.add(".".join([*base, *([node.module] if node.module else [])]))
-            else:
-                found.add(node.module)
-    return found
-
-
 def edges(part: str) -> set[tuple[str, str]]:
     """(file, imported module) of every import in ``part`` that its rule forbids."""
-    out = set()
-    for path in sorted((ROOT / part).rglob("*.py")):
-        rel = path.relative_to(ROOT).as_posix()
-        for name in imports_of(path.read_text(), module_of(path), path.name == "__init__.py"):
-            if name.split(".")[0] in RULES[part]:
-                out.add((rel, name))
-    return out
+    files = module_files(ROOT, part)
+    return {(files[i.source].relative_to(ROOT).as_posix(), i.target) for i in imports(files)
+            if i.target.split(".")[0] in RULES[part]}
 
 
 @pytest.mark.parametrize("part", sorted(RULES))
@@ -75,14 +51,14 @@ def test_pending_edges_are_still_there():
     assert sorted(PENDING - found) == [], "gone: delete these from PENDING"
 
 
-def test_deferred_and_relative_imports_are_seen():
-    source = ("import os\n"
-              "from . import sibling\n"
-              "from ..other import thing\n"
-              "def f():\n"
-              "    from app.services import dashboard\n"
-              "    import worker.tasks\n")
-    assert imports_of(source, "presentation.figures.web") == {
-        "os", "presentation.figures", "presentation.other", "app.services", "worker.tasks"}
-    assert imports_of("from .web import x\n", "presentation.figures", is_package=True) == {
-        "presentation.figures.web"}
+def test_deferred_and_relative_imports_are_seen(tmp_path):
+    pkg = tmp_path / "presentation" / "figures"
+    pkg.mkdir(parents=True)
+    (pkg / "__init__.py").write_text("from .web import x\n")
+    (pkg / "web.py").write_text("import os\nfrom . import sibling\nfrom ..other import thing\n"
+                                "def f():\n    from app.services import dashboard\n"
+                                "    import worker.tasks\n")
+    found = {(i.source, i.target) for i in imports(module_files(tmp_path, "presentation"))}
+    web = "presentation.figures.web"
+    assert found == {("presentation.figures", web), (web, "os"), (web, "presentation.figures"),
+                     (web, "presentation.other"), (web, "app.services"), (web, "worker.tasks")}

@@ -9,34 +9,14 @@ import logging
 import sys
 from pathlib import Path
 
+from app.cli.common import OUT_HELP, load, out_dir
 from app.progress import TerminalProgress
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
 
-def _load(path: str):
-    from engine.spec import ScenarioError, load_scenario
-
-    try:
-        return load_scenario(path)
-    except ScenarioError as err:
-        print(f"{path}: {err}", file=sys.stderr)
-        raise SystemExit(2) from None
-
-
-OUT_HELP = "output directory (default out/<scenario name>)"
-
-
-def out_dir(args: argparse.Namespace, scn, suffix: str = "") -> Path:
-    """``--out``, or ``out/<scenario name><suffix>`` (the name made a safe folder name)."""
-    if args.out:
-        return Path(args.out)
-    safe = "".join(c if c.isalnum() or c in "-_." else "_" for c in scn.name).strip(".")
-    return Path("out") / f"{safe or 'scenario'}{suffix}"
-
-
 def cmd_validate(args: argparse.Namespace) -> int:
-    scn = _load(args.file)
+    scn = load(args.file)
     print(f"{args.file}: valid scenario '{scn.name}' ({len(scn.mission.phases)} phases, "
           f"hash {scn.content_hash()[:12]})")
     return 0
@@ -50,15 +30,14 @@ def cmd_schema(args: argparse.Namespace) -> int:
 
 
 def cmd_simulate(args: argparse.Namespace) -> int:
-    scn = _load(args.file)
+    scn = load(args.file)
     return _simulate_to(scn, out_dir(args, scn, "" if args.dof == 3 else "-6dof"),
                         quiet=args.quiet, dof=args.dof)
 
 
 def _simulate_to(scn, out: Path, quiet: bool = False, dof: int = 3) -> int:
     from app.cli.audit import audit_lines, km, requirement_lines
-    from engine.simulation.run import simulate
-    from engine.simulation.sixdof.run import simulate6
+    from engine import simulate, simulate6
     from presentation.report import write_report
 
     bar = TerminalProgress(f"simulate {scn.name} ({dof}-DoF)", enabled=not quiet)
@@ -93,7 +72,7 @@ def _simulate_to(scn, out: Path, quiet: bool = False, dof: int = 3) -> int:
 
 def cmd_demo(args: argparse.Namespace) -> int:
     """Simulate the bundled two-stage example and write its report."""
-    scn = _load(str(EXAMPLES / "small_launcher_2stage.json"))
+    scn = load(str(EXAMPLES / "small_launcher_2stage.json"))
     return _simulate_to(scn, Path(args.out), quiet=args.quiet)
 
 
@@ -174,12 +153,12 @@ def cmd_montecarlo(args: argparse.Namespace) -> int:
         print("usage: ascent montecarlo FILE --out DIR | ascent montecarlo rerun DIR --sample k "
               "--out D2", file=sys.stderr)
         return 2
-    scn = _load(args.file)
+    scn = load(args.file)
     if scn.dispersions is None:
         print(f"{args.file}: no 'dispersions' section; nothing to disperse", file=sys.stderr)
         return 2
     from app.cli.audit import campaign_lines
-    from engine.montecarlo import run_campaign
+    from engine import run_campaign
 
     bar = TerminalProgress(f"montecarlo {scn.name}", enabled=not args.quiet)
     try:
@@ -228,7 +207,7 @@ def _montecarlo_report(out: Path, scn) -> None:
 
 
 def _montecarlo_rerun(campaign_dir: Path, k: int | None, out: Path) -> int:
-    from engine.montecarlo import rerun_sample
+    from engine import rerun_sample
 
     if k is None:
         print("montecarlo rerun: --sample k is required", file=sys.stderr)
@@ -238,7 +217,7 @@ def _montecarlo_rerun(campaign_dir: Path, k: int | None, out: Path) -> int:
     except (OSError, json.JSONDecodeError) as err:
         print(f"{campaign_dir}: not a campaign directory ({err})", file=sys.stderr)
         return 2
-    scn = _load(str(campaign_dir / "scenario.json"))
+    scn = load(str(campaign_dir / "scenario.json"))
     try:
         res = rerun_sample(scn, k, meta["seed"], samples=meta["n_strata"],
                            compiled=meta["compiled"], dof=int(meta.get("dof", 3)),

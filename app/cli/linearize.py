@@ -9,6 +9,7 @@ import json
 import sys
 from pathlib import Path
 
+from app.cli.common import OUT_HELP, load, out_dir
 from app.progress import TerminalProgress
 
 
@@ -36,17 +37,16 @@ def _text(summary: dict) -> str:
 
 
 def cmd_linearize(args: argparse.Namespace) -> int:
-    from app.cli import _load, out_dir
-    from engine.linearization.pipeline import linearize
+    from engine import linearize
 
-    scn = _load(args.file)
+    scn = load(args.file)
     out = out_dir(args, scn, "-linearize")
     times = [float(v) for v in args.times.split(",")] if args.times else None
     bar = TerminalProgress(f"linearize {scn.name}", enabled=not args.quiet)
     try:
         traj = None
         if args.trajectory:
-            from engine.linearization.trajectory import load_trajectory
+            from engine import load_trajectory
 
             traj = load_trajectory(scn, args.trajectory)
         res = linearize(scn, times=times, step_s=args.step, events=args.events,
@@ -80,7 +80,6 @@ def _report(path: Path, name: str, res) -> None:
 
 
 def add_linearize_command(sub) -> None:
-    from app.cli import OUT_HELP
 
     p = sub.add_parser("linearize", help="linear models, margins and their verification along "
                        "the 6-DoF trajectory")

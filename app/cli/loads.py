@@ -12,6 +12,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from app.cli.common import OUT_HELP, load, out_dir
 from app.progress import TerminalProgress
 
 
@@ -56,18 +57,16 @@ def _stations_text(summary: dict) -> str:
 
 
 def _simulate(scn, dof: int, bar):
-    from engine.simulation.run import simulate
-    from engine.simulation.sixdof.run import simulate6
+    from engine import simulate, simulate6
 
     return (simulate6 if dof == 6 else simulate)(scn, progress=lambda f, m: bar(0.8 * f, m))
 
 
 def cmd_loads(args: argparse.Namespace) -> int:
-    from app.cli import _load, out_dir
     from app.cli.audit import audit_lines
-    from engine.loads.run import compute_loads
+    from engine import compute_loads
 
-    scn = _load(args.file)
+    scn = load(args.file)
     if scn.loads is None:
         print(f"{args.file}: no 'loads' section; nothing to compute", file=sys.stderr)
         return 2
@@ -96,7 +95,7 @@ def _write(out: Path, scn, traj, res, dof: int) -> list[Path]:
     """The loads files, the trajectory (Parquet with units, CSV) and report.html."""
     import pyarrow.parquet as pq
 
-    from engine.results import write_parquet
+    from engine import write_parquet
     from presentation.figures.loads import loads_figures
     from presentation.report import write_report
 
@@ -123,7 +122,6 @@ def _write(out: Path, scn, traj, res, dof: int) -> list[Path]:
 
 
 def add_loads_command(sub) -> None:
-    from app.cli import OUT_HELP
 
     p = sub.add_parser("loads", help="station loads, gust cases, combined loads and load "
                        "indicators along the simulated ascent")

@@ -7,6 +7,7 @@ import html
 import json
 import sys
 
+from app.cli.common import OUT_HELP, load, out_dir
 from app.progress import TerminalProgress
 
 
@@ -34,12 +35,11 @@ def _tables_text(summary: dict) -> str:
 
 
 def cmd_optimize(args: argparse.Namespace) -> int:
-    from app.cli import _load, out_dir
     from app.cli.audit import audit_lines
-    from engine.optimization.run import optimize
+    from engine import optimize
     from presentation.report import write_report
 
-    scn = _load(args.file)
+    scn = load(args.file)
     out = out_dir(args, scn, "-optimize")
     bar = TerminalProgress(f"optimize {scn.name}", enabled=not args.quiet)
     try:
@@ -65,7 +65,6 @@ def cmd_optimize(args: argparse.Namespace) -> int:
 
 
 def add_optimize_command(sub) -> None:
-    from app.cli import OUT_HELP
 
     p = sub.add_parser("optimize", help="optimize the ascent and re-simulate it")
     p.add_argument("file")
