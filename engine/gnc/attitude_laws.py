@@ -45,6 +45,40 @@ def _table_angles(law: AttitudeTable, s, azimuth):
     return pitch, yaw_t(sc)
 
 
+def _ramp_integral(tau, rate, onset: float):
+    """Integral from 0 to tau of rate S(tau'), S the cosine ramp (1 - cos(pi tau'/onset)) / 2
+    from 0 to 1 over [0, onset] (0 before, 1 after): rate (c/2 - onset/(2 pi) sin(pi c/onset)
+    + max(tau - onset, 0)) with c = tau clipped to [0, onset]; rate max(tau, 0) at onset 0."""
+    if onset <= 0:
+        return rate * ca.fmax(tau, 0)
+    c = ca.fmin(ca.fmax(tau, 0), onset)
+    return rate * (c / 2 - onset / (2 * math.pi) * ca.sin(math.pi * c / onset)
+                   + ca.fmax(tau - onset, 0))
+
+
+def kick_angle(tau, kick, rate, onset: float):
+    """Pitch-over angle from the vertical tau after the kick's start. The pitch rate is
+    rate (S(tau) - S(tau - kick/rate)): it rises from 0 over ``onset`` s along a cosine (zero
+    angular acceleration at both ends of the ramp), holds at ``rate``, and falls back to 0 over
+    ``onset`` s, so the angle, the integral of that rate, reaches ``kick`` exactly at
+    ``kick_duration`` and holds it. At onset 0 this is min(rate tau, kick), the rate stepping."""
+    return _ramp_integral(tau, rate, onset) - _ramp_integral(tau - kick / rate, rate, onset)
+
+
+def kick_duration(kick: float, rate: float, onset: float) -> float:
+    """Time from the kick's start to the end of its pitch-over (rate back at 0)."""
+    return kick / rate + onset
+
+
+def kick_rate_to_reach(kick, duration: float, onset: float):
+    """The rate after the onset at which the kick angle is reached ``duration`` s after the
+    kick's start (the inverse of ``kick_duration``)."""
+    if duration <= onset:
+        raise ValueError(f"a kick over {duration:g} s cannot ramp its rate over {onset:g} s "
+                         "and back: give attitude.onset_s < the phase duration")
+    return kick / (duration - onset)
+
+
 def attitude_law(scn: Scenario, model: VehicleModel, phase_index: int, t, x, p, c_il, v_air_I, alt):
     """u = [b_I (3), throttle] for a phase, given the air-relative velocity and altitude."""
     L = model.layout
@@ -56,8 +90,8 @@ def attitude_law(scn: Scenario, model: VehicleModel, phase_index: int, t, x, p, 
     if kind == "vertical":
         b = axis_from_angles(c_il, math.pi / 2, az)
     elif kind == "kick":
-        tau = t - p[L.ph("t_start_s")]
-        theta = math.pi / 2 - ca.fmin(p[L.ph("kick_rate_rad_s")] * tau, p[L.ph("kick_rad")])
+        theta = math.pi / 2 - kick_angle(t - p[L.ph("t_start_s")], p[L.ph("kick_rad")],
+                                         p[L.ph("kick_rate_rad_s")], law.onset_s)
         b = axis_from_angles(c_il, theta, az)
     elif kind == "gravity_turn":
         b = v_air_I / ca.sqrt(ca.dot(v_air_I, v_air_I) + 1e-9)

@@ -8,7 +8,10 @@ are smooth. Two kinds of kinks break that:
 - the breakpoints of a solid motor's thrust table, at known times after its ignition: the grid
   puts an interval boundary on each, so its thrust and mass flow are linear inside every
   interval. Off the grid, the kinks of the three-stage example's boosters had cost the
-  transcription 10 kg of propellant against the simulator by the end of the ground-lit burn.
+  transcription 10 kg of propellant against the simulator by the end of the ground-lit burn;
+- the ends of a pitch kick's rate ramps (``kick_kinks``), where its attitude law changes
+  expression. Inside intervals, they cost the boosted example's kick 0.09 m/s against the
+  simulator by its end, and the open-loop replay 388 km of GTO apogee before re-targeting.
 
 In vacuum (dynamic pressure under ``VACUUM_Q_PA`` along the initial guess) the intervals may be
 longer (``max_interval_vacuum_s``); a coast has its own limit (``max_interval_coast_s``).
@@ -40,6 +43,23 @@ def thrust_kinks(scn: Scenario, guess: SimulationResult, mi: int) -> list[float]
         t_ignition = float(guess.time_s[guess.phase_index == first][0])
         out += [t_ignition + float(t) for t in el.solid_motor.time_s]
     return out
+
+
+def kick_kinks(scn: Scenario, guess: SimulationResult, mi: int, free: bool) -> list[float]:
+    """Times along the guess where the pitch kick of mission phase ``mi`` ends its rate's rise,
+    starts its fall and ends it (``engine.gnc.attitude_laws.kick_angle``). A free kick in a
+    time-ended phase reaches its angle at the phase end whatever the angle, so its ramps are
+    fixed in the phase; another kick's are those of its stated angle and rate."""
+    ph = scn.mission.phases[mi]
+    law = ph.attitude
+    if law.law != "kick" or law.onset_s <= 0:
+        return []
+    t0 = float(guess.time_s[guess.phase_index == mi][0])
+    if free and getattr(ph.end.condition, "kind", None) == "time":
+        hold = ph.end.condition.value - law.onset_s
+    else:
+        hold = law.kick_deg / law.rate_deg_s
+    return [t0 + law.onset_s, t0 + hold, t0 + hold + law.onset_s]
 
 
 def phase_mesh(ts: TranscriptionSettings, t0: float, t1: float, burning: bool, q_max: float,

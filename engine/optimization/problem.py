@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
+from engine.gnc.attitude_laws import kick_rate_to_reach
 from engine.results import SimulationResult
 from engine.simulation.channels import NAMES
 from engine.simulation.phase_functions import channels_function, controlled_rhs_function
@@ -25,7 +26,7 @@ from engine.vehicle.model import N_KINEMATIC, VehicleModel
 
 from . import air
 from .endings import phase_ending, single_channel, solid_burnout
-from .mesh import phase_mesh, thrust_kinks
+from .mesh import kick_kinks, phase_mesh, thrust_kinks
 from .ocp import OCP, FreeParameter, Guess, PathConstraint, Phase
 from .screening import SCREEN_FRACTION, Screened, screen
 from .targets import objective, terminal_constraints
@@ -160,32 +161,35 @@ def _state_lower_bounds(model: VehicleModel, mi: int) -> np.ndarray:
 
 
 def _kick_rate(ph, kick, free: bool):
-    """A free kick in a time-ended phase pitches over at kick / duration, so the angle is
-    reached exactly at the phase end and the law stays smooth in the kick angle."""
+    """A free kick in a time-ended phase pitches over at the rate that reaches the kick angle
+    exactly at the phase end (``attitude_laws.kick_rate_to_reach``), so the law stays smooth in
+    the kick angle."""
     if free and getattr(ph.end.condition, "kind", None) == "time":
-        return kick / ph.end.condition.value
+        return kick_rate_to_reach(kick, ph.end.condition.value, ph.attitude.onset_s)
     return math.radians(ph.attitude.rate_deg_s)
 
 
 def _kick_cap(ph, kick, free: bool):
-    """The angle the kick law saturates at, min(rate * tau, cap). A free kick in a time-ended
-    phase reaches its angle exactly at the phase end (``_kick_rate``), so the saturation never
-    acts inside the phase, but its kink sat on the last collocation node: IPOPT's dual
+    """The kick angle of the law. A free kick in a time-ended phase reaches its angle exactly at
+    the phase end (``_kick_rate``). With a rate that steps (onset 0) the law is
+    min(rate * tau, cap), whose kink sat on the last collocation node: IPOPT's dual
     infeasibility stalled there (5.8e-5) until the step computation failed (two-stage at
-    degree 4). Its cap is set beyond reach; the law is the same on the phase."""
-    if free and getattr(ph.end.condition, "kind", None) == "time":
+    degree 4); its cap is then set beyond reach, the law being the same on the phase. With an
+    onset the rate falls smoothly to 0 at the phase end, and the cap is the angle itself."""
+    if free and getattr(ph.end.condition, "kind", None) == "time" and ph.attitude.onset_s <= 0:
         return 2 * kick
     return kick
 
 
 def _kick_limit(mph, guess: SimulationResult, mi: int) -> float:
-    """Upper bound of a free kick: 45 deg, or rate x duration when the phase does not end by
-    time (the law saturates at the kick angle)."""
+    """Upper bound of a free kick: 45 deg, or the angle reached at the law's rate over the
+    phase's duration (less its onset) when the phase does not end by time (the law holds the
+    kick angle once reached)."""
     if getattr(mph.end.condition, "kind", None) == "time":
         return math.radians(45)
     sel = guess.time_s[guess.phase_index == mi]
     T = float(sel[-1] - sel[0]) if len(sel) else 0.0
-    cap = math.radians(mph.attitude.rate_deg_s) * T
+    cap = math.radians(mph.attitude.rate_deg_s) * (T - mph.attitude.onset_s)
     return min(math.radians(45), cap) if cap > 0 else math.radians(45)
 
 
@@ -267,7 +271,8 @@ def _ocp_phase(scn: Scenario, model: VehicleModel, opt: Optimization, fr: PhaseF
         mesh = np.linspace(0.0, 1.0, fr.intervals + 1)
     else:
         mesh = phase_mesh(opt.transcription, float(g.t[0]), float(g.t[-1]), bool(mph.burning),
-                          float(np.max(guess.channel("q_Pa")[sel])), thrust_kinks(scn, guess, mi),
+                          float(np.max(guess.channel("q_Pa")[sel])),
+                          thrust_kinks(scn, guess, mi) + kick_kinks(scn, guess, mi, fr.free_kick),
                           opt.transcription.intervals if ctrl else 2)
     rate = None
     if ctrl and fr.pitch_rate_max_deg_s:

@@ -7,6 +7,7 @@ from typing import Any
 
 import numpy as np
 
+from engine.gnc.attitude_laws import kick_rate_to_reach
 from engine.simulation.program import air_moves, attitude_table
 from engine.spec import Scenario, scenario_from_dict
 from engine.spec.mission import AnyOf
@@ -100,7 +101,8 @@ def optimal_scenario(prob: LauncherProblem, phases: list[PhaseSolution], p_ext: 
             kick = math.degrees(float(p_ext[prob.kick_slot[mi]]))
             out["attitude"]["kick_deg"] = kick
             if getattr(ph.end.condition, "kind", None) == "time":
-                out["attitude"]["rate_deg_s"] = kick / ph.end.condition.value
+                out["attitude"]["rate_deg_s"] = kick_rate_to_reach(
+                    kick, ph.end.condition.value, ph.attitude.onset_s)
         if prob.controlled[j]:
             out["attitude"] = _table(sol, piecewise_constant)
         elif ph.burning and ph.attitude.law == "gravity_turn":

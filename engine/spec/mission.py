@@ -30,11 +30,22 @@ class VerticalRise(SpecModel):
 
 
 class PitchKick(SpecModel):
-    """Pitch-over from the vertical at a constant rate, in the launch azimuth plane."""
+    """Pitch-over from the vertical in the launch azimuth plane: the pitch rate rises from 0 to
+    ``rate_deg_s`` over ``onset_s`` (a cosine ramp), holds, and falls back to 0 over
+    ``onset_s`` as the angle reaches ``kick_deg``, which takes kick / rate + onset seconds
+    (``engine.gnc.attitude_laws.kick_angle``). A rate that steps from 0 asks the autopilot for an
+    unbounded angular acceleration: its derivative gain turned the 3.2 deg/s step of the
+    boosted example's optimal kick into a 10 deg TVC command against an 8 deg stop. The ramp
+    asks for pi rate / (2 onset) at most, which the TVC gives with
+    deflection = I alpha / (thrust x moment arm)."""
 
     law: Literal["kick"] = "kick"
     kick_deg: float = quantity(unit="deg", description="Pitch-over angle from the vertical", gt=0, lt=60)
-    rate_deg_s: float = quantity(1.0, unit="deg/s", description="Pitch-over rate", gt=0)
+    rate_deg_s: float = quantity(1.0, unit="deg/s", description="Pitch-over rate (after the onset)",
+                                 gt=0)
+    onset_s: float = quantity(
+        2.0, unit="s", description="Time over which the pitch rate rises from 0 to rate_deg_s at "
+        "the start, and falls back to 0 at the end (0: the rate steps)", ge=0)
 
 
 class GravityTurn(SpecModel):

@@ -1,9 +1,11 @@
 """Open-loop guidance tables from a 3-DoF reference trajectory (reference 000 §3.3).
 
 ASTOS flies the atmospheric ascent of a 6-DoF simulation on look-up tables exported from the
-3-DoF scenario. Here every powered phase whose attitude law is not already a table (vertical
-rise, pitch kick, gravity turn) gets a pitch and yaw table vs mission time, sampled from the
-3-DoF run of the same scenario every ``node_s`` seconds. A 3-DoF law can jump at a phase
+3-DoF scenario. Here every powered vertical rise and gravity turn gets a pitch and yaw table
+vs mission time, sampled from the 3-DoF run of the same scenario every ``node_s`` seconds. A
+pitch kick keeps its law, a function of time alone that starts from the vertical and ramps its
+rate in and out (``engine.gnc.attitude_laws.kick_angle``): a table with 4 s nodes turned
+those ramps back into rate steps, which saturated the TVC. A 3-DoF law can jump at a phase
 boundary (a gravity turn snaps the axis onto the air-relative velocity the instant the kick
 ends), which no vehicle that must rotate can fly; so each table starts from the attitude the
 previous phase ended with, and the jump is spread over the first node interval. A coast that
@@ -19,7 +21,7 @@ from engine.results import SimulationResult
 from engine.simulation.program import attitude_table
 from engine.spec import Scenario, scenario_from_dict
 
-CONVERTED = ("vertical", "kick", "gravity_turn")
+CONVERTED = ("vertical", "gravity_turn")
 
 
 def _phase_rows(res: SimulationResult, i: int) -> np.ndarray:
@@ -27,7 +29,7 @@ def _phase_rows(res: SimulationResult, i: int) -> np.ndarray:
 
 
 def steering_tables(scn: Scenario, res: SimulationResult, node_s: float = 4.0) -> Scenario:
-    """The scenario with its vertical, kick and gravity-turn phases flown as time tables."""
+    """The scenario with its vertical and gravity-turn phases flown as time tables."""
     data = scn.model_dump(mode="json")
     pitch, yaw, t = res.channel("pitch_deg"), res.channel("yaw_deg"), res.time_s
     previous_end: tuple[float, float] | None = None
