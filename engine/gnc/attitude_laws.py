@@ -16,7 +16,7 @@ import casadi as ca
 import numpy as np
 
 from engine.spec import Scenario
-from engine.spec.mission import AttitudeTable
+from engine.spec.mission import AttitudeTable, Phase
 from engine.vehicle.model import VehicleModel
 
 
@@ -70,12 +70,20 @@ def kick_duration(kick: float, rate: float, onset: float) -> float:
     return kick / rate + onset
 
 
+def kick_onset_s(phase: Phase) -> float:
+    """The time a kick phase's rate ramps over: its ``attitude.onset_s``, at most half the
+    phase's duration when it ends by time (a shorter kick then ramps up and straight back
+    down), so every time-ended kick can still reach its angle at its end."""
+    onset = phase.attitude.onset_s
+    cond = phase.end.condition
+    if getattr(cond, "kind", None) == "time":
+        return min(onset, 0.5 * cond.value)
+    return onset
+
+
 def kick_rate_to_reach(kick, duration: float, onset: float):
     """The rate after the onset at which the kick angle is reached ``duration`` s after the
-    kick's start (the inverse of ``kick_duration``)."""
-    if duration <= onset:
-        raise ValueError(f"a kick over {duration:g} s cannot ramp its rate over {onset:g} s "
-                         "and back: give attitude.onset_s < the phase duration")
+    kick's start (the inverse of ``kick_duration``; onset < duration, ``kick_onset_s``)."""
     return kick / (duration - onset)
 
 
@@ -91,7 +99,8 @@ def attitude_law(scn: Scenario, model: VehicleModel, phase_index: int, t, x, p, 
         b = axis_from_angles(c_il, math.pi / 2, az)
     elif kind == "kick":
         theta = math.pi / 2 - kick_angle(t - p[L.ph("t_start_s")], p[L.ph("kick_rad")],
-                                         p[L.ph("kick_rate_rad_s")], law.onset_s)
+                                         p[L.ph("kick_rate_rad_s")],
+                                         kick_onset_s(scn.mission.phases[phase_index]))
         b = axis_from_angles(c_il, theta, az)
     elif kind == "gravity_turn":
         b = v_air_I / ca.sqrt(ca.dot(v_air_I, v_air_I) + 1e-9)

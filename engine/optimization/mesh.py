@@ -23,6 +23,7 @@ import math
 
 import numpy as np
 
+from engine.gnc.attitude_laws import kick_onset_s
 from engine.results import SimulationResult
 from engine.spec import Scenario
 from engine.spec.optimization import TranscriptionSettings
@@ -52,14 +53,14 @@ def kick_kinks(scn: Scenario, guess: SimulationResult, mi: int, free: bool) -> l
     fixed in the phase; another kick's are those of its stated angle and rate."""
     ph = scn.mission.phases[mi]
     law = ph.attitude
-    if law.law != "kick" or law.onset_s <= 0:
+    if law.law != "kick" or (onset := kick_onset_s(ph)) <= 0:
         return []
     t0 = float(guess.time_s[guess.phase_index == mi][0])
     if free and getattr(ph.end.condition, "kind", None) == "time":
-        hold = ph.end.condition.value - law.onset_s
+        hold = ph.end.condition.value - onset
     else:
         hold = law.kick_deg / law.rate_deg_s
-    return [t0 + law.onset_s, t0 + hold, t0 + hold + law.onset_s]
+    return [t0 + onset, t0 + hold, t0 + hold + onset]
 
 
 def phase_mesh(ts: TranscriptionSettings, t0: float, t1: float, burning: bool, q_max: float,

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from engine.gnc.attitude_laws import kick_rate_to_reach
+from engine.gnc.attitude_laws import kick_onset_s, kick_rate_to_reach
 from engine.results import SimulationResult
 from engine.simulation.channels import NAMES
 from engine.simulation.phase_functions import channels_function, controlled_rhs_function
@@ -165,7 +165,7 @@ def _kick_rate(ph, kick, free: bool):
     exactly at the phase end (``attitude_laws.kick_rate_to_reach``), so the law stays smooth in
     the kick angle."""
     if free and getattr(ph.end.condition, "kind", None) == "time":
-        return kick_rate_to_reach(kick, ph.end.condition.value, ph.attitude.onset_s)
+        return kick_rate_to_reach(kick, ph.end.condition.value, kick_onset_s(ph))
     return math.radians(ph.attitude.rate_deg_s)
 
 
@@ -176,7 +176,7 @@ def _kick_cap(ph, kick, free: bool):
     infeasibility stalled there (5.8e-5) until the step computation failed (two-stage at
     degree 4); its cap is then set beyond reach, the law being the same on the phase. With an
     onset the rate falls smoothly to 0 at the phase end, and the cap is the angle itself."""
-    if free and getattr(ph.end.condition, "kind", None) == "time" and ph.attitude.onset_s <= 0:
+    if free and getattr(ph.end.condition, "kind", None) == "time" and kick_onset_s(ph) <= 0:
         return 2 * kick
     return kick
 
@@ -189,7 +189,7 @@ def _kick_limit(mph, guess: SimulationResult, mi: int) -> float:
         return math.radians(45)
     sel = guess.time_s[guess.phase_index == mi]
     T = float(sel[-1] - sel[0]) if len(sel) else 0.0
-    cap = math.radians(mph.attitude.rate_deg_s) * (T - mph.attitude.onset_s)
+    cap = math.radians(mph.attitude.rate_deg_s) * (T - kick_onset_s(mph))
     return min(math.radians(45), cap) if cap > 0 else math.radians(45)
 
 

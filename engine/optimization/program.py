@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from engine.gnc.attitude_laws import kick_rate_to_reach
+from engine.gnc.attitude_laws import kick_onset_s, kick_rate_to_reach
 from engine.simulation.program import air_moves, attitude_table
 from engine.spec import Scenario, scenario_from_dict
 from engine.spec.mission import AnyOf
@@ -102,7 +102,7 @@ def optimal_scenario(prob: LauncherProblem, phases: list[PhaseSolution], p_ext: 
             out["attitude"]["kick_deg"] = kick
             if getattr(ph.end.condition, "kind", None) == "time":
                 out["attitude"]["rate_deg_s"] = kick_rate_to_reach(
-                    kick, ph.end.condition.value, ph.attitude.onset_s)
+                    kick, ph.end.condition.value, kick_onset_s(ph))
         if prob.controlled[j]:
             out["attitude"] = _table(sol, piecewise_constant)
         elif ph.burning and ph.attitude.law == "gravity_turn":

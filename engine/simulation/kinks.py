@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from engine.gnc.attitude_laws import kick_duration
+from engine.gnc.attitude_laws import kick_duration, kick_onset_s
 from engine.spec import Scenario
 from engine.vehicle.model import VehicleModel
 
@@ -32,7 +32,8 @@ def time_kinks(scn: Scenario, model: VehicleModel, i: int, p: np.ndarray) -> lis
     elif law.law == "kick":
         rate = float(p[L.ph("kick_rate_rad_s")])
         if rate > 0:
-            out.append(t_start + kick_duration(float(p[L.ph("kick_rad")]), rate, law.onset_s))
+            out.append(t_start + kick_duration(float(p[L.ph("kick_rad")]), rate,
+                                                 kick_onset_s(scn.mission.phases[i])))
     return out
 
 

@@ -9,7 +9,7 @@ engineer reads them:
 - an optimum never re-enters the atmosphere after first passing 100 km (q < 1 kPa), and its
   program flown in 6-DoF closed loop (PEG into the replay's cutoff state in every burn that
   can be cut off) reaches the 3-DoF replay's orbit (perigee within 5 km, apogee within 1 %)
-  with a guidance margin of at least 2 s;
+  with a guidance margin of at least 2 s and an audit with no error;
 - a PEG-guided 6-DoF flight keeps at least 2 s of propellant at cut-off (reference 001 §14
   designs for about 3 s).
 """
@@ -88,9 +88,11 @@ def test_optimize_then_fly_in_6dof(mission):
     assert abs(a["perigee_alt_m"] - b["perigee_alt_m"]) <= 5e3, (a, b)
     assert abs(a["apogee_alt_m"] - b["apogee_alt_m"]) <= 0.01 * a["apogee_alt_m"], (a, b)
     # every cut-off burn flies PEG (the optimizer's closed-loop targets), each cut by guidance
-    # with its reserve: the audit's guidance findings would say otherwise
+    # with its reserve: the audit's guidance findings would say otherwise; and the vehicle
+    # flies the optimum's attitude program within its control authority (the kick's stepped
+    # pitch rate held the boosted example's TVC at its stop for 5 % of the kick)
     assert flown["guidance_margin_s"] is not None and flown["guidance_margin_s"] >= 2.0
-    assert [f for f in _errors(flown) if f["code"].startswith("guidance")] == []
+    assert _errors(flown) == [], _errors(flown)
 
 
 def test_loads(mission):

@@ -1,5 +1,5 @@
-"""A free kick in a time-ended phase: its law min(rate * tau, cap) has no kink inside the
-phase, the last collocation node included (``problem._kick_cap``)."""
+"""A free kick in a time-ended phase: its law has no kink inside the phase, the last
+collocation node included (``problem._kick_cap``, ``engine.gnc.attitude_laws.kick_angle``)."""
 
 from __future__ import annotations
 
@@ -32,5 +32,7 @@ def test_the_kick_law_is_smooth_through_the_phase_end():
     h = 1e-4
     left = (accel(t1) - accel(t1 - h)) / h
     right = (accel(t1 + h) - accel(t1)) / h
+    mid = 0.5 * (t0 + t1)
+    turning = (accel(mid + h) - accel(mid - h)) / (2 * h)  # while the axis pitches over
     assert t1 > t0
-    assert np.linalg.norm(right - left) < 1e-3 * np.linalg.norm(left)
+    assert np.linalg.norm(right - left) < 1e-3 * np.linalg.norm(turning)

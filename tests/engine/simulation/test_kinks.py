@@ -61,7 +61,10 @@ def test_the_kinks_of_a_phase():
     p[L.ph("kick_rad")] = np.radians(law.kick_deg)
     p[L.ph("kick_rate_rad_s")] = np.radians(law.rate_deg_s)
     kicks = [t for t in time_kinks(scn, model, i, p) if t > 8.0 + 1e-9]
-    assert kicks[-1] == pytest.approx(8.0 + law.kick_deg / law.rate_deg_s)
+    # the pitch-over ends when the rate has ramped back to 0 (``attitude.onset_s`` after the
+    # kick / rate of a stepped rate)
+    assert law.onset_s > 0
+    assert kicks[-1] == pytest.approx(8.0 + law.kick_deg / law.rate_deg_s + law.onset_s)
     j = names.index("stage 2 burn")
     tab = scn.mission.phases[j].attitude
     p[L.ph("t_start_s")] = 300.0
