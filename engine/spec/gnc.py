@@ -155,8 +155,8 @@ class Guidance(SpecModel):
     phases: list[PhaseGuidance] = Field(default_factory=list, description="Per-phase guidance")
     open_loop: Literal["laws", "reference_tables"] = text(
         "laws", description="laws: fly the phases' attitude laws as written; reference_tables: "
-        "fly vertical, kick and gravity-turn phases on pitch/yaw tables exported from the "
-        "3-DoF run of the scenario (reference 000 §3.3)")
+        "fly vertical and gravity-turn phases on pitch/yaw tables exported from the 3-DoF run "
+        "of the scenario (reference 000 §3.3); a kick keeps its law, a function of time")
     table_node_s: float = quantity(
         4.0, unit="s", description="reference_tables: spacing of the table nodes", gt=0)
     engagement_blend_s: float | None = quantity(

@@ -36,8 +36,9 @@ class PitchKick(SpecModel):
     (``engine.gnc.attitude_laws.kick_angle``). A rate that steps from 0 asks the autopilot for an
     unbounded angular acceleration: its derivative gain turned the 3.2 deg/s step of the
     boosted example's optimal kick into a 10 deg TVC command against an 8 deg stop. The ramp
-    asks for pi rate / (2 onset) at most, which the TVC gives with
-    deflection = I alpha / (thrust x moment arm)."""
+    asks for an angular acceleration of pi rate / (2 onset) at most, against the authority
+    T_gimballed sin(max deflection) (x_hinge - x_cg) / I_pitch of the rigid-body pitch equation
+    (reference 001): 3.8 of 5.4 deg/s^2 for that kick with the 2 s default."""
 
     law: Literal["kick"] = "kick"
     kick_deg: float = quantity(unit="deg", description="Pitch-over angle from the vertical", gt=0, lt=60)

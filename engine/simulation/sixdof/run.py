@@ -65,7 +65,7 @@ class Simulator6:
         return self._prep
 
     def flown_scenario(self, compiled: bool) -> Scenario:
-        """The scenario, or with gnc.guidance.open_loop = "reference_tables" its vertical, kick
+        """The scenario, or with gnc.guidance.open_loop = "reference_tables" its vertical
         and gravity-turn phases replaced by tables from its 3-DoF run (``reference``); with
         "laws", a gravity turn that meets moving air flies its calm-air program as in 3-DoF
         (``engine.simulation.program``)."""
