@@ -62,3 +62,13 @@ def test_the_coarser_vacuum_grid_keeps_the_optimum():
     fine = optimize(_with_vacuum_interval(5.0), resimulate=False)
     assert coarse.converged and fine.converged
     assert coarse.report.objective == pytest.approx(fine.report.objective, rel=1e-6)
+
+
+def test_the_ends_of_a_free_kicks_rate_ramps_are_interval_boundaries():
+    """The two-stage example's free kick over its 6 s phase ramps its rate up over the 2 s
+    onset, holds it, and ramps it down over the last 2 s (``attitude_laws.kick_angle``): the
+    law changes expression at 2 and 4 s, where the grid puts boundaries (the 5 s limit alone
+    gives two 3 s intervals)."""
+    b, T = _grid("small_launcher_2stage.json")["pitch-over"]
+    assert T == pytest.approx(6.0)
+    assert b * T == pytest.approx([0.0, 2.0, 4.0, 6.0])
