@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import os
-import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -11,11 +9,6 @@ from pathlib import Path
 from sqlalchemy import event
 from sqlalchemy.engine import Engine
 from sqlmodel import Session, create_engine
-
-try:
-    import fcntl
-except ImportError:  # not on Windows: processes fall back to SQLite's busy handler
-    fcntl = None
 
 
 def _sqlite_wal(dbapi_conn, _record) -> None:
@@ -57,42 +50,6 @@ def reads_inline(engine: Engine) -> bool:
     """Whether short reads may run on the event loop: on SQLite they are local calls (WAL
     readers never wait for writers), cheaper than a threadpool hop; a server is a socket away."""
     return engine.dialect.name == "sqlite"
-
-
-def sqlite_file(engine: Engine) -> str | None:
-    """The database file of a SQLite engine (None for memory and other databases)."""
-    if engine.dialect.name != "sqlite":
-        return None
-    path = engine.url.database
-    return path if path and path != ":memory:" else None
-
-
-class WriteGate:
-    """Writers queue here on SQLite, which takes one writer at a time: a waiter wakes as soon
-    as the writer ahead is done, while SQLite's busy handler sleeps 1 to 100 ms between polls.
-    Threads of one process queue on a lock; processes (several API workers) on an advisory
-    file lock beside the database. Elsewhere it lets everyone through."""
-
-    def __init__(self, engine: Engine):
-        self._lock = threading.Lock() if reads_inline(engine) else None
-        path = sqlite_file(engine)
-        self._file = f"{path}-writers.lock" if path and fcntl is not None else None
-        self._fd: int | None = None
-
-    def __enter__(self) -> WriteGate:
-        if self._lock is not None:
-            self._lock.acquire()
-        if self._file is not None:
-            if self._fd is None:
-                self._fd = os.open(self._file, os.O_RDWR | os.O_CREAT, 0o600)
-            fcntl.flock(self._fd, fcntl.LOCK_EX)
-        return self
-
-    def __exit__(self, *_exc) -> None:
-        if self._fd is not None:
-            fcntl.flock(self._fd, fcntl.LOCK_UN)
-        if self._lock is not None:
-            self._lock.release()
 
 
 @contextmanager

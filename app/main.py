@@ -9,15 +9,12 @@ from fastapi import FastAPI
 from app import api_docs, problems, web
 from app.api import openapi
 from app.api.csrf import CrossOrigin
-from app.api.deps import editor_in_team
-from app.api.fast_submit import FastSubmit
 from app.api.finite_json import FiniteJSON
 from app.api.routes import include_api
-from app.db import WriteGate, make_engine
+from app.db import make_engine
 from app.limits import BodyLimit
 from app.services.dispatch import Dispatcher
 from app.services.figcache import BytesCache
-from app.services.submissions import Submissions
 from app.services.validated import ValidatedVersions
 from app.settings import Settings, get_settings
 
@@ -42,10 +39,6 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.engine = engine
     app.state.dispatcher = Dispatcher(settings)
     app.state.validated = ValidatedVersions()
-    app.state.write_gate = WriteGate(engine)
-    app.state.submissions = Submissions(engine, settings, app.state.validated,
-                                        app.state.dispatcher, app.state.write_gate,
-                                        editor_in_team)
     app.state.figures = BytesCache()  # built dashboard figures (app/api/routes/figures.py)
     app.state.contents = BytesCache(32 * 2**20)  # scenario versions' JSON, by version id
     problems.install(app)
@@ -53,7 +46,6 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     web.install(app)
     api_docs.install(app)
     openapi.install(app)
-    app.add_middleware(FastSubmit)  # inside the body limit
     app.add_middleware(FiniteJSON)  # NaN and Infinity bounce before any route reads the body
     app.add_middleware(BodyLimit, max_bytes=settings.max_request_bytes)
     # outermost: a cross-origin request that a browser sent with the cookie bounces first

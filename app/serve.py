@@ -31,20 +31,15 @@ def worker_command(settings: Settings, concurrency: int | None = None,
 
 def run_api(settings: Settings, host: str, port: int, workers: int = 1) -> None:
     """uvicorn without access log (uvloop and httptools when installed). With ``workers > 1``,
-    processes with a socket each (``app.api_processes``), or else uvicorn's workers, which
-    build the app from the environment, set from ``settings``."""
+    uvicorn's own worker processes, which build the app from the environment (set from
+    ``settings``) and are restarted by uvicorn when one dies."""
     import uvicorn
 
-    from app import api_processes
     from app.main import create_app
 
     opts = {"host": host, "port": port, "log_level": "warning", "access_log": False}
     if workers <= 1:
         uvicorn.run(create_app(settings), **opts)
-        return
-    if api_processes.supported():
-        api_processes.run(settings, host, port, workers,
-                          {k: v for k, v in opts.items() if k not in ("host", "port")})
         return
     os.environ.update(settings_env(settings))
     uvicorn.run("app.main:create_app", factory=True, workers=workers, **opts)

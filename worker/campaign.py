@@ -29,7 +29,7 @@ from app.models.base import utcnow
 from app.models.montecarlo import pooled
 from app.services.artifacts import ArtifactStore
 from app.settings import Settings
-from worker.celery_app import MC_AGGREGATE, MC_CHUNK
+from contract.tasks import MC_AGGREGATE, MC_CHUNK
 from worker.monitor import LostOwnership
 
 log = logging.getLogger(__name__)

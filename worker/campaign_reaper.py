@@ -31,8 +31,8 @@ from sqlmodel import Session, select
 from app.models import JobState, McCampaign, McChunk
 from app.models.base import utcnow
 from app.settings import Settings
+from contract.tasks import MC_AGGREGATE, MC_CHUNK
 from worker import campaign as mc
-from worker.celery_app import MC_AGGREGATE, MC_CHUNK
 
 log = logging.getLogger(__name__)
 

@@ -11,9 +11,9 @@ from sqlmodel import Session, select
 
 from app.models import TERMINAL_STATES, JobState, McChunk
 from app.settings import Settings
+from contract.tasks import MC_AGGREGATE
 from worker import campaign as mc
 from worker.beats import aggregate_target, chunk_target
-from worker.celery_app import MC_AGGREGATE
 from worker.heartbeat import Heartbeat, shared_heartbeat
 from worker.monitor import LostOwnership
 from worker.runners import montecarlo as files

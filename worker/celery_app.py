@@ -1,8 +1,8 @@
-"""The Celery application, configured lazily from the shared settings.
+"""The worker's Celery application: the contract's configuration (``contract.celery_config``)
+with the worker's tasks registered, built lazily from the shared settings.
 
 ``celery -A worker.celery_app worker`` finds ``app`` through the module ``__getattr__``, so no
-settings are read and nothing is built at import time. The API uses ``create_celery`` only to
-send tasks by name; it never imports ``worker.tasks`` (which imports the engine).
+settings are read and nothing is built at import time.
 """
 
 from __future__ import annotations
@@ -12,84 +12,18 @@ from typing import Any
 
 from celery import Celery
 
-from app.settings import Settings, get_settings
-
-RUN_JOB = "ascent.run_job"
-MC_CHUNK = "ascent.montecarlo_chunk"
-MC_AGGREGATE = "ascent.montecarlo_aggregate"
-
-
-def broker_options(settings: Settings) -> dict[str, Any]:
-    """Transport options. The filesystem broker keeps every file under ``broker_dir``: queued
-    messages, the exchange tables (``control_folder``, which kombu otherwise creates as
-    ``./control`` in the working directory) and, if kept, processed messages."""
-    if not settings.broker_url.startswith("filesystem"):
-        return {"visibility_timeout": visibility_timeout_s(settings),
-                # a producer that cannot connect gives up after about 1 s, as its publish
-                # does (``task_publish_retry_policy``): a submission answers 503 then, not
-                # after kombu's default 7 s of retries (a worker's consumer keeps its own)
-                "max_retries": 3, "interval_start": 0, "interval_step": 0.2,
-                "interval_max": 0.5}
-    folder = settings.broker_dir
-    for sub in ("queue", "processed", "control"):
-        (folder / sub).mkdir(parents=True, exist_ok=True)
-    return {"data_folder_in": str(folder / "queue"), "data_folder_out": str(folder / "queue"),
-            "processed_folder": str(folder / "processed"), "store_processed": False,
-            "control_folder": str(folder / "control"), "polling_interval": 0.05}
-
-
-def hard_time_limit_s(settings: Settings) -> float:
-    """Celery's ``task_time_limit``: the job time limit, then the soft limit's 30 s to stop."""
-    return settings.job_time_limit_s + 60
-
-
-def visibility_timeout_s(settings: Settings) -> float:
-    """How long Redis keeps a taken, unacknowledged message before it hands it out again.
-    Longer than a message can rightly stay taken: reserved behind one running task, then run
-    itself, each up to the hard time limit. Shorter, Redis would hand a running task to a
-    second worker. Recovery after a worker dies does not wait for it: the reaper re-sends lost
-    work within a heartbeat timeout (``worker.reaper``), and the copy Redis restores later is
-    skipped by the claim."""
-    return 2 * hard_time_limit_s(settings)
-
-
-def celery_config(settings: Settings) -> dict[str, Any]:
-    limit = settings.job_time_limit_s
-    filesystem = settings.broker_url.startswith("filesystem")
-    return {
-        "broker_url": settings.broker_url,
-        **({"broker_transport": "worker.fs_transport:Transport"} if filesystem else {}),
-        "broker_transport_options": broker_options(settings),
-        "broker_connection_retry_on_startup": True,
-        "task_default_queue": settings.queue,
-        "task_ignore_result": True,
-        "task_acks_late": True,
-        "task_reject_on_worker_lost": True,
-        "worker_prefetch_multiplier": 1,
-        "task_time_limit": hard_time_limit_s(settings),
-        "task_soft_time_limit": limit + 30,
-        "task_serializer": "json",
-        "accept_content": ["json"],
-        "worker_hijack_root_logger": False,
-        "worker_send_task_events": False,
-    }
-
-
-def create_celery(settings: Settings | None = None, *, with_tasks: bool = False) -> Celery:
-    """A Celery app on ``settings``; ``with_tasks`` registers the worker's tasks."""
-    settings = settings or get_settings()
-    app = Celery("ascent", set_as_current=with_tasks)
-    app.conf.update(celery_config(settings))
-    if with_tasks:
-        from worker.tasks import register
-
-        register(app, settings)
-    return app
+from app.settings import get_settings
+from contract.celery_config import create_celery
+from worker.tasks import register
 
 
 @lru_cache(maxsize=1)
 def worker_app() -> Celery:
-    return create_celery(get_settings(), with_tasks=True)
+    """The Celery app on the environment's settings, with the worker's tasks."""
+    settings = get_settings()
+    app = create_celery(settings, set_as_current=True)
+    register(app, settings)
+    return app
 
 
 def __getattr__(name: str) -> Any:

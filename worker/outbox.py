@@ -28,7 +28,7 @@ from sqlmodel import Session, select
 from app.models import Job, JobState
 from app.models.base import utcnow
 from app.settings import Settings
-from worker.celery_app import RUN_JOB
+from contract.tasks import RUN_JOB
 
 log = logging.getLogger(__name__)
 

@@ -8,7 +8,7 @@ heartbeat process its engine cannot block (``worker.heartbeat``).
 
 Why the reaper, and not the broker, recovers lost work. On Redis a message taken by a worker
 that dies stays unacknowledged until the transport's visibility timeout, which must outlast the
-longest task (the hard time limit, ``worker.celery_app.broker_options``) or Redis would hand a
+longest task (the hard time limit, ``contract.celery_config.broker_options``) or Redis would hand a
 running task to a second worker. Recovery that waited for it would wait an hour; the filesystem
 broker has no redelivery at all. The reaper recovers within a heartbeat timeout on both, and
 the redelivered copy that comes later is skipped by the claim.

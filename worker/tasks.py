@@ -11,7 +11,7 @@ from celery.signals import worker_process_init, worker_ready, worker_shutdown
 
 from app.db import make_engine
 from app.settings import Settings
-from worker.celery_app import MC_AGGREGATE, MC_CHUNK, RUN_JOB
+from contract.tasks import MC_AGGREGATE, MC_CHUNK, RUN_JOB
 
 log = logging.getLogger(__name__)
 

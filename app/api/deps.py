@@ -125,29 +125,6 @@ def in_team(user: Principal, wanted: str | None) -> Caller:
     raise Problem(404, f"no team {wanted!r} among yours")
 
 
-def editor_in_team(conn, settings: Settings, cred: Credential, wanted: str | None) -> Caller:
-    """The owner of ``cred`` acting as an editor (or above) in team ``wanted``."""
-    c = in_team(principal_of(conn, settings, cred), wanted)
-    c.require(Role.editor)
-    return c
-
-
-async def has_credential(request: Request) -> None:
-    """A 401 for a request without a credential, before its body is validated (a cheap check:
-    the credential is looked up later)."""
-    credential(request)
-
-
-def chosen_team(request: Request) -> str | None:
-    """The team named by ``X-Team`` or ``?team=``, as ``caller`` reads them."""
-    return request.headers.get("x-team") or request.query_params.get("team")
-
-
-TEAM_PARAMETERS = [
-    {"name": "x-team", "in": "header", "required": False, "schema": {"type": "string"},
-     "description": "team id or name"},
-    {"name": "team", "in": "query", "required": False, "schema": {"type": "string"},
-     "description": "team id or name"}]
 TeamHeader = Annotated[str | None, Header(description="team id or name")]
 TeamQuery = Annotated[str | None, Query(description="team id or name")]
 

@@ -17,9 +17,8 @@ import math
 import re
 from typing import Any
 
-from starlette.types import ASGIApp, Receive, Scope, Send
+from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
-from app.api.fast_submit import replay_body
 from app.problems import problem_response
 
 # a float beyond 1.8e308 has an exponent of three digits, or 309 digits before its point
@@ -104,3 +103,17 @@ async def _read_body(receive: Receive) -> bytes | None:
         chunks.append(msg.get("body", b""))
         if not msg.get("more_body", False):
             return b"".join(chunks)
+
+
+def replay_body(body: bytes, receive: Receive) -> Receive:
+    """A ``receive`` that gives ``body`` once, as one message, then the real channel's."""
+    sent = False
+
+    async def replay() -> Message:
+        nonlocal sent
+        if not sent:
+            sent = True
+            return {"type": "http.request", "body": body, "more_body": False}
+        return await receive()
+
+    return replay

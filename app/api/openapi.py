@@ -7,7 +7,7 @@ therefore finished here, once per app, from what each route is made of:
 
 - a body: 400 (not JSON), 413 (too large), 422 (invalid);
 - any parameter: 422;
-- a credential (``current_user``, ``caller``, ``has_credential``): 401;
+- a credential (``current_user``, ``caller``): 401;
 - a team (``caller``): 403 (no team, or a role too low) and 404 (``X-Team`` names none of
   the caller's teams);
 - a path parameter: 404 (no such resource in the team);
@@ -75,7 +75,7 @@ def _params(dependant) -> bool:
 
 def implied_statuses(route: RouteContext, method: str) -> set[int]:
     """The error statuses that ``route`` answers by what it is made of (see the module)."""
-    from app.api.deps import caller, current_user, has_credential
+    from app.api.deps import caller, current_user
 
     calls = _calls(route.dependant)
     out: set[int] = set()
@@ -83,7 +83,7 @@ def implied_statuses(route: RouteContext, method: str) -> set[int]:
         out |= {400, 413, 422}
     if _params(route.dependant):
         out.add(422)
-    if calls & {current_user, caller, has_credential}:
+    if calls & {current_user, caller}:
         out.add(401)
     if caller in calls:
         out |= {403, 404}

@@ -98,9 +98,10 @@ def cmd_demo(args: argparse.Namespace) -> int:
 
 
 def cmd_serve(args: argparse.Namespace) -> int:
-    """Embedded mode: migrate, bootstrap, uvicorn plus one Celery worker subprocess. SIGTERM
-    stops it as Ctrl-C does (uvicorn re-raises the signal once it has shut down): the worker
-    is stopped before the command returns, so no process outlives it."""
+    """Embedded mode: migrate, bootstrap, uvicorn (``--workers`` processes) plus one Celery
+    worker subprocess. SIGTERM stops it as Ctrl-C does (uvicorn re-raises the signal once it
+    has shut down): the worker is stopped before the command returns, so no process outlives
+    it."""
     import signal
 
     from app.serve import prepare, run_api, start_worker, stop_worker
@@ -123,7 +124,7 @@ def cmd_serve(args: argparse.Namespace) -> int:
         # flushed at once: a pipe (a service manager, a log collector) buffers until exit
         print(f"Ascent API on http://{args.host}:{args.port}/api/v1 (docs at /docs); Ctrl-C "
               "or SIGTERM stops.", flush=True)
-        run_api(settings, args.host, args.port)
+        run_api(settings, args.host, args.port, args.workers)
     except KeyboardInterrupt:
         pass
     finally:
@@ -297,8 +298,9 @@ def _add_service_commands(sub) -> None:
         p = sub.add_parser(name, help=text)
         p.add_argument("--host", default="127.0.0.1")
         p.add_argument("--port", type=int, default=8000)
+        p.add_argument("--workers", type=int, default=1,
+                       help="API processes (uvicorn's workers; default 1)")
         p.set_defaults(func=func)
-    p.add_argument("--workers", type=int, default=1, help="API processes (default 1)")
     p = sub.add_parser("worker", help="a Celery worker alone")
     p.add_argument("--concurrency", type=int, default=None, help="default: number of cores")
     p.add_argument("--pool", default="prefork", choices=("prefork", "solo", "threads"))

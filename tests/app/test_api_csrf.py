@@ -52,7 +52,7 @@ def test_cross_origin_form_posts_with_the_cookie_are_refused(client, member, db_
     assert not _state(client, m, job_id)
     _refused(client.post("/api/v1/auth/logout", content=b"", headers={**FORM, **headers}))
     _refused(client.post("/api/v1/jobs", json={"type": "simulate", "scenario_version": 1},
-                         headers=headers))  # the fast path of submissions too
+                         headers=headers))
     _refused(client.delete(f"/api/v1/scenarios/{job_id}", headers=headers))
     assert client.get("/api/v1/auth/me").status_code == 200  # still signed in
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from app.services.dispatch import Dispatcher
+from contract.celery_config import FS_TRANSPORT, broker_options
 
 
 def test_filesystem_broker_writes_only_under_broker_dir(fs_settings, tmp_path, monkeypatch):
@@ -21,7 +22,7 @@ def test_consumer_never_sees_a_half_written_message(fs_settings, monkeypatch):
     writes it, so a consumer polling in between moves an empty file and the job is lost
     (seen as a job left queued). Ours writes under a ``.part`` name and renames it into place:
     at the moment of the write no file of the queue exists yet."""
-    from worker import fs_transport
+    from contract import fs_transport
 
     queue_dir = fs_settings.broker_dir / "queue"
     seen_while_writing: list[list[str]] = []
@@ -46,7 +47,7 @@ def _drain(options: dict, out, done) -> None:
     from kombu import Connection
 
     got = []
-    with Connection("filesystem://", transport="worker.fs_transport:Transport",
+    with Connection("filesystem://", transport=FS_TRANSPORT,
                     transport_options=options) as conn:
         q = conn.SimpleQueue("once")
         while not (done.is_set() and q.qsize() == 0):
@@ -68,8 +69,6 @@ def test_messages_are_consumed_once_each(fs_settings):
 
     from kombu import Connection
 
-    from worker.celery_app import broker_options
-
     sent = 300
     options = broker_options(fs_settings)
     ctx = multiprocessing.get_context("fork")
@@ -78,7 +77,7 @@ def test_messages_are_consumed_once_each(fs_settings):
     for c in consumers:
         c.start()
     try:
-        with Connection("filesystem://", transport="worker.fs_transport:Transport",
+        with Connection("filesystem://", transport=FS_TRANSPORT,
                         transport_options=options) as conn:
             q = conn.SimpleQueue("once")
             for i in range(sent):

@@ -16,13 +16,13 @@ from app.migrate import upgrade
 from app.models import Artifact, Job, McCampaign, McChunk, Result
 from app.models.base import utcnow
 from app.models.montecarlo import pooled
+from contract.tasks import MC_AGGREGATE, MC_CHUNK
 from support.accounts import make_member
 from support.jobs import make_job
 from support.montecarlo import assert_same_table
 from support.scenarios import montecarlo_small
 from worker.campaign import chunk_ranges, claim_aggregate, count_done, start
 from worker.campaign_run import _runner, aggregate, run_chunk
-from worker.celery_app import MC_AGGREGATE, MC_CHUNK
 from worker.execute import execute_job
 from worker.reaper import reap_once
 

@@ -10,10 +10,11 @@ from sqlmodel import Session
 
 from app.models import Job
 from app.models.base import utcnow
+from contract.celery_config import celery_config, visibility_timeout_s
+from contract.tasks import RUN_JOB
 from support.accounts import make_member
 from support.jobs import make_job
 from support.scenarios import small
-from worker.celery_app import RUN_JOB, visibility_timeout_s
 from worker.execute import execute_job
 from worker.reaper import reap_once
 
@@ -59,7 +60,6 @@ def test_redis_visibility_timeout_outlasts_any_task(tmp_path):
     outlast a task reserved behind one running task and then run, each up to the hard time
     limit, or a running task would get a second worker."""
     from app.settings import Settings
-    from worker.celery_app import celery_config
 
     s = Settings(var_dir=tmp_path, broker_url="redis://127.0.0.1:6379/0", job_time_limit_s=900)
     conf = celery_config(s)

@@ -13,11 +13,12 @@ from sqlmodel import Session, select
 
 from app.models import Job, McCampaign, McChunk
 from app.models.base import utcnow
+from contract.celery_config import create_celery
+from contract.tasks import MC_AGGREGATE, MC_CHUNK
 from support.accounts import make_member
 from support.jobs import make_job
 from support.scenarios import small
 from worker.campaign import chunk_ranges, claim_chunk, start
-from worker.celery_app import MC_AGGREGATE, MC_CHUNK, create_celery
 from worker.reaper import queue_depth, reap_once
 
 

@@ -4,31 +4,27 @@ from __future__ import annotations
 
 from typing import Annotated
 
-from fastapi import APIRouter, Depends, Query, Request
+from fastapi import APIRouter, Query, Request
 from fastapi.responses import StreamingResponse
 from sqlmodel import Session, select
 
 from app.api.deps import (
     DB,
     MAX_ID,
-    TEAM_PARAMETERS,
     CallerDep,
     EditorDep,
     Id,
     Limit,
     Offset,
     SettingsDep,
-    chosen_team,
-    credential,
-    has_credential,
 )
 from app.api.openapi import problem_responses
 from app.api.schemas.jobs import JobIn, JobOut, JobPage, JobTypeOut
 from app.api.sse import job_events
 from app.models import Job, JobState, ScenarioVersion
 from app.services import jobs as svc
+from app.services import submissions
 from app.services.jobtypes import JobTypeName, type_schemas
-from app.services.submissions import Submission
 from app.settings import resolve_maxima
 
 router = APIRouter(prefix="/jobs", tags=["jobs"])
@@ -55,18 +51,15 @@ def _out(db: Session, rows: list[Job]) -> list[JobOut]:
     return out
 
 
-@router.post("", status_code=201, dependencies=[Depends(has_credential)],
-             openapi_extra={"parameters": TEAM_PARAMETERS},
-             responses=problem_responses(404, 503))
-async def submit(body: JobIn, request: Request) -> JobOut:
-    """Validate and enqueue (needs the editor role). Concurrent submissions are written
-    together, see ``app.services.submissions``. A hot route: its one dependency only checks
-    that a credential is there (a 401 before the body); the credential and the team are read
-    here and resolved in the batch, and the team parameters are documented through
-    ``TEAM_PARAMETERS`` rather than resolved by FastAPI on every request."""
-    sub = Submission(credential(request), chosen_team(request), body.type,
-                     body.scenario_version, body.options)
-    return JobOut(**await request.app.state.submissions.submit(sub))
+@router.post("", status_code=201, responses=problem_responses(404, 503))
+def submit(body: JobIn, request: Request, db: DB, c: EditorDep,
+           settings: SettingsDep) -> JobOut:
+    """Validate, store and enqueue (needs the editor role); a 503 with ``Retry-After`` when
+    the job queue does not take the job (``app.services.submissions``)."""
+    state = request.app.state
+    return JobOut(**submissions.submit(db, settings, c.team_id, c.user.id, body.type,
+                                       body.scenario_version, body.options, state.validated,
+                                       state.dispatcher))
 
 
 @router.get("")
