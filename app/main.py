@@ -15,6 +15,7 @@ from app.db import make_engine
 from app.limits import BodyLimit
 from app.services.dispatch import Dispatcher
 from app.services.figcache import BytesCache
+from app.services.submissions import Submissions
 from app.services.validated import ValidatedVersions
 from app.settings import Settings, get_settings
 
@@ -39,6 +40,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.engine = engine
     app.state.dispatcher = Dispatcher(settings)
     app.state.validated = ValidatedVersions()
+    app.state.submissions = Submissions(engine, settings, app.state.validated,
+                                        app.state.dispatcher)
     app.state.figures = BytesCache()  # built dashboard figures (app/api/routes/figures.py)
     app.state.contents = BytesCache(32 * 2**20)  # scenario versions' JSON, by version id
     problems.install(app)

@@ -1,12 +1,17 @@
-"""API speed: scenario GET and job submission under 20 concurrent clients, and dispatch latency.
+"""API speed: scenario GET and job submission under 20 concurrent clients, and dispatch latency,
+for this tree and (``--baseline``) another checkout, such as the previous main, in one run.
 
-Runs a real uvicorn (``ascent api``, in its own process) on 127.0.0.1 over a fresh SQLite
-database, with 1 and then ``--workers`` API processes, then a real Celery worker on the
-filesystem broker and on Redis (if it answers). The load comes from ``httpload`` (HTTP/1.1
-keep-alive, one connection per client); its own ceiling, against a server that answers fixed
-bytes, is printed first. Prints figures and ratios; asserts nothing.
+For each tree in turn, figure by figure, it runs a real ``ascent api`` (1 and then
+``--workers`` uvicorn processes) from that tree's code on 127.0.0.1 over a fresh SQLite
+database of its own, then a real Celery worker from that tree on the filesystem broker and on
+Redis (if it answers). The load comes from ``httpload`` (HTTP/1.1 keep-alive, one connection per
+client); its own ceiling, against a server that answers fixed bytes, is printed first. Each
+figure is printed per tree with its ratio to the first tree, and the server CPU per request
+(which, unlike latency and rate, does not depend much on what else the machine runs). Asserts
+nothing.
 
-    .venv/bin/python benchmarks/api.py [--requests 4000] [--workers 2]
+    git worktree add <dir> <previous main>
+    .venv/bin/python benchmarks/api.py --baseline main=<dir> [--requests 4000] [--workers 2]
 """
 
 from __future__ import annotations
@@ -18,6 +23,8 @@ import subprocess
 import sys
 import tempfile
 import time
+from dataclasses import dataclass
+from datetime import datetime
 from pathlib import Path
 
 import httpload
@@ -28,141 +35,196 @@ sys.path[:0] = [str(ROOT), str(ROOT / "tests")]
 
 from app.db import make_engine  # noqa: E402
 from app.migrate import upgrade  # noqa: E402
-from app.serve import settings_env  # noqa: E402
+from app.serve import settings_env, worker_command  # noqa: E402
 from app.settings import Settings  # noqa: E402
-from support.accounts import make_member  # noqa: E402
-from support.live import free_port, kill_worker, start_worker  # noqa: E402
+from support.accounts import Member, make_member  # noqa: E402
+from support.live import free_port, kill_worker  # noqa: E402
 from support.scenarios import small  # noqa: E402
 
 CLIENTS = 20
+
+
+@dataclass
+class Tree:
+    """A checkout whose code serves (its own database, broker folder and queues)."""
+
+    name: str
+    root: Path
+    settings: Settings
+    member: Member
+    scenario: int | None = None  # the benchmark's scenario, made at the first start
+    version: int | None = None  # and its version
+
+    def env(self, settings: Settings | None = None) -> dict[str, str]:
+        return {**os.environ, **settings_env(settings or self.settings),
+                "PYTHONPATH": str(self.root)}
+
+
+@dataclass
+class Figure:
+    load: httpload.Load
+    cpu: float | None  # server CPU seconds per request
+
+    @property
+    def p50(self) -> float:
+        return pct(self.load.latencies, 50)
 
 
 def pct(values: list[float], q: int) -> float:
     return statistics.quantiles(values, n=100)[q - 1] if len(values) > 1 else values[0]
 
 
-def report(name: str, load: httpload.Load, clients: int = CLIENTS, cpu: float | None = None):
-    lat = load.latencies
-    cost = "" if cpu is None else f"   server CPU {cpu / len(lat) * 1e3:5.2f} ms/req"
-    print(f"{name:40s} p50 {pct(lat, 50) * 1e3:7.2f} ms   p95 {pct(lat, 95) * 1e3:7.2f} ms   "
-          f"{load.rate:7.0f} req/s  ({len(lat)} requests, {clients} clients){cost}", flush=True)
+def make_tree(name: str, root: Path, tmp: Path) -> Tree:
+    settings = Settings(var_dir=tmp / name / "var", queue=f"bench-{name}")
+    upgrade(settings.database_url)
+    engine = make_engine(settings.database_url)
+    member = make_member(engine)
+    engine.dispose()
+    return Tree(name, root, settings, member)
 
 
-def measured(api: subprocess.Popen, port: int, raw: bytes, total: int, clients: int = CLIENTS):
-    """The load and the CPU seconds the API processes spent serving it."""
+def start_api(tree: Tree, port: int, workers: int = 1, settings: Settings | None = None):
+    proc = subprocess.Popen([sys.executable, "-m", "app.cli", "api", "--port", str(port),
+                             "--workers", str(workers)], env=tree.env(settings), cwd=tree.root,
+                            start_new_session=True)
+    for _ in range(600):
+        try:
+            httpx.get(f"http://127.0.0.1:{port}/api/v1/health", timeout=1).raise_for_status()
+            break
+        except httpx.HTTPError:
+            time.sleep(0.05)
+    else:
+        raise RuntimeError(f"the API of {tree.name} did not start")
+    if tree.version is None:
+        sc = httpx.post(f"http://127.0.0.1:{port}/api/v1/scenarios", json={"content": small()},
+                        headers=tree.member.headers)
+        tree.version = sc.raise_for_status().json()["version"]["id"]
+        tree.scenario = sc.json()["id"]
+    return proc
+
+
+def measured(api: subprocess.Popen, port: int, raw: bytes, total: int,
+             clients: int = CLIENTS) -> Figure:
     before = httpload.cpu_seconds(api.pid)
     load = httpload.run(httpload.hammer(port, raw, total, clients))
     after = httpload.cpu_seconds(api.pid)
-    return load, None if before is None else after - before
+    return Figure(load, None if before is None else (after - before) / len(load.latencies))
 
 
-def start_api(settings: Settings, port: int, workers: int = 1) -> subprocess.Popen:
-    env = {**os.environ, **settings_env(settings)}
-    proc = subprocess.Popen([sys.executable, "-m", "app.cli", "api", "--port", str(port),
-                             "--workers", str(workers)], env=env, cwd=ROOT,
-                            start_new_session=True)
-    for _ in range(400):
-        try:
-            httpx.get(f"http://127.0.0.1:{port}/api/v1/health", timeout=1).raise_for_status()
-            return proc
-        except httpx.HTTPError:
-            time.sleep(0.05)
-    raise RuntimeError("the API did not start")
-
-
-def load_api(settings: Settings, member, workers: int, requests: int) -> dict[str, float]:
-    """GET and submission figures with ``workers`` API processes; returns the rates."""
+def load_api(tree: Tree, workers: int, requests: int) -> dict[str, Figure]:
+    """GET and submission figures of ``tree`` with ``workers`` API processes."""
     port = free_port()
-    api = start_api(settings, port, workers)
-    tag = f"{workers} API worker{'s' if workers > 1 else ''}"
+    api = start_api(tree, port, workers)
+    headers = tree.member.headers
     try:
-        sc = httpx.post(f"http://127.0.0.1:{port}/api/v1/scenarios", json={"content": small()},
-                        headers=member.headers).json()
-        get = httpload.request_bytes("GET", f"/api/v1/scenarios/{sc['id']}", member.headers)
-        httpload.run(httpload.hammer(port, get, 200, CLIENTS))  # warm-up
-        g, cpu = measured(api, port, get, requests)
-        report(f"scenario GET ({tag})", g, cpu=cpu)
-        body = {"type": "simulate", "scenario_version": sc["version"]["id"]}
-        post = httpload.request_bytes("POST", "/api/v1/jobs", member.headers, body)
-        s, cpu = measured(api, port, post, requests // 4)
-        report(f"job submission, filesystem ({tag})", s, cpu=cpu)
-        # baseline: the same request through the FastAPI route, which the fast path
-        # (app.api.fast_submit) hands every content type but exactly application/json
-        routed = httpload.request_bytes("POST", "/api/v1/jobs", member.headers, body,
-                                        "application/json; charset=utf-8")
-        r, cpu = measured(api, port, routed, requests // 4)
-        report("  baseline: through the FastAPI route", r, cpu=cpu)
-        print(f"  fast path vs route: p50 x{pct(r.latencies, 50) / pct(s.latencies, 50):.2f}, "
-              f"rate x{s.rate / r.rate:.2f}")
-        one, cpu = measured(api, port, post, 200, 1)
-        report(f"job submission, filesystem ({tag})", one, 1, cpu)
+        get = httpload.request_bytes("GET", f"/api/v1/scenarios/{tree.scenario}", headers)
+        httpload.run(httpload.hammer(port, get, 400, CLIENTS))  # warm-up
+        out = {"get": measured(api, port, get, requests)}
+        body = {"type": "simulate", "scenario_version": tree.version}
+        post = httpload.request_bytes("POST", "/api/v1/jobs", headers, body)
+        out["submit"] = measured(api, port, post, requests // 4)
+        out["submit, 1 client"] = measured(api, port, post, 200, 1)
     finally:
         kill_worker(api)
-    return {"get": g.rate, "submit": s.rate, "version": sc["version"]["id"]}
+    return out
 
 
-def dispatch_latency(settings: Settings, tmp: Path, member, version_id: int, runs: int = 10):
-    """Submit -> running (started_at - created_at), with one worker waiting on the queue."""
+def report(name: str, figures: dict[str, Figure], clients: int = CLIENTS) -> None:
+    """One line per tree, then this tree's ratio to the baseline (the first tree)."""
+    for tree, f in figures.items():
+        lat = f.load.latencies
+        cost = "" if f.cpu is None else f"   server CPU {f.cpu * 1e3:5.2f} ms/req"
+        print(f"{name:34s} {tree:8s} p50 {f.p50 * 1e3:7.2f} ms   p95 {pct(lat, 95) * 1e3:7.2f}"
+              f" ms   {f.load.rate:6.0f} req/s  ({len(lat)} requests, {clients} clients){cost}",
+              flush=True)
+    (name_a, a), *others = figures.items()
+    for name_b, b in others:
+        cpu = "" if a.cpu is None else f", server CPU/req x{b.cpu / a.cpu:.2f}"
+        print(f"{'':34s} {name_b} / {name_a}: rate x{b.load.rate / a.load.rate:.2f}, "
+              f"p50 x{b.p50 / a.p50:.2f}{cpu}", flush=True)
+
+
+def dispatch_latency(tree: Tree, settings: Settings, log: Path, runs: int = 10) -> list[float]:
+    """Submit -> running: the job's ``started_at - created_at`` (both stamped by the server,
+    at the submission's check and at the worker's claim), one worker waiting on the queue."""
     port = free_port()
-    api = start_api(settings, port)
-    worker = start_worker(settings, tmp / f"worker-{settings.queue}.log")
-    out = []
+    api = start_api(tree, port, settings=settings)
+    with log.open("ab") as out:
+        worker = subprocess.Popen(worker_command(settings, 1), env=tree.env(settings),
+                                  cwd=tree.root, stdout=out, stderr=subprocess.STDOUT,
+                                  start_new_session=True)
+    lat = []
     try:
-        with httpx.Client(base_url=f"http://127.0.0.1:{port}", headers=member.headers) as http:
-            time.sleep(4)  # worker start-up
+        with httpx.Client(base_url=f"http://127.0.0.1:{port}",
+                          headers=tree.member.headers) as http:
+            time.sleep(5)  # worker start-up
             for _ in range(runs):
                 job = http.post("/api/v1/jobs", json={"type": "simulate",
-                                                      "scenario_version": version_id}).json()
-                t_submit = time.perf_counter()
-                while http.get(f"/api/v1/jobs/{job['id']}").json()["state"] == "queued":
-                    time.sleep(0.002)
-                out.append(time.perf_counter() - t_submit)
+                                                      "scenario_version": tree.version}).json()
+                while (j := http.get(f"/api/v1/jobs/{job['id']}").json())["state"] == "queued":
+                    time.sleep(0.01)
+                lat.append(_seconds(j["started_at"]) - _seconds(j["created_at"]))
+                http.post(f"/api/v1/jobs/{job['id']}/cancel")  # the next one needs the worker
                 while http.get(f"/api/v1/jobs/{job['id']}").json()["state"] == "running":
                     time.sleep(0.05)
     finally:
         kill_worker(worker)
         kill_worker(api)
-    return out
+    return lat
 
 
-def dispatch(settings: Settings, tmp: Path, member, version_id: int) -> None:
-    brokers = [("filesystem", settings.model_copy(update={"queue": "bench-fs"}))]
+def _seconds(stamp: str) -> float:
+    return datetime.fromisoformat(stamp).timestamp()
+
+
+def dispatch(trees: list[Tree], tmp: Path) -> None:
+    brokers = {"filesystem": {}}
     redis_url = os.environ.get("BENCH_REDIS", "redis://127.0.0.1:6379/0")
     try:
         import redis
 
         redis.Redis.from_url(redis_url, socket_connect_timeout=1).ping()
-        brokers.append(("redis", settings.model_copy(update={"queue": "bench-redis",
-                                                             "broker_url": redis_url})))
+        brokers["redis"] = {"broker_url": redis_url}
     except Exception as err:
         print(f"redis: skipped ({err})")
-    for name, s in brokers:
-        d = dispatch_latency(s, tmp, member, version_id)
-        print(f"dispatch submit->running ({name:10s}) median {statistics.median(d) * 1e3:7.1f} ms"
-              f"   max {max(d) * 1e3:7.1f} ms   ({len(d)} jobs)")
+    for broker, update in brokers.items():
+        medians = []
+        for t in trees:
+            s = t.settings.model_copy(update={**update, "queue": f"{t.settings.queue}-{broker}"})
+            d = dispatch_latency(t, s, tmp / f"worker-{t.name}-{broker}.log")
+            medians.append(statistics.median(d))
+            print(f"dispatch submit->running ({broker:10s}) {t.name:8s} median "
+                  f"{medians[-1] * 1e3:7.1f} ms   max {max(d) * 1e3:7.1f} ms   ({len(d)} jobs)",
+                  flush=True)
+        for t, m in zip(trees[1:], medians[1:], strict=True):
+            print(f"{'':34s} {t.name} / {trees[0].name}: median x{m / medians[0]:.2f}")
 
 
 def main() -> None:
     ap = argparse.ArgumentParser()
+    ap.add_argument("--baseline", action="append", default=[], metavar="NAME=DIR",
+                    help="a checkout to compare with, e.g. main=<a git worktree of the previous "
+                    "main> (repeatable; the ratios are to the first)")
     ap.add_argument("--requests", type=int, default=4000)
     ap.add_argument("--workers", type=int, default=2, help="API processes (compared with 1)")
     ap.add_argument("--no-dispatch", action="store_true", help="skip the worker figures")
+    ap.add_argument("--no-load", action="store_true", help="only the worker figures")
     args = ap.parse_args()
     tmp = Path(tempfile.mkdtemp(prefix="ascent-bench-"))
-    settings = Settings(var_dir=tmp / "var", queue="bench-load")
-    upgrade(settings.database_url)
-    engine = make_engine(settings.database_url)
-    member = make_member(engine)
-    engine.dispose()
-    ceiling = httpload.ceiling(args.requests * 10, CLIENTS)
-    report("client ceiling (fixed-answer server)", ceiling)
-    one = load_api(settings, member, 1, args.requests)
-    if args.workers > 1:
-        many = load_api(settings, member, args.workers, args.requests)
-        print(f"{args.workers} vs 1 API workers: scenario GET x{many['get'] / one['get']:.2f}, "
-              f"job submission x{many['submit'] / one['submit']:.2f}")
+    roots = [(name, Path(d).resolve()) for name, _, d in
+             (b.partition("=") for b in args.baseline)] + [("this", ROOT)]
+    trees = [make_tree(name, root, tmp) for name, root in roots]
+    if not args.no_load:
+        report("client ceiling (fixed-answer server)",
+               {"-": Figure(httpload.ceiling(args.requests * 10, CLIENTS), None)})
+    for workers in [] if args.no_load else sorted({1, args.workers}):
+        tag = f"{workers} API process{'es' if workers > 1 else ''}"
+        runs = {t.name: load_api(t, workers, args.requests) for t in trees}
+        report(f"scenario GET ({tag})", {n: r["get"] for n, r in runs.items()})
+        report(f"job submission ({tag})", {n: r["submit"] for n, r in runs.items()})
+        report(f"job submission ({tag})", {n: r["submit, 1 client"] for n, r in runs.items()}, 1)
     if not args.no_dispatch:
-        dispatch(settings, tmp, member, one["version"])
+        dispatch(trees, tmp)
 
 
 if __name__ == "__main__":

@@ -23,11 +23,17 @@ class Dispatcher:
         self.celery: Celery = create_celery(settings)
 
     def enqueue(self, job_id: int) -> None:
-        """The job's task message; raises when the broker does not take it (after Celery's
-        publish retries, ``task_publish_retry_policy``: about 1 s)."""
-        self.send(RUN_JOB, [job_id])
-        log.debug("enqueued job %s", job_id)
+        self.enqueue_many([job_id])
 
-    def send(self, name: str, args: list) -> None:
+    def enqueue_many(self, job_ids: list[int]) -> None:
+        """One task message per job, sent through one producer of the pool; raises when the
+        broker does not take them (after Celery's publish retries,
+        ``task_publish_retry_policy``: about 1 s)."""
+        with self.celery.producer_or_acquire() as producer:
+            for job_id in job_ids:
+                self.send(RUN_JOB, [job_id], producer)
+        log.debug("enqueued jobs %s", job_ids)
+
+    def send(self, name: str, args: list, producer=None) -> None:
         """Any task by name (the reaper's re-sends too)."""
-        self.celery.send_task(name, args=args, queue=self.settings.queue)
+        self.celery.send_task(name, args=args, queue=self.settings.queue, producer=producer)

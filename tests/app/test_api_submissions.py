@@ -1,5 +1,6 @@
-"""Job submission through the one route: concurrent submissions each keep their own answer,
-a job's message is published once its row is committed, and a broker that does not take the
+"""Job submission under concurrency: submissions that arrive together are written together
+(one transaction, one commit, one broker producer per batch), each keeps its own answer, a
+job's message is published once its row is committed, and a broker that does not take the
 message fails the job with a 503."""
 
 from __future__ import annotations
@@ -7,27 +8,36 @@ from __future__ import annotations
 import asyncio
 
 import httpx
+from sqlalchemy.exc import OperationalError
 from sqlmodel import Session, select
 
 from app.main import create_app
 from app.models import Job
+from app.services import jobs, submissions
 from support.scenarios import small
 
 
 class Spy:
-    """Records the job ids published, with whether each job's row was committed by then (a
-    worker taking the message must find it), and publishes nothing."""
+    """Records the batches written and the job ids published, with whether each job's row was
+    committed by then (a worker taking the message must find it), and publishes nothing."""
 
     def __init__(self, monkeypatch, app, db_engine):
+        self.batches: list[int] = []
         self.published: list[int] = []
         self.committed: list[bool] = []
+        real = submissions.Submissions.write
 
-        def enqueue(job_id: int) -> None:
-            self.published.append(job_id)
+        def write(s, batch):
+            self.batches.append(len(batch))
+            return real(s, batch)
+
+        def enqueue_many(job_ids: list[int]) -> None:
+            self.published += job_ids
             with Session(db_engine) as db:
-                self.committed.append(db.get(Job, job_id) is not None)
+                self.committed += [db.get(Job, i) is not None for i in job_ids]
 
-        monkeypatch.setattr(app.state.dispatcher, "enqueue", enqueue)
+        monkeypatch.setattr(submissions.Submissions, "write", write)
+        monkeypatch.setattr(app.state.dispatcher, "enqueue_many", enqueue_many)
 
 
 async def _post_all(app, requests: list[tuple[dict, dict]]) -> list[httpx.Response]:
@@ -53,8 +63,8 @@ def _jobs_of(db_engine, team_id: int) -> list[Job]:
         return list(db.exec(select(Job).where(Job.team_id == team_id)).all())
 
 
-def test_concurrent_submissions_keep_their_own_answers(settings, member, db_engine,
-                                                       monkeypatch):
+def test_concurrent_submissions_share_batches_and_keep_their_own_answers(
+        settings, member, db_engine, monkeypatch):
     app = create_app(settings)
     spy = Spy(monkeypatch, app, db_engine)
     editor = member()
@@ -85,6 +95,72 @@ def test_concurrent_submissions_keep_their_own_answers(settings, member, db_engi
     assert sorted(spy.published) == sorted(ids)  # each accepted job published once
     assert all(spy.committed)  # after its row was committed
     assert _jobs_of(db_engine, outsider.team_id) == []
+    assert max(spy.batches) > 1, spy.batches  # they did go together
+
+
+def test_a_row_that_fails_to_insert_fails_alone(settings, member, db_engine, monkeypatch):
+    """When the batch's insert fails, its rows are inserted one by one: the failing one gets a
+    500 and the others are stored and published."""
+    app = create_app(settings)
+    spy = Spy(monkeypatch, app, db_engine)
+    m = member()
+    version = _scenario_version(app, m)
+    real_insert = jobs.insert
+
+    def insert(db, rows):
+        if any(r["options"].get("dof") == 6 for r in rows):
+            raise OperationalError("INSERT", {}, Exception("disk I/O error"))
+        return real_insert(db, rows)
+
+    monkeypatch.setattr(jobs, "insert", insert)
+    good = {"type": "simulate", "scenario_version": version}
+    bad = {**good, "options": {"dof": 6}}
+    answers = asyncio.run(_post_all(app, [(good, m.headers)] * 3 + [(bad, m.headers)]
+                                    + [(good, m.headers)] * 3))
+    assert [r.status_code for r in answers] == [201] * 3 + [500] + [201] * 3
+    ids = sorted(r.json()["id"] for r in answers if r.status_code == 201)
+    assert sorted(j.id for j in _jobs_of(db_engine, m.team_id)) == ids
+    assert sorted(spy.published) == ids
+
+
+def test_a_lone_submission_is_a_batch_of_one(settings, member, db_engine, monkeypatch):
+    app = create_app(settings)
+    spy = Spy(monkeypatch, app, db_engine)
+    m = member()
+    version = _scenario_version(app, m)
+    for _ in range(3):
+        (r,) = asyncio.run(_post_all(app, [({"type": "simulate", "scenario_version": version},
+                                           m.headers)]))
+        assert r.status_code == 201, r.text
+    assert spy.batches == [1, 1, 1]
+
+
+def test_a_batch_that_breaks_fails_its_own_requests_and_the_next_batch_works(
+        settings, member, db_engine, monkeypatch):
+    """An unexpected error in a batch (not a refusal) answers that batch's requests with a 500
+    and leaves the queue working: the next submission is written."""
+    app = create_app(settings)
+    spy = Spy(monkeypatch, app, db_engine)
+    m = member()
+    version = _scenario_version(app, m)
+    body = {"type": "simulate", "scenario_version": version}
+    real = submissions.Submissions.write
+    broken = {"left": 1}
+
+    def write(s, batch):
+        if broken["left"]:
+            broken["left"] -= 1
+            raise RuntimeError("broken batch")
+        return real(s, batch)
+
+    monkeypatch.setattr(submissions.Submissions, "write", write)
+    first = [r.status_code for r in asyncio.run(_post_all(app, [(body, m.headers)] * 3))]
+    # the first batch broke (all three, or the first to arrive after its authentication)
+    assert 500 in first and set(first) <= {201, 500}, first
+    again = asyncio.run(_post_all(app, [(body, m.headers)] * 3))
+    assert [r.status_code for r in again] == [201] * 3
+    assert len(spy.published) == first.count(201) + 3
+    assert len(_jobs_of(db_engine, m.team_id)) == first.count(201) + 3
 
 
 def test_a_request_without_credential_is_refused_before_its_body_is_read(client):

@@ -23,8 +23,8 @@ from app.api.schemas.jobs import JobIn, JobOut, JobPage, JobTypeOut
 from app.api.sse import job_events
 from app.models import Job, JobState, ScenarioVersion
 from app.services import jobs as svc
-from app.services import submissions
 from app.services.jobtypes import JobTypeName, type_schemas
+from app.services.submissions import Submission
 from app.settings import resolve_maxima
 
 router = APIRouter(prefix="/jobs", tags=["jobs"])
@@ -52,14 +52,12 @@ def _out(db: Session, rows: list[Job]) -> list[JobOut]:
 
 
 @router.post("", status_code=201, responses=problem_responses(404, 503))
-def submit(body: JobIn, request: Request, db: DB, c: EditorDep,
-           settings: SettingsDep) -> JobOut:
+async def submit(body: JobIn, request: Request, c: EditorDep) -> JobOut:
     """Validate, store and enqueue (needs the editor role); a 503 with ``Retry-After`` when
-    the job queue does not take the job (``app.services.submissions``)."""
-    state = request.app.state
-    return JobOut(**submissions.submit(db, settings, c.team_id, c.user.id, body.type,
-                                       body.scenario_version, body.options, state.validated,
-                                       state.dispatcher))
+    the job queue does not take the job. Concurrent submissions are written together
+    (``app.services.submissions``)."""
+    sub = Submission(c.team_id, c.user.id, body.type, body.scenario_version, body.options)
+    return JobOut(**await request.app.state.submissions.submit(sub))
 
 
 @router.get("")
