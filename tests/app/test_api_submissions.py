@@ -6,6 +6,8 @@ message fails the job with a 503."""
 from __future__ import annotations
 
 import asyncio
+import subprocess
+import sys
 
 import httpx
 from sqlalchemy.exc import OperationalError
@@ -14,6 +16,7 @@ from sqlmodel import Session, select
 from app.main import create_app
 from app.models import Job
 from app.services import jobs, submissions
+from support.live import ROOT
 from support.scenarios import small
 
 
@@ -184,3 +187,18 @@ def test_broker_down_answers_503_and_leaves_no_job_queued(settings, member, db_e
     assert "not queued" in r.json()["detail"]
     (job,) = _jobs_of(db_engine, m.team_id)
     assert job.state == "failed" and "broker is unavailable" in job.error
+
+
+def test_the_api_sends_by_name_without_the_worker_code(tmp_path):
+    """The API builds its Celery app from ``contract`` and publishes by task name: serving
+    and submitting import no module of ``worker`` (which imports the engine's runners)."""
+    code = ("import sys; from pathlib import Path; from app.main import create_app; "
+            "from app.settings import Settings; "
+            f"app = create_app(Settings(var_dir=Path({str(tmp_path)!r}))); "
+            "app.state.dispatcher.enqueue_many([1, 2]); "
+            "bad = sorted(m for m in sys.modules if m.split('.')[0] == 'worker'); "
+            "print(bad); sys.exit(1 if bad else 0)")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          cwd=ROOT)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert len(list((tmp_path / "broker" / "queue").glob("*.msg"))) == 2

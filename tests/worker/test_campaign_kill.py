@@ -35,7 +35,7 @@ def test_three_worker_kills_during_a_redis_campaign(redis_settings, engine_of, t
     logs = [tmp_path / f"worker{i}.log" for i in range(KILLS + 2)]
     workers = {logs[i]: start_worker(s, logs[i]) for i in range(2)}
     try:
-        Dispatcher(s).enqueue(job_id)
+        Dispatcher(s).enqueue_many([job_id])
         for kill in range(KILLS):
             def victim(done_at_least=2 * kill):  # spaced: more chunks done before each
                 chunks = _chunks(engine, job_id)

@@ -33,9 +33,7 @@ def test_6dof_and_linearize_at_once_each_run_once(fs_settings, engine_of, tmp_pa
            make_job(engine, m.team_id, content, "linearize", {}, name="lin")]
     worker = start_worker(s, tmp_path / "worker.log", processes=2)
     try:
-        dispatcher = Dispatcher(s)
-        for job_id in ids:
-            dispatcher.enqueue(job_id)
+        Dispatcher(s).enqueue_many(ids)
 
         def ended():
             with Session(engine) as db:
