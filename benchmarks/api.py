@@ -1,8 +1,8 @@
 """API speed: scenario GET and job submission under 20 concurrent clients, and dispatch latency,
 for this tree and (``--baseline``) another checkout, such as the previous main, in one run.
 
-For each tree in turn, figure by figure, it runs a real ``ascent api`` (1 and then
-``--workers`` uvicorn processes) from that tree's code on 127.0.0.1 over a fresh SQLite
+For each tree in turn, figure by figure, it runs a real ``ascent api`` (with each number of
+uvicorn processes in ``--workers``) from that tree's code on 127.0.0.1 over a fresh SQLite
 database of its own, then a real Celery worker from that tree on the filesystem broker and on
 Redis (if it answers). The load comes from ``httpload`` (HTTP/1.1 keep-alive, one connection per
 client); its own ceiling, against a server that answers fixed bytes, is printed first. Each
@@ -11,13 +11,14 @@ figure is printed per tree with its ratio to the first tree, and the server CPU 
 nothing.
 
     git worktree add <dir> <previous main>
-    .venv/bin/python benchmarks/api.py --baseline main=<dir> [--requests 4000] [--workers 2]
+    .venv/bin/python benchmarks/api.py --baseline main=<dir> [--requests 4000] [--workers 1,2]
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import signal
 import statistics
 import subprocess
 import sys
@@ -87,19 +88,23 @@ def start_api(tree: Tree, port: int, workers: int = 1, settings: Settings | None
     proc = subprocess.Popen([sys.executable, "-m", "app.cli", "api", "--port", str(port),
                              "--workers", str(workers)], env=tree.env(settings), cwd=tree.root,
                             start_new_session=True)
-    for _ in range(600):
-        try:
-            httpx.get(f"http://127.0.0.1:{port}/api/v1/health", timeout=1).raise_for_status()
-            break
-        except httpx.HTTPError:
-            time.sleep(0.05)
-    else:
-        raise RuntimeError(f"the API of {tree.name} did not start")
-    if tree.version is None:
-        sc = httpx.post(f"http://127.0.0.1:{port}/api/v1/scenarios", json={"content": small()},
-                        headers=tree.member.headers)
-        tree.version = sc.raise_for_status().json()["version"]["id"]
-        tree.scenario = sc.json()["id"]
+    try:
+        for _ in range(600):
+            try:
+                httpx.get(f"http://127.0.0.1:{port}/api/v1/health", timeout=1).raise_for_status()
+                break
+            except httpx.HTTPError:
+                time.sleep(0.05)
+        else:
+            raise RuntimeError(f"the API of {tree.name} did not start")
+        if tree.version is None:
+            sc = httpx.post(f"http://127.0.0.1:{port}/api/v1/scenarios", timeout=120,
+                            json={"content": small()}, headers=tree.member.headers)
+            tree.version = sc.raise_for_status().json()["version"]["id"]
+            tree.scenario = sc.json()["id"]
+    except BaseException:
+        kill_worker(proc)
+        raise
     return proc
 
 
@@ -155,7 +160,7 @@ def dispatch_latency(tree: Tree, settings: Settings, log: Path, runs: int = 10) 
                                   start_new_session=True)
     lat = []
     try:
-        with httpx.Client(base_url=f"http://127.0.0.1:{port}",
+        with httpx.Client(base_url=f"http://127.0.0.1:{port}", timeout=60,
                           headers=tree.member.headers) as http:
             time.sleep(5)  # worker start-up
             for _ in range(runs):
@@ -178,6 +183,9 @@ def _seconds(stamp: str) -> float:
 
 
 def dispatch(trees: list[Tree], tmp: Path) -> None:
+    """Dispatch latency per broker, on databases of their own: the load's queued jobs would
+    keep the worker busy (its outbox publishes them again)."""
+    trees = [make_tree(t.name, t.root, tmp / "dispatch") for t in trees]
     brokers = {"filesystem": {}}
     redis_url = os.environ.get("BENCH_REDIS", "redis://127.0.0.1:6379/0")
     try:
@@ -206,10 +214,12 @@ def main() -> None:
                     help="a checkout to compare with, e.g. main=<a git worktree of the previous "
                     "main> (repeatable; the ratios are to the first)")
     ap.add_argument("--requests", type=int, default=4000)
-    ap.add_argument("--workers", type=int, default=2, help="API processes (compared with 1)")
+    ap.add_argument("--workers", default="1,2",
+                    help="the numbers of API processes to measure, comma-separated")
     ap.add_argument("--no-dispatch", action="store_true", help="skip the worker figures")
     ap.add_argument("--no-load", action="store_true", help="only the worker figures")
     args = ap.parse_args()
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(1))  # stop the servers on the way out
     tmp = Path(tempfile.mkdtemp(prefix="ascent-bench-"))
     roots = [(name, Path(d).resolve()) for name, _, d in
              (b.partition("=") for b in args.baseline)] + [("this", ROOT)]
@@ -217,7 +227,7 @@ def main() -> None:
     if not args.no_load:
         report("client ceiling (fixed-answer server)",
                {"-": Figure(httpload.ceiling(args.requests * 10, CLIENTS), None)})
-    for workers in [] if args.no_load else sorted({1, args.workers}):
+    for workers in [] if args.no_load else [int(w) for w in args.workers.split(",")]:
         tag = f"{workers} API process{'es' if workers > 1 else ''}"
         runs = {t.name: load_api(t, workers, args.requests) for t in trees}
         report(f"scenario GET ({tag})", {n: r["get"] for n, r in runs.items()})
