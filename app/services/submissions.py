@@ -7,7 +7,9 @@ share one threadpool hop, one transaction, one commit and one broker producer pe
 of one each. Kept because measured needed (``benchmarks/api.py``, 20 clients, the route with
 and without it in one run): it cuts the server CPU per submission by 1.9x with 1 API process
 and 2.1x with 2, and the p50 latency by 2.2x and 2.0x; without it a submission costs about
-4 ms of CPU, which on two cores cannot keep a 25 ms p50 for 20 clients.
+4 ms of CPU, which on two cores cannot keep a 25 ms p50 for 20 clients. The writers of
+several API processes wait on SQLite's own busy timeout (WAL mode): a file lock that queued
+them measured no better (p50 2.4x longer, same run), so there is none.
 
 Each submission keeps its own answer: one refused (404, 422) or failing does not affect the
 others of its batch. The rows are committed before their messages are published, so a worker
