@@ -9,8 +9,6 @@ from fastapi import FastAPI
 from app import api_docs, problems, web
 from app.api import openapi
 from app.api.csrf import CrossOrigin
-from app.api.deps import editor_in_team
-from app.api.fast_submit import FastSubmit
 from app.api.finite_json import FiniteJSON
 from app.api.routes import include_api
 from app.limits import BodyLimit
@@ -19,7 +17,7 @@ from app.services.figcache import BytesCache
 from app.services.submissions import Submissions
 from app.services.validated import ValidatedVersions
 from contract.settings import Settings, get_settings
-from storage.db import WriteGate, make_engine
+from storage.db import make_engine
 
 
 def create_app(settings: Settings | None = None) -> FastAPI:
@@ -42,10 +40,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.engine = engine
     app.state.dispatcher = Dispatcher(settings)
     app.state.validated = ValidatedVersions()
-    app.state.write_gate = WriteGate(engine)
     app.state.submissions = Submissions(engine, settings, app.state.validated,
-                                        app.state.dispatcher, app.state.write_gate,
-                                        editor_in_team)
+                                        app.state.dispatcher)
     app.state.figures = BytesCache()  # built dashboard figures (app/api/routes/figures.py)
     app.state.contents = BytesCache(32 * 2**20)  # scenario versions' JSON, by version id
     problems.install(app)
@@ -53,7 +49,6 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     web.install(app)
     api_docs.install(app)
     openapi.install(app)
-    app.add_middleware(FastSubmit)  # inside the body limit
     app.add_middleware(FiniteJSON)  # NaN and Infinity bounce before any route reads the body
     app.add_middleware(BodyLimit, max_bytes=settings.max_request_bytes)
     # outermost: a cross-origin request that a browser sent with the cookie bounces first

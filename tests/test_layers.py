@@ -24,15 +24,6 @@ RULES = {
     "contract": {"app", "worker"},
     "app": {"worker"},
 }
-# (file, imported module) edges that break a rule and are removed on their own branches: the
-# job-type table moves to the contract (``with_cases`` with it) and the API sends by task
-# name through the contract. An entry whose import is gone fails the test: delete it then, so
-# that the edge cannot come back unseen.
-PENDING = {
-    ("app/services/dispatch.py", "worker.celery_app"),
-}
-
-
 def edges(part: str) -> set[tuple[str, str]]:
     """(file, imported module) of every import in ``part`` that its rule forbids."""
     files = module_files(ROOT, part)
@@ -43,12 +34,7 @@ def edges(part: str) -> set[tuple[str, str]]:
 @pytest.mark.parametrize("part", sorted(RULES))
 def test_part_imports_only_downward(part):
     assert (ROOT / part / "__init__.py").is_file()
-    assert sorted(edges(part) - PENDING) == []
-
-
-def test_pending_edges_are_still_there():
-    found = set().union(*(edges(part) for part in RULES))
-    assert sorted(PENDING - found) == [], "gone: delete these from PENDING"
+    assert sorted(edges(part)) == []
 
 
 def test_deferred_and_relative_imports_are_seen(tmp_path):

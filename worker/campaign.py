@@ -25,11 +25,11 @@ from sqlalchemy.exc import IntegrityError
 from sqlmodel import Session, select
 
 from contract.settings import Settings
+from contract.tasks import MC_AGGREGATE, MC_CHUNK
 from storage.artifacts import ArtifactStore
 from storage.models import TERMINAL_STATES, Job, JobState, McCampaign, McChunk, ScenarioVersion
 from storage.models.base import utcnow
 from storage.models.montecarlo import pooled
-from worker.celery_app import MC_AGGREGATE, MC_CHUNK
 from worker.monitor import LostOwnership
 
 log = logging.getLogger(__name__)

@@ -29,10 +29,10 @@ from sqlalchemy import update
 from sqlmodel import Session, select
 
 from contract.settings import Settings
+from contract.tasks import MC_AGGREGATE, MC_CHUNK
 from storage.models import JobState, McCampaign, McChunk
 from storage.models.base import utcnow
 from worker import campaign as mc
-from worker.celery_app import MC_AGGREGATE, MC_CHUNK
 
 log = logging.getLogger(__name__)
 

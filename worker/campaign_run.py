@@ -10,10 +10,10 @@ from sqlalchemy.engine import Engine
 from sqlmodel import Session, select
 
 from contract.settings import Settings
+from contract.tasks import MC_AGGREGATE
 from storage.models import TERMINAL_STATES, JobState, McChunk
 from worker import campaign as mc
 from worker.beats import aggregate_target, chunk_target
-from worker.celery_app import MC_AGGREGATE
 from worker.execute import final_state, store_result
 from worker.heartbeat import Heartbeat, shared_heartbeat
 from worker.monitor import LostOwnership

@@ -1,7 +1,7 @@
 """The worker's entry: ``celery -A worker.main worker``.
 
 Celery finds ``app`` through the module ``__getattr__``, so no settings are read and nothing is
-built at import time; the first access builds the app (``worker.celery_app``) and registers
+built at import time; the first access builds the app (``contract.celery_config``) and registers
 the tasks on it (``worker.tasks``).
 """
 
@@ -12,8 +12,8 @@ from typing import Any
 
 from celery import Celery
 
+from contract.celery_config import create_celery
 from contract.settings import get_settings
-from worker.celery_app import create_celery
 from worker.tasks import register
 
 

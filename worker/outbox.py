@@ -26,9 +26,9 @@ from sqlalchemy.engine import Engine
 from sqlmodel import Session, select
 
 from contract.settings import Settings
+from contract.tasks import RUN_JOB
 from storage.models import Job, JobState
 from storage.models.base import utcnow
-from worker.celery_app import RUN_JOB
 
 log = logging.getLogger(__name__)
 

@@ -8,7 +8,7 @@ heartbeat process its engine cannot block (``worker.heartbeat``).
 
 Why the reaper, and not the broker, recovers lost work. On Redis a message taken by a worker
 that dies stays unacknowledged until the transport's visibility timeout, which must outlast the
-longest task (the hard time limit, ``worker.celery_app.broker_options``) or Redis would hand a
+longest task (the hard time limit, ``contract.celery_config.broker_options``) or Redis would hand a
 running task to a second worker. Recovery that waited for it would wait an hour; the filesystem
 broker has no redelivery at all. The reaper recovers within a heartbeat timeout on both, and
 the redelivered copy that comes later is skipped by the claim.
@@ -139,9 +139,9 @@ def start_reaper_thread(engine: Engine, settings: Settings, send: Send,
 def main(argv: list[str] | None = None) -> int:
     """The reaper alone, on the settings of the environment: one pass (``--once``, logging the
     ids it touched), or a pass every ``REAPER_INTERVAL_S`` until interrupted."""
+    from contract.celery_config import create_celery
     from contract.settings import get_settings
     from storage.db import make_engine
-    from worker.celery_app import create_celery
 
     parser = argparse.ArgumentParser(prog="python -m worker.reaper", description=main.__doc__)
     parser.add_argument("--once", action="store_true", help="one pass, then exit")

@@ -14,9 +14,9 @@ from celery import Celery
 from celery.signals import worker_process_init, worker_ready, worker_shutdown
 
 from contract.settings import Settings
+from contract.tasks import MC_AGGREGATE, MC_CHUNK, RUN_JOB
 from storage.db import make_engine
 from worker.campaign_run import aggregate, run_chunk
-from worker.celery_app import MC_AGGREGATE, MC_CHUNK, RUN_JOB
 from worker.execute import execute_job
 from worker.heartbeat import shared_heartbeat
 from worker.reaper import queue_depth, start_reaper_thread

@@ -1,19 +1,28 @@
 """Job submission with group commit: the submissions that arrive together are written together.
 
-While one batch is in the threadpool (authenticate, check, insert, commit, publish), the
-submissions that arrive queue up and go as the next batch. A lone client takes the same path as
-before, a batch of one. Twenty concurrent clients share one threadpool hop, one transaction, one
-commit and one broker connection per batch instead of one each, which is what bounds submission
-latency under load. Each submission keeps its own answer: one refused (401, 403, 404, 422) or
-failing does not affect the others of its batch. When the broker cannot take the messages,
-the batch's jobs are failed (not left queued) and each answers 503 with ``Retry-After``.
+The route (``app.api.routes.jobs.submit``) authenticates and parses each request; here, while
+one batch is in the threadpool (check, insert, commit, publish), the submissions that arrive
+queue up and go as the next batch. A lone client is a batch of one. Twenty concurrent clients
+share one threadpool hop, one transaction, one commit and one broker producer per batch instead
+of one each. Kept because measured needed (``benchmarks/api.py``, 20 clients, the route with
+and without it in one run): it cuts the server CPU per submission by 1.9x with 1 API process
+and 2.1x with 2, and the p50 latency by 2.2x and 2.0x; without it a submission costs about
+4 ms of CPU, which on two cores cannot keep a 25 ms p50 for 20 clients. The writers of
+several API processes wait on SQLite's own busy timeout (WAL mode): a file lock that queued
+them measured no better (p50 2.4x longer, same run), so there is none.
+
+Each submission keeps its own answer: one refused (404, 422) or failing does not affect the
+others of its batch. The rows are committed before their messages are published, so a worker
+that takes a message finds its row. When the broker does not take the messages, the batch's
+jobs are failed (not left queued: a retry submits once) and each answers 503 with
+``Retry-After``; a message lost after a publish is sent again by the reaper
+(``worker.outbox``).
 """
 
 from __future__ import annotations
 
 import asyncio
 import logging
-from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -43,25 +52,22 @@ def broker_unavailable() -> Problem:
 
 @dataclass(frozen=True)
 class Submission:
-    """One request: its credential and team choice (resolved in the batch) and its job."""
+    """One authorized request: who submits for which team, and the job."""
 
-    credential: Any
-    team: str | None
+    team_id: int
+    user_id: int
     job_type: str
     version_id: int
     options: dict[str, Any]
-
-
-Authorize = Callable[[Any, Settings, Any, str | None], Any]  # (conn, settings, cred, team) -> Caller
 
 
 class Submissions:
     """The submission queue of one API process (``app.state.submissions``)."""
 
     def __init__(self, engine: Engine, settings: Settings, validated: ValidatedVersions,
-                 dispatcher: Dispatcher, gate, authorize: Authorize):
-        self.engine, self.settings, self.validated = engine, settings, validated
-        self.dispatcher, self.gate, self.authorize = dispatcher, gate, authorize
+                 dispatcher: Dispatcher):
+        self.engine, self.settings = engine, settings
+        self.validated, self.dispatcher = validated, dispatcher
         self._queue: list[tuple[Submission, asyncio.Future]] = []
         self._drainer: asyncio.Task | None = None
 
@@ -103,15 +109,16 @@ class Submissions:
         out: list[dict[str, Any] | BaseException | None] = [None] * len(batch)
         with Session(self.engine, expire_on_commit=False) as db:
             ready = self._prepare(db, batch, out)
-            db.rollback()  # end the reads: only the insert holds the write gate
-            with self.gate:
-                ids = self._insert(db, ready, out)
-        done = [(k, row) for (k, row), job_id in zip(ready, ids, strict=True) if job_id is not None]
+            db.rollback()  # end the reads: a SQLite writer starts its transaction with the insert
+            self._insert(db, ready, out)
+        done = [(k, row) for k, row in ready if row["id"] is not None]
         try:
             self.dispatcher.enqueue_many([row["id"] for _, row in done])
         except Exception as err:
             log.warning("publishing %d jobs failed: %s", len(done), err)
-            failed = set(self._not_published([row["id"] for _, row in done], err))
+            with Session(self.engine) as db:
+                failed = set(jobs.not_published(db, [row["id"] for _, row in done], err))
+                db.commit()
             for k, row in done:
                 out[k] = broker_unavailable() if row["id"] in failed else row
         else:
@@ -119,40 +126,21 @@ class Submissions:
                 out[k] = row
         return out
 
-    def _not_published(self, job_ids: list[int], err: Exception) -> list[int]:
-        with Session(self.engine) as db, self.gate:
-            failed = jobs.not_published(db, job_ids, err)
-            db.commit()
-        return failed
-
     def _prepare(self, db: Session, batch, out) -> list[tuple[int, dict[str, Any]]]:
         """The rows of the accepted submissions, by batch index; refusals go into ``out``."""
-        callers: dict[tuple, Any] = {}
         refs: dict = {}
         ready = []
         for k, sub in enumerate(batch):
             try:
-                key = (sub.credential, sub.team)
-                if key not in callers:
-                    callers[key] = self._caller(db, sub)
-                c = callers[key]
-                if isinstance(c, BaseException):
-                    out[k] = c
-                    continue
-                row, ref = jobs.prepare(db, self.settings, c.team_id, c.user.id, sub.job_type,
-                                        sub.version_id, sub.options, self.validated, refs)
+                row, ref = jobs.prepare(db, self.settings, sub.team_id, sub.user_id,
+                                        sub.job_type, sub.version_id, sub.options,
+                                        self.validated, refs)
                 ready.append((k, {**row, **ref}))
             except Exception as err:
                 out[k] = err
         return ready
 
-    def _caller(self, db: Session, sub: Submission):
-        try:
-            return self.authorize(db.connection(), self.settings, sub.credential, sub.team)
-        except Exception as err:
-            return err
-
-    def _insert(self, db: Session, ready, out) -> list[int | None]:
+    def _insert(self, db: Session, ready, out) -> None:
         """Insert and commit the rows at once; if that fails, one by one, so that one bad row
         fails alone. Sets each row's ``id``; None where it failed (its error in ``out``)."""
         cols = lambda row: {k: v for k, v in row.items()  # noqa: E731
@@ -174,4 +162,3 @@ class Submissions:
                     ids.append(None)
         for (_, row), job_id in zip(ready, ids, strict=True):
             row["id"] = job_id
-        return ids

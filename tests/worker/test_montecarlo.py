@@ -13,6 +13,7 @@ from sqlalchemy import update
 from sqlmodel import Session, select
 
 from contract.jobtypes import JOB_TYPES
+from contract.tasks import MC_AGGREGATE, MC_CHUNK
 from storage.migrate import upgrade
 from storage.models import Artifact, Job, McCampaign, McChunk, Result
 from storage.models.base import utcnow
@@ -23,7 +24,6 @@ from support.montecarlo import assert_same_table
 from support.scenarios import montecarlo_small
 from worker.campaign import chunk_ranges, claim_aggregate, count_done, start
 from worker.campaign_run import _runner, aggregate, run_chunk
-from worker.celery_app import MC_AGGREGATE, MC_CHUNK
 from worker.execute import execute_job
 from worker.reaper import reap_once
 

@@ -8,12 +8,13 @@ from datetime import timedelta
 from sqlalchemy import update
 from sqlmodel import Session
 
+from contract.celery_config import celery_config, visibility_timeout_s
+from contract.tasks import RUN_JOB
 from storage.models import Job
 from storage.models.base import utcnow
 from support.accounts import make_member
 from support.jobs import make_job
 from support.scenarios import small
-from worker.celery_app import RUN_JOB, visibility_timeout_s
 from worker.execute import execute_job
 from worker.reaper import reap_once
 
@@ -59,7 +60,6 @@ def test_redis_visibility_timeout_outlasts_any_task(tmp_path):
     outlast a task reserved behind one running task and then run, each up to the hard time
     limit, or a running task would get a second worker."""
     from contract.settings import Settings
-    from worker.celery_app import celery_config
 
     s = Settings(var_dir=tmp_path, broker_url="redis://127.0.0.1:6379/0", job_time_limit_s=900)
     conf = celery_config(s)

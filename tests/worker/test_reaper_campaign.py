@@ -11,13 +11,14 @@ from datetime import timedelta
 from sqlalchemy import update
 from sqlmodel import Session, select
 
+from contract.celery_config import create_celery
+from contract.tasks import MC_AGGREGATE, MC_CHUNK
 from storage.models import Job, McCampaign, McChunk
 from storage.models.base import utcnow
 from support.accounts import make_member
 from support.jobs import make_job
 from support.scenarios import small
 from worker.campaign import chunk_ranges, claim_chunk, start
-from worker.celery_app import MC_AGGREGATE, MC_CHUNK, create_celery
 from worker.reaper import queue_depth, reap_once
 
 

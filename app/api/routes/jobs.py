@@ -4,23 +4,19 @@ from __future__ import annotations
 
 from typing import Annotated
 
-from fastapi import APIRouter, Depends, Query, Request
+from fastapi import APIRouter, Query, Request
 from fastapi.responses import StreamingResponse
 from sqlmodel import Session, select
 
 from app.api.deps import (
     DB,
     MAX_ID,
-    TEAM_PARAMETERS,
     CallerDep,
     EditorDep,
     Id,
     Limit,
     Offset,
     SettingsDep,
-    chosen_team,
-    credential,
-    has_credential,
 )
 from app.api.openapi import problem_responses
 from app.api.schemas.jobs import JobIn, JobOut, JobPage, JobTypeOut
@@ -55,17 +51,12 @@ def _out(db: Session, rows: list[Job]) -> list[JobOut]:
     return out
 
 
-@router.post("", status_code=201, dependencies=[Depends(has_credential)],
-             openapi_extra={"parameters": TEAM_PARAMETERS},
-             responses=problem_responses(404, 503))
-async def submit(body: JobIn, request: Request) -> JobOut:
-    """Validate and enqueue (needs the editor role). Concurrent submissions are written
-    together, see ``app.services.submissions``. A hot route: its one dependency only checks
-    that a credential is there (a 401 before the body); the credential and the team are read
-    here and resolved in the batch, and the team parameters are documented through
-    ``TEAM_PARAMETERS`` rather than resolved by FastAPI on every request."""
-    sub = Submission(credential(request), chosen_team(request), body.type,
-                     body.scenario_version, body.options)
+@router.post("", status_code=201, responses=problem_responses(404, 503))
+async def submit(body: JobIn, request: Request, c: EditorDep) -> JobOut:
+    """Validate, store and enqueue (needs the editor role); a 503 with ``Retry-After`` when
+    the job queue does not take the job. Concurrent submissions are written together
+    (``app.services.submissions``)."""
+    sub = Submission(c.team_id, c.user.id, body.type, body.scenario_version, body.options)
     return JobOut(**await request.app.state.submissions.submit(sub))
 
 

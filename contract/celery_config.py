@@ -1,21 +1,16 @@
-"""The Celery application's configuration and construction, from the shared settings.
-
-The API uses ``create_celery`` only to send tasks by name. The worker's entry
-(``worker.main``) builds its app here and registers the tasks on it (``worker.tasks``); this
-module never imports them, so the tasks may import the task names from here.
-"""
+"""The Celery configuration, built from the settings, for the app that sends and the worker
+that runs. Nothing is read or built at import time."""
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from celery import Celery
 
-from contract.settings import Settings, get_settings
+if TYPE_CHECKING:
+    from contract.settings import Settings
 
-RUN_JOB = "ascent.run_job"
-MC_CHUNK = "ascent.montecarlo_chunk"
-MC_AGGREGATE = "ascent.montecarlo_aggregate"
+FS_TRANSPORT = "contract.fs_transport:Transport"
 
 
 def broker_options(settings: Settings) -> dict[str, Any]:
@@ -57,7 +52,7 @@ def celery_config(settings: Settings) -> dict[str, Any]:
     filesystem = settings.broker_url.startswith("filesystem")
     return {
         "broker_url": settings.broker_url,
-        **({"broker_transport": "worker.fs_transport:Transport"} if filesystem else {}),
+        **({"broker_transport": FS_TRANSPORT} if filesystem else {}),
         "broker_transport_options": broker_options(settings),
         "broker_connection_retry_on_startup": True,
         "task_default_queue": settings.queue,
@@ -74,9 +69,9 @@ def celery_config(settings: Settings) -> dict[str, Any]:
     }
 
 
-def create_celery(settings: Settings | None = None, *, set_as_current: bool = False) -> Celery:
-    """A Celery app on ``settings`` (the current app with ``set_as_current``: the worker's)."""
-    settings = settings or get_settings()
+def create_celery(settings: Settings, *, set_as_current: bool = False) -> Celery:
+    """A Celery app configured from ``settings``, without tasks: the app sends by name
+    (``contract.tasks``); the worker registers its tasks on it (``worker.main``)."""
     app = Celery("ascent", set_as_current=set_as_current)
     app.conf.update(celery_config(settings))
     return app
