@@ -191,14 +191,14 @@ def _check_state(r_I: Any, v_I: Any, t_s: Any, vehicle: PegVehicle, target: PegT
     if v.shape != r.shape:
         raise ValueError(f"v_I: must have shape {r.shape} like r_I, got {v.shape}")
     for name, arr in (("r_I", r), ("v_I", v)):
-        if not np.all(np.isfinite(arr)):
+        if not np.isfinite(arr).all():
             raise ValueError(f"{name}: must be finite")
     t = np.broadcast_to(np.asarray(t_s, float), (n,))
-    if not np.all(np.isfinite(t)):
+    if not np.isfinite(t).all():
         raise ValueError("t_s: must be finite")
     if vehicle.n != n:
         raise ValueError(f"vehicle: batch size {vehicle.n} differs from r_I ({n})")
-    if np.any(np.linalg.norm(r, axis=1) <= cfg.equatorial_radius_m):
+    if (norm3(r) <= cfg.equatorial_radius_m).any():
         raise ValueError("r_I: must be above the planet (|r| > equatorial radius)")
     tgt = target.arrays(n)
     if target.cutoff == "fixed" and np.any(tgt["radius_m"] <= cfg.equatorial_radius_m):

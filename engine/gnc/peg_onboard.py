@@ -19,9 +19,9 @@ import numpy as np
 
 from engine.gnc.peg import PegConfig, PegSolution, peg_update
 from engine.gnc.peg_target import PegTarget, plane_normal, target_from_orbit
-from engine.gnc.peg_vehicle import PegStage, PegVehicle
+from engine.gnc.peg_vehicle import PegVehicle
 from engine.spec import Scenario
-from engine.vehicle.model import N_KINEMATIC, VehicleModel
+from engine.vehicle.model import N_KINEMATIC, PhaseStructure, VehicleModel
 from engine.vehicle.propulsion import G0
 
 
@@ -37,19 +37,23 @@ def peg_config(scn: Scenario) -> PegConfig:
     return PegConfig(mu_m3_s2=pl.mu_m3_s2, equatorial_radius_m=pl.equatorial_radius_m, j2=pl.j2)
 
 
-def peg_vehicle(model: VehicleModel, i: int, x: np.ndarray, p: np.ndarray) -> PegVehicle:
+def peg_vehicle(model: VehicleModel, i: int, x: np.ndarray, p: np.ndarray,
+                ph: PhaseStructure | None = None) -> PegVehicle:
     """The burning stage of phase i as PEG sees it (module docstring), over a batch:
-    x (n3, M) 3-DoF states, p (n_p, M) parameters."""
-    L, ph = model.layout, model.phase(i)
+    x (n3, M) 3-DoF states, p (n_p, M) parameters; ph: phase i's ``model.phase(i)`` if at
+    hand. The (M, 1) arrays are built directly: ``PegVehicle.from_stages`` would check and
+    broadcast scalar fields this batch does not have, 0.3 ms of each guidance update."""
+    L, ph = model.layout, ph or model.phase(i)
     mass = sum(p[L.e(k, "dry_mass_kg")] + np.maximum(x[N_KINEMATIC + k], 0)
                for k in ph.attached)
-    stages = []
-    for k in ph.burning:
-        thrust = p[L.e(k, "thrust_mult")] * p[L.ph("throttle")]
-        isp = p[L.e(k, "isp_vac_s")]
-        prop = np.maximum(x[N_KINEMATIC + k], 1e-6)
-        stages.append(PegStage(thrust, isp * G0, mass, prop * isp * G0 / thrust))
-    return PegVehicle.from_stages(stages[:1], n=x.shape[1])
+    k = ph.burning[0]
+    thrust = p[L.e(k, "thrust_mult")] * p[L.ph("throttle")]
+    isp = p[L.e(k, "isp_vac_s")]
+    prop = np.maximum(x[N_KINEMATIC + k], 1e-6)
+    vehicle = PegVehicle(thrust[:, None], (isp * G0)[:, None], mass[:, None],
+                         (prop * isp * G0 / thrust)[:, None])
+    vehicle.validate()
+    return vehicle
 
 
 def state_target(state) -> PegTarget:
@@ -69,6 +73,7 @@ class PhasePeg:
             raise ValueError(f"gnc.guidance.phases[{j}].mode: PEG steers a burn, and phase "
                              f"{pg.phase!r} burns nothing")
         self.scn, self.model, self.i, self.pg = scn, model, i, pg
+        self.phase = model.phase(i)
         self.config = peg_config(scn)
         self.solution: PegSolution | None = None
         self.target: PegTarget | None = None
@@ -89,7 +94,7 @@ class PhasePeg:
         """One guidance update: r, v (M, 3) [m, m/s] in I, t (M,) [s], x (n3, M), p (n_p, M);
         dt_s the time to the next update (a cutoff is flagged when the time to go is
         shorter)."""
-        vehicle = peg_vehicle(self.model, self.i, x, p)
+        vehicle = peg_vehicle(self.model, self.i, x, p, self.phase)
         tgt = self._target(r, v)
         self.solution = peg_update(r, v, t, vehicle, tgt, self.config, dt_s, self.solution)
         return self.solution

@@ -33,26 +33,30 @@ def columns(flat: np.ndarray, rows: int) -> np.ndarray:
     return flat.reshape((-1, rows)).T
 
 
-def composite_np(c: EndCondition, g: np.ndarray, armed: np.ndarray, i: int = 0):
-    """Vectorized ``conditions.composite`` over the trailing axes of g (leaves first)."""
+def _composite(c: EndCondition, vals: np.ndarray, i: int):
+    """Vectorized ``conditions.composite`` over the trailing axes of the leaves' masked
+    values (``np.where(armed, g, UNARMED)``), from leaf i; also the index after its leaves."""
     if isinstance(c, Condition):
-        return np.where(armed[i], g[i], UNARMED), i + 1
+        return vals[i], i + 1
     children = c.any if isinstance(c, AnyOf) else c.all
-    vals = []
+    parts = []
     for child in children:
-        v, i = composite_np(child, g, armed, i)
-        vals.append(v)
-    stack = np.stack(vals)
+        v, i = _composite(child, vals, i)
+        parts.append(v)
+    stack = np.stack(parts)
     return (stack.max(axis=0) if isinstance(c, AnyOf) else stack.min(axis=0)), i
 
 
 def totals(tree: EndCondition, n_leaves: int, g: np.ndarray, armed: np.ndarray):
-    """(value, reason index) of [condition, backup, impact]: value >= 0 fires."""
-    cond, _ = composite_np(tree, g[:n_leaves], armed[:n_leaves])
-    backup = np.where(armed[n_leaves], g[n_leaves], UNARMED)
-    impact = np.where(armed[n_leaves + 1], g[n_leaves + 1], UNARMED)
-    stack = np.stack([cond, backup, impact])
+    """(value, reason index) of [condition, backup, impact]: value >= 0 fires. The leaves are
+    masked in one call; a single-leaf tree's rows are then [condition, backup, impact] as
+    they stand (no stack: this runs after every block)."""
+    vals = np.where(armed, g, UNARMED)
+    if isinstance(tree, Condition):
+        stack = vals
+    else:
+        stack = np.stack([_composite(tree, vals, 0)[0], vals[n_leaves], vals[n_leaves + 1]])
     return stack.max(axis=0), stack.argmax(axis=0)
 
 
-__all__ = ["AllOf", "AnyOf", "Mapped", "columns", "composite_np", "totals"]
+__all__ = ["AllOf", "AnyOf", "Mapped", "columns", "totals"]

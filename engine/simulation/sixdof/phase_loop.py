@@ -78,6 +78,7 @@ class PhaseRunner:
         self.lay = prep.sizes.lay
         scn = prep.scenario
         dt, n_sub = prep.rates.phase_step(scn, i)
+        self.dt = dt
         self.kinks = KinkSteps(self.step, self.ctrl, self.lay.size, dt, n_sub, self.lay.delta,
                                self.lay.delta_dot, math.radians(scn.gnc.actuator.rate_limit_deg_s))
 
@@ -116,10 +117,11 @@ class PhaseRunner:
             guided = t_all >= cutoff[:, None] - 1e-12
             fired = (total >= 0) | guided | (t_all >= self.t_stop[active][:, None] - 1e-9)
             keep = np.ones(n, dtype=bool)
+            fired_any = fired.any(axis=1)
             if onboard is not None:
-                periods = np.where(fired.any(axis=1), np.argmax(fired, axis=1), K)
+                periods = np.where(fired_any, np.argmax(fired, axis=1), K)
                 onboard.after_block(self.i, active, a0, a_all, periods, st)
-            for j in np.nonzero(fired.any(axis=1))[0]:
+            for j in np.nonzero(fired_any)[0]:
                 k = int(np.argmax(fired[j]))
                 self._record_block(st, active[j:j + 1], a_all[:, j:j + 1, :k])
                 self._finish(st, active[j], a0[:, j], a_all[:, j], y_all[:, j], k, armed[:, j],
@@ -130,7 +132,7 @@ class PhaseRunner:
                     onboard.after_block(self.i, active[j:j + 1], prev[:, None],
                                         st.a[:, s][:, None, None], np.array([1]), st)
                 keep[j] = False
-            self._peaks(st, active, y_all, fired)
+            self._peaks(st, active, y_all, fired, bool(fired_any.any()))
             cont = np.nonzero(keep)[0]
             st.a[:, active[cont]] = a_all[:, cont, K - 1]
             armed = ((armed | neg[:, :, K - 1]) & self.armable)[:, keep]
@@ -162,11 +164,13 @@ class PhaseRunner:
             y_all = columns(y_res, self.n_y).reshape(self.n_y, n, K)
         return a_all, y_all[:N_PERIOD_OUT], y_all[N_PERIOD_OUT:]
 
-    def _peaks(self, st, active, y_all, fired):
-        valid = ~(np.cumsum(fired, axis=1) > 0)
+    def _peaks(self, st, active, y_all, fired, any_fired):
+        """Largest |deflection| and |rate| over the periods before each sample's event
+        (every period of a block where nothing fired: one reduction)."""
+        valid = None if not any_fired else ~(np.cumsum(fired, axis=1) > 0)
         for name, rows in (("tvc_deflection", slice(3, 6)), ("tvc_rate", slice(6, 9))):
-            v = np.abs(y_all[rows]).max(axis=0)
-            v = np.where(valid, v, 0).max(axis=1)
+            v = np.abs(y_all[rows])
+            v = v.max(axis=(0, 2)) if valid is None else np.where(valid, v.max(axis=0), 0).max(axis=1)
             st.peaks[name][active] = np.maximum(st.peaks[name][active], v)
 
     def _record_block(self, st, samples, a_cols):
@@ -174,7 +178,7 @@ class PhaseRunner:
         periods from the phase's start (an event's time is off any absolute grid)."""
         if st.records is None:
             return
-        dt = self.prep.rates.phase_step(self.prep.scenario, self.i)[0] * self.stride
+        dt = self.dt * self.stride
         t = (a_cols[0] - self.t_start[samples][:, None]) / dt
         hits = np.abs(t - np.round(t)) < 1e-6 * max(1.0, 1 / dt)
         n_x = self.lay.size

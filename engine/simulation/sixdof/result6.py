@@ -50,9 +50,11 @@ def _outputs(prep, full: dict, phase_p: dict, p) -> np.ndarray:
         t_in, x_in, z_in, g_in, p_in = o.args
         p_in[:] = phase_p.get(int(i), p)
         out = o.res[0]
-        for j in np.nonzero(phase == i)[0]:
-            t_in[0] = full["time_s"][j]
-            x_in[:], z_in[:], g_in[:] = full["x"][j], full["z"][j], full["g"][j]
+        rows = np.nonzero(phase == i)[0]
+        for j, t, x, z, g in zip(rows, full["time_s"][rows], full["x"][rows], full["z"][rows],
+                                 full["g"][rows], strict=True):
+            t_in[0] = t
+            x_in[:], z_in[:], g_in[:] = x, z, g
             o()
             y[j] = out
     return y
