@@ -16,11 +16,18 @@ see the same load (on a shared machine read the ratios; the seconds are what the
 - "coarse rates": the rule before issue 18 (a burning phase without a gimbal, the small
   launcher's kick-stage burn, at the coast rate), built by handing the builder the old rates.
 
+Against a commit: ``--against REV`` flies one compiled run per process, this tree's engine and
+REV's (extracted by ``git archive``), alternating run by run, and prints both and the ratio,
+and whether the two fly the same trajectory (a digest of every recorded state). Issue 18's
+Python-side speed-up (PEG updates, the block loop, the result) is measured so:
+    python benchmarks/simulate_6dof.py --against 531e4a4
+
 Instructions, repeatable under load: ``--callgrind`` counts one compiled run (after a warm-up)
 alone, under
     valgrind --tool=callgrind --instr-atstart=no python benchmarks/simulate_6dof.py --callgrind
 ("I refs" at the end; valgrind's headers needed); run it on two commits to compare.
 Usage: python benchmarks/simulate_6dof.py [example.json] [batch size, 0: no batch]
+       python benchmarks/simulate_6dof.py --against REV [example.json] [runs]
        python benchmarks/simulate_6dof.py --callgrind [example.json]
 """
 
@@ -28,6 +35,7 @@ from __future__ import annotations
 
 import ctypes
 import multiprocessing
+import os
 import statistics
 import subprocess
 import sys
@@ -195,6 +203,67 @@ def callgrind_run(path: str) -> None:
     helper.stop()
 
 
+_RUNNER = """
+import hashlib, sys, time
+from engine.simulation.sixdof.run import Simulator6
+from engine.spec import load_scenario
+sim = Simulator6(load_scenario(sys.argv[1]), compiled=True)
+res = sim.run()
+digest = hashlib.sha256(res.full_states["x"].tobytes() + res.outputs.tobytes()).hexdigest()
+print(digest[:16], res.summary["injection"]["perigee_alt_m"],
+      res.summary["injection"]["apogee_alt_m"], flush=True)
+for _ in sys.stdin:
+    t0, c0 = time.perf_counter(), time.process_time()
+    sim.run()
+    print(time.perf_counter() - t0, time.process_time() - c0, flush=True)
+"""
+
+
+def _runner(path: str, engine_root: Path) -> subprocess.Popen:
+    """A process that builds the example with the engine under engine_root, then flies one
+    compiled run per line read, printing its wall and CPU seconds."""
+    return subprocess.Popen([sys.executable, "-c", _RUNNER, path], cwd=engine_root,
+                            env={**os.environ, "PYTHONPATH": str(engine_root)},
+                            stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+
+
+def against(rev: str, path: str, repeats: int = 9) -> None:
+    """One compiled run with this tree's engine against REV's, alternating (module docstring)."""
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as tmp:
+        archive = subprocess.run(["git", "-C", str(ROOT), "archive", rev, "engine"],
+                                 check=True, capture_output=True).stdout
+        subprocess.run(["tar", "-x", "-C", tmp], input=archive, check=True)
+        procs = {"now": _runner(path, ROOT), rev: _runner(path, Path(tmp))}
+        first = {k: p.stdout.readline().split() for k, p in procs.items()}
+        times: dict[str, list[tuple[float, float]]] = {k: [] for k in procs}
+        for _ in range(repeats):
+            for key, proc in procs.items():
+                proc.stdin.write("run\n")
+                proc.stdin.flush()
+                wall, cpu = map(float, proc.stdout.readline().split())
+                times[key].append((wall, cpu))
+        for proc in procs.values():
+            proc.stdin.close()
+            proc.wait()
+    best = {k: (min(w for w, _ in v), min(c for _, c in v)) for k, v in times.items()}
+    med = {k: (statistics.median(w for w, _ in v), statistics.median(c for _, c in v))
+           for k, v in times.items()}
+    for key in procs:
+        print(f"{key:>10}: wall best {best[key][0]:.3f} s  median {med[key][0]:.3f} s  "
+              f"CPU best {best[key][1]:.3f} s  median {med[key][1]:.3f} s  "
+              f"(perigee {float(first[key][1]) / 1e3:.3f} km, apogee "
+              f"{float(first[key][2]) / 1e3:.3f} km)")
+    print(f"ratio now / {rev}: wall best {best['now'][0] / best[rev][0]:.2f}x, CPU best "
+          f"{best['now'][1] / best[rev][1]:.2f}x, CPU median {med['now'][1] / med[rev][1]:.2f}x")
+    same = first["now"][0] == first[rev][0]
+    print(f"states and outputs of every record {'identical' if same else 'DIFFER'} "
+          f"(digest {first['now'][0]} / {first[rev][0]})")
+    print(f"target one compiled run <= 0.5 s: CPU best {best['now'][1]:.3f} s "
+          f"({'met' if best['now'][1] <= 0.5 else 'NOT met'})")
+
+
 def _dispersed(scn, n: int, seed: int = 1) -> np.ndarray:
     """Thrust and Isp of every element, dry masses, density and C_A scale: 1 % (1 sigma)."""
     model = VehicleModel(scn)
@@ -256,7 +325,11 @@ def main(example: str = "small_launcher_2stage.json", n_batch: int = 1000) -> No
 
 
 if __name__ == "__main__":
-    if sys.argv[1:2] == ["--callgrind"]:
+    if sys.argv[1:2] == ["--against"]:
+        against(sys.argv[2], str(ROOT / "examples" / (sys.argv[3] if len(sys.argv) > 3
+                                                      else "small_launcher_2stage.json")),
+                *(int(a) for a in sys.argv[4:5]))
+    elif sys.argv[1:2] == ["--callgrind"]:
         callgrind_run(str(ROOT / "examples" / (sys.argv[2] if len(sys.argv) > 2
                                               else "small_launcher_2stage.json")))
     else:
