@@ -9,6 +9,7 @@ import casadi as ca
 
 from engine.dynamics.tvc import phase_tvc
 from engine.simulation.compiled import compile_functions
+from engine.simulation.fastcall import FastCall
 from engine.simulation.phase_functions import conditions_function
 from engine.spec import Scenario
 from engine.vehicle.model import VehicleModel
@@ -25,6 +26,8 @@ from .functions import (
     rhs_function,
     step_function,
 )
+
+OUTPUT_CHUNK = 128  # samples per call of a mapped output function (``Prepared6.outputs``)
 
 
 @dataclass
@@ -50,6 +53,15 @@ class Prepared6:
     periods: list[ca.Function] = field(default_factory=list, repr=False)  # with conditions
     use_lanes: bool = True
     _lanes: list | None = field(default=None, init=False, repr=False)
+    _outputs: dict = field(default_factory=dict, init=False, repr=False)
+
+    def outputs(self, i: int) -> FastCall:
+        """Phase i's output function mapped over ``OUTPUT_CHUNK`` samples (built on first
+        use), on buffers of its own: a run's recorded samples are evaluated in chunks, one
+        call of Python each."""
+        if i not in self._outputs:
+            self._outputs[i] = self.phases[i].out.map(OUTPUT_CHUNK)
+        return FastCall(self._outputs[i])
 
     def lanes(self, waiting=None) -> list:
         """Per phase the compiled lane block (``engine.simulation.lane_blocks``) or None;

@@ -10,10 +10,10 @@ from engine.audit import audit_dicts
 from engine.gnc.peg_onboard import peg_phases
 from engine.results import SimulationResult, summarize
 from engine.simulation.conditions import describe
-from engine.simulation.fastcall import FastCall
 from engine.simulation.limits import REASON_TEXT, STOPS
 
 from .channels6 import extra_channels
+from .prepare import OUTPUT_CHUNK
 
 
 def _events(scn, outcomes):
@@ -41,22 +41,24 @@ def _full_states(rows, phase_p: dict, p) -> dict[str, np.ndarray]:
 
 
 def _outputs(prep, full: dict, phase_p: dict, p) -> np.ndarray:
-    """The output channels of every recorded sample, phase by phase, one call per sample (a
-    function mapped over a run's samples, built per run, costs more to build than it saves)."""
+    """The output channels of every recorded sample, phase by phase, in chunks of
+    ``OUTPUT_CHUNK`` samples per call (the last one padded with its last sample): one call
+    per sample spent 2.5 times the functions' own time in Python."""
     phase = full["phase"]
     y = np.empty((phase.size, prep.phases[0].out.size1_out(0)))
     for i in np.unique(phase):
-        o = FastCall(prep.phases[i].out)
+        o = prep.outputs(int(i))
         t_in, x_in, z_in, g_in, p_in = o.args
-        p_in[:] = phase_p.get(int(i), p)
-        out = o.res[0]
+        p_in[:] = np.tile(phase_p.get(int(i), p), OUTPUT_CHUNK)
         rows = np.nonzero(phase == i)[0]
-        for j, t, x, z, g in zip(rows, full["time_s"][rows], full["x"][rows], full["z"][rows],
-                                 full["g"][rows], strict=True):
-            t_in[0] = t
-            x_in[:], z_in[:], g_in[:] = x, z, g
+        for k in range(0, rows.size, OUTPUT_CHUNK):
+            chunk = rows[k:k + OUTPUT_CHUNK]
+            take = np.pad(chunk, (0, OUTPUT_CHUNK - chunk.size), mode="edge")
+            t_in[:] = full["time_s"][take]
+            x_in[:], z_in[:] = full["x"][take].ravel(), full["z"][take].ravel()
+            g_in[:] = full["g"][take].ravel()
             o()
-            y[j] = out
+            y[chunk] = o.res[0].reshape(OUTPUT_CHUNK, -1)[:chunk.size]
     return y
 
 
