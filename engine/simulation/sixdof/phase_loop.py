@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from itertools import repeat
 from typing import Protocol
 
 import numpy as np
@@ -188,7 +189,8 @@ class PhaseRunner:
                 continue
             rows = a_cols[:, c, ks].T.copy()  # one copy per sample and block; rows are views
             g = st.g[:, s].copy()
-            st.records[s].extend((r[0], r[1:1 + n_x], r[1 + n_x:], g, self.i) for r in rows)
+            st.records[s].extend(zip(rows[:, 0], rows[:, 1:1 + n_x], rows[:, 1 + n_x:],
+                                     repeat(g), repeat(self.i)))
 
     def _record(self, st, samples, a_end):
         if st.records is None:
