@@ -253,7 +253,8 @@ def _carry(prev: PegSolution, r, v, t, vehicle, cfg) -> Memory:
     g_now = cfg.accel_rows(r)
     dt = (t - prev.t_s)[:, None]
     dv_thrust = (v - prev.v_I) - 0.5 * (g_now + cfg.accel_rows(prev.r_I)) * dt
-    mem = replace(prev.memory, v_go=prev.memory.v_go - dv_thrust)
+    m = prev.memory
+    mem = Memory(m.v_go - dv_thrust, m.r_bias, m.g_nodes, m.r_d, m.i_z)
     shape = (3, cfg.nodes, vehicle.thrust_N.shape[1] * cfg.segments, r.shape[0])
     if mem.g_nodes.shape != shape:
         mem = replace(mem, g_nodes=np.broadcast_to(g_now.T[:, None, None, :], shape).copy())
@@ -284,7 +285,7 @@ def peg_update(r_I: Any, v_I: Any, t_s: Any, vehicle: PegVehicle, target: PegTar
     mem, out, converged, iterations = iterate(mem, r, v, t, vehicle, tgt, cfg, radius_free,
                                                previous, max_iter)
     lam, lam_dot, t_ref = out["lam"], out["lam_dot"], out["t_ref"]
-    if previous is not None:
+    if previous is not None and out["frozen"].any():
         hold = out["frozen"]
         lam = np.where(hold[:, None], previous.lambda_I, lam)
         lam_dot = np.where(hold[:, None], previous.lambda_dot_I, lam_dot)
