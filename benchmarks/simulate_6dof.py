@@ -21,6 +21,8 @@ REV's (extracted by ``git archive``), alternating run by run, and prints both an
 and whether the two fly the same trajectory (a digest of every recorded state). Issue 18's
 Python-side speed-up (PEG updates, the block loop, the result) is measured so:
     python benchmarks/simulate_6dof.py --against 531e4a4
+(measured, small example, 11 runs each: CPU best 0.536 s against 0.590 s, 0.91x; median 0.92x;
+every recorded state and output identical).
 
 Instructions, repeatable under load: ``--callgrind`` counts one compiled run (after a warm-up)
 alone, under
