@@ -41,8 +41,8 @@ def peg_vehicle(model: VehicleModel, i: int, x: np.ndarray, p: np.ndarray,
                 ph: PhaseStructure | None = None) -> PegVehicle:
     """The burning stage of phase i as PEG sees it (module docstring), over a batch:
     x (n3, M) 3-DoF states, p (n_p, M) parameters; ph: phase i's ``model.phase(i)`` if at
-    hand. The (M, 1) arrays are built directly: ``PegVehicle.from_stages`` would check and
-    broadcast scalar fields this batch does not have, 0.3 ms of each guidance update."""
+    hand. The (M, 1) arrays are built directly: ``PegVehicle.from_stages``, which checks and
+    broadcasts scalar fields this batch does not have, took 70 % of this function's time."""
     L, ph = model.layout, ph or model.phase(i)
     mass = sum(p[L.e(k, "dry_mass_kg")] + np.maximum(x[N_KINEMATIC + k], 0)
                for k in ph.attached)
