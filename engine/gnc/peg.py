@@ -191,14 +191,14 @@ def _check_state(r_I: Any, v_I: Any, t_s: Any, vehicle: PegVehicle, target: PegT
     if v.shape != r.shape:
         raise ValueError(f"v_I: must have shape {r.shape} like r_I, got {v.shape}")
     for name, arr in (("r_I", r), ("v_I", v)):
-        if not np.all(np.isfinite(arr)):
+        if not np.isfinite(arr).all():
             raise ValueError(f"{name}: must be finite")
     t = np.broadcast_to(np.asarray(t_s, float), (n,))
-    if not np.all(np.isfinite(t)):
+    if not np.isfinite(t).all():
         raise ValueError("t_s: must be finite")
     if vehicle.n != n:
         raise ValueError(f"vehicle: batch size {vehicle.n} differs from r_I ({n})")
-    if np.any(np.linalg.norm(r, axis=1) <= cfg.equatorial_radius_m):
+    if (norm3(r) <= cfg.equatorial_radius_m).any():
         raise ValueError("r_I: must be above the planet (|r| > equatorial radius)")
     tgt = target.arrays(n)
     if target.cutoff == "fixed" and np.any(tgt["radius_m"] <= cfg.equatorial_radius_m):
@@ -253,7 +253,8 @@ def _carry(prev: PegSolution, r, v, t, vehicle, cfg) -> Memory:
     g_now = cfg.accel_rows(r)
     dt = (t - prev.t_s)[:, None]
     dv_thrust = (v - prev.v_I) - 0.5 * (g_now + cfg.accel_rows(prev.r_I)) * dt
-    mem = replace(prev.memory, v_go=prev.memory.v_go - dv_thrust)
+    m = prev.memory
+    mem = Memory(m.v_go - dv_thrust, m.r_bias, m.g_nodes, m.r_d, m.i_z)
     shape = (3, cfg.nodes, vehicle.thrust_N.shape[1] * cfg.segments, r.shape[0])
     if mem.g_nodes.shape != shape:
         mem = replace(mem, g_nodes=np.broadcast_to(g_now.T[:, None, None, :], shape).copy())
@@ -284,7 +285,7 @@ def peg_update(r_I: Any, v_I: Any, t_s: Any, vehicle: PegVehicle, target: PegTar
     mem, out, converged, iterations = iterate(mem, r, v, t, vehicle, tgt, cfg, radius_free,
                                                previous, max_iter)
     lam, lam_dot, t_ref = out["lam"], out["lam_dot"], out["t_ref"]
-    if previous is not None:
+    if previous is not None and out["frozen"].any():
         hold = out["frozen"]
         lam = np.where(hold[:, None], previous.lambda_I, lam)
         lam_dot = np.where(hold[:, None], previous.lambda_dot_I, lam_dot)
