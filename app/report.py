@@ -78,6 +78,11 @@ pre.extra { white-space: pre-wrap; font: 13px/1.45 Menlo, Consolas, monospace; m
   font-weight: 600; }
 .sev-error { background: #fdecea; color: #b42318; }
 .sev-warning { background: #fff4e5; color: #b54708; }
+.range-toolbar { margin: 12px 0 0; }
+.range-toolbar button { font: inherit; padding: 4px 12px; border: 1px solid #c8ced6;
+  border-radius: 6px; background: #fff; cursor: pointer; }
+.range-toolbar button[aria-pressed="true"] { background: var(--accent); color: #fff;
+  border-color: var(--accent); }
 .sev-info { background: #eef4ff; color: #1849a9; }
 .audit-clean { color: #027a48; font-weight: 600; }
 @media print { body { background: #fff; } .figure { break-inside: avoid; } nav { display: none; } }
@@ -256,11 +261,44 @@ def requirements_html(verdicts: Sequence[Mapping[str, Any]] | None) -> str:
             f'<thead><tr>{head}</tr></thead><tbody>{"".join(rows)}</tbody></table></section>')
 
 
+# The dashboard's range toolbar (``rangeToolbar`` of frontend/js/plots.js), inline: every
+# figure that opens on a window (``layout.meta.window``, the powered ascent) switches between
+# it and the whole flight. One toolbar rather than Plotly buttons in each figure, which cost
+# about a quarter of a figure's draw.
+_RANGE_TOOLBAR = (
+    '<div class="range-toolbar" id="range-toolbar" role="group" '
+    'aria-label="Time range of the plots"><span class="meta">Time range</span> '
+    '<button type="button" data-range="ascent" aria-pressed="true">Powered ascent</button> '
+    '<button type="button" data-range="whole" aria-pressed="false">Whole flight</button></div>'
+)
+_RANGE_SCRIPT = """<script>
+document.querySelectorAll("#range-toolbar button").forEach(function (button) {
+  button.addEventListener("click", function () {
+    var whole = button.dataset.range === "whole";
+    document.querySelectorAll("#range-toolbar button").forEach(function (other) {
+      other.setAttribute("aria-pressed", String(other === button));
+    });
+    document.querySelectorAll(".plotly-graph-div").forEach(function (div) {
+      var w = div.layout && div.layout.meta && div.layout.meta.window;
+      if (w) Plotly.relayout(div, whole ? {"xaxis.autorange": true}
+        : {"xaxis.range": w.slice(), "xaxis.autorange": false});
+    });
+  });
+});
+</script>"""
+
+
+def _windowed(figures: Sequence[tuple[str, dict[str, Any]]]) -> bool:
+    return any((fig.get("layout", {}).get("meta") or {}).get("window") for _, fig in figures)
+
+
 def _figures_html(figures: Sequence[tuple[str, dict[str, Any]]]) -> str:
     if not figures:
         return "<h2>Plots</h2><p>No plottable channels in this result.</p>"
     nav = " ".join(f'<a href="#fig-{i}">{_esc(name)}</a>' for i, (name, _) in enumerate(figures))
     blocks = [f"<h2>Plots</h2><nav>{nav}</nav>"]
+    if _windowed(figures):
+        blocks.append(_RANGE_TOOLBAR)
     for i, (name, fig) in enumerate(figures):
         div = pio.to_html(
             fig,
@@ -272,6 +310,8 @@ def _figures_html(figures: Sequence[tuple[str, dict[str, Any]]]) -> str:
         blocks.append(
             f'<section class="figure" id="fig-{i}" aria-label="{_esc(name)}">{div}</section>'
         )
+    if _windowed(figures):
+        blocks.append(_RANGE_SCRIPT)
     return "\n".join(blocks)
 
 

@@ -11,7 +11,7 @@ from typing import Any
 
 import plotly.graph_objects as go
 
-from app.figures import _style
+from app.figures import _style, look
 
 FigureDict = dict[str, Any]
 TITLE_MARGINS = "Rigid-body stability margins vs time"
@@ -26,7 +26,7 @@ REQUIREMENTS = {"gain_margin_db": 6.0, "phase_margin_deg": 30.0}
 def _layout(fig: go.Figure, title: str, x: str, y: str) -> FigureDict:
     fig.update_layout(title=title, template=_style.TEMPLATE, height=_style.FIGURE_HEIGHT,
                       xaxis_title=x, yaxis_title=y)
-    return fig.to_dict()
+    return look.export(fig)
 
 
 def margins_vs_time(summary: Mapping[str, Any], axis: str = "pitch",

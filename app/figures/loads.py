@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 import plotly.graph_objects as go
 
-from app.figures import _style
+from app.figures import _style, look
 
 FigureDict = dict[str, Any]
 QUANTITIES = {"axial_N": ("Axial force (compression +)", "kN", 1e-3),
@@ -62,7 +62,7 @@ def envelope_vs_station(envelopes: Mapping[str, Any], quantity: str) -> FigureDi
     if "station_m" not in envelopes:
         _style.annotate_no_data(fig)
         _layout(fig, f"{label} envelope", unit)
-        return fig.to_dict()
+        return look.export(fig)
     x = _arr(envelopes["station_m"])
     for i, case in enumerate(("stel", "combined")):
         for bound, dash in (("max", None), ("min", "dot")):
@@ -78,7 +78,7 @@ def envelope_vs_station(envelopes: Mapping[str, Any], quantity: str) -> FigureDi
             tr.line.color = _style.LIMIT_COLOR
             fig.add_trace(tr)
     _layout(fig, f"{label} envelope", _style.axis_title(label, unit))
-    return fig.to_dict()
+    return look.export(fig)
 
 
 def loads_at_times(table: Mapping[str, Any], quantity: str, case: str = "combined",
@@ -98,7 +98,7 @@ def loads_at_times(table: Mapping[str, Any], quantity: str, case: str = "combine
     if not fig.data:
         _style.annotate_no_data(fig)
     _layout(fig, f"{label} at the analysis times ({case})", _style.axis_title(label, unit))
-    return fig.to_dict()
+    return look.export(fig)
 
 
 def _station_rows(summary: Mapping[str, Any]) -> list[Mapping[str, Any]]:
@@ -121,7 +121,7 @@ def indicator_vs_station(summary: Mapping[str, Any]) -> FigureDict:
                              hovertext=text))
         _style.add_limit_line(fig, 1.0, "y", "limit load (1.0)")
     _layout(fig, TITLE_INDICATOR, "Combined load / allowable [-]")
-    return fig.to_dict()
+    return look.export(fig)
 
 
 def peak_times(summary: Mapping[str, Any]) -> FigureDict:
@@ -136,7 +136,7 @@ def peak_times(summary: Mapping[str, Any]) -> FigureDict:
                                  name="time of peak", marker={"color": _style.color(1)},
                                  hovertext=[r.get("label") or "" for r in rows]))
     _layout(fig, TITLE_PEAK_TIMES, "Mission time [s]")
-    return fig.to_dict()
+    return look.export(fig)
 
 
 def gust_cases(envelopes: Mapping[str, Any]) -> FigureDict:
@@ -150,7 +150,7 @@ def gust_cases(envelopes: Mapping[str, Any]) -> FigureDict:
     if not keys:
         _style.annotate_no_data(fig, "No gust cases")
     _layout(fig, TITLE_GUSTS, "Bending moment [kN*m]")
-    return fig.to_dict()
+    return look.export(fig)
 
 
 def loads_figures(table: Mapping[str, Any], envelopes: Mapping[str, Any],

@@ -29,7 +29,7 @@ import numpy as np
 import plotly.graph_objects as go
 from plotly.subplots import make_subplots
 
-from app.figures import _style
+from app.figures import _style, look
 
 FigureDict = dict[str, Any]
 _DISPLAY = {"m": ("km", 1e-3), "Pa": ("kPa", 1e-3), "Pa*deg": ("kPa*deg", 1e-3),
@@ -78,7 +78,7 @@ def histograms(table: Mapping[str, Any], units: Mapping[str, str],
         fig.update_xaxes(title_text=unit, row=i // cols + 1, col=i % cols + 1)
     fig.update_layout(template=_style.TEMPLATE, font=_style.FONT, height=300 * rows,
                       title={"text": "Output histograms", "x": 0.0}, bargap=0.02)
-    return fig.to_dict()
+    return look.export(fig)
 
 
 def scatter_matrix(table: Mapping[str, Any], units: Mapping[str, str],
@@ -110,7 +110,7 @@ def scatter_matrix(table: Mapping[str, Any], units: Mapping[str, str],
                 fig.update_yaxes(title_text=dims[i][0], row=i, col=j + 1)
     fig.update_layout(template=_style.TEMPLATE, font=_style.FONT, title={
         "text": "Scatter matrix of outputs", "x": 0.0}, height=max(450, 180 * n))
-    return fig.to_dict()
+    return look.export(fig)
 
 
 def ellipse(x: np.ndarray, y: np.ndarray, n_sigma: int, points: int = 90
@@ -243,7 +243,7 @@ def injection_ellipses(table: Mapping[str, Any], units: Mapping[str, str],
                       legend={"orientation": "h", "x": 0.0, "y": 0.0, "yref": "container",
                               "yanchor": "bottom"},
                       margin={"t": 80, "b": 90})
-    return fig.to_dict()
+    return look.export(fig)
 
 
 def envelope(envelopes: Mapping[str, Any], channel: str, unit: str) -> FigureDict:
@@ -270,7 +270,7 @@ def envelope(envelopes: Mapping[str, Any], channel: str, unit: str) -> FigureDic
                                      line={"color": _style.color(i), "dash": dash, "width": 1.5}))
     fig.update_layout(**_style.base_layout(f"{channel}: percentiles vs time", "Time [s]",
                                            _style.axis_title(channel, to)))
-    return fig.to_dict()
+    return look.export(fig)
 
 
 TITLE_LOADS = "Load indicator percentiles vs station"
@@ -305,7 +305,7 @@ def loads_indicator_envelope(summary: Mapping[str, Any]) -> FigureDict:
         _style.annotate_no_data(fig, "No load indicators in this campaign")
     fig.update_layout(**_style.base_layout(TITLE_LOADS, "Station from the nose [m]",
                                            "Combined load / allowable [-]", "closest"))
-    return fig.to_dict()
+    return look.export(fig)
 
 
 def requirements_table(summary: Mapping[str, Any]) -> FigureDict:
@@ -330,7 +330,7 @@ def requirements_table(summary: Mapping[str, Any]) -> FigureDict:
     fig.update_layout(template=_style.TEMPLATE, font=_style.FONT,
                       title={"text": "Requirements", "x": 0.0},
                       height=140 + 32 * max(len(reqs), 1))
-    return fig.to_dict()
+    return look.export(fig)
 
 
 def tornado(summary: Mapping[str, Any], output: str, top: int = 12) -> FigureDict:
@@ -345,7 +345,7 @@ def tornado(summary: Mapping[str, Any], output: str, top: int = 12) -> FigureDic
     layout["xaxis"]["range"] = [-1, 1]
     layout["height"] = 120 + 28 * max(len(rows), 1)
     fig.update_layout(**layout)
-    return fig.to_dict()
+    return look.export(fig)
 
 
 def montecarlo_figures(table: Mapping[str, Any], units: Mapping[str, str],

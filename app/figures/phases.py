@@ -15,7 +15,6 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
-import plotly.graph_objects as go
 
 from app.figures import _style
 
@@ -68,15 +67,14 @@ def _hover_trace(spans: list[tuple[str, float, float]], t_min: float, t_max: flo
             "hovertemplate": "%{text}<extra></extra>"}
 
 
-def mark_phases(fig: go.Figure, events: Sequence[Mapping[str, Any]] | None, t_min: float,
-                t_max: float) -> int:
-    """Shade the phases in alternate colours, a dotted line at each event, and a hover trace
-    that names them; returns the number of phases."""
-    from app.figures.timeseries import defer
-
+def phase_marks(events: Sequence[Mapping[str, Any]] | None, t_min: float, t_max: float
+                ) -> tuple[dict[str, Any], list[dict[str, Any]]] | None:
+    """The layout entries and the trace that mark the phases on a time figure: bands in
+    alternate colours, a dotted line at each event, and a hover trace that names them;
+    ``None`` when there is no phase. Plain JSON, for ``timeseries.defer``."""
     spans = phase_spans(events, t_min, t_max)
     if not spans:
-        return 0
+        return None
     shapes = [{"type": "rect", "xref": "x", "yref": "paper", "x0": a, "x1": b, "y0": 0.0,
                "y1": 1.0, "layer": "below", "line": {"width": 0},
                "fillcolor": BAND_FILLS[i % 2], "name": f"phase: {name}"}
@@ -85,10 +83,9 @@ def mark_phases(fig: go.Figure, events: Sequence[Mapping[str, Any]] | None, t_mi
                 "y1": 1.0, "layer": "below", "name": f"event: {name}",
                 "line": {"color": _style.EVENT_COLOR, "width": 1, "dash": "dot"}}
                for name, t in _style.clean_events(events) if t_min < t < t_max]
-    defer(fig, {"shapes": shapes, PHASE_AXIS.replace("y", "yaxis"): {
-        "overlaying": "y", "range": [0, 1], "visible": False, "fixedrange": True}},
-        [_hover_trace(spans, t_min, t_max)])
-    return len(spans)
+    layout = {"shapes": shapes, PHASE_AXIS.replace("y", "yaxis"): {
+        "overlaying": "y", "range": [0, 1], "visible": False, "fixedrange": True}}
+    return layout, [_hover_trace(spans, t_min, t_max)]
 
 
 def _arcs(t: np.ndarray, thrust: np.ndarray) -> list[tuple[float, float]]:
@@ -134,22 +131,14 @@ def ascent_window(series: Mapping[str, Any], t_min: float, t_max: float
     return t_min, stop
 
 
-def range_buttons(fig: go.Figure, window: tuple[float, float]) -> None:
-    """Open the figure on ``window``, with buttons for it and for the whole flight."""
-    from app.figures.timeseries import defer
-
-    defer(fig, {
-        "xaxis": {"range": list(window), "autorange": False},
-        "updatemenus": [{
-            "type": "buttons", "direction": "right", "showactive": True, "active": 0,
-            "x": 1.0, "xanchor": "right", "y": 1.0, "yanchor": "bottom", "pad": {"b": 6},
-            "font": {"size": 11}, "bgcolor": "#ffffff", "bordercolor": "#c8ced6",
-            "buttons": [
-                {"label": "Powered ascent", "method": "relayout",
-                 "args": [{"xaxis.range": list(window), "xaxis.autorange": False}]},
-                {"label": "Whole flight", "method": "relayout",
-                 "args": [{"xaxis.autorange": True}]},
-            ]}]})
+def open_on(window: tuple[float, float]) -> dict[str, Any]:
+    """Layout entries that open a time figure on ``window`` and name it in ``layout.meta``:
+    the page's range toolbar (``rangeToolbar`` of frontend/js/plots.js, and the report's
+    inline copy) switches every figure that has one between it and the whole flight. One
+    toolbar for the page rather than buttons in each figure: Plotly's buttons cost about a
+    quarter of each figure's draw (benchmarks/dashboard_draw.py)."""
+    return {"xaxis": {"range": list(window), "autorange": False},
+            "meta": {"window": list(window)}}
 
 
 def insertion_time(series: Mapping[str, Any]) -> float | None:

@@ -5,8 +5,6 @@ the public builders (``app.figures.trajectory``, ``app.figures.sixdof``) compose
 
 from __future__ import annotations
 
-import copy
-import functools
 import math
 from collections.abc import Mapping, Sequence
 from typing import Any
@@ -14,7 +12,7 @@ from typing import Any
 import numpy as np
 import plotly.graph_objects as go
 
-from app.figures import _style
+from app.figures import _style, look, phases
 
 Series = Mapping[str, Any]
 Units = Mapping[str, str]
@@ -157,17 +155,10 @@ def _export(value: Any) -> Any:
     return value
 
 
-@functools.cache
-def _template(name: str) -> FigureDict:
-    """The layout template ``name`` as exported by ``to_dict``, built once per process."""
-    import plotly.io as pio
-
-    return _export(pio.templates[name].to_plotly_json())
-
-
 def _new_figure() -> go.Figure:
     """An empty figure without Plotly's default template: validating and copying a template
-    into every figure took most of the build time. ``_as_dict`` puts the template back."""
+    into every figure took most of the build time. ``_as_dict`` writes the template in
+    (``look.inline_template``)."""
     return go.Figure(layout={"template": {}})
 
 
@@ -199,17 +190,16 @@ def _merge(layout: dict[str, Any], extra: Mapping[str, Any]) -> None:
 
 def _as_dict(fig: go.Figure) -> FigureDict:
     """``fig.to_dict()`` of a figure from ``_new_figure``, with the ``_style.TEMPLATE`` layout
-    template and plain lists, without a deep copy of every sample: the traces carry their
+    template written in (``look.inline_template``) and plain lists, without a deep copy of every sample: the traces carry their
     samples as numpy arrays (``_style.float_array``), exported once here; then the entries
     of ``defer``."""
     layout = _export(fig._layout)
-    layout["template"] = copy.deepcopy(_template(_style.TEMPLATE))
     data = [_export(trace) for trace in fig._data]
     pending = fig.__dict__.get("_deferred") or {"layout": [], "traces": []}
     for extra in pending["layout"]:
         _merge(layout, _export(extra))
     data += [_export(tr) for tr in pending["traces"]]
-    return {"data": data, "layout": layout}
+    return look.inline_template({"data": data, "layout": layout})
 
 
 # --------------------------------------------------------------------------- generic builders
@@ -260,11 +250,10 @@ def _time_figure(
     """Channels against time on a left and an optional right y axis, phases shaded.
 
     If every left-axis channel is missing, the right-axis group moves to the left. The figure
-    opens on the powered ascent (``phases.ascent_window``) with a button to the whole flight;
-    with ``valid_from`` (s) it draws nothing before that time and opens there instead.
+    opens on the powered ascent (``phases.ascent_window``, named in ``layout.meta.window`` for
+    the page's range toolbar); with ``valid_from`` (s) it draws nothing before that time and
+    opens there instead.
     """
-    from app.figures import phases
-
     t = _time(series)
     (left_label, left_channels), (right_label, right_channels) = left, right or ("", ())
     keys = [c[0] for c in (*left_channels, *right_channels)]
@@ -302,10 +291,11 @@ def _time_figure(
         defer(fig, {"xaxis": {"range": [valid_from, t_max], "autorange": False}})
         t_min = valid_from
     elif (window := phases.ascent_window(series, t_min, t_max)) is not None:
-        phases.range_buttons(fig, window)
+        defer(fig, phases.open_on(window))
     _style.fit_legend(fig)
-    if fig.data:  # a figure without data stays empty: the dashboard leaves it out
-        phases.mark_phases(fig, events, t_min, t_max)
+    marks = phases.phase_marks(events, t_min, t_max) if fig.data else None
+    if marks is not None:  # a figure without data stays empty: the dashboard leaves it out
+        defer(fig, *marks)
     return fig
 
 

@@ -31,6 +31,7 @@ import numpy as np
 import plotly.graph_objects as go
 
 from app.figures import _style
+from app.figures.phases import insertion_time
 from app.figures.timeseries import (
     Events,
     FigureDict,
@@ -227,8 +228,6 @@ def orbital_elements_vs_time(
     insertion on (``phases.insertion_time``): before it the osculating "orbit" of a vehicle
     still climbing has a perigee thousands of km below the surface, which only hides the
     orbit's scale."""
-    from app.figures.phases import insertion_time
-
     fig = _time_figure(
         TITLE_ORBIT,
         series,

@@ -25,7 +25,7 @@ from app.services.results import SERIES_FILE, read_series
 FIRST_POINTS = 1000
 # The version of the figure builders' output: bump it when they change, so that the figures a
 # job stored before are built again (and get a new ETag) rather than answered as stored.
-FIGURES_VERSION = 2
+FIGURES_VERSION = 3  # 3: the template written in, one range toolbar per page
 _LIMIT_KEYS = ("max_q_Pa", "max_qalpha_Pa_deg")
 
 Figures = list[tuple[str, dict[str, Any]]]

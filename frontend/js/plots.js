@@ -1,6 +1,6 @@
 // Plotly helpers: draw server-built figures and re-query the series when a time axis is zoomed.
 import { api } from "./api.js";
-import { loadScript } from "./dom.js";
+import { h, loadScript } from "./dom.js";
 
 export const PLOTLY_SRC = "vendor/plotly.min.js"; // served from the installed plotly package
 const CONFIG = { responsive: true, displaylogo: false, modeBarButtonsToRemove: ["lasso2d", "select2d"] };
@@ -66,6 +66,41 @@ export async function drawInOrder(divs, figures, after = () => {}) {
   return Math.round(firstMs ?? performance.now() - started);
 }
 
+const RANGES = [["ascent", "Powered ascent"], ["whole", "Whole flight"]];
+
+// One range toolbar for every time plot of a page, rather than buttons inside each figure
+// (Plotly's buttons cost about a quarter of a figure's draw). A figure that opens on a window
+// (layout.meta.window: the powered ascent, app/figures/phases.py open_on) switches between
+// it and the whole flight; a figure not drawn yet opens on the range chosen. Null when no
+// figure has a window. report.html (app/report.py) carries the same toolbar inline.
+export function rangeToolbar(divs, figures) {
+  const windows = figures.map((f) => f.layout.meta?.window);
+  if (!windows.some(Boolean)) return null;
+  const buttons = RANGES.map(([key, label]) => h("button", { type: "button", class: "range-choice",
+    dataset: { range: key }, "aria-pressed": String(key === "ascent"), onclick: () => choose(key) }, label));
+  const bar = h("div", { class: "toolbar range-toolbar", id: "range-toolbar", role: "group",
+    "aria-label": "Time range of the plots", dataset: { range: "ascent" } },
+  h("span", { class: "muted small" }, "Time range"), buttons);
+  async function choose(key) {
+    bar.dataset.range = key;
+    for (const b of buttons) b.setAttribute("aria-pressed", String(b.dataset.range === key));
+    const whole = key === "whole";
+    await Promise.all(divs.map((div, i) => {
+      const w = windows[i];
+      if (!w) return null;
+      if (div.classList.contains("js-plotly-plot")) {
+        return window.Plotly.relayout(div, whole ? { "xaxis.autorange": true }
+          : { "xaxis.range": [...w], "xaxis.autorange": false });
+      }
+      const axis = figures[i].layout.xaxis;
+      if (whole) delete axis.range;
+      Object.assign(axis, whole ? { autorange: true } : { range: [...w], autorange: false });
+      return null;
+    }));
+  }
+  return bar;
+}
+
 // Release the plots of a page being left: a responsive plot keeps a window "resize" listener,
 // which holds the plot (and its data) in memory until purged.
 export function purgeAll(divs) {
@@ -105,6 +140,8 @@ export function attachZoom(div, defaultJob) {
   let sequence = 0;
   div.dataset.zoomQueries = "0";
   const load = async (win) => {
+    // the first draw holds the whole run: "Whole flight" before any zoom asks for nothing
+    if (win.t0 === null && (div.dataset.window ?? "all") === "all") return;
     const mine = ++sequence;
     const byJob = new Map();
     for (const [i, m] of tagged) {

@@ -165,11 +165,14 @@ def test_phase_names_on_hover(data):
 @pytest.mark.parametrize("builder", TIME_BUILDERS, ids=lambda b: b.__name__)
 def test_time_plot_style(builder, data):
     series, units, events = data
-    fig = go.Figure(builder(series, units, events))
+    exported = builder(series, units, events)
+    assert "template" not in exported["layout"]  # written in: plotly.js drew it a third slower
+    fig = go.Figure(exported)
     assert fig.layout.hovermode == "x unified"
-    assert (
-        fig.layout.template.layout.plot_bgcolor == pio.templates["plotly_white"].layout.plot_bgcolor
-    )
+    white = pio.templates["plotly_white"].layout
+    assert fig.layout.plot_bgcolor == white.plot_bgcolor
+    assert fig.layout.xaxis.gridcolor == white.xaxis.gridcolor
+    assert fig.layout.yaxis.title.standoff == white.yaxis.title.standoff
     assert fig.layout.xaxis.title.text == "Time [s]"
     assert "[" in fig.layout.yaxis.title.text
 

@@ -84,16 +84,32 @@ def test_breaks_survive_downsampling_and_web_tags():
     assert not [s for s in _segments(axial) if s[0] <= 400.0 and s[1] >= 3000.0]
 
 
-def test_opens_on_the_powered_ascent_with_a_button_to_the_whole_flight():
+def test_opens_on_the_powered_ascent_named_for_the_page_toolbar():
     """The ascent burn ends at 399 s, followed by a 2,600 s coast: the window is lift-off to
-    399 s plus 10 %; the circularization burn at 3000 s is not the ascent."""
+    399 s plus 10 %; the circularization burn at 3000 s is not the ascent. The figure names
+    it in ``layout.meta.window`` for the page's one range toolbar and has no buttons of its
+    own."""
     fig = figures.altitude_velocity_vs_time(flight(), {}, EVENTS)
     assert fig["layout"]["xaxis"]["range"] == pytest.approx([0.0, 399.0 * 1.1])
-    buttons = fig["layout"]["updatemenus"][0]["buttons"]
-    assert [b["label"] for b in buttons] == ["Powered ascent", "Whole flight"]
-    assert buttons[1]["args"] == [{"xaxis.autorange": True}]
+    assert fig["layout"]["meta"]["window"] == pytest.approx([0.0, 399.0 * 1.1])
+    assert "updatemenus" not in fig["layout"]
     short = {k: v[:300] for k, v in flight().items()}  # all burning: the whole run
-    assert "range" not in figures.altitude_velocity_vs_time(short, {}, EVENTS)["layout"]["xaxis"]
+    layout = figures.altitude_velocity_vs_time(short, {}, EVENTS)["layout"]
+    assert "range" not in layout["xaxis"] and "window" not in (layout.get("meta") or {})
+
+
+def test_report_has_one_range_toolbar_for_the_windowed_figures():
+    """report.html switches every windowed figure with one toolbar (an inline script, no
+    network), and draws no Plotly buttons; a report without a window has no toolbar."""
+    from app.report import render_report
+
+    page = render_report("t", flight(), {}, EVENTS, {})
+    body = page.split("</head>")[1]  # the head holds plotly.js itself
+    assert body.count('id="range-toolbar"') == 1 and "updatemenus" not in body
+    assert body.count('"window":') >= 5  # the ascent's time figures carry their window
+    assert 'Plotly.relayout(div, whole ? {"xaxis.autorange": true}' in page
+    short = render_report("t", {k: v[:300] for k, v in flight().items()}, {}, EVENTS, {})
+    assert 'id="range-toolbar"' not in short
 
 
 def test_aero_angles_hidden_where_q_below_1_pa():

@@ -1,7 +1,7 @@
 // Compare runs: the same channels of two or more results overlaid, and their summary differences.
 import { api } from "../api.js";
 import { card, clear, fmtNumber, h, notice, table } from "../dom.js";
-import { attachZoom, drawInOrder } from "../plots.js";
+import { attachZoom, drawInOrder, rangeToolbar } from "../plots.js";
 import { jobRows } from "./jobs.js";
 
 const CHANNELS = [
@@ -81,13 +81,6 @@ function ascentWindow(series) {
   return stop - tMin >= 0.85 * (tMax - tMin) ? null : [tMin, stop];
 }
 
-function rangeButtons(ascent) {
-  return [{ type: "buttons", direction: "right", showactive: true, active: 0, x: 1, xanchor: "right",
-    y: 1, yanchor: "bottom", pad: { b: 6 }, font: { size: 11 }, bgcolor: "#ffffff", bordercolor: "#c8ced6",
-    buttons: [{ label: "Powered ascent", method: "relayout", args: [{ "xaxis.range": ascent, "xaxis.autorange": false }] },
-      { label: "Whole flight", method: "relayout", args: [{ "xaxis.autorange": true }] }] }];
-}
-
 function overlay(channel, label, unit, scale, jobs, series, ascent) {
   const data = jobs.map((job, i) => ({
     type: "scatter", mode: "lines", name: `#${job}`, x: series[i].series.time_s,
@@ -100,10 +93,12 @@ function overlay(channel, label, unit, scale, jobs, series, ascent) {
     font: { family: "Inter, 'Segoe UI', Helvetica, Arial, sans-serif", size: 12 },
     margin: { l: 70, r: 30, t: 60, b: 90 }, hovermode: "x unified",
     xaxis: axis("Time [s]"), yaxis: axis(`${label} [${unit}]`),
-    // below the plot: over it, the legend met the title and the range buttons
+    // below the plot: over it, the legend met the title
     legend: { orientation: "h", x: 0, xanchor: "left", y: 0, yref: "container", yanchor: "bottom" } };
-  if (ascent) Object.assign(layout, { updatemenus: rangeButtons(ascent) }, {
-    xaxis: { ...layout.xaxis, range: ascent, autorange: false } });
+  if (ascent) {
+    Object.assign(layout, { meta: { window: ascent },
+      xaxis: { ...layout.xaxis, range: [...ascent], autorange: false } });
+  }
   return { data, layout };
 }
 
@@ -192,18 +187,22 @@ export async function comparePage(root, { query, ctx, isCurrent, show }) {
     + `&channels=${picked.join(",")}`
     + (query.team ? `&team=${query.team}` : ""));
   const grid = h("div", { class: "plots", id: "plots" });
+  const toolbar = h("div", { class: "plots-head" });
   const names = h("ul", { id: "compare-runs" }, jobs.map((j, i) => h("li", {}, h("a", {
     href: `#/results/${j}`, style: `color:${COLORS[i % COLORS.length]}` }, runLabel(runs[i], results[i].summary)))));
   clear(root, h("h1", {}, `Compare ${jobs.map((j) => `#${j}`).join(", ")}`),
     h("div", { class: "cards" }, card("Runs", names), card("Summary differences", differences(jobs, results))),
     card(`Channels (${chosen.length} of the ${common.length} all runs have)`,
       chooser(common, chosen, units, descriptions, relink)),
-    grid);
+    toolbar, grid);
   const divs = chosen.map((ch) => h("div", { class: "plot", "aria-label": ch }));
   clear(grid, divs.length ? divs : notice("Pick at least one channel."));
   show(); // plotly measures its box: draw into the page
   const figures = chosen.map((ch) => overlay(ch, ...describe(ch, units, descriptions), jobs,
     shown, ascent));
-  await drawInOrder(divs, figures, (div) => attachZoom(div, jobs[0]));
+  clear(toolbar, rangeToolbar(divs, figures));
+  // the overlays hold the ascent's samples only: "Whole flight" re-queries the run
+  const held = (div) => { if (ascent) div.dataset.window = `${ascent[0]},${ascent[1]}`; };
+  await drawInOrder(divs, figures, (div) => { held(div); attachZoom(div, jobs[0]); });
   if (isCurrent()) grid.dataset.ready = "1";
 }

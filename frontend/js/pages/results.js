@@ -2,7 +2,7 @@
 // events, requirement checks, downloads, and for an optimize job its solve, parameters and constraints. Zooming a time axis re-queries the series for the window.
 import { api, artifactUrl } from "../api.js";
 import { card, clear, fmtBytes, fmtNumber, h, notice, table } from "../dom.js";
-import { attachZoom, drawInOrder, plotly, purgeAll, resourceTiming } from "../plots.js";
+import { attachZoom, drawInOrder, plotly, purgeAll, rangeToolbar, resourceTiming } from "../plots.js";
 import { flightOf, isLinearization, isLoads, linearizationView, loadsView, verdictTable } from "./analyses.js";
 import { auditErrors, auditTable } from "./audit.js";
 import { isCampaign, montecarloView } from "./montecarlo.js";
@@ -70,10 +70,12 @@ function downloads(artifacts) {
     h("span", { class: "muted small" }, ` ${fmtBytes(a.size)} · sha256 ${a.sha256.slice(0, 12)}…`))));
 }
 
-async function drawAll(grid, figures, jobId) {
+async function drawAll(grid, toolbar, figures, jobId) {
   const divs = figures.map(({ title }) => h("div", { class: "plot", "aria-label": title }));
+  const shown = figures.map((f) => f.figure);
+  clear(toolbar, rangeToolbar(divs, shown));
   clear(grid, divs);
-  const firstMs = await drawInOrder(divs, figures.map((f) => f.figure), (div) => attachZoom(div, jobId));
+  const firstMs = await drawInOrder(divs, shown, (div) => attachZoom(div, jobId));
   return [divs, firstMs];
 }
 
@@ -95,6 +97,7 @@ export async function resultPage(root, { params, ctx, isCurrent, show }) {
     api(`/results/${id}/figures`, { query: { n: FIRST_POINTS } }), loading]);
   const fetched = performance.now();
   const grid = h("div", { class: "plots", id: "plots" }, h("p", { class: "muted" }, "Drawing…"));
+  const toolbar = h("div", { class: "plots-head" });
   const flight = flightOf(s); // a loads or linearize result: the flight it ran on
   const audit = s.audit ?? flight.audit;
   const events = (s.events || []).map((e) => [h("span", { class: "num" }, fmtNumber(e.time_s, 6)), e.name, e.reason || ""]);
@@ -119,9 +122,9 @@ export async function resultPage(root, { params, ctx, isCurrent, show }) {
       wideCard("Requirement checks", verdictTable(result.verdicts)),
       card("Downloads", downloads(result.artifacts))),
     h("p", { class: "muted small" }, `Scenario hash ${s.scenario_hash || flight.scenario_hash || "–"} · engine ${s.engine_version || flight.engine_version || "–"}`),
-    grid);
+    toolbar, grid);
   show(); // plotly measures its box: draw into the page, not a detached box
-  const [divs, firstMs] = await drawAll(grid, figures, id);
+  const [divs, firstMs] = await drawAll(grid, toolbar, figures, id);
   const release = () => purgeAll(divs);
   if (!isCurrent()) return release;
   Object.assign(grid.dataset, resourceTiming(`/results/${id}/figures`));

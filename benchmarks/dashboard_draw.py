@@ -1,0 +1,138 @@
+"""Browser side of a dashboard's first draw: what Plotly spends drawing the stored figures.
+
+Runs a job of each asked type on the small example into a temporary folder, builds the
+figures its dashboard draws first (``app.services.dashboard.result_figures``, as stored), and
+draws them in headless Chromium (Debian's ``/usr/bin/chromium`` through Playwright), one after
+the other into a 1440 px page as the dashboard does, each timed from ``Plotly.newPlot`` to the
+next animation frame. Variants, drawn alternately in the same page so that the machine's load
+falls on each alike:
+- ``buttons``: each time figure with its own range buttons (a Plotly ``updatemenus`` of
+  "Powered ascent" / "Whole flight", as the figures carried before the page's range toolbar;
+  put back here from ``layout.meta.window``) and the dashboard's former config;
+- ``toolbar``: the figures as built now (the range is the page's toolbar, no buttons) with the
+  dashboard's config (``frontend/js/plots.js`` CONFIG).
+Prints the median per figure and in all of each variant, and the ratio buttons / toolbar.
+Asserts nothing.
+
+    .venv/bin/python benchmarks/dashboard_draw.py [--types simulate,loads] [--repeat 5]
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import json
+import statistics
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path[:0] = [str(ROOT)]
+
+from app.services import dashboard  # noqa: E402
+
+EXAMPLE = ROOT / "examples" / "small_launcher_2stage.json"
+CHROMIUM = "/usr/bin/chromium"
+OLD_CONFIG = {"responsive": True, "displaylogo": False,
+              "modeBarButtonsToRemove": ["lasso2d", "select2d"]}
+CONFIG_RE = r"const CONFIG = (\{.*?\});"
+OPTIONS = {"simulate": {"dof": 3}, "simulate-6dof": {"dof": 6}, "loads": {},
+           "linearize": {"step_s": 50.0}, "optimize": {}}
+
+DRAW = """async ([figures, config]) => {
+  const box = document.getElementById('box');
+  box.innerHTML = '';
+  const frame = () => new Promise((r) => requestAnimationFrame(() => setTimeout(r, 0)));
+  const ms = [];
+  for (const f of figures) {
+    const div = document.createElement('div');
+    div.style.height = `${f.layout.height || 430}px`;
+    box.appendChild(div);
+    const t0 = performance.now();
+    await Plotly.newPlot(div, f.data, f.layout, config);
+    await frame();
+    ms.push(performance.now() - t0);
+  }
+  for (const div of box.children) Plotly.purge(div);
+  return ms;
+}"""
+
+
+def _figures(job_type: str, out: Path) -> list[dict]:
+    from worker.runners import runner_for
+
+    content = json.loads(EXAMPLE.read_text())
+    kind = job_type.split("-")[0]
+    res = runner_for(kind)(content, OPTIONS[job_type], out, progress=lambda f, m: None,
+                           should_cancel=lambda: False)
+    files = {p.name: p for p in out.iterdir() if p.is_file()}
+    built = dashboard.result_figures(kind, files, res.summary, dashboard.path_limits(content),
+                                     None, None, dashboard.FIRST_POINTS, {})
+    return [figure for _, figure in built]
+
+
+def with_buttons(figure: dict) -> dict:
+    """``figure`` as the figures were drawn before the page's toolbar: a time figure with a
+    window opens on it and carries its own two range buttons."""
+    window = (figure["layout"].get("meta") or {}).get("window")
+    if not window:
+        return figure
+    old = copy.deepcopy(figure)
+    old["layout"]["xaxis"].update(range=list(window), autorange=False)
+    old["layout"]["updatemenus"] = [{
+        "type": "buttons", "direction": "right", "showactive": True, "active": 0,
+        "x": 1.0, "xanchor": "right", "y": 1.0, "yanchor": "bottom", "pad": {"b": 6},
+        "font": {"size": 11}, "bgcolor": "#ffffff", "bordercolor": "#c8ced6",
+        "buttons": [{"label": "Powered ascent", "method": "relayout",
+                     "args": [{"xaxis.range": list(window), "xaxis.autorange": False}]},
+                    {"label": "Whole flight", "method": "relayout",
+                     "args": [{"xaxis.autorange": True}]}]}]
+    return old
+
+
+def _config() -> dict:
+    """The dashboard's Plotly config, read from frontend/js/plots.js (a JS object literal)."""
+    import re
+
+    text = (ROOT / "frontend" / "js" / "plots.js").read_text()
+    literal = re.search(CONFIG_RE, text, re.S).group(1)
+    literal = re.sub(r"([{,]\s*)(\w+):", r'\1"\2":', literal)
+    return json.loads(literal)
+
+
+def main() -> None:
+    from playwright.sync_api import sync_playwright
+    from plotly.offline import get_plotlyjs
+
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--types", default="simulate")
+    ap.add_argument("--repeat", type=int, default=5)
+    args = ap.parse_args()
+    variants = {"buttons": (with_buttons, OLD_CONFIG), "toolbar": (lambda f: f, _config())}
+    with tempfile.TemporaryDirectory() as tmp, sync_playwright() as pw:
+        browser = pw.chromium.launch(executable_path=CHROMIUM, headless=True,
+                                     args=["--no-sandbox", "--disable-gpu"])
+        page = browser.new_page(viewport={"width": 1440, "height": 900})
+        page.set_content("<div id='box' style='width: 1400px'></div>")
+        page.add_script_tag(content=get_plotlyjs())
+        for job_type in args.types.split(","):
+            out = Path(tmp) / job_type
+            out.mkdir()
+            figures = _figures(job_type, out)
+            runs: dict[str, list[list[float]]] = {name: [] for name in variants}
+            for _ in range(args.repeat):
+                for name, (shape, config) in variants.items():
+                    runs[name].append(page.evaluate(DRAW, [[shape(f) for f in figures], config]))
+            total = {name: statistics.median(sum(r) for r in rs) for name, rs in runs.items()}
+            print(f"{job_type}: {len(figures)} figures, median of {args.repeat}")
+            for name, rs in runs.items():
+                per = [statistics.median(r[i] for r in rs) for i in range(len(figures))]
+                print(f"  {name:<8} all {total[name]:7.0f} ms; per figure "
+                      + " ".join(f"{v:.0f}" for v in per))
+            print(f"  ratio buttons / toolbar: {total['buttons'] / total['toolbar']:.2f}")
+        browser.close()
+
+
+if __name__ == "__main__":
+    main()
