@@ -4,14 +4,17 @@ Runs a job of each asked type on the small example into a temporary folder, buil
 figures its dashboard draws first (``app.services.dashboard.result_figures``, as stored), and
 draws them in headless Chromium (Debian's ``/usr/bin/chromium`` through Playwright), one after
 the other into a 1440 px page as the dashboard does, each timed from ``Plotly.newPlot`` to the
-next animation frame. Variants, drawn alternately in the same page so that the machine's load
-falls on each alike:
-- ``buttons``: each time figure with its own range buttons (a Plotly ``updatemenus`` of
-  "Powered ascent" / "Whole flight", as the figures carried before the page's range toolbar;
-  put back here from ``layout.meta.window``) and the dashboard's former config;
-- ``toolbar``: the figures as built now (the range is the page's toolbar, no buttons) with the
+next animation frame. Two variants, drawn alternately in the same page (after one round to
+warm up) so that the machine's load falls on each alike:
+- ``before``: the figures as they were before the page's range toolbar: each time figure with
+  its own range buttons (a Plotly ``updatemenus`` of "Powered ascent" / "Whole flight", put
+  back here from ``layout.meta.window``) and the ``plotly_white`` template as
+  ``layout.template``, with the dashboard's former config;
+- ``now``: the figures as built now (no buttons, the template written in) with the
   dashboard's config (``frontend/js/plots.js`` CONFIG).
-Prints the median per figure and in all of each variant, and the ratio buttons / toolbar.
+Prints, for each, the median wall time per figure and in all, and the renderer main thread's
+CPU time in all (Chrome's ``Performance.getMetrics`` TaskDuration in thread ticks: on a
+loaded machine the wall time mostly waits for a core), and the ratios before / now.
 Asserts nothing.
 
     .venv/bin/python benchmarks/dashboard_draw.py [--types simulate,loads] [--repeat 5]
@@ -72,13 +75,22 @@ def _figures(job_type: str, out: Path) -> list[dict]:
     return [figure for _, figure in built]
 
 
-def with_buttons(figure: dict) -> dict:
-    """``figure`` as the figures were drawn before the page's toolbar: a time figure with a
-    window opens on it and carries its own two range buttons."""
+def _template_dict() -> dict:
+    import plotly.graph_objects as go
+    import plotly.io as pio
+
+    return go.Figure(layout={"template": pio.templates["plotly_white"]}).to_dict()[
+        "layout"]["template"]
+
+
+def as_before(figure: dict) -> dict:
+    """``figure`` as the figures were drawn before the page's toolbar: with the template as
+    ``layout.template``, and a time figure with a window carrying its own two buttons."""
+    old = copy.deepcopy(figure)
+    old["layout"]["template"] = _template_dict()
     window = (figure["layout"].get("meta") or {}).get("window")
     if not window:
-        return figure
-    old = copy.deepcopy(figure)
+        return old
     old["layout"]["xaxis"].update(range=list(window), autorange=False)
     old["layout"]["updatemenus"] = [{
         "type": "buttons", "direction": "right", "showactive": True, "active": 0,
@@ -109,28 +121,42 @@ def main() -> None:
     ap.add_argument("--types", default="simulate")
     ap.add_argument("--repeat", type=int, default=5)
     args = ap.parse_args()
-    variants = {"buttons": (with_buttons, OLD_CONFIG), "toolbar": (lambda f: f, _config())}
+    variants = {"before": (as_before, OLD_CONFIG), "now": (lambda f: f, _config())}
     with tempfile.TemporaryDirectory() as tmp, sync_playwright() as pw:
         browser = pw.chromium.launch(executable_path=CHROMIUM, headless=True,
                                      args=["--no-sandbox", "--disable-gpu"])
         page = browser.new_page(viewport={"width": 1440, "height": 900})
         page.set_content("<div id='box' style='width: 1400px'></div>")
         page.add_script_tag(content=get_plotlyjs())
+        cdp = page.context.new_cdp_session(page)
+        cdp.send("Performance.enable", {"timeDomain": "threadTicks"})
+
+        def task_ms() -> float:
+            metrics = cdp.send("Performance.getMetrics")["metrics"]
+            return 1000 * next(m["value"] for m in metrics if m["name"] == "TaskDuration")
         for job_type in args.types.split(","):
             out = Path(tmp) / job_type
             out.mkdir()
             figures = _figures(job_type, out)
             runs: dict[str, list[list[float]]] = {name: [] for name in variants}
-            for _ in range(args.repeat):
+            cpu: dict[str, list[float]] = {name: [] for name in variants}
+            for rep in range(args.repeat + 1):
                 for name, (shape, config) in variants.items():
-                    runs[name].append(page.evaluate(DRAW, [[shape(f) for f in figures], config]))
+                    shaped = [shape(f) for f in figures]
+                    before = task_ms()
+                    wall = page.evaluate(DRAW, [shaped, config])
+                    if rep:  # the first round warms the page up
+                        runs[name].append(wall)
+                        cpu[name].append(task_ms() - before)
             total = {name: statistics.median(sum(r) for r in rs) for name, rs in runs.items()}
+            busy = {name: statistics.median(c) for name, c in cpu.items()}
             print(f"{job_type}: {len(figures)} figures, median of {args.repeat}")
             for name, rs in runs.items():
                 per = [statistics.median(r[i] for r in rs) for i in range(len(figures))]
-                print(f"  {name:<8} all {total[name]:7.0f} ms; per figure "
-                      + " ".join(f"{v:.0f}" for v in per))
-            print(f"  ratio buttons / toolbar: {total['buttons'] / total['toolbar']:.2f}")
+                print(f"  {name:<7} wall {total[name]:6.0f} ms, CPU {busy[name]:5.0f} ms; "
+                      "per figure " + " ".join(f"{v:.0f}" for v in per))
+            print(f"  before / now: wall {total['before'] / total['now']:.2f}, "
+                  f"CPU {busy['before'] / busy['now']:.2f}")
         browser.close()
 
 

@@ -11,7 +11,7 @@ from typing import Any
 
 import plotly.graph_objects as go
 
-from app.figures import _style, look
+from app.figures import _style, look, ticks
 
 FigureDict = dict[str, Any]
 TITLE_MARGINS = "Rigid-body stability margins vs time"
@@ -29,22 +29,64 @@ def _layout(fig: go.Figure, title: str, x: str, y: str) -> FigureDict:
     return look.export(fig)
 
 
+def short_of(point: Mapping[str, Any], axis: str = "pitch",
+             requirements: Mapping[str, float] = REQUIREMENTS) -> list[str]:
+    """What of the margin requirement a point misses on ``axis``: ``"gain margin"`` when its
+    low gain margin is above -GM or its high one below +GM (dB; none found: no limit), and
+    ``"phase margin"`` when its phase margin is below PM (deg). Stable and meeting the margin
+    requirement are different statements: a loop with 28 deg of phase margin is stable."""
+    a = point.get("axes", {}).get(axis, {})
+    low, high = (a.get("gain_margin_db") or [None, None])[:2]
+    pm = a.get("phase_margin_deg")
+    req_gm, req_pm = requirements.get("gain_margin_db"), requirements.get("phase_margin_deg")
+    missed = []
+    if req_gm is not None and ((low is not None and low > -req_gm)
+                               or (high is not None and high < req_gm)):
+        missed.append("gain margin")
+    if req_pm is not None and pm is not None and pm < req_pm:
+        missed.append("phase margin")
+    return missed
+
+
+def margins_verdict(summary: Mapping[str, Any], axis: str = "pitch",
+                    requirements: Mapping[str, float] = REQUIREMENTS) -> str:
+    """The margins figure's words: stable or not at every point, and the points below the
+    requirement lines (the dashboard's linearization card says the same)."""
+    pts = summary.get("points", [])
+    unstable = [p["time_s"] for p in pts if p.get("stable") is False]
+    below = [p["time_s"] for p in pts if short_of(p, axis, requirements)]
+    times = lambda ts: ", ".join(f"{t:.0f}" for t in ts)  # noqa: E731
+    stable = (f"unstable at t = {times(unstable)} s" if unstable
+              else f"stable at all {len(pts)} points")
+    margins = (f"below the margin requirement at t = {times(below)} s" if below
+               else "every point meets the margin requirement")
+    return f"{stable}; {margins}"
+
+
 def margins_vs_time(summary: Mapping[str, Any], axis: str = "pitch",
                     requirements: Mapping[str, float] = REQUIREMENTS) -> FigureDict:
-    """Low and high gain margins (dB, left) and phase margin (deg, right) vs time."""
+    """Low and high gain margins (dB, left) and phase margin (deg, right) vs time, with the
+    requirement lines, the points below them ringed, and regular ticks on both axes."""
     pts = summary.get("points", [])
     t = [p["time_s"] for p in pts]
     ax = [p.get("axes", {}).get(axis, {}) for p in pts]
     gm = [a.get("gain_margin_db") or [None, None] for a in ax]
+    pm = [a.get("phase_margin_deg") for a in ax]
     fig = go.Figure()
     fig.add_trace(go.Scatter(x=t, y=[g[0] for g in gm], name="gain margin low (dB)",
                              mode="lines+markers", line={"color": _style.PALETTE[0]}))
     fig.add_trace(go.Scatter(x=t, y=[g[1] for g in gm], name="gain margin high (dB)",
                              mode="lines+markers", line={"color": _style.PALETTE[1]}))
-    fig.add_trace(go.Scatter(x=t, y=[a.get("phase_margin_deg") for a in ax], yaxis="y2",
-                             name="phase margin (deg)", mode="lines+markers",
-                             line={"color": _style.PALETTE[2]}))
+    fig.add_trace(go.Scatter(x=t, y=pm, yaxis="y2", name="phase margin (deg)",
+                             mode="lines+markers", line={"color": _style.PALETTE[2]}))
     req_gm, req_pm = requirements.get("gain_margin_db"), requirements.get("phase_margin_deg")
+    below = [(p["time_s"], y) for p, y in zip(pts, pm, strict=True)
+             if "phase margin" in short_of(p, axis, requirements) and y is not None]
+    if below:
+        fig.add_trace(go.Scatter(x=[b[0] for b in below], y=[b[1] for b in below], yaxis="y2",
+                                 name=f"below {req_pm:g} deg", mode="markers",
+                                 marker={"symbol": "circle-open", "size": 14,
+                                         "color": _style.LIMIT_COLOR, "line": {"width": 2}}))
     if req_gm is not None:
         for v in (req_gm, -req_gm):
             fig.add_hline(y=v, line={"dash": "dash", "color": _style.PALETTE[0]},
@@ -52,8 +94,14 @@ def margins_vs_time(summary: Mapping[str, Any], axis: str = "pitch",
     if req_pm is not None:
         fig.add_hline(y=req_pm, yref="y2", line={"dash": "dot", "color": _style.PALETTE[2]},
                       annotation_text=f"PM requirement {req_pm:g} deg")
-    fig.update_layout(yaxis2={"title": "phase margin (deg)", "overlaying": "y", "side": "right"})
-    return _layout(fig, f"{TITLE_MARGINS} ({axis})", "time (s)", "gain margin (dB)")
+    lines_gm = [req_gm, -req_gm] if req_gm is not None else []
+    fig.update_layout(
+        yaxis=ticks.regular_axis([v for g in gm for v in g] + lines_gm),
+        yaxis2={"title": "phase margin (deg)", "overlaying": "y", "side": "right",
+                "showgrid": False, **ticks.regular_axis([*pm, *([req_pm] if req_pm else [])])})
+    out = _layout(fig, f"{TITLE_MARGINS} ({axis})", "time (s)", "gain margin (dB)")
+    out["layout"]["title"]["text"] += f"<br><sup>{margins_verdict(summary, axis, requirements)}</sup>"
+    return out
 
 
 def poles_vs_time(summary: Mapping[str, Any], key: str = "poles") -> FigureDict:

@@ -29,7 +29,7 @@ import numpy as np
 import plotly.graph_objects as go
 from plotly.subplots import make_subplots
 
-from app.figures import _style, look
+from app.figures import _style, look, ticks
 
 FigureDict = dict[str, Any]
 _DISPLAY = {"m": ("km", 1e-3), "Pa": ("kPa", 1e-3), "Pa*deg": ("kPa*deg", 1e-3),
@@ -75,7 +75,10 @@ def histograms(table: Mapping[str, Any], units: Mapping[str, str],
         fig.add_trace(go.Histogram(x=_style.plain_list(v[ok]), name=name, showlegend=False,
                                    marker={"color": _style.color(i)}, nbinsx=40),
                       row=i // cols + 1, col=i % cols + 1)
-        fig.update_xaxes(title_text=unit, row=i // cols + 1, col=i % cols + 1)
+        # labels at the digits of the span (a bin edge printed as "495.000000002")
+        fmt = ticks.tickformat(v[ok])
+        fig.update_xaxes(title_text=unit, tickformat=fmt, hoverformat=ticks.finer(fmt),
+                         row=i // cols + 1, col=i % cols + 1)
     fig.update_layout(template=_style.TEMPLATE, font=_style.FONT, height=300 * rows,
                       title={"text": "Output histograms", "x": 0.0}, bargap=0.02)
     return look.export(fig)
@@ -104,6 +107,8 @@ def scatter_matrix(table: Mapping[str, Any], units: Mapping[str, str],
                                              "opacity": 0.6}, showlegend=False,
                                      hovertemplate="%{text}<extra></extra>"),
                           row=i, col=j + 1)
+            fig.update_xaxes(tickformat=ticks.tickformat(dims[j][1]), row=i, col=j + 1)
+            fig.update_yaxes(tickformat=ticks.tickformat(dims[i][1]), row=i, col=j + 1)
             if i == n - 1:
                 fig.update_xaxes(title_text=dims[j][0], row=i, col=j + 1)
             if j == 0:

@@ -185,3 +185,46 @@ def test_no_orbit_plot_without_an_orbit():
     series = {k: v[:300] for k, v in flight().items()}
     titles = [title for title, _ in figures.dashboard_figures(series, {}, EVENTS)]
     assert "Osculating orbit" not in titles and "Altitude and velocity" in titles
+
+
+def test_histogram_ticks_at_the_digits_of_the_span():
+    """Perigee altitudes 495-505 km whose bin edges carry floating-point residue: the axis
+    labels print whole km ("495", not "495.000000002"); an inclination spread over 0.02 deg
+    gets three decimals."""
+    from app.figures.montecarlo import histograms
+
+    rng = np.random.default_rng(5)
+    table = {"sample": list(range(40)), "status": ["completed"] * 40,
+             "injection.perigee_alt_m": 495e3 + 10e3 * rng.random(40) + 2e-6,
+             "injection.inclination_deg": 97.39 + 0.02 * rng.random(40)}
+    fig = histograms(table, {"injection.perigee_alt_m": "m", "injection.inclination_deg": "deg"},
+                     ["injection.perigee_alt_m", "injection.inclination_deg"])
+    fmt = fig["layout"]["xaxis"]["tickformat"]
+    assert format(495.000000002, fmt[1:]) == "495"
+    assert format(97.405, fig["layout"]["xaxis2"]["tickformat"][1:]) == "97.405"
+
+
+def test_margins_figure_says_stable_and_rings_the_points_below_the_requirement():
+    """A loop at 28 deg of phase margin is stable but below the 30 deg line: the figure says
+    both, rings that point, and both axes tick on round steps covering data and lines."""
+    from app.figures.linearization import margins_verdict, margins_vs_time, short_of
+
+    def point(t, pm, gm=(-12.0, 9.0)):
+        return {"time_s": t, "stable": True,
+                "axes": {"pitch": {"gain_margin_db": list(gm), "phase_margin_deg": pm}}}
+
+    summary = {"points": [point(10.0, 45.0), point(50.0, 28.0), point(90.0, 41.3, (-4.0, 9.0))]}
+    assert [short_of(p) for p in summary["points"]] == [[], ["phase margin"], ["gain margin"]]
+    assert margins_verdict(summary) == ("stable at all 3 points; below the margin requirement "
+                                        "at t = 50, 90 s")
+    fig = margins_vs_time(summary)
+    assert "stable at all 3 points" in fig["layout"]["title"]["text"]
+    ringed = next(tr for tr in fig["data"] if tr["name"].startswith("below"))
+    assert list(ringed["x"]) == [50.0] and list(ringed["y"]) == [28.0]
+    for name, shown in (("yaxis", [-12.0, 9.0, -6.0, 6.0]), ("yaxis2", [28.0, 45.0, 30.0])):
+        axis = fig["layout"][name]
+        step = axis["dtick"]
+        assert axis["tickmode"] == "linear" and step in (1, 2, 2.5, 5, 10, 20, 25, 50)
+        lo, hi = axis["range"]
+        assert lo <= min(shown) and hi >= max(shown)
+        assert abs(lo / step - round(lo / step)) < 1e-9

@@ -8,6 +8,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+from app.figures.linearization import REQUIREMENTS, short_of
 from engine.linearization.pipeline import linearize
 from engine.results import write_mat, write_parquet
 from engine.spec import scenario_from_dict
@@ -34,6 +35,9 @@ def run(content: dict[str, Any], options: dict[str, Any], out_dir: Path, *, prog
     compact = {"points": len(summary["points"]), "effects": summary["effects"],
                "min_phase_margin_deg": _min(p["phase_margin_deg"] for p in summary["points"]),
                "all_stable": all(p["stable"] for p in summary["points"]),
+               # stable is not "meets the margin requirement": the points below its lines
+               "margin_requirement": dict(REQUIREMENTS),
+               "below_margin_s": [p["time_s"] for p in summary["points"] if short_of(p)],
                "t_first_s": summary["points"][0]["time_s"] if summary["points"] else None,
                "t_last_s": summary["points"][-1]["time_s"] if summary["points"] else None,
                "ltv": summary["ltv"], "notes": summary["notes"], "dof": 6}

@@ -56,14 +56,26 @@ export function loadsView(s) {
     verdictTable(s.verdicts, { id: "loads-verdicts", empty: "No load indicators." }));
 }
 
+// Stable and "meets the margin requirement" are different statements (a loop with 28° of
+// phase margin is stable): the points below the margins figure's requirement lines.
+function marginRow(s) {
+  const req = s.margin_requirement;
+  if (!req || !Array.isArray(s.below_margin_s)) return null;
+  const label = `Meets the margin requirement (GM ±${fmtNumber(req.gain_margin_db)} dB, PM ${fmtNumber(req.phase_margin_deg)}°)`;
+  const below = s.below_margin_s;
+  return [label, h("span", { id: "margin-verdict" }, below.length
+    ? `no: below at t = ${below.map((t) => fmtNumber(t, 4)).join(", ")} s` : "yes, at every point"), ""];
+}
+
 export function linearizationView(s) {
   return h("div", { id: "linearization" },
     table(["Quantity", "Value", "Unit"], [
       ["Points", num(s.points), ""],
       ["First / last point", `${fmtNumber(s.t_first_s)} / ${fmtNumber(s.t_last_s)}`, "s"],
       ["Least rigid-body phase margin", num(s.min_phase_margin_deg), "deg"],
-      ["Every loop stable", s.all_stable ? "yes" : "no", ""],
+      ["Stable (closed loop) at every point", s.all_stable ? "yes" : "no", ""],
+      marginRow(s),
       ["Effects", (s.effects || []).join(", ") || "–", ""],
-    ], { id: "linearization-facts" }),
+    ].filter(Boolean), { id: "linearization-facts" }),
     (s.notes || []).length ? h("ul", { class: "small" }, s.notes.map((n) => h("li", {}, n))) : null);
 }
