@@ -44,26 +44,43 @@ function inView(div) {
   return r.bottom > 0 && r.top < window.innerHeight;
 }
 
-// Draw each figure into its div, those in the window first, one at a time with a task
-// between them: the page paints and scrolls while the rest draw, and a figure scrolled to is
-// drawn next. Each plot costs about the same whatever its points (Plotly's axes, legend and
-// text layout), so the order decides what a user waits for. ``after(div, i)`` runs once
-// figure i is drawn. Resolves with the ms until the figures first in view were drawn.
+// The plots a user sees on reaching them: those whose top lies within one window height of
+// the first plot's top (the first rows of the grid). The dashboards print when they are drawn.
+function firstScreen(divs) {
+  if (!divs.length) return new Set();
+  const top = divs[0].getBoundingClientRect().top;
+  return new Set(divs.filter((d) => d.getBoundingClientRect().top - top < window.innerHeight));
+}
+
+// Draw each figure into its div, those in the window first, then in page order (the first
+// screen of plots first), one at a time with a task between them: the page paints and
+// scrolls while the rest draw, and a figure scrolled to is drawn next. Each plot costs about
+// the same whatever its points (Plotly's axes, legend and text layout), so the order decides
+// what a user waits for. ``after(div, i)`` runs once figure i is drawn. Resolves with the ms
+// until the figures first in view were drawn (``firstMs``), until those of the first screen
+// were (``screenMs``), and how many those are (``screenCount``).
 export async function drawInOrder(divs, figures, after = () => {}) {
   const started = performance.now();
   divs.forEach((div, i) => { div.style.height = `${figures[i].layout.height || 430}px`; });
   const left = divs.map((_, i) => i);
+  const screen = firstScreen(divs);
   let firstView = divs.filter(inView).length;
+  let screenLeft = screen.size;
   let firstMs = firstView ? null : 0;
+  let screenMs = screenLeft ? null : 0;
   while (left.length) {
     const k = Math.max(left.findIndex((i) => inView(divs[i])), 0);
     const [i] = left.splice(k, 1);
     await drawFigure(divs[i], figures[i]);
     await after(divs[i], i);
-    if (firstMs === null && --firstView <= 0) firstMs = performance.now() - started;
+    const now = performance.now() - started;
+    if (firstMs === null && --firstView <= 0) firstMs = now;
+    if (screen.has(divs[i]) && screenMs === null && --screenLeft <= 0) screenMs = now;
     if (left.length) await nextTask();
   }
-  return Math.round(firstMs ?? performance.now() - started);
+  const all = performance.now() - started;
+  return { firstMs: Math.round(firstMs ?? all), screenMs: Math.round(screenMs ?? all),
+    screenCount: screen.size };
 }
 
 const RANGES = [["ascent", "Powered ascent"], ["whole", "Whole flight"]];
@@ -163,7 +180,8 @@ export function attachZoom(div, defaultJob) {
         ys.push(masked(out.series, m));
       }
     }
-    if (mine !== sequence) return;
+    // a newer window was asked for, or the page was left (a purged plot has no data)
+    if (mine !== sequence || !div.data) return;
     const Plotly = await plotly();
     await Plotly.restyle(div, { x: xs, y: ys }, indices);
     div.dataset.window = win.t0 === null ? "all" : `${win.t0},${win.t1}`;

@@ -11,8 +11,13 @@ stays busy while the browser checks the results that are done. For each job:
   than twice the scenario's output step, the requirement table with one row per requirement of
   the scenario, and the values it shows equal to the result's summary.json.
 
-The time from the click on "Open the result" to the last figure drawn is printed (never
-asserted: it depends on the machine's load); screenshots go to var/test-artifacts/screenshots.
+Printed per result type (never asserted: it depends on the machine's load), each from the
+click on "Open the result" on the job page: "last figure drawn", the moment the page marks
+every figure of the dashboard drawn (``data-ready``, after ``Plotly.newPlot`` of the last
+one resolved), measured here in Python; and, from the page's own clock, when the figures
+of the plots' first screen were drawn (those whose top lies within one window height, 900
+px, of the first plot's top: the first rows of the grid a user reaches) and how many
+they are. Screenshots go to var/test-artifacts/screenshots.
 """
 
 from __future__ import annotations
@@ -163,8 +168,9 @@ def _open_result(page, base: str, job_id: int, box: str) -> tuple[float, str]:
     expect(page.locator(f'{box}[data-ready="1"]')).to_be_attached(timeout=90_000)
     elapsed = time.perf_counter() - started
     d = page.evaluate("(box) => ({...document.querySelector(box).dataset})", box)
-    return elapsed, (f"in page {d.get('renderMs')} ms, the figures in the window drawn at "
-                     f"{d.get('firstViewMs')} ms, {d.get('fetchMs')} ms until the "
+    return elapsed, (f"in page {d.get('renderMs')} ms, the first screen of plots "
+                     f"({d.get('firstScreenFigures')} figures) drawn at "
+                     f"{d.get('firstScreenMs')} ms, {d.get('fetchMs')} ms until the "
                      f"figures arrived (server ms: {d.get('serverTiming') or '?'}; "
                      f"{d.get('wireBytes')} B on the wire, {d.get('jsonBytes')} B of JSON)")
 

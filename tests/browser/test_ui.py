@@ -124,6 +124,27 @@ def _reads_like_an_engineer(page, http, member, job_id):
     mission = json.loads((EXAMPLES_DIR / "small_launcher_2stage.json").read_text())["mission"]
     step = max(mission.get("output_step_s", 1.0), mission.get("coast_output_step_s", 10.0))
     assert_no_line_across_gaps(page, raw["time_s"], step)
+    _range_toolbar(page, ranges)
+
+
+def _range_toolbar(page, opened):
+    """One toolbar switches every time plot that opened on the ascent: "Whole flight" shows
+    the whole run from the samples drawn (no query), "Powered ascent" the window again."""
+    windowed = sorted(title for title, r in opened.items() if r and title != "Osculating orbit")
+    assert len(windowed) >= 5, opened
+    page.click('#range-toolbar button[data-range="whole"]')
+    expect(page.locator('#range-toolbar button[data-range="whole"]')).to_have_attribute(
+        "aria-pressed", "true")
+    page.wait_for_function("""(titles) => titles.every((t) => document.querySelector(
+        `#plots .plot[aria-label="${t}"]`).layout.xaxis.autorange !== false)""", arg=windowed)
+    queries = page.evaluate("""() => [...document.querySelectorAll('#plots .js-plotly-plot')]
+        .map((d) => d.dataset.zoomQueries || '0')""")
+    assert set(queries) == {"0"}, queries
+    page.click('#range-toolbar button[data-range="ascent"]')
+    page.wait_for_function("""([titles, want]) => titles.every((t) => {
+        const x = document.querySelector(`#plots .plot[aria-label="${t}"]`).layout.xaxis;
+        return x.autorange === false && Math.abs(x.range[1] - want) < 1e-6; })""",
+                           arg=[windowed, opened[windowed[0]][1]])
 
 
 def _dashboard(page, base, shots, job_id, capsys, http=None, member=None):

@@ -37,7 +37,10 @@ def test_montecarlo_result_view(page, server, http, editor, shots, capsys):
     expect(page.locator('#mc-plots[data-ready="1"]')).to_be_attached(timeout=60_000)
     drawn = time.perf_counter() - started
     with capsys.disabled():  # reported, never asserted
-        print(f"\nMonte Carlo dashboard, click to all plots drawn: {drawn * 1000:.0f} ms")  # noqa: T201
+        box = page.evaluate("() => ({...document.querySelector('#mc-plots').dataset})")
+        print(f"\nMonte Carlo dashboard, click to all plots drawn: {drawn * 1000:.0f} ms; in page "  # noqa: T201
+              f"the first screen of plots ({box.get('firstScreenFigures')}) at "
+              f"{box.get('firstScreenMs')} ms")
     # the requirements: an HTML table, every requirement with its full expression
     summary = http.get(f"/api/v1/results/{job_id}", headers=editor.headers).json()["summary"]
     rows = page.locator("#mc-requirements tbody tr")

@@ -92,10 +92,11 @@ def open_dashboard(page: Page, url: str | None = None) -> str:
     elapsed = time.perf_counter() - started
     plots = page.locator("#plots")
     in_page, fetch = plots.get_attribute("data-render-ms"), plots.get_attribute("data-fetch-ms")
-    first = plots.get_attribute("data-first-view-ms")
+    first = (f"the first screen of plots ({plots.get_attribute('data-first-screen-figures')}) "
+             f"at {plots.get_attribute('data-first-screen-ms')} ms")
     server = plots.get_attribute("data-server-timing") or "?"
     wire, body = plots.get_attribute("data-wire-bytes"), plots.get_attribute("data-json-bytes")
-    return (f"{elapsed * 1000:.0f} ms (in page: {in_page} ms, those in the window at {first} ms, "
+    return (f"{elapsed * 1000:.0f} ms (in page: {in_page} ms, {first}, "
             f"{fetch} ms fetching "
             f"figures and plotly.js; figures server ms: {server}; {wire} B on the wire, "
             f"{body} B of JSON)")

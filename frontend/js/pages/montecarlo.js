@@ -42,8 +42,10 @@ async function drawCampaignFigures(box, id) {
   const figures = await api(`/jobs/${id}/montecarlo/figures`);
   box.dataset.fetchMs = String(Math.round(performance.now() - started));
   clear(box, figures.map(({ title }) => h("div", { class: "plot", "aria-label": title })));
-  const firstMs = await drawInOrder([...box.children], figures.map((f) => f.figure));
-  box.dataset.firstViewMs = String(Math.round(Number(box.dataset.fetchMs) + firstMs));
+  const drawn = await drawInOrder([...box.children], figures.map((f) => f.figure));
+  box.dataset.firstViewMs = String(Math.round(Number(box.dataset.fetchMs) + drawn.firstMs));
+  box.dataset.firstScreenMs = String(Math.round(Number(box.dataset.fetchMs) + drawn.screenMs));
+  box.dataset.firstScreenFigures = String(drawn.screenCount);
   Object.assign(box.dataset, resourceTiming(`/jobs/${id}/montecarlo/figures`));
   box.dataset.renderMs = String(Math.round(performance.now() - started));
   box.dataset.ready = "1";

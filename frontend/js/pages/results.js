@@ -75,8 +75,8 @@ async function drawAll(grid, toolbar, figures, jobId) {
   const shown = figures.map((f) => f.figure);
   clear(toolbar, rangeToolbar(divs, shown));
   clear(grid, divs);
-  const firstMs = await drawInOrder(divs, shown, (div) => attachZoom(div, jobId));
-  return [divs, firstMs];
+  const drawn = await drawInOrder(divs, shown, (div) => attachZoom(div, jobId));
+  return [divs, drawn];
 }
 
 export async function resultPage(root, { params, ctx, isCurrent, show }) {
@@ -124,12 +124,14 @@ export async function resultPage(root, { params, ctx, isCurrent, show }) {
     h("p", { class: "muted small" }, `Scenario hash ${s.scenario_hash || flight.scenario_hash || "–"} · engine ${s.engine_version || flight.engine_version || "–"}`),
     toolbar, grid);
   show(); // plotly measures its box: draw into the page, not a detached box
-  const [divs, firstMs] = await drawAll(grid, toolbar, figures, id);
+  const [divs, drawn] = await drawAll(grid, toolbar, figures, id);
   const release = () => purgeAll(divs);
   if (!isCurrent()) return release;
   Object.assign(grid.dataset, resourceTiming(`/results/${id}/figures`));
   grid.dataset.fetchMs = String(Math.round(fetched - started));
-  grid.dataset.firstViewMs = String(Math.round(fetched - started + firstMs));
+  grid.dataset.firstViewMs = String(Math.round(fetched - started + drawn.firstMs));
+  grid.dataset.firstScreenMs = String(Math.round(fetched - started + drawn.screenMs));
+  grid.dataset.firstScreenFigures = String(drawn.screenCount);
   grid.dataset.renderMs = String(Math.round(performance.now() - started));
   grid.dataset.ready = "1";
   ctx.lastDashboardMs = Number(grid.dataset.renderMs);
