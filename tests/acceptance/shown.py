@@ -113,6 +113,13 @@ def check_loads(page, summary: dict) -> None:
     check_verdicts(page, "#loads-verdicts", summary["verdicts"])
 
 
+def _below_margins(axis: dict) -> bool:
+    low, high = (axis.get("gain_margin_db") or [None, None])[:2]
+    pm = axis.get("phase_margin_deg")
+    return ((low is not None and low > -6.0) or (high is not None and high < 6.0)
+            or (pm is not None and pm < 30.0))
+
+
 def check_linearization(page, summary: dict) -> None:
     """The facts table and the margins figure: the points of summary.json."""
     points = summary["points"]
@@ -121,7 +128,19 @@ def check_linearization(page, summary: dict) -> None:
     margins = [p["phase_margin_deg"] for p in points if p["phase_margin_deg"] is not None]
     same(facts["Least rigid-body phase margin"][0], min(margins) if margins else None, 6,
          "least phase margin")
-    assert facts["Every loop stable"][0] == ("yes" if all(p["stable"] for p in points) else "no")
+    assert facts["Stable (closed loop) at every point"][0] == (
+        "yes" if all(p["stable"] for p in points) else "no")
+    # stable is not "meets the margin requirement" (6 dB, 30 deg): the points below its lines,
+    # from summary.json's own margins
+    below = [p["time_s"] for p in points if _below_margins(p["axes"].get("pitch", {}))]
+    row = next(v for k, v in facts.items() if k.startswith("Meets the margin requirement"))
+    assert row[0].startswith("no: below at t = " if below else "yes"), (row, below)
+    if below:
+        shown = [float(t.replace(",", "")) for t in
+                 row[0].removeprefix("no: below at t = ").removesuffix(" s").split(", ")]
+        assert len(shown) == len(below) and all(
+            math.isclose(a, b, rel_tol=1e-3) for a, b in zip(shown, below, strict=True)), (
+            shown, below)
     drawn = page.evaluate("""() => {
         const d = [...document.querySelectorAll('#plots .plot')].find((e) =>
           (e.getAttribute('aria-label') || '').startsWith('Rigid-body stability margins'));
