@@ -17,7 +17,9 @@ every figure of the dashboard drawn (``data-ready``, after ``Plotly.newPlot`` of
 one resolved), measured here in Python; and, from the page's own clock, when the figures
 of the plots' first screen were drawn (those whose top lies within one window height, 900
 px, of the first plot's top: the first rows of the grid a user reaches) and how many
-they are. Screenshots go to var/test-artifacts/screenshots.
+they are; and the CPU time the page's main thread spent from the click to the last figure
+drawn (the part of the wall time that does not depend on the machine's load). Screenshots
+go to var/test-artifacts/screenshots.
 """
 
 from __future__ import annotations
@@ -157,18 +159,31 @@ def _figures_with_data(page, box: str) -> list[tuple[str, int]]:
     })""", box)
 
 
+def _main_thread_ms(cdp) -> float:
+    """CPU time (ms) of the page's main thread so far (Chrome's TaskDuration in thread ticks):
+    on a loaded machine the wall time of a draw mostly waits for a core; this does not."""
+    metrics = cdp.send("Performance.getMetrics")["metrics"]
+    return 1000 * next(m["value"] for m in metrics if m["name"] == "TaskDuration")
+
+
 def _open_result(page, base: str, job_id: int, box: str) -> tuple[float, str]:
     """From the job page, click "Open the result": seconds until every figure is drawn, and
     how the page spent them."""
     page.goto(f"{base}/ui/#/jobs/{job_id}")
     expect(page.locator("#job-state [data-state]")).to_have_text(DONE_TEXT, timeout=30_000)
     expect(page.locator("html[data-plotly=ready]")).to_be_attached(timeout=30_000)  # idle preload
+    cdp = page.context.new_cdp_session(page)
+    cdp.send("Performance.enable", {"timeDomain": "threadTicks"})
+    busy = _main_thread_ms(cdp)
     started = time.perf_counter()
     page.click("#open-result")
     expect(page.locator(f'{box}[data-ready="1"]')).to_be_attached(timeout=90_000)
     elapsed = time.perf_counter() - started
+    busy = _main_thread_ms(cdp) - busy
+    cdp.detach()
     d = page.evaluate("(box) => ({...document.querySelector(box).dataset})", box)
-    return elapsed, (f"in page {d.get('renderMs')} ms, the first screen of plots "
+    return elapsed, (f"the page's main thread busy {busy:.0f} ms of CPU, "
+                     f"in page {d.get('renderMs')} ms, the first screen of plots "
                      f"({d.get('firstScreenFigures')} figures) drawn at "
                      f"{d.get('firstScreenMs')} ms, {d.get('fetchMs')} ms until the "
                      f"figures arrived (server ms: {d.get('serverTiming') or '?'}; "
