@@ -96,6 +96,9 @@ def margins_vs_time(summary: Mapping[str, Any], axis: str = "pitch",
                       annotation_text=f"PM requirement {req_pm:g} deg")
     lines_gm = [req_gm, -req_gm] if req_gm is not None else []
     fig.update_layout(
+        # below the plot: at its right, the legend covered the phase-margin axis
+        legend={"orientation": "h", "x": 0.0, "xanchor": "left", "y": 0.0, "yref": "container",
+                "yanchor": "bottom"}, margin={"b": 110},
         yaxis=ticks.regular_axis([v for g in gm for v in g] + lines_gm),
         yaxis2={"title": "phase margin (deg)", "overlaying": "y", "side": "right",
                 "showgrid": False, **ticks.regular_axis([*pm, *([req_pm] if req_pm else [])])})
