@@ -263,8 +263,8 @@ def requirements_html(verdicts: Sequence[Mapping[str, Any]] | None) -> str:
 
 # The dashboard's range toolbar (``rangeToolbar`` of frontend/js/plots.js), inline: every
 # figure that opens on a window (``layout.meta.window``, the powered ascent) switches between
-# it and the whole flight. One toolbar rather than Plotly buttons in each figure, which cost
-# about a quarter of a figure's draw.
+# it and the whole flight. One toolbar rather than Plotly buttons in each figure: one click
+# switches every plot.
 _RANGE_TOOLBAR = (
     '<div class="range-toolbar" id="range-toolbar" role="group" '
     'aria-label="Time range of the plots"><span class="meta">Time range</span> '

@@ -135,8 +135,8 @@ def open_on(window: tuple[float, float]) -> dict[str, Any]:
     """Layout entries that open a time figure on ``window`` and name it in ``layout.meta``:
     the page's range toolbar (``rangeToolbar`` of frontend/js/plots.js, and the report's
     inline copy) switches every figure that has one between it and the whole flight. One
-    toolbar for the page rather than buttons in each figure: Plotly's buttons cost about a
-    quarter of each figure's draw (benchmarks/dashboard_draw.py)."""
+    toolbar for the page rather than buttons in each figure: one click switches every plot, and
+    no figure lays out buttons of its own (benchmarks/dashboard_draw.py measures the draw)."""
     return {"xaxis": {"range": list(window), "autorange": False},
             "meta": {"window": list(window)}}
 

@@ -86,7 +86,7 @@ export async function drawInOrder(divs, figures, after = () => {}) {
 const RANGES = [["ascent", "Powered ascent"], ["whole", "Whole flight"]];
 
 // One range toolbar for every time plot of a page, rather than buttons inside each figure
-// (Plotly's buttons cost about a quarter of a figure's draw). A figure that opens on a window
+// (one click switches every plot; no figure lays out buttons of its own). A figure that opens on a window
 // (layout.meta.window: the powered ascent, app/figures/phases.py open_on) switches between
 // it and the whole flight; a figure not drawn yet opens on the range chosen. Null when no
 // figure has a window. report.html (app/report.py) carries the same toolbar inline.
