@@ -17,15 +17,13 @@ from support.imports import cycles, graph, module_files
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = ("app", "contract", "engine", "presentation", "storage", "worker")
-SCOPES = ["app", "app.cli", "contract", "presentation", "storage", "worker",
-          pytest.param("presentation.figures", marks=pytest.mark.xfail(
-              strict=True, reason="phases and timeseries: being removed on another branch"))]
-_NAMES = tuple(s if isinstance(s, str) else s.values[0] for s in SCOPES)
+SCOPES = ["app", "app.cli", "contract", "presentation", "presentation.figures", "storage",
+          "worker"]
 
 
 def scope_of(name: str) -> str | None:
     """The most specific scope holding module ``name``."""
-    held = [s for s in _NAMES if name == s or name.startswith(s + ".")]
+    held = [s for s in SCOPES if name == s or name.startswith(s + ".")]
     return max(held, key=len) if held else None
 
 

@@ -29,7 +29,7 @@ import numpy as np
 import plotly.graph_objects as go
 from plotly.subplots import make_subplots
 
-from presentation.figures import _style
+from presentation.figures import _style, look, ticks
 
 FigureDict = dict[str, Any]
 _DISPLAY = {"m": ("km", 1e-3), "Pa": ("kPa", 1e-3), "Pa*deg": ("kPa*deg", 1e-3),
@@ -75,10 +75,13 @@ def histograms(table: Mapping[str, Any], units: Mapping[str, str],
         fig.add_trace(go.Histogram(x=_style.plain_list(v[ok]), name=name, showlegend=False,
                                    marker={"color": _style.color(i)}, nbinsx=40),
                       row=i // cols + 1, col=i % cols + 1)
-        fig.update_xaxes(title_text=unit, row=i // cols + 1, col=i % cols + 1)
+        # labels at the digits of the span (a bin edge printed as "495.000000002")
+        fmt = ticks.tickformat(v[ok])
+        fig.update_xaxes(title_text=unit, tickformat=fmt, hoverformat=ticks.finer(fmt),
+                         row=i // cols + 1, col=i % cols + 1)
     fig.update_layout(template=_style.TEMPLATE, font=_style.FONT, height=300 * rows,
                       title={"text": "Output histograms", "x": 0.0}, bargap=0.02)
-    return fig.to_dict()
+    return look.export(fig)
 
 
 def scatter_matrix(table: Mapping[str, Any], units: Mapping[str, str],
@@ -104,13 +107,15 @@ def scatter_matrix(table: Mapping[str, Any], units: Mapping[str, str],
                                              "opacity": 0.6}, showlegend=False,
                                      hovertemplate="%{text}<extra></extra>"),
                           row=i, col=j + 1)
+            fig.update_xaxes(tickformat=ticks.tickformat(dims[j][1]), row=i, col=j + 1)
+            fig.update_yaxes(tickformat=ticks.tickformat(dims[i][1]), row=i, col=j + 1)
             if i == n - 1:
                 fig.update_xaxes(title_text=dims[j][0], row=i, col=j + 1)
             if j == 0:
                 fig.update_yaxes(title_text=dims[i][0], row=i, col=j + 1)
     fig.update_layout(template=_style.TEMPLATE, font=_style.FONT, title={
         "text": "Scatter matrix of outputs", "x": 0.0}, height=max(450, 180 * n))
-    return fig.to_dict()
+    return look.export(fig)
 
 
 def ellipse(x: np.ndarray, y: np.ndarray, n_sigma: int, points: int = 90
@@ -243,7 +248,7 @@ def injection_ellipses(table: Mapping[str, Any], units: Mapping[str, str],
                       legend={"orientation": "h", "x": 0.0, "y": 0.0, "yref": "container",
                               "yanchor": "bottom"},
                       margin={"t": 80, "b": 90})
-    return fig.to_dict()
+    return look.export(fig)
 
 
 def envelope(envelopes: Mapping[str, Any], channel: str, unit: str) -> FigureDict:
@@ -270,7 +275,7 @@ def envelope(envelopes: Mapping[str, Any], channel: str, unit: str) -> FigureDic
                                      line={"color": _style.color(i), "dash": dash, "width": 1.5}))
     fig.update_layout(**_style.base_layout(f"{channel}: percentiles vs time", "Time [s]",
                                            _style.axis_title(channel, to)))
-    return fig.to_dict()
+    return look.export(fig)
 
 
 TITLE_LOADS = "Load indicator percentiles vs station"
@@ -305,7 +310,7 @@ def loads_indicator_envelope(summary: Mapping[str, Any]) -> FigureDict:
         _style.annotate_no_data(fig, "No load indicators in this campaign")
     fig.update_layout(**_style.base_layout(TITLE_LOADS, "Station from the nose [m]",
                                            "Combined load / allowable [-]", "closest"))
-    return fig.to_dict()
+    return look.export(fig)
 
 
 def requirements_table(summary: Mapping[str, Any]) -> FigureDict:
@@ -330,7 +335,7 @@ def requirements_table(summary: Mapping[str, Any]) -> FigureDict:
     fig.update_layout(template=_style.TEMPLATE, font=_style.FONT,
                       title={"text": "Requirements", "x": 0.0},
                       height=140 + 32 * max(len(reqs), 1))
-    return fig.to_dict()
+    return look.export(fig)
 
 
 def tornado(summary: Mapping[str, Any], output: str, top: int = 12) -> FigureDict:
@@ -345,7 +350,7 @@ def tornado(summary: Mapping[str, Any], output: str, top: int = 12) -> FigureDic
     layout["xaxis"]["range"] = [-1, 1]
     layout["height"] = 120 + 28 * max(len(rows), 1)
     fig.update_layout(**layout)
-    return fig.to_dict()
+    return look.export(fig)
 
 
 def montecarlo_figures(table: Mapping[str, Any], units: Mapping[str, str],

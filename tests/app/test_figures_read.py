@@ -84,16 +84,32 @@ def test_breaks_survive_downsampling_and_web_tags():
     assert not [s for s in _segments(axial) if s[0] <= 400.0 and s[1] >= 3000.0]
 
 
-def test_opens_on_the_powered_ascent_with_a_button_to_the_whole_flight():
+def test_opens_on_the_powered_ascent_named_for_the_page_toolbar():
     """The ascent burn ends at 399 s, followed by a 2,600 s coast: the window is lift-off to
-    399 s plus 10 %; the circularization burn at 3000 s is not the ascent."""
+    399 s plus 10 %; the circularization burn at 3000 s is not the ascent. The figure names
+    it in ``layout.meta.window`` for the page's one range toolbar and has no buttons of its
+    own."""
     fig = figures.altitude_velocity_vs_time(flight(), {}, EVENTS)
     assert fig["layout"]["xaxis"]["range"] == pytest.approx([0.0, 399.0 * 1.1])
-    buttons = fig["layout"]["updatemenus"][0]["buttons"]
-    assert [b["label"] for b in buttons] == ["Powered ascent", "Whole flight"]
-    assert buttons[1]["args"] == [{"xaxis.autorange": True}]
+    assert fig["layout"]["meta"]["window"] == pytest.approx([0.0, 399.0 * 1.1])
+    assert "updatemenus" not in fig["layout"]
     short = {k: v[:300] for k, v in flight().items()}  # all burning: the whole run
-    assert "range" not in figures.altitude_velocity_vs_time(short, {}, EVENTS)["layout"]["xaxis"]
+    layout = figures.altitude_velocity_vs_time(short, {}, EVENTS)["layout"]
+    assert "range" not in layout["xaxis"] and "window" not in (layout.get("meta") or {})
+
+
+def test_report_has_one_range_toolbar_for_the_windowed_figures():
+    """report.html switches every windowed figure with one toolbar (an inline script, no
+    network), and draws no Plotly buttons; a report without a window has no toolbar."""
+    from presentation.report import render_report
+
+    page = render_report("t", flight(), {}, EVENTS, {})
+    body = page.split("</head>")[1]  # the head holds plotly.js itself
+    assert body.count('id="range-toolbar"') == 1 and "updatemenus" not in body
+    assert body.count('"window":') >= 5  # the ascent's time figures carry their window
+    assert 'Plotly.relayout(div, whole ? {"xaxis.autorange": true}' in page
+    short = render_report("t", {k: v[:300] for k, v in flight().items()}, {}, EVENTS, {})
+    assert 'id="range-toolbar"' not in short
 
 
 def test_aero_angles_hidden_where_q_below_1_pa():
@@ -169,3 +185,46 @@ def test_no_orbit_plot_without_an_orbit():
     series = {k: v[:300] for k, v in flight().items()}
     titles = [title for title, _ in figures.dashboard_figures(series, {}, EVENTS)]
     assert "Osculating orbit" not in titles and "Altitude and velocity" in titles
+
+
+def test_histogram_ticks_at_the_digits_of_the_span():
+    """Perigee altitudes 495-505 km whose bin edges carry floating-point residue: the axis
+    labels print whole km ("495", not "495.000000002"); an inclination spread over 0.02 deg
+    gets three decimals."""
+    from presentation.figures.montecarlo import histograms
+
+    rng = np.random.default_rng(5)
+    table = {"sample": list(range(40)), "status": ["completed"] * 40,
+             "injection.perigee_alt_m": 495e3 + 10e3 * rng.random(40) + 2e-6,
+             "injection.inclination_deg": 97.39 + 0.02 * rng.random(40)}
+    fig = histograms(table, {"injection.perigee_alt_m": "m", "injection.inclination_deg": "deg"},
+                     ["injection.perigee_alt_m", "injection.inclination_deg"])
+    fmt = fig["layout"]["xaxis"]["tickformat"]
+    assert format(495.000000002, fmt[1:]) == "495"
+    assert format(97.405, fig["layout"]["xaxis2"]["tickformat"][1:]) == "97.405"
+
+
+def test_margins_figure_says_stable_and_rings_the_points_below_the_requirement():
+    """A loop at 28 deg of phase margin is stable but below the 30 deg line: the figure says
+    both, rings that point, and both axes tick on round steps covering data and lines."""
+    from presentation.figures.linearization import margins_verdict, margins_vs_time, short_of
+
+    def point(t, pm, gm=(-12.0, 9.0)):
+        return {"time_s": t, "stable": True,
+                "axes": {"pitch": {"gain_margin_db": list(gm), "phase_margin_deg": pm}}}
+
+    summary = {"points": [point(10.0, 45.0), point(50.0, 28.0), point(90.0, 41.3, (-4.0, 9.0))]}
+    assert [short_of(p) for p in summary["points"]] == [[], ["phase margin"], ["gain margin"]]
+    assert margins_verdict(summary) == ("stable at all 3 points; below the margin requirement "
+                                        "at t = 50, 90 s")
+    fig = margins_vs_time(summary)
+    assert "stable at all 3 points" in fig["layout"]["title"]["text"]
+    ringed = next(tr for tr in fig["data"] if tr["name"].startswith("below"))
+    assert list(ringed["x"]) == [50.0] and list(ringed["y"]) == [28.0]
+    for name, shown in (("yaxis", [-12.0, 9.0, -6.0, 6.0]), ("yaxis2", [28.0, 45.0, 30.0])):
+        axis = fig["layout"][name]
+        step = axis["dtick"]
+        assert axis["tickmode"] == "linear" and step in (1, 2, 2.5, 5, 10, 20, 25, 50)
+        lo, hi = axis["range"]
+        assert lo <= min(shown) and hi >= max(shown)
+        assert abs(lo / step - round(lo / step)) < 1e-9
