@@ -87,9 +87,9 @@ const RANGES = [["ascent", "Powered ascent"], ["whole", "Whole flight"]];
 
 // One range toolbar for every time plot of a page, rather than buttons inside each figure
 // (one click switches every plot; no figure lays out buttons of its own). A figure that opens on a window
-// (layout.meta.window: the powered ascent, app/figures/phases.py open_on) switches between
+// (layout.meta.window: the powered ascent, presentation/figures/phases.py open_on) switches between
 // it and the whole flight; a figure not drawn yet opens on the range chosen. Null when no
-// figure has a window. report.html (app/report.py) carries the same toolbar inline.
+// figure has a window. report.html (presentation/report.py) carries the same toolbar inline.
 export function rangeToolbar(divs, figures) {
   const windows = figures.map((f) => f.layout.meta?.window);
   if (!windows.some(Boolean)) return null;

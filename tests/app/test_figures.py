@@ -166,7 +166,7 @@ def test_phase_names_on_hover(data):
 def test_time_plot_style(builder, data):
     series, units, events = data
     exported = builder(series, units, events)
-    assert "template" not in exported["layout"]  # written into the layout (app/figures/look.py)
+    assert "template" not in exported["layout"]  # written into the layout (presentation/figures/look.py)
     fig = go.Figure(exported)
     assert fig.layout.hovermode == "x unified"
     white = pio.templates["plotly_white"].layout
