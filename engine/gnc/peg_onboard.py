@@ -41,8 +41,9 @@ def peg_vehicle(model: VehicleModel, i: int, x: np.ndarray, p: np.ndarray,
                 ph: PhaseStructure | None = None) -> PegVehicle:
     """The burning stage of phase i as PEG sees it (module docstring), over a batch:
     x (n3, M) 3-DoF states, p (n_p, M) parameters; ph: phase i's ``model.phase(i)`` if at
-    hand. The (M, 1) arrays are built directly: ``PegVehicle.from_stages``, which checks and
-    broadcasts scalar fields this batch does not have, took 70 % of this function's time."""
+    hand. The (M, 1) arrays are built directly, not through ``PegVehicle.from_stages``, whose
+    checks and broadcasts of scalar fields a batch of this shape does not need cost more than
+    the rest of the function (``benchmarks/simulate_6dof.py``)."""
     L, ph = model.layout, ph or model.phase(i)
     mass = sum(p[L.e(k, "dry_mass_kg")] + np.maximum(x[N_KINEMATIC + k], 0)
                for k in ph.attached)

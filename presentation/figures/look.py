@@ -1,10 +1,9 @@
 """The look of the exported figures: the ``plotly_white`` template written into each figure's
 own layout and traces, and no ``layout.template``.
 
-plotly.js resolves every attribute of a figure with a template through it; a first profile
-showed the template's share of a draw large, later runs of benchmarks/dashboard_draw.py (with
-the buttons, on a loaded machine) a CPU ratio of 1.0-1.2 only. The figure JSON is 6-9 % smaller
-(no 7 kB template in each figure), and it reads as what it draws. The figure looks the same: the template's layout values sit under the figure's own (a figure's
+plotly.js resolves every attribute of a figure with a template through it; written in, the
+figure JSON carries no template of its own (``benchmarks/dashboard_draw.py`` measures the
+draw), and it reads as what it draws. The figure looks the same: the template's layout values sit under the figure's own (a figure's
 value wins, as over a template), on every x and y axis, each shape and annotation (its
 ``shapedefaults`` and ``annotationdefaults``) and each trace of a type it styles. The entries
 for the subplots a 2-D figure never has (polar, ternary, 3-D scene, geo, colour axis) are left

@@ -37,9 +37,9 @@ N_PERIOD_OUT = 9  # commands, deflections, deflection rates
 
 
 # open-loop phases: Python runs once per block, and a block runs on past its phase's end by
-# up to its length (the periods after the end are dropped). 10 s burn blocks: the small
-# example's open-loop burns in 37 blocks instead of 174 (about 3 % of a run's time; the same
-# trajectory to the bit, a block's periods being those of its phase)
+# up to its length (the periods after the end are dropped). Long blocks mean fewer passes
+# through Python and the same trajectory to the bit, a block's periods being those of its
+# phase (``benchmarks/simulate_6dof.py``)
 BURN_BLOCK_S, COAST_BLOCK_S = 10.0, 60.0
 
 
