@@ -3,11 +3,11 @@ own layout and traces, and no ``layout.template``.
 
 plotly.js resolves every attribute of a figure with a template through it; written in, the
 figure JSON carries no template of its own (``benchmarks/dashboard_draw.py`` measures the
-draw), and it reads as what it draws. The figure looks the same: the template's layout values sit under the figure's own (a figure's
-value wins, as over a template), on every x and y axis, each shape and annotation (its
-``shapedefaults`` and ``annotationdefaults``) and each trace of a type it styles. The entries
-for the subplots a 2-D figure never has (polar, ternary, 3-D scene, geo, colour axis) are left
-out: written into a layout, they would create them.
+draw), and it reads as what it draws. The figure looks the same: the template's layout values
+sit under the figure's own (a figure's value wins, as over a template), on every x and y axis,
+each shape and annotation (its ``shapedefaults`` and ``annotationdefaults``) and each trace of
+a type it styles. The entries for the subplots a 2-D figure never has (polar, ternary, 3-D
+scene, geo, colour axis) are left out: written into a layout, they would create them.
 """
 
 from __future__ import annotations
