@@ -6,7 +6,7 @@ whether it fans out, the dashboard figures drawn for its result and the files it
 job type is one entry here plus its runner.
 
 The runner and the figure builders are dotted names (``module:attribute``), resolved only by
-who calls them (``worker.runners.runner_for``): the app imports this table without importing
+who calls them (``resolve``: the worker's ``runner_for``, the dashboard): the app imports this table without importing
 the worker, the engine's numerics or plotly.
 
 - A runner that does not fan out is ``run(content, options, out_dir, *, progress,
@@ -20,6 +20,7 @@ one with an extra entry; the table itself is immutable.
 
 from __future__ import annotations
 
+import importlib
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
@@ -57,7 +58,11 @@ class JobType:
     fan_out: bool = False
     figures: tuple[str, ...] = ()
     """``module:attribute`` of each builder of the result's dashboard figures, in the order
-    the dashboard draws them."""
+    the dashboard draws them. ``TIME_FIGURES`` are the trajectory's; any other builder is
+    ``build(files, summary) -> [(title, figure)]``, ``files`` mapping the names in
+    ``figure_files`` to their paths."""
+    figure_files: tuple[str, ...] = ()
+    """The artifacts the type's own figure builders read."""
     artifacts: tuple[str, ...] = ()
     """The files a successful run always writes (a run may add others)."""
     menu: tuple[MenuEntry, ...] = ()
@@ -99,7 +104,8 @@ _TYPES = (
         "linear models (analytic and Jacobian) along the 6-DoF trajectory, stability "
         "margins with the autopilot, frozen-point and LTV verification",
         runner="worker.runners.linearize:run",
-        figures=("presentation.figures.linearization:linearization_figures", TIME_FIGURES),
+        figures=("presentation.figures.linearization:result_figures", TIME_FIGURES),
+        figure_files=("summary.json",),
         artifacts=(*TRAJECTORY_FILES, "summary.json", "linear_models.npz", "linear_models.mat",
                    "jacobian_models.npz", "jacobian_models.mat")),
     JobType(
@@ -107,7 +113,8 @@ _TYPES = (
         "ascent structural loads (station N, V, M, gusts, combination, load indicators) "
         "on the 3-DoF trajectory",
         runner="worker.runners.loads:run",
-        figures=("presentation.figures.loads:loads_figures", TIME_FIGURES),
+        figures=("presentation.figures.loads:result_figures", TIME_FIGURES),
+        figure_files=("loads.parquet", "envelopes.parquet"),
         artifacts=(*TRAJECTORY_FILES, "summary.json", "loads.parquet", "envelopes.parquet",
                    "stations.csv")),
 )
@@ -123,6 +130,14 @@ def table_of(*entries: JobType) -> Mapping[str, JobType]:
 
 JOB_TYPES: Mapping[str, JobType] = table_of(*_TYPES)
 """The job types by name."""
+
+
+def resolve(dotted: str) -> Any:
+    """The attribute named by ``module:attribute`` (the module imported now, not before)."""
+    module, _, attribute = dotted.partition(":")
+    if not attribute:
+        raise ValueError(f"{dotted!r}: not a 'module:attribute' name")
+    return getattr(importlib.import_module(module), attribute)
 
 
 def entry(job_type: str, types: Mapping[str, JobType] = JOB_TYPES) -> JobType:

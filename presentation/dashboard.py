@@ -17,6 +17,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+from contract.jobtypes import JOB_TYPES, TIME_FIGURES, JobType, entry, resolve
 from presentation.series import SERIES_FILE, read_series
 
 GZIP_LEVEL = 5  # a figures body shrinks to about a fifth, in a small share of a request's time
@@ -64,39 +65,30 @@ def time_figures(series_path: Path, events: Sequence[Mapping[str, Any]],
     return figures
 
 
-def needed_files(job_type: str) -> tuple[str, ...]:
+def needed_files(job_type: str, types: Mapping[str, JobType] = JOB_TYPES) -> tuple[str, ...]:
     """The artifacts the dashboard figures of a ``job_type`` result are built from."""
-    from presentation.figures.web import RESULT_FIGURES, SUMMARY_FIGURES
-
-    if job_type in RESULT_FIGURES:
-        return SERIES_FILE, "loads.parquet", "envelopes.parquet"
-    if job_type in SUMMARY_FIGURES:
-        return SERIES_FILE, "summary.json"
-    return (SERIES_FILE,)
+    return SERIES_FILE, *entry(job_type, types).figure_files
 
 
 def result_figures(job_type: str, files: Mapping[str, Path], summary: Mapping[str, Any],
                    limits: Mapping[str, float], t0: float | None, t1: float | None, n: int,
-                   timings: dict[str, float]) -> Figures:
+                   timings: dict[str, float], types: Mapping[str, JobType] = JOB_TYPES
+                   ) -> Figures:
     """The dashboard's figures of a ``job_type`` result whose files are ``files`` (artifact
-    name -> path) and whose result row holds ``summary``: the figures particular to the type
-    (loads: from loads.parquet, envelopes.parquet and the summary; linearize: from its
-    summary.json), then the time figures of trajectory.parquet. ``timings`` gets read,
-    downsample and build (s)."""
-    import pyarrow.parquet as pq
-
-    from presentation.figures.web import RESULT_FIGURES, SUMMARY_FIGURES
-
-    built = time_figures(files[SERIES_FILE], summary.get("events") or [], limits, t0, t1, n,
-                         timings)
-    started = time.perf_counter()
-    if job_type in RESULT_FIGURES:
-        loads, envelopes = (pq.read_table(files[name]).to_pydict()
-                            for name in ("loads.parquet", "envelopes.parquet"))
-        built = RESULT_FIGURES[job_type](loads, envelopes, summary) + built
-    elif job_type in SUMMARY_FIGURES:
-        built = SUMMARY_FIGURES[job_type](json.loads(files["summary.json"].read_text())) + built
-    timings["build"] += time.perf_counter() - started
+    name -> path) and whose result row holds ``summary``: those of the builders its entry in
+    ``types`` names, in order, the time figures of trajectory.parquet among them.
+    ``timings`` gets read, downsample and build (s)."""
+    built: Figures = []
+    own = 0.0
+    for dotted in entry(job_type, types).figures:
+        if dotted == TIME_FIGURES:
+            built += time_figures(files[SERIES_FILE], summary.get("events") or [], limits,
+                                  t0, t1, n, timings)
+            continue
+        started = time.perf_counter()
+        built += resolve(dotted)(files, summary)
+        own += time.perf_counter() - started
+    timings["build"] = timings.get("build", 0.0) + own
     return built
 
 

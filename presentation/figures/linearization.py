@@ -6,7 +6,9 @@ frozen-point error vs the horizon dt. Each returns a figure dict (``go.Figure.to
 
 from __future__ import annotations
 
+import json
 from collections.abc import Mapping
+from pathlib import Path
 from typing import Any
 
 import plotly.graph_objects as go
@@ -181,3 +183,10 @@ def figures_of(summary: Mapping[str, Any], index: int | None = None,
 def linearization_figures(summary: Mapping[str, Any]) -> list[tuple[str, FigureDict]]:
     """``[(title, figure)]`` for the dashboard of a linearize result."""
     return list(figures_of(summary).items())
+
+
+def result_figures(files: Mapping[str, Path], summary: Mapping[str, Any]
+                   ) -> list[tuple[str, FigureDict]]:
+    """The dashboard of a linearize result, from its ``summary.json`` in ``files`` (the
+    result row's summary is the flight's; the job-type table's builder)."""
+    return linearization_figures(json.loads(Path(files["summary.json"]).read_text()))

@@ -19,6 +19,7 @@ Forces are shown in kN and moments in kN*m; stations run from the nose, aft posi
 from __future__ import annotations
 
 from collections.abc import Mapping
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -166,3 +167,13 @@ def loads_figures(table: Mapping[str, Any], envelopes: Mapping[str, Any],
             (TITLE_PEAK_TIMES, peak_times(summary)), (TITLE_GUSTS, gust_cases(envelopes))]
     return out
 
+
+def result_figures(files: Mapping[str, Path], summary: Mapping[str, Any]
+                   ) -> list[tuple[str, FigureDict]]:
+    """The loads dashboard of a result whose ``loads.parquet`` and ``envelopes.parquet`` are
+    ``files`` (the job-type table's builder)."""
+    import pyarrow.parquet as pq
+
+    table, envelopes = (pq.read_table(files[name]).to_pydict()
+                        for name in ("loads.parquet", "envelopes.parquet"))
+    return loads_figures(table, envelopes, summary)

@@ -14,8 +14,6 @@ from typing import Any
 
 import numpy as np
 
-from presentation.figures.linearization import linearization_figures
-from presentation.figures.loads import loads_figures
 from presentation.figures.trajectory import dashboard_figures
 
 _SCALES = (1.0, 1e-3, 180.0 / math.pi)
@@ -27,13 +25,6 @@ FIGURE_CHANNELS = (
     "n_axial_g", "n_normal_g", "mass_kg", "thrust_N", "drag_N", "perigee_alt_m", "apogee_alt_m",
     "inc_deg",
 )
-# Dashboards particular to a job type, built from that result's own files (loads:
-# ``loads_figures(table, envelopes, summary)`` from loads.parquet, envelopes.parquet and
-# summary.json); every result with a trajectory also gets the time figures below.
-RESULT_FIGURES = {"loads": loads_figures}
-# Dashboards built from a result's summary.json alone (linearize: margins vs time, pole map,
-# Bode/Nichols at the middle point, frozen-point error vs dt).
-SUMMARY_FIGURES = {"linearize": linearization_figures}
 
 
 def _floats(values: Any) -> np.ndarray:

@@ -6,13 +6,14 @@ import json
 
 import pytest
 
+from contract.jobtypes import JOB_TYPES, resolve
 from presentation.figures.loads import (
     TITLE_INDICATOR,
     envelope_vs_station,
     indicator_vs_station,
     loads_figures,
+    result_figures,
 )
-from presentation.figures.web import RESULT_FIGURES
 from support.scenarios import small
 
 
@@ -28,8 +29,8 @@ def loads_result():
 
 def test_dashboard_is_strict_json_and_registered(loads_result):
     res = loads_result
-    figs = RESULT_FIGURES["loads"](res.table(), res.envelopes(), res.summary)
-    assert RESULT_FIGURES["loads"] is loads_figures
+    figs = loads_figures(res.table(), res.envelopes(), res.summary)
+    assert resolve(JOB_TYPES["loads"].figures[0]) is result_figures
     titles = [t for t, _ in figs]
     assert TITLE_INDICATOR in titles and len(titles) == 9
     for _, fig in figs:

@@ -39,3 +39,10 @@ def start(engine, job_id: int, send) -> str:
     for k in range(times):
         send(PART_TASK, [job_id, k])
     return "fanned out"
+
+
+def echo_figures(files: dict[str, Path], summary: dict[str, Any]) -> list[tuple[str, dict]]:
+    """One figure: the lines of echo.txt, counted (the dashboard builder of the entry)."""
+    lines = Path(files["echo.txt"]).read_text().count("\n")
+    return [("Echoed lines", {"data": [{"type": "bar", "y": [lines]}],
+                              "layout": {"title": {"text": f"{summary.get('lines')} asked"}}})]

@@ -14,17 +14,19 @@ from sqlmodel import Session, select
 from app.problems import Problem
 from app.services.jobs import check_options
 from app.services.jobtypes import type_schemas
-from contract.jobtypes import JOB_TYPES, JobType, MenuEntry, table_of
+from contract.jobtypes import JOB_TYPES, JobType, MenuEntry, resolve, table_of
+from presentation import dashboard
 from storage.models import Artifact, Job, Result
 from support.accounts import make_member
 from support.fake_job import PART_TASK, EchoOptions
 from support.jobs import make_job
 from support.scenarios import small
 from worker.execute import execute_job
-from worker.runners import resolve, runner_for
+from worker.runners import runner_for
 
 ECHO = JobType("echo", EchoOptions, "writes the scenario's name", runner="support.fake_job:run",
-               artifacts=("echo.txt",))
+               artifacts=("echo.txt",), figures=("support.fake_job:echo_figures",),
+               figure_files=("echo.txt",))
 SPLIT = JobType("split", EchoOptions, "one task per line", runner="support.fake_job:start",
                 fan_out=True, menu=(MenuEntry("split-2", "split twice", "two parts",
                                               {"times": 2}),))
@@ -94,6 +96,17 @@ def test_a_new_entry_is_dispatched(table, fs_settings, engine_of):
     assert result.summary == {"lines": 3} and names == set(ECHO.artifacts)
     out = fs_settings.artifact_root / str(m.team_id) / str(job_id) / "echo.txt"
     assert out.read_text().count("\n") == 3
+
+
+def test_a_new_entry_gets_its_dashboard(table, tmp_path):
+    """The dashboard draws the builders the entry names, from the files it names."""
+    echo = tmp_path / "echo.txt"
+    echo.write_text("a\nb\n")
+    assert dashboard.needed_files("echo", table) == (dashboard.SERIES_FILE, "echo.txt")
+    figures = dashboard.result_figures("echo", {"echo.txt": echo}, {"lines": 2}, {}, None, None,
+                                       100, {}, types=table)
+    assert [title for title, _ in figures] == ["Echoed lines"]
+    assert figures[0][1]["data"][0]["y"] == [2]
 
 
 def test_fan_out_is_the_entry_flag(table, fs_settings, engine_of):

@@ -5,19 +5,10 @@ callbacks, writes its files into a folder and returns what the result row record
 
 from __future__ import annotations
 
-import importlib
 from collections.abc import Callable, Mapping
 from typing import Any
 
-from contract.jobtypes import JOB_TYPES, JobType, entry
-
-
-def resolve(dotted: str) -> Callable[..., Any]:
-    """The attribute named by ``module:attribute`` (the module imported now, not before)."""
-    module, _, attribute = dotted.partition(":")
-    if not attribute:
-        raise ValueError(f"{dotted!r}: not a 'module:attribute' name")
-    return getattr(importlib.import_module(module), attribute)
+from contract.jobtypes import JOB_TYPES, JobType, entry, resolve
 
 
 def runner_for(job_type: str, types: Mapping[str, JobType] = JOB_TYPES) -> Callable[..., Any]:
