@@ -63,6 +63,10 @@ class JobType:
     ``figure_files`` to their paths."""
     figure_files: tuple[str, ...] = ()
     """The artifacts the type's own figure builders read."""
+    prepare: str | None = None
+    """``module:attribute`` of the app's check of a submission's options against its scenario
+    version, ``prepare(db, version_id, options, settings) -> options`` (defaults the version
+    sets filled in; a 422 at the option otherwise), beyond what the options model checks."""
     artifacts: tuple[str, ...] = ()
     """The files a successful run always writes (a run may add others)."""
     menu: tuple[MenuEntry, ...] = ()
@@ -96,6 +100,7 @@ _TYPES = (
         "montecarlo", MonteCarloOptions,
         "Monte Carlo campaign (3-DoF, or 6-DoF batched), fanned out in chunks over the workers",
         runner="worker.campaign:start", fan_out=True,
+        prepare="app.services.montecarlo:resolve_options",
         figures=("presentation.campaign_figures:campaign_figures",),
         artifacts=("samples.parquet", "samples.csv", "envelopes.parquet", "summary.json",
                    "campaign.json", "scenario.json", "report.html")),
@@ -113,6 +118,7 @@ _TYPES = (
         "ascent structural loads (station N, V, M, gusts, combination, load indicators) "
         "on the 3-DoF trajectory",
         runner="worker.runners.loads:run",
+        prepare="app.services.jobs:loads_cases",
         figures=("presentation.figures.loads:result_figures", TIME_FIGURES),
         figure_files=("loads.parquet", "envelopes.parquet"),
         artifacts=(*TRAJECTORY_FILES, "summary.json", "loads.parquet", "envelopes.parquet",

@@ -11,10 +11,10 @@ from sqlalchemy import insert as insert_stmt
 from sqlmodel import Session, select
 
 from app.problems import Problem, loc_path
-from app.services import montecarlo, scenarios
+from app.services import scenarios
 from app.services.jobtypes import sample_estimate
 from app.services.validated import ValidatedVersions
-from contract.jobtypes import JOB_TYPES, JobType
+from contract.jobtypes import JOB_TYPES, JobType, entry, resolve
 from contract.options import with_cases
 from contract.settings import Settings
 from storage.models import Job, JobState, ScenarioVersion
@@ -50,6 +50,14 @@ def check_samples(n: int, settings: Settings) -> None:
                       f"{settings.max_samples} (raise simulation.output_step_s)",
                       errors=[{"path": "simulation.output_step_s",
                                "message": f"too small: up to {n} samples"}])
+
+
+def loads_cases(db: Session, version_id: int, options: dict[str, Any],
+                settings: Settings) -> dict[str, Any]:
+    """The loads entry's ``prepare``: the named ``cases`` must be the version's."""
+    if options.get("cases"):
+        check_cases(db.get(ScenarioVersion, version_id), options["cases"], settings)
+    return options
 
 
 def check_cases(version: ScenarioVersion, cases: list[str], settings: Settings) -> None:
@@ -89,10 +97,9 @@ def prepare(db: Session, settings: Settings, team_id: int, user_id: int, job_typ
     vid, content_hash, scenario_id, number = refs[team_id, version_id]
     check_samples(validated.sample_bound(
         content_hash, lambda: sample_bound(db.get(ScenarioVersion, vid), settings)), settings)
-    if job_type == "montecarlo":
-        opts = montecarlo.resolve_options(db, vid, opts, settings)
-    if job_type == "loads" and opts.get("cases"):
-        check_cases(db.get(ScenarioVersion, vid), opts["cases"], settings)
+    hook = entry(job_type).prepare
+    if hook:
+        opts = resolve(hook)(db, vid, opts, settings)
     return new_job(team_id, user_id, job_type, vid, opts), {"scenario_id": scenario_id,
                                                             "scenario_version": number}
 

@@ -41,13 +41,18 @@ def table():
 
 @pytest.mark.parametrize("name", list(JOB_TYPES))
 def test_every_entry_resolves(name):
-    """Its runner exists with the signature its kind calls, its figure builders exist, and
-    its options model has a flat schema (the submission schema inlines it)."""
+    """Its runner exists with the signature its kind calls, its figure builders and its
+    submission check exist, and its options model has a flat schema (the submission schema
+    inlines it)."""
     kind = JOB_TYPES[name]
     runner = resolve(kind.runner)
     parameters = list(inspect.signature(runner).parameters)
     assert parameters == (["engine", "job_id", "send"] if kind.fan_out else RUN_PARAMETERS)
     assert kind.figures and all(callable(resolve(f)) for f in kind.figures)
+    if kind.prepare:
+        prepare = resolve(kind.prepare)
+        assert list(inspect.signature(prepare).parameters) == [
+            "db", "version_id", "options", "settings"]
     assert issubclass(kind.options, BaseModel)
     assert "$defs" not in kind.options.model_json_schema()
     assert kind.artifacts and all("." in a for a in kind.artifacts)

@@ -144,7 +144,7 @@ function chooser(common, chosen, units, descriptions, onChange) {
 
 // The DoF of a run: its options', else the type's (linearization runs 6-DoF, the others 3).
 function dofOf(job, summary) {
-  return job.options?.dof ?? summary?.dof ?? (job.type === "linearize" ? 6 : 3);
+  return job.options?.dof ?? summary?.dof ?? 3;
 }
 
 // One run in words: "#12 simulate, 6-DoF — small-launcher-2stage, version 3".
