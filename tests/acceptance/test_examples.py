@@ -112,9 +112,10 @@ def test_a_burn_after_a_coast_lights_oriented(example, runs):
 def test_peg_engages_without_a_step(example, runs):
     """Where PEG takes over from an open-loop phase, the commanded axis passes onto its first
     direction over ``gnc.guidance.engagement_blend_s`` instead of stepping onto it (6-DoF):
-    stepping, the small example's command reached 31.9 deg against the 6 deg stop and its
-    attitude error 17.3 deg; blended over 6 s, 0.26 deg and 0.15 deg (boosted example: 3.8 ->
-    0.5 deg). TVC command within 1 deg over the first 10 s of the engagement."""
+    stepping, the small example's command reached 31.9 deg against the 6 deg stop. The
+    smoothstep blend asks for at most 6 theta / T^2 of angular acceleration over an angle theta
+    in T s, so an example whose engagement turns farther blends longer (boosted: 8 s). TVC
+    command within 1 deg over the first 10 s of the engagement."""
     from engine.gnc.peg_onboard import peg_phases
 
     guided = peg_phases(example)

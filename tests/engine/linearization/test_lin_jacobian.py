@@ -33,8 +33,8 @@ def test_casadi_jacobian_equals_central_differences():
     assert np.abs(jx).max() > 1.0  # not a trivially zero Jacobian
 
 
-@pytest.mark.parametrize("position, tol", [(2, 3e-5), (4, 2e-6), (7, 2e-6)])
-def test_rigid_jacobian_model_equals_the_analytic_equations(position, tol):
+@pytest.mark.parametrize("position", [2, 4, 7])
+def test_rigid_jacobian_model_equals_the_analytic_equations(position):
     """Issue 7: the analytic and Jacobian models agree at the points (rigid vehicle, no wind,
     matching coordinates). 6-DoF with slosh, bending, actuator, tail-wags-dog and dI/dt off;
     analytic with jet damping on and the l_CP theta'/V term off (the 6-DoF normal force acts
@@ -46,13 +46,19 @@ def test_rigid_jacobian_model_equals_the_analytic_equations(position, tol):
     attitude kinematics (entries of order of the body rate |omega_ref|); the analytic model
     has these only with ``pitch_yaw_coupling``, so the cross-plane blocks are bounded by
     1.1 |omega_ref| and then removed. The in-plane blocks must agree to ``tol`` of the
-    largest entry; the analytic model neglects, and the Jacobian keeps, the reference
-    deflection (axial thrust T cos(delta_ref): during the pitch-over at 15 s delta_ref ~ 7 mrad,
-    2.5e-5 relative; < 2 mrad later, 2e-6), the gravity gradient (mu/r^3 = 1.5e-6 s^-2 in
-    z''/z, 1e-7 relative) and Earth rotation in the air velocity. Measured after the
-    gyroscopic entries: 2.3e-5 at 15 s, 1e-7 to 1e-6 in the gravity turn."""
+    largest entry. The analytic model is linear about a reference flown at small angles: it
+    neglects, and the Jacobian keeps, the terms of second order in the reference angle of
+    attack, sideslip and deflection (T cos(delta_ref), the axial and normal forces resolved
+    through cos(alpha_ref): 1 - cos of the largest relative, large only in the pitch-over,
+    where the kick turns the axis ahead of the velocity), the gravity gradient (mu/r^3 =
+    1.5e-6 s^-2 in z''/z, 1e-7 relative) and Earth rotation in the air velocity: ``tol`` is
+    the first plus 2e-6 for the others."""
     tr = trajectory(rigid=True)
     k = poi_indices(tr)[position]
+    at = int(np.argmin(np.abs(tr.result.time_s - tr.time_s[k])))
+    angles = [abs(float(tr.result.channel(c)[at])) for c in ("alpha_deg", "beta_deg")]
+    angle = max(np.deg2rad(max(angles)), float(np.abs(reference_command(tr, k)[:2]).max()))
+    tol = (1.0 - np.cos(angle)) + 2e-6
     pt = PointBuilder(tr).point(k)
     eff = Effects(jet_damping=True, aero_damping=False)
     m = build_linear_model(pt, eff, ("pitch", "yaw"))
