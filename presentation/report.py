@@ -306,6 +306,7 @@ def _figures_html(figures: Sequence[tuple[str, dict[str, Any]]]) -> str:
             full_html=False,
             div_id=f"fig-{i}-plot",
             config=_PLOT_CONFIG,
+            validate=False,  # every builder's dict comes from a validated go.Figure
         )
         blocks.append(
             f'<section class="figure" id="fig-{i}" aria-label="{_esc(name)}">{div}</section>'

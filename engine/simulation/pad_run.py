@@ -14,12 +14,12 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.optimize import brentq
 
 from engine.dynamics.pad import RELEASE_PENDING_S, rail_axis_E, rail_length
 from engine.spec import Scenario
 from engine.spec.mission import Condition
 
+from .brent import brentq
 from .fastcall import FastCall
 from .integrate import PhaseFunctions, PhaseIntegrator, Tolerances
 from .limits import SimulationError, StepBudget, phase_path, phase_stop
