@@ -28,14 +28,27 @@ def _text(res) -> str:
         lines.append(f"{k:<16}{_fmt(m.get('nominal_worst'))}{_fmt(pc.get('p1'))}"
                      f"{_fmt(pc.get('p50'))}{_fmt(wc.get('value'))}  "
                      + (f"{wc['time_s']:.1f}" if wc else "-"))
-    for v in res.verdicts:
-        wc = v.get("worst_case") or {}
-        prob = v.get("probability")
-        lines.append(f"requirement {v['name']}: {v['expression']}: {v['verdict']}"
-                     + (f" (P = {prob:.3f})" if isinstance(prob, float) else "")
-                     + f", worst case {'met' if wc.get('passed') else 'not met'}")
+    lines += [_verdict_line(v) for v in res.verdicts]
     lines += [f"note: {n}" for n in res.notes]
     return "\n".join(lines)
+
+
+def _verdict_line(v: dict) -> str:
+    """The requirement's verdict first (the worst case bounds the box: passing there is met),
+    then the worst case's margin and the samples' probability with its own verdict."""
+    head = f"requirement {v['name']}: {v['expression']}: "
+    if v.get("verdict") == "error":
+        return head + f"error: {v.get('message')}"
+    wc = v.get("worst_case") or {}
+    parts = [f"worst case {'met' if wc.get('passed') else 'not met'}"
+             + (f", margin {wc['margin']:.4g} {wc.get('unit') or ''}".rstrip()
+                if isinstance(wc.get("margin"), float) else "")]
+    prob, ci = v.get("probability"), v.get("interval_95")
+    if isinstance(prob, float):
+        parts.append(f"samples P = {prob:.3f}"
+                     + (f" [{ci[0]:.3f}, {ci[1]:.3f}] (95 %)" if ci else "")
+                     + f", {v['verdict']} at P >= {v.get('required')}")
+    return head + ("met" if v.get("passed") else "not met") + " (" + "; ".join(parts) + ")"
 
 
 def write_report(path: Path, res) -> Path | None:
