@@ -135,6 +135,8 @@ def worst_cases(loops: Loops, keys: Sequence[str], lower: np.ndarray, upper: np.
         bad, theta, src = min(pool, key=lambda r: r[0])
         out.append(Worst(key, float(s * bad), np.asarray(theta, float), src, nit))
     return out
+
+
 def _unique(starts: list[np.ndarray]) -> list[np.ndarray]:
     out: list[np.ndarray] = []
     for s in starts:
