@@ -129,8 +129,11 @@ def _guidance_reserve(scn: Scenario, model: VehicleModel, mi: int,
 
 
 def phase_ending(scn: Scenario, model: VehicleModel, opt: Optimization, fr: PhaseFreedom, mi: int,
-                 j: int, injection: bool, guess: Guess, ch: ca.Function):
-    """(duration bounds, end-point constraints) of mission phase mi (OCP phase j)."""
+                 j: int, injection: bool, guess: Guess, ch: ca.Function, elapsed: float = 0.0):
+    """(duration bounds, end-point constraints) of mission phase mi (OCP phase j). ``elapsed``
+    is how long the phase has run when the OCP phase starts (a first phase started after its
+    own start: at the pad's release, or from a recorded sample): its timers count from the
+    phase's start, as the simulator's do."""
     ph = scn.mission.phases[mi]
     T_guess = float(guess.t[-1] - guess.t[0])
     fixed: list[float] = []
@@ -147,13 +150,13 @@ def phase_ending(scn: Scenario, model: VehicleModel, opt: Optimization, fr: Phas
         cons = _solid_limit(scn, model, mi, j)
     cons += _guidance_reserve(scn, model, mi, j)
     if fixed and not fr.free_duration:
-        return (fixed[0], fixed[0]), cons
+        return (fixed[0] - elapsed, fixed[0] - elapsed), cons
     lo = fr.duration_min_s if fr.duration_min_s is not None else max(0.5, 0.2 * T_guess)
     hi = fr.duration_max_s if fr.duration_max_s is not None else 3.0 * T_guess + 60.0
     if ph.end.backup_time_s is not None and not injection:
         # the optimal scenario keeps the phase's back-up timer: a longer phase would be cut
         # short by it when the program is flown (1 ms inside it, more than IPOPT's bound
         # relaxation, so that the end condition fires first)
-        hi = min(hi, ph.end.backup_time_s - min(1e-3, 0.5 * ph.end.backup_time_s))
+        hi = min(hi, ph.end.backup_time_s - elapsed - min(1e-3, 0.5 * ph.end.backup_time_s))
         lo = min(lo, hi)
     return (lo, hi), cons

@@ -29,6 +29,7 @@ from . import air
 from .endings import phase_ending, single_channel, solid_burnout
 from .mesh import kick_kinks, phase_mesh, thrust_kinks
 from .ocp import OCP, FreeParameter, Guess, PathConstraint, Phase
+from .pad import release_start
 from .screening import SCREEN_FRACTION, Screened, screen
 from .targets import objective, terminal_constraints
 
@@ -47,6 +48,7 @@ class LauncherProblem:
     n_layout: int
     notes: list[str] = field(default_factory=list)
     screened: list[Screened] = field(default_factory=list)
+    elapsed0: float = 0.0  # how long the first phase has run at the OCP's start (``pad``)
 
 
 def injection_phase(scn: Scenario) -> int:
@@ -227,8 +229,11 @@ def build_problem(scn: Scenario, guess: SimulationResult | None = None,
                          "the initial guess needs a trajectory through every phase")
     air.check_nominal(scn, guess)
     inj = injection_phase(scn)
-    # from mission.start: the phases from the one it starts in, its state fixed
+    # from mission.start: the phases from the one it starts in, its state fixed; held on
+    # the pad, from the release (``pad``)
     start = start_point(scn, guess.params)
+    released = release_start(scn, model, guess) if start is None else None
+    start = start or released
     phase_index = list(range(0 if start is None else start.phase, inj + 1))
     x_scale, t_scale = _scales(scn, model)
     p_nom = guess.params.copy()
@@ -244,7 +249,7 @@ def build_problem(scn: Scenario, guess: SimulationResult | None = None,
             free.append(FreeParameter(f"{mph.name}.kick_rad", kick_slot[mi], math.radians(0.05),
                                       ub, extra[-1], 0.1))
         phase, ch, ctrl, cons, left_out = _ocp_phase(scn, model, opt, fr, guess, mi, j,
-                                                     mi == inj, screen_paths)
+                                                     mi == inj, screen_paths, start)
         phases.append(phase)
         controlled.append(ctrl)
         chans.append(ch)
@@ -255,14 +260,17 @@ def build_problem(scn: Scenario, guess: SimulationResult | None = None,
     boundary += terminal_constraints(scn, opt, model, chans[-1], len(phases) - 1)
     obj, obj_scale = objective(scn, opt, model)
     hold = _hold_axes(guess, phase_index)
-    if start is not None:
+    if start is not None and start.hold_axis_I is not None:
         hold[0] = start.hold_axis_I
+    x0, t0 = ((released.x, released.t) if released is not None
+              else (guess.states[0], float(guess.time_s[0])))
     ocp = OCP(phases=phases, x_scale=x_scale, t_scale=t_scale, p_nominal=p_ext, objective=obj,
-              objective_scale=obj_scale, free=free, x_initial=guess.states[0],
-              t_initial=float(guess.time_s[0]), boundary=boundary,
+              objective_scale=obj_scale, free=free, x_initial=x0, t_initial=t0,
+              boundary=boundary,
               phase_params=_phase_params_hook(scn, model, phase_index, hold, kick_slot, start))
     return LauncherProblem(scn, ocp, phase_index, controlled, chans, kick_slot, guess, L.size,
-                           notes=_guess_notes(guess, set(phase_index), scn), screened=screened)
+                           notes=_guess_notes(guess, set(phase_index), scn), screened=screened,
+                           elapsed0=0.0 if start is None else start.t - start.t_phase_start)
 
 
 def _guess_notes(guess: SimulationResult, phases: set[int], scn: Scenario) -> list[str]:
@@ -278,16 +286,23 @@ def _guess_notes(guess: SimulationResult, phases: set[int], scn: Scenario) -> li
 
 
 def _ocp_phase(scn: Scenario, model: VehicleModel, opt: Optimization, fr: PhaseFreedom,
-               guess: SimulationResult, mi: int, j: int, injection: bool, screen_paths: bool):
+               guess: SimulationResult, mi: int, j: int, injection: bool, screen_paths: bool,
+               start: StartPoint | None = None):
     """OCP phase j of mission phase mi: (Phase, channels function, controlled, end-point
-    constraints, screened path limits)."""
+    constraints, screened path limits). The first phase starts at ``start`` when given (its
+    guess from there on)."""
     mph = scn.mission.phases[mi]
     az = math.radians(scn.mission.launch_azimuth_deg)
     ctrl = _is_controlled(scn, mi, fr)
     f = controlled_rhs_function(scn, model, mi, ctrl)
     ch = _Lazy(lambda: channels_function(scn, model, mi, ctrl))
     g = _guess(guess, mi, ctrl, az)
-    bounds, cons = phase_ending(scn, model, opt, fr, mi, j, injection, g, ch)
+    elapsed = 0.0
+    if j == 0 and start is not None:
+        elapsed = start.t - start.t_phase_start
+        keep = g.t >= start.t - 1e-9 * max(1.0, abs(start.t))
+        g = Guess(g.t[keep], g.x[keep], g.u[keep])
+    bounds, cons = phase_ending(scn, model, opt, fr, mi, j, injection, g, ch, elapsed)
     sel = guess.phase_index == mi
     if fr.intervals:
         mesh = np.linspace(0.0, 1.0, fr.intervals + 1)

@@ -63,7 +63,8 @@ def _burnouts(prob: LauncherProblem, mi: int) -> list[dict]:
 NEAR_CIRCULAR = 0.01  # apogee - perigee below this fraction of the apogee radius
 
 
-def _injection_cutoff(prob: LauncherProblem, sol: PhaseSolution, mi: int, ch_values) -> dict | None:
+def _injection_cutoff(prob: LauncherProblem, sol: PhaseSolution, mi: int, ch_values,
+                      duration: float) -> dict | None:
     """Cut off on the apsis the final burn moves most (as a guidance cutoff would), or on the
     semi-major axis when that apsis is the perigee of a near-circular target."""
     burnouts = _burnouts(prob, mi)
@@ -75,7 +76,7 @@ def _injection_cutoff(prob: LauncherProblem, sol: PhaseSolution, mi: int, ch_val
     d_rp = abs(end["perigee_alt_m"] - start["perigee_alt_m"])
     d_ra = abs(end["apogee_alt_m"] - start["apogee_alt_m"])
     if tgt is None:
-        return {"condition": {"any": [{"kind": "time", "value": float(sol.t[-1] - sol.t[0])}] + burnouts}}
+        return {"condition": {"any": [{"kind": "time", "value": duration}] + burnouts}}
     if d_ra >= d_rp:
         leaf = {"kind": "apogee_altitude", "value": tgt.apogee_alt_m}
     elif tgt.apogee_alt_m - tgt.perigee_alt_m < NEAR_CIRCULAR * (R + tgt.apogee_alt_m):
@@ -107,10 +108,11 @@ def optimal_scenario(prob: LauncherProblem, phases: list[PhaseSolution], p_ext: 
             out["attitude"] = _table(sol, piecewise_constant)
         elif ph.burning and ph.attitude.law == "gravity_turn":
             out["attitude"] = _turn_in_wind(scn, sol, ch_values) or out["attitude"]
-        duration = float(sol.t[-1] - sol.t[0])
+        # the phase's timers count from its start, before the OCP's first phase (``pad``)
+        duration = float(sol.t[-1] - sol.t[0]) + (prob.elapsed0 if j == 0 else 0.0)
         cond = ph.end.condition
         if mi == prob.phase_index[-1]:
-            cut = _injection_cutoff(prob, sol, mi, ch_values)
+            cut = _injection_cutoff(prob, sol, mi, ch_values, duration)
             if cut is not None:
                 out["end"] = cut
         elif isinstance(cond, AnyOf) and has_liquid_burnout(VehicleModel(prob.scenario), cond):
