@@ -36,6 +36,7 @@ from dataclasses import dataclass
 
 import casadi as ca
 
+from engine.environment.flat import C_IL_FLAT, flat_position
 from engine.environment.frames import geodetic_to_ecef, ned_rotation
 from engine.spec import Scenario
 
@@ -79,9 +80,22 @@ def rail_axis_E(scn: Scenario, p, layout):
     az = p[layout.g("launch_azimuth_rad")]
     if rail is not None and rail.azimuth_deg is not None:
         az = math.radians(rail.azimuth_deg)
-    c_ne = ned_rotation(p[layout.g("launch_lat_rad")], p[layout.g("launch_lon_rad")])
-    return c_ne.T @ ca.vertcat(math.cos(el) * ca.cos(az), math.cos(el) * ca.sin(az),
-                               -math.sin(el))
+    if scn.environment.planet.flat:  # north, east, down are the same everywhere on it
+        c_en = C_IL_FLAT
+    else:
+        c_en = ned_rotation(p[layout.g("launch_lat_rad")], p[layout.g("launch_lon_rad")]).T
+    return c_en @ ca.vertcat(math.cos(el) * ca.cos(az), math.cos(el) * ca.sin(az),
+                             -math.sin(el))
+
+
+def site_E(scn: Scenario, p, layout):
+    """The launch site in E (m): on the ellipsoid, or the flat frame's point above its origin
+    (``engine.environment.flat``)."""
+    pl = scn.environment.planet
+    if pl.flat:
+        return flat_position(p[layout.g("launch_alt_m")])
+    return geodetic_to_ecef(p[layout.g("launch_lat_rad")], p[layout.g("launch_lon_rad")],
+                            p[layout.g("launch_alt_m")], pl.equatorial_radius_m, pl.flattening)
 
 
 def pad_state(scn: Scenario, layout, t, x, p) -> PadState:
@@ -90,13 +104,10 @@ def pad_state(scn: Scenario, layout, t, x, p) -> PadState:
     w = pl.rotation_rate_rad_s
     c, s_ = ca.cos(w * t), ca.sin(w * t)
     c_ie = ca.vertcat(ca.horzcat(c, -s_, 0), ca.horzcat(s_, c, 0), ca.horzcat(0, 0, 1))
-    site_E = geodetic_to_ecef(p[layout.g("launch_lat_rad")], p[layout.g("launch_lon_rad")],
-                              p[layout.g("launch_alt_m")], pl.equatorial_radius_m,
-                              pl.flattening)
     u_I = c_ie @ rail_axis_E(scn, p, layout)
     r, v = x[0:3], x[3:6]
     omega = ca.DM([0.0, 0.0, w])
-    d = r - c_ie @ site_E
+    d = r - c_ie @ site_E(scn, p, layout)
     s = ca.dot(u_I, d)
     s_dot = ca.dot(u_I, v - ca.cross(omega, r))
     held = t < p[layout.g("release_time_s")]

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from engine.dynamics.pad import RELEASE_PENDING_S, rail_axis_E, rail_length
+from engine.dynamics.pad import RELEASE_PENDING_S, rail_axis_E, rail_length, site_E
 from engine.spec import Scenario
 from engine.spec.mission import Condition
 
@@ -134,15 +134,12 @@ def rail_travel(scn: Scenario, p: np.ndarray, t: np.ndarray, x: np.ndarray
                 ) -> tuple[np.ndarray, np.ndarray]:
     """Travel s (m) and speed s' (m/s) along the rail at samples (t (N,), x (N, >= 6)), as
     ``engine.dynamics.pad.pad_state`` defines them."""
-    from engine.environment.frames import geodetic_to_ecef
     from engine.vehicle.model import VehicleModel
 
-    L, pl = VehicleModel(scn).layout, scn.environment.planet
-    w = pl.rotation_rate_rad_s
+    L = VehicleModel(scn).layout
+    w = scn.environment.planet.rotation_rate_rad_s
     u_E = np.array(rail_axis_E(scn, p, L), dtype=float).ravel()
-    site = np.array(geodetic_to_ecef(p[L.g("launch_lat_rad")], p[L.g("launch_lon_rad")],
-                                     p[L.g("launch_alt_m")], pl.equatorial_radius_m,
-                                     pl.flattening), dtype=float).ravel()
+    site = np.array(site_E(scn, p, L), dtype=float).ravel()
     c, s = np.cos(w * t), np.sin(w * t)
     # r and v in E components of the rail's axes: u_I . y = u_E . (C_EI y)
     r, v = x[:, 0:3], x[:, 3:6]

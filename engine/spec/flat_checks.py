@@ -3,9 +3,10 @@
 A flat, non-rotating Earth has no orbits: orbital targets, orbital end conditions, PEG and the
 optimizer (which scales by the planet's radius and circular speed and meets orbit targets)
 are refused with the field that asks for them. The strapdown navigation integrates a zonal
-gravity model, so it needs one. The pad, its rail and a start away from the launch site are
-written in the rotating Earth's frames, so they are refused too. Everything else (3-DoF and 6-DoF simulation, compiled or
-not, Monte Carlo, linearization) flies a flat planet.
+gravity model, so it needs one. A start away from the launch site is written in the rotating
+Earth's inertial frame, so it is refused too. Everything else (3-DoF and 6-DoF simulation,
+compiled or not, with the pad hold-down and its rail, Monte Carlo, linearization) flies a flat
+planet.
 """
 
 from __future__ import annotations
@@ -35,11 +36,6 @@ def check_flat(s: Any) -> None:
         )
     if not env.planet.flat:
         return
-    site = s.mission.launch_site
-    for name in ("rail", "hold_down"):
-        if getattr(site, name, None) is not None:
-            raise ValueError(f"mission.launch_site.{name}: the pad and its rail are set up on "
-                             "the rotating Earth's launch site; not on a flat planet yet")
     start = getattr(s.mission, "start", None)
     if start is not None and start.kind != "launch_site":
         raise ValueError("mission.start.kind: a state or a recorded trajectory is given in the "

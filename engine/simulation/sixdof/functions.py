@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import casadi as ca
 
+from engine.dynamics.pad import RELEASE_PENDING_S
 from engine.dynamics.sixdof import sixdof_eval, sixdof_layout
 from engine.dynamics.sixdof_layout import SixDofLayout
 from engine.dynamics.translation import launch_frame
@@ -185,9 +186,26 @@ def controller_function(scn: Scenario, model: VehicleModel, i: int) -> ca.Functi
                        ["t", "x", "z", "g", "p"], ["z_next", "u", "phi"])
 
 
-def _rk4(rhs: ca.Function, lay: SixDofLayout, t, x, u, p, h, tvc: PhaseTvc | None = None):
+def release_index(scn: Scenario, model: VehicleModel) -> int | None:
+    """p's release time with a hold-down (``engine.dynamics.pad``), else None."""
+    if scn.mission.launch_site.hold_down is None:
+        return None
+    return model.layout.g("release_time_s")
+
+
+def _rk4(rhs: ca.Function, lay: SixDofLayout, t, x, u, p, h, tvc: PhaseTvc | None = None,
+         release: int | None = None):
     """One RK4 step; the quaternion renormalized and the TVC state put back on its hard stop
-    (``engine.dynamics.tvc.stop_projection``)."""
+    (``engine.dynamics.tvc.stop_projection``).
+
+    With a hold-down (p's ``release`` entry), the step is held throughout when it starts
+    before the release: no step straddles it (it is a kink, ``kink_steps``), but the last
+    stage of the step that ends on it is evaluated at the release itself, where the vehicle
+    is already free; that stage then gave the step a sixth of the free acceleration, an
+    error of h a / 6 in the speed (0.35 m/s at h = 0.01 s and 21 g)."""
+    if release is not None:
+        p = ca.vertcat(p[:release], ca.if_else(t < p[release], RELEASE_PENDING_S, p[release]),
+                       p[release + 1:])
     k1 = rhs(t, x, u, p)
     k2 = rhs(t + h / 2, x + h / 2 * k1, u, p)
     k3 = rhs(t + h / 2, x + h / 2 * k2, u, p)
@@ -200,11 +218,12 @@ def _rk4(rhs: ca.Function, lay: SixDofLayout, t, x, u, p, h, tvc: PhaseTvc | Non
 
 
 def step_function(rhs: ca.Function, lay: SixDofLayout, n_p: int, i: int,
-                  tvc: PhaseTvc | None = None) -> ca.Function:
+                  tvc: PhaseTvc | None = None, release: int | None = None) -> ca.Function:
     """One RK4 step of size h with the commands held: (t, x, u, p, h) -> x_next."""
     t, h = ca.MX.sym("t"), ca.MX.sym("h")
     x, u, p = ca.MX.sym("x", lay.size), ca.MX.sym("u", 3), ca.MX.sym("p", n_p)
-    return ca.Function(f"rk6_{i}", [t, x, u, p, h], [_rk4(rhs, lay, t, x, u, p, h, tvc)],
+    return ca.Function(f"rk6_{i}", [t, x, u, p, h],
+                       [_rk4(rhs, lay, t, x, u, p, h, tvc, release)],
                        ["t", "x", "u", "p", "h"], ["x_next"])
 
 
@@ -219,8 +238,9 @@ def period_function(scn: Scenario, model: VehicleModel, i: int, rhs: ca.Function
     dt, n_sub = rates.phase_step(scn, i)
     h = dt / n_sub
     tvc = phase_tvc(model, model.phase(i))
+    release = release_index(scn, model)
     for k in range(n_sub):
-        x = _rk4(rhs, lay, t + k * h, x, u, p, h, tvc)
+        x = _rk4(rhs, lay, t + k * h, x, u, p, h, tvc, release)
     rate = math.radians(scn.gnc.actuator.rate_limit_deg_s)
     out = ca.vertcat(u, x[lay.delta], ca.fmin(ca.fmax(x[lay.delta_dot], -rate), rate))
     return ca.Function(f"period6_{i}", [a, g, p], [ca.vertcat(t + dt, x, z_next), out],

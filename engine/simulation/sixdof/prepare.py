@@ -23,6 +23,7 @@ from .functions import (
     period_function,
     period_summary_function,
     period_with_conditions,
+    release_index,
     rhs_function,
     step_function,
 )
@@ -92,7 +93,8 @@ def build(scn: Scenario, compiled: bool, lanes: bool = True) -> Prepared6:
         cond = conditions_function(scn, model, i)
         periods.append(period_with_conditions(period, cond, sizes.lay.n3))
         funcs += [block_function(periods[-1], rates.per_block(scn, i), i),
-                  step_function(rhs, sizes.lay, sizes.n_p, i, phase_tvc(model, model.phase(i))), ctrl,
+                  step_function(rhs, sizes.lay, sizes.n_p, i, phase_tvc(model, model.phase(i)),
+                                release_index(scn, model)), ctrl,
                   cond, outputs_function(scn, model, i),
                   period_summary_function(scn, model, i)]
     by_name, ok = compile_functions(funcs) if compiled else ({f.name(): f for f in funcs}, False)

@@ -159,15 +159,6 @@ def _flat_example() -> dict:
             ),
             "mission.phases[0].end.condition",
         ),
-        (
-            lambda d: (
-                d["mission"].pop("target_orbit"),
-                d.pop("optimization"),
-                d["mission"]["launch_site"].update(rail={"length_m": 5.0,
-                                                         "elevation_deg": 85.0}),
-            ),
-            "mission.launch_site.rail",
-        ),
     ],
 )
 def test_a_flat_planet_refuses_what_needs_an_orbit_with_the_field_path(change, path):
