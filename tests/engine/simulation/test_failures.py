@@ -253,6 +253,48 @@ def test_peg_retargets_after_an_upper_stage_engine_drops_to_90_percent():
     assert "engine_failure" in {f["code"] for f in failed.summary["audit"]}
 
 
+def test_sixdof_peg_retargets_after_an_upper_stage_engine_drops_to_half_thrust():
+    """6-DoF, the two-stage example (its upper stage on PEG), one batch of two samples: the
+    nominal (its failure time beyond the flight) and the upper stage at 50 % thrust from
+    390 s, 22 s before its nominal cutoff. At one Isp the same velocity gain takes the same
+    propellant (rocket equation, Sutton & Biblarz, Rocket Propulsion Elements, 9th ed.,
+    sec. 4.1), so the cutoff comes at t_f + (t_nom - t_f) / 0.5 at the earliest; the longer
+    burn's gravity loss makes it later (0.65 s measured; bound 1.5 s). PEG still reaches the
+    target orbit (2 km, 0.02 deg, as the nominal closed-loop test), and the guidance margin
+    (propellant left, in seconds of nominal flow) drops by exactly that extra burn's
+    propellant: 0.5 (t_cut - t_bound) (mass conservation, 0.01 s)."""
+    from engine.simulation.sixdof.run import Simulator6
+
+    data = json.loads(EXAMPLE.read_text())
+    t_fail, frac = 390.0, 0.5
+    data["mission"]["failures"] = [{"name": "upper at half", "element": "stage2",
+                                    "engine": 0, "at": {"time_s": t_fail},
+                                    "thrust_fraction": frac}]
+    scn = scenario_from_dict(data)
+    model = VehicleModel(scn)
+    p = np.tile(model.nominal_params()[:, None], (1, 2))
+    p[model.layout.f(0, "t_s"), 0] = 1e20  # sample 0: the failure never comes
+    sim = Simulator6(scn, compiled=False)
+    batch = sim.run_batch(p, record=True)
+    target = next(pg.target for pg in scn.gnc.guidance.phases if pg.mode == "peg")
+    out = []
+    for s in range(2):
+        res = sim.result(batch, s)
+        cut = [e for e in res.events if e["reason"] == "guidance cutoff"][-1]
+        j = int(np.nonzero(np.isclose(res.time_s, cut["time_s"]))[0][-1])
+        assert abs(res.channel("perigee_alt_m")[j] - target.perigee_alt_m) < 2000.0
+        assert abs(res.channel("apogee_alt_m")[j] - target.apogee_alt_m) < 2000.0
+        assert abs(res.channel("inc_deg")[j] - target.inclination_deg) < 0.02
+        failed = [e["name"] for e in res.events if e["kind"] == "failure"]
+        assert failed == ([] if s == 0 else ["failure: upper at half"])
+        out.append((cut["time_s"], res.summary["guidance_margin_s"]))
+    (t_nom, m_nom), (t_cut, m_f) = out
+    t_bound = t_fail + (t_nom - t_fail) / frac
+    assert t_bound < t_cut < t_bound + 1.5
+    assert 0 < m_f < m_nom
+    assert m_nom - m_f == pytest.approx(frac * (t_cut - t_bound), abs=0.01)
+
+
 @pytest.mark.parametrize(
     ("failure", "path"),
     [
