@@ -29,7 +29,7 @@ from . import air
 from .endings import phase_ending, single_channel, solid_burnout
 from .mesh import kick_kinks, phase_mesh, thrust_kinks
 from .ocp import OCP, FreeParameter, Guess, PathConstraint, Phase
-from .pad import release_start
+from .pad import release_start, without_pad
 from .screening import SCREEN_FRACTION, Screened, screen
 from .targets import objective, terminal_constraints
 
@@ -234,6 +234,7 @@ def build_problem(scn: Scenario, guess: SimulationResult | None = None,
     start = start_point(scn, guess.params)
     released = release_start(scn, model, guess) if start is None else None
     start = start or released
+    scn_ocp = scn if released is None else without_pad(scn)  # free past the start
     phase_index = list(range(0 if start is None else start.phase, inj + 1))
     x_scale, t_scale = _scales(scn, model)
     p_nom = guess.params.copy()
@@ -248,7 +249,7 @@ def build_problem(scn: Scenario, guess: SimulationResult | None = None,
             extra.append(min(math.radians(mph.attitude.kick_deg), ub))
             free.append(FreeParameter(f"{mph.name}.kick_rad", kick_slot[mi], math.radians(0.05),
                                       ub, extra[-1], 0.1))
-        phase, ch, ctrl, cons, left_out = _ocp_phase(scn, model, opt, fr, guess, mi, j,
+        phase, ch, ctrl, cons, left_out = _ocp_phase(scn_ocp, model, opt, fr, guess, mi, j,
                                                      mi == inj, screen_paths, start)
         phases.append(phase)
         controlled.append(ctrl)

@@ -72,3 +72,32 @@ def test_the_optimum_starts_at_the_release_with_the_pad_burn_spent(pair):
             grid = np.linspace(max(a.u_t[0], b.u_t[0]), min(a.u_t[-1], b.u_t[-1]), 20)
             pa, pb = (np.interp(grid, sol.u_t, sol.u[:, 0]) for sol in (a, b))
             assert np.max(np.abs(np.degrees(pa - pb))) < 0.5
+
+
+def test_the_optimum_starts_at_the_rail_exit_and_its_replay_flies_the_same_rail():
+    """Held HOLD_S s, then up an 88 deg, 30 m rail: the OCP starts at the rail's exit, from
+    the state the simulator's rail segment reaches (the same pad code and parameters, so the
+    re-simulation's exit state equals it to its integration's error), and the re-simulation
+    meets the target. With the rail in the OCP's dynamics instead (a state-dependent switch
+    inside a collocation interval) the optimum was 5 kg lighter and its replay missed the
+    perigee by 2,100 km."""
+    res = optimize(scenario_from_dict(_small(
+        hold_down={"release": "time", "time_s": HOLD_S},
+        rail={"length_m": 30.0, "elevation_deg": 88.0})))
+    assert res.converged and res.accepted, res.summary()
+    err = res.trajectory.summary["target_errors"]
+    assert abs(err["perigee_alt_m"]) < 1000.0 and abs(err["apogee_alt_m"]) < 1000.0
+    tr = res.trajectory
+    t_exit = tr.summary["pad"]["rail_exit_time_s"]
+    first = res.phases[0]
+    assert first.t[0] == pytest.approx(t_exit, abs=1e-9)
+    j = int(np.nonzero(np.abs(tr.time_s - t_exit) < 1e-9)[0][-1])
+    np.testing.assert_allclose(first.x[0, 0:3], tr.states[j, 0:3], rtol=0, atol=1e-6)
+    np.testing.assert_allclose(first.x[0, 3:6], tr.states[j, 3:6], rtol=0, atol=1e-8)
+
+
+def test_a_rail_pointing_along_a_free_azimuth_is_refused_with_its_field():
+    data = _small(rail={"length_m": 10.0})
+    data["optimization"]["free_launch_azimuth"] = True
+    with pytest.raises(ValueError, match=r"mission\.launch_site\.rail\.azimuth_deg"):
+        optimize(scenario_from_dict(data))
