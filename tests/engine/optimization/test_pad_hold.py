@@ -96,8 +96,15 @@ def test_the_optimum_starts_at_the_rail_exit_and_its_replay_flies_the_same_rail(
     np.testing.assert_allclose(first.x[0, 3:6], tr.states[j, 3:6], rtol=0, atol=1e-8)
 
 
-def test_a_rail_pointing_along_a_free_azimuth_is_refused_with_its_field():
+def test_what_would_move_the_rails_flight_is_refused_with_its_field():
+    """The rail's exit state is fixed data of the OCP: a rail along a free launch azimuth,
+    or a free payload mass (the boosted example's objective), would move it."""
     data = _small(rail={"length_m": 10.0})
     data["optimization"]["free_launch_azimuth"] = True
     with pytest.raises(ValueError, match=r"mission\.launch_site\.rail\.azimuth_deg"):
         optimize(scenario_from_dict(data))
+    boosted = json.loads((EXAMPLE.parent / "boosted_3stage.json").read_text())
+    assert boosted["optimization"]["objective"] == "max_payload"
+    boosted["mission"]["launch_site"]["rail"] = {"length_m": 10.0, "azimuth_deg": 90.0}
+    with pytest.raises(ValueError, match=r"mission\.launch_site\.rail: .*max_payload"):
+        optimize(scenario_from_dict(boosted))
