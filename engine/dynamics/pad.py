@@ -20,9 +20,16 @@ free relative acceleration is a_free - 2 w x v_rel - w x (w x r) (a_free = speci
 rotating-frame acceleration). Held (t < release), s'' = 0: the vehicle turns with the Earth.
 At the rail's foot (s <= 0) the reaction bears compression only, s'' = max(s'', 0), so a
 vehicle whose thrust is below its weight at release stays on the pad instead of sinking
-through it. The 6-DoF holds its body rates while constrained (no rotation on the rail). The
-specific force ``a_ng`` (hence v_ng and the IMU) counts the thrust and the aerodynamic force,
-not the reaction of the pad or the rail.
+through it. The 6-DoF holds its body rates while constrained (no rotation on the rail).
+
+The sensed acceleration (the specific force an accelerometer measures, the channels
+``n_axial_g`` and ``n_normal_g``) is the total non-gravitational force over the mass, so it
+counts the reaction of the pad or the rail: R/m = v_I' - a_free, the constrained acceleration
+less the free one (``sensed_acceleration``; Titterton & Weston, Strapdown Inertial Navigation
+Technology, 2nd ed., sec. 3.2: f = a - g). Held on a pad that does not turn it reads g up; on
+a rail it reads (T - D)/m along the rail and the weight's component normal to it. ``a_ng``
+(hence v_ng, the schedule of ``velocity_ng`` attitude tables, and the slosh and gimbal
+dynamics, idle while constrained) counts the thrust and the aerodynamic force only.
 
 Release "thrust_exceeds_weight" is found by the simulator before flight: the first root of
 ``release_margin`` = s'' of the held vehicle (the thrust's component along u less the weight's
@@ -127,3 +134,9 @@ def constrained_acceleration(ps: PadState, x, a_free):
     s_dd = ca.if_else(ps.held, 0.0, ca.if_else(ps.s <= 0, ca.fmax(s_dd, 0.0), s_dd))
     a_rail = s_dd * ps.u_I + 2.0 * ca.cross(w, v_rel) + centripetal
     return ca.if_else(ps.on, a_rail, a_free)
+
+
+def sensed_acceleration(a_ng, accel, accel_free):
+    """The specific force with the constraint's reaction: a_ng + (v_I' - a_free) (module
+    docstring); ``a_ng`` where the vehicle is free, since there v_I' = a_free."""
+    return a_ng + (accel - accel_free)

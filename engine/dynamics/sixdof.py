@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 import casadi as ca
 
 from engine.dynamics.bending import modal_accelerations, mode_data
-from engine.dynamics.pad import constrained_acceleration
+from engine.dynamics.pad import constrained_acceleration, sensed_acceleration
 from engine.dynamics.rotation import dcm_from_quat, quat_rate
 from engine.dynamics.sixdof_layout import SixDofLayout
 from engine.dynamics.slosh import TankState, tank_data, tank_state, window_rates
@@ -56,6 +56,7 @@ class SixDofEval:
     deflection_rate: ca.SX
     sensor_slope: list = field(default_factory=list)
     slosh_hz: list = field(default_factory=list)
+    a_sensed_B: ca.SX | None = None  #: specific force with the pad's reaction (``pad``)
 
 
 def centre_of_pressure(scn: Scenario, aero, mach):
@@ -157,9 +158,11 @@ def sixdof_eval(scn: Scenario, model: VehicleModel, lay: SixDofLayout, i: int, t
     g_I = fr.gravity_I
     eps = 1e-6
     accel, omega_dot = a_ng_I + g_I, co.omega_dot
+    a_sensed_B = a_ng_B
     if fr.pad is not None:  # held or on the rail: along it only, no rotation (``pad``)
         accel = constrained_acceleration(fr.pad, x3, accel)
         omega_dot = ca.if_else(fr.pad.on, ca.DM.zeros(3), omega_dot)
+        a_sensed_B = c_bi @ sensed_acceleration(a_ng_I, accel, a_ng_I + g_I)
     xdot = [x3[3:6], accel, ca.sqrt(ca.dot(a_ng_I, a_ng_I) + eps**2) - eps,
             fr.xdot[N_KINEMATIC:], quat_rate(q, omega), omega_dot, d_dot, d_dd]
     xdot += [ca.vertcat(x[lay.slosh(s)][2:4], co.lambda_dd[s]) for s in range(len(tanks))]
@@ -179,7 +182,7 @@ def sixdof_eval(scn: Scenario, model: VehicleModel, lay: SixDofLayout, i: int, t
         v_air_B=c_bi @ air.v_air_I, a_ng_B=a_ng_B, deflection=deflection,
         deflection_rate=d_dot,
         sensor_slope=[md.slope_sensor for md in modes],
-        slosh_hz=[tk.frequency_hz for tk in tanks])
+        slosh_hz=[tk.frequency_hz for tk in tanks], a_sensed_B=a_sensed_B)
 
 
 def _rcs(scn: Scenario, tvc, u):

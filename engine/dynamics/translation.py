@@ -21,7 +21,13 @@ from dataclasses import dataclass
 
 import casadi as ca
 
-from engine.dynamics.pad import PadState, constrained_acceleration, has_pad, pad_state
+from engine.dynamics.pad import (
+    PadState,
+    constrained_acceleration,
+    has_pad,
+    pad_state,
+    sensed_acceleration,
+)
 from engine.environment.atmosphere import atmosphere_symbolic
 from engine.environment.flat import (
     C_IL_FLAT,
@@ -70,6 +76,7 @@ class Forces:
     thrust_by_element: list | None = None  #: delivered thrust of each element (N; 0 unburnt)
     pad: PadState | None = None  #: the hold-down and rail constraint (``pad``), if any
     accel_free_I: ca.SX | None = None  #: specific force + gravity before the constraint
+    a_sensed_I: ca.SX | None = None  #: specific force with the pad's reaction (``pad``)
 
 
 def rotation_IE(t, omega):
@@ -257,8 +264,10 @@ def forces(scn: Scenario, model: VehicleModel, ph: PhaseStructure, t, x, u, p,
     g_I = _gravity(scn, model)(r)
     accel = a_ng + g_I
     pad = pad_state(scn, L, t, x, p) if has_pad(scn) else None
+    a_sensed = a_ng
     if pad is not None:
         accel = constrained_acceleration(pad, x, accel)
+        a_sensed = sensed_acceleration(a_ng, accel, a_ng + g_I)
     # |a_ng|; its curvature at a_ng = 0 (coasting in vacuum) is bounded by 1/eps
     eps = 1e-3 if smooth else 1e-6
     v_ng_rate = ca.sqrt(ca.dot(a_ng, a_ng) + eps**2) - eps
@@ -267,7 +276,7 @@ def forces(scn: Scenario, model: VehicleModel, ph: PhaseStructure, t, x, u, p,
         xdot=xdot, lat=air.lat, lon=air.lon, alt=air.alt, v_air_I=air.v_air_I, mach=mach, q=q,
         alpha=alpha, mass=mass, thrust=thrust, drag=-ca.dot(f_aero, v_hat), a_ng_I=a_ng,
         density=air.density, pressure=air.pressure, gravity_I=g_I, thrust_by_element=by_element,
-        pad=pad, accel_free_I=a_ng + g_I,
+        pad=pad, accel_free_I=a_ng + g_I, a_sensed_I=a_sensed,
     )
 
 

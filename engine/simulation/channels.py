@@ -30,7 +30,7 @@ CHANNELS: tuple[tuple[str, str, str], ...] = (
     ("drag_N", "N", "Aerodynamic force opposite the air-relative velocity"),
     ("pitch_deg", "deg", "Vehicle-axis elevation in the launch frame"),
     ("yaw_deg", "deg", "Vehicle-axis azimuth in the launch frame"),
-    ("velocity_ng_m_s", "m/s", "Non-gravitational velocity (integral of sensed acceleration)"),
+    ("velocity_ng_m_s", "m/s", "Non-gravitational velocity (integral of |thrust + aero| / m)"),
     ("sma_m", "m", "Osculating semi-major axis"),
     ("ecc", "1", "Osculating eccentricity"),
     ("inc_deg", "deg", "Osculating inclination"),

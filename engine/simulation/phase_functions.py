@@ -238,9 +238,9 @@ def _channel_values(scn: Scenario, model: VehicleModel, i: int, t, x, p, angles,
     r, v, b = x[0:3], x[3:6], u[0:3]
     kin = _kinematic_channels(scn, model)(t, r, v, fr.lat, fr.lon, p[L.g("launch_lat_rad")],
                                           p[L.g("launch_lon_rad")])
-    a_ng = fr.a_ng_I
-    n_ax = ca.dot(a_ng, b)
-    n_no = ca.sqrt(ca.fmax(ca.dot(a_ng, a_ng) - n_ax**2, 0) + 1e-30)
+    f_s = fr.a_ng_I if fr.a_sensed_I is None else fr.a_sensed_I  # with the pad's reaction
+    n_ax = ca.dot(f_s, b)
+    n_no = ca.sqrt(ca.fmax(ca.dot(f_s, f_s) - n_ax**2, 0) + 1e-30)
     pitch, yaw = angles_from_axis(c_il, b)
     values = [
         fr.alt, fr.lat * RAD, fr.lon * RAD, *(kin[k] for k in range(13)),

@@ -284,5 +284,5 @@ def period_summary_function(scn: Scenario, model: VehicleModel, i: int) -> ca.Fu
     t, x, p = ca.SX.sym("t"), ca.SX.sym("x", lay.size), ca.SX.sym("p", sz.n_p)
     ev = sixdof_eval(scn, model, lay, i, t, x, ca.DM.zeros(3), p)
     fr = ev.fr
-    vals = ca.vertcat(fr.q, fr.q * fr.alpha * 180 / 3.141592653589793, ev.a_ng_B[0] / G0)
+    vals = ca.vertcat(fr.q, fr.q * fr.alpha * 180 / 3.141592653589793, ev.a_sensed_B[0] / G0)
     return ca.Function(f"psum6_{i}", [t, x, p], [ca.cse(vals)], ["t", "x", "p"], ["y"])

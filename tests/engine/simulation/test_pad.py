@@ -164,3 +164,49 @@ def test_hold_down_fields_are_checked():
         _with_site(scn, hold_down={"release": "time"})
     with pytest.raises(ValueError, match="rail.length_m"):
         _with_site(scn, rail={"length_m": -1.0})
+
+
+def _held_then_rail(elevation_deg: float):
+    """The drag-free stage of the vertical-rail test, held 1.5 s, then up a 10 m rail at
+    ``elevation_deg`` (azimuth that of the launch), on the still planet."""
+    scn = one_stage(thrust=1.5e5, isp=280.0, dry=2000.0, prop=6000.0, planet=_still_planet(),
+                    lat=30.0, output_step=0.05)
+    d = scn.model_dump(mode="json", exclude_none=True)
+    d["vehicle"]["elements"][0].update(length_m=12.0, diameter_m=1.2, mass_properties={
+        "dry_cg_m": 7.0, "dry_ixx_kg_m2": 400.0, "dry_iyy_kg_m2": 2.0e4,
+        "propellant": {"kind": "liquid", "top_m": 2.0, "bottom_m": 10.0, "radius_m": 0.6}})
+    d["mission"]["phases"][0]["end"] = {"condition": {"kind": "time", "value": 3.0}}
+    return _with_site(scenario_from_dict(d), hold_down={"release": "time", "time_s": 1.5},
+                      rail={"length_m": 10.0, "elevation_deg": elevation_deg})
+
+
+@pytest.mark.parametrize("elevation_deg", [90.0, 80.0])
+def test_sensed_acceleration_counts_the_pad_and_rail_reaction(elevation_deg):
+    """The accelerometer reads the specific force f = a - g, the non-gravitational force
+    (the reaction included) over the mass (Titterton & Weston, Strapdown Inertial Navigation
+    Technology, 2nd ed., sec. 3.2). Held on a planet that does not turn, a = 0: f = -g, one
+    g0 up (g = mu / R^2 = G0 at the surface of the still planet), along the rail's axis
+    g0 sin(el) and normal to it g0 cos(el). On the frictionless rail the reaction is normal
+    to it: along it f = T / m with m = m1 - (T / c) (t - t_hold) (no drag), normal to it
+    the weight's component |g x u| (g the point mass's at the vehicle's place, u the rail's
+    axis; g cos(el) at the rail's foot). 3-DoF and 6-DoF alike."""
+    F, c, m0, hold = 1.5e5, 280.0 * G0, 8000.0, 1.5
+    el = math.radians(elevation_deg)
+    scn = _held_then_rail(elevation_deg)
+    for res in (Simulator(scn).run(), Simulator6(scn).run()):
+        t, pad = res.time_s, res.summary["pad"]
+        n_ax, n_no = res.channel("n_axial_g"), res.channel("n_normal_g")
+        held = t < hold - 1e-9
+        assert held.sum() >= 5
+        assert np.allclose(n_ax[held], math.sin(el), rtol=1e-9, atol=0)
+        # the normal channel is sqrt(|f|^2 - f_axial^2): its roundoff is sqrt(eps) |f|, 1e-7 g
+        assert np.allclose(n_no[held], math.cos(el), rtol=1e-9, atol=1e-7)
+        rail = (t > hold + 1e-9) & (t < pad["rail_exit_time_s"] - 1e-9)
+        assert rail.sum() >= 3
+        m = m0 - F / c * t[rail]
+        assert np.allclose(n_ax[rail] * G0, F / m, rtol=1e-9, atol=0)
+        r = res.states[rail, 0:3]
+        g = -G0 * R_E**2 * r / np.linalg.norm(r, axis=1)[:, None] ** 3
+        u = np.column_stack([res.channel(f"b_I_{a}")[rail] for a in "xyz"])
+        normal = np.linalg.norm(np.cross(g, u), axis=1)  # |g x u|: cos(el) g at the foot
+        assert np.allclose(n_no[rail] * G0, normal, rtol=1e-9, atol=1e-6)
