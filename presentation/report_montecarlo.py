@@ -89,6 +89,21 @@ def requirements_html(requirements: Sequence[Mapping[str, Any]] | None) -> str:
             f'<tbody>{"".join(rows)}</tbody></table></div></section>')
 
 
+def orbit_html(orbit: Mapping[str, Any] | None) -> str:
+    """The probability of reaching orbit (``CampaignResult.orbit_probability``): the samples
+    that reached it, the estimate and its 95 % interval, and the samples with an engine
+    failure; nothing for a campaign without a target orbit."""
+    if not orbit or orbit.get("probability") is None:
+        return ""
+    low, high = orbit.get("interval_95") or (None, None)
+    rows = [("Samples that reached orbit", f"{orbit.get('reached')} of {orbit.get('n')}"),
+            ("P(orbit)", _pct(orbit.get("probability"))),
+            (f"95 % interval ({orbit.get('interval', '')})", f"{_pct(low)} \u2013 {_pct(high)}"),
+            ("Samples with an engine failure", str(orbit.get("failures", 0)))]
+    return (f'<section class="card" id="mc-orbit"><h2>Probability of reaching orbit</h2>'
+            f'{_table(("", ""), rows, {1})}</section>')
+
+
 def render_montecarlo_report(title: str, summary: Mapping[str, Any],
                              figures: Sequence[tuple[str, Mapping[str, Any]]]) -> str:
     overview = _table(("Campaign", ""), _overview_rows(summary), set())
@@ -98,6 +113,7 @@ def render_montecarlo_report(title: str, summary: Mapping[str, Any],
     body = "\n".join((
         _header(title, summary),
         f'<section class="card"><h2>Campaign</h2>{overview}</section>',
+        orbit_html(summary.get("orbit")),
         requirements_html(summary.get("requirements")),
         _audit_html(summary.get("audit")),
         _figures_html(figures),

@@ -158,7 +158,7 @@ def cmd_montecarlo(args: argparse.Namespace) -> int:
     if scn.dispersions is None:
         print(f"{args.file}: no 'dispersions' section; nothing to disperse", file=sys.stderr)
         return 2
-    from app.cli.audit import campaign_lines
+    from app.cli.audit import campaign_lines, orbit_line
     from engine import run_campaign
 
     bar = TerminalProgress(f"montecarlo {scn.name}", enabled=not args.quiet)
@@ -176,6 +176,8 @@ def cmd_montecarlo(args: argparse.Namespace) -> int:
     _montecarlo_report(out, scn)
     summary = res.summary()
     print(f"{summary['samples']} samples ({summary['stop_reason']}): {summary['status_counts']}")
+    for line in orbit_line(summary.get("orbit")):
+        print(line)
     for r in summary["requirements"]:
         low, high = r["interval_95"]
         print(f"  {r['name']}: P = {r['probability']:.4f} [{low:.4f}, {high:.4f}] "

@@ -34,6 +34,19 @@ def campaign_lines(audit: dict[str, Any] | None) -> list[str]:
     return rows
 
 
+def orbit_line(orbit: dict[str, Any] | None) -> list[str]:
+    """A campaign's probability of reaching orbit (``CampaignResult.orbit_probability``):
+    the estimate, its 95 % interval and the samples behind it; none without a target orbit."""
+    if not orbit or orbit.get("probability") is None:
+        return []
+    low, high = orbit["interval_95"]
+    failed = orbit.get("failures") or 0
+    engines = f"; {failed} with an engine failure" if failed else ""
+    return [f"orbit: P = {orbit['probability']:.4f} [{low:.4f}, {high:.4f}] "
+            f"(95 % {orbit.get('interval', 'interval')}): {orbit['reached']} of {orbit['n']} "
+            f"samples reached orbit{engines}"]
+
+
 def km(v: float | None) -> str:
     return "undefined" if v is None else f"{v / 1e3:.1f} km"
 

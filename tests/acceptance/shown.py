@@ -166,6 +166,16 @@ def check_campaign(page, summary: dict) -> None:
             same(cell, (s.get("percentiles") or {}).get(key), 6, f"{name} {key}")
         same(cells[7], s["min"], 6, f"{name} min")
         same(cells[8], s["max"], 6, f"{name} max")
+    orbit = summary.get("orbit")
+    if orbit:  # the probability of reaching orbit, its samples and its 95 % interval
+        facts = {r[0].split(" (")[0]: r[1] for r in rows(page, "#mc-orbit")}
+        assert facts["Samples that reached orbit"] == f"{orbit['reached']} of {orbit['n']}"
+        same(facts["P(orbit)"], 100 * orbit["probability"], 3, "P(orbit)")
+        low, high = facts["95 % interval"].split("–")
+        same(low, 100 * orbit["interval_95"][0], 3, "P(orbit) low")
+        same(high, 100 * orbit["interval_95"][1], 3, "P(orbit) high")
+    else:
+        assert page.locator("#mc-orbit").count() == 0
     shown = rows(page, "#mc-requirements")
     assert [r[0] for r in shown] == [r["name"] for r in summary["requirements"]]
     for r, req in zip(shown, summary["requirements"], strict=True):

@@ -8,10 +8,13 @@ import re
 from pathlib import Path
 
 import pandas as pd
+import pytest
 
 from app.cli import build_parser, main
 from engine.audit import CODES
+from engine.montecarlo.result import ORBIT_LOST
 from engine.requirements.evaluate import flatten_summary
+from engine.requirements.probability import wilson_interval
 from presentation.figures.montecarlo import montecarlo_figures
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
@@ -48,8 +51,19 @@ def test_montecarlo_writes_table_summary_report_and_reruns_a_sample(tmp_path, ca
         assert audit["findings_by_code"][code] == int(df[f"audit.{code}"].sum()), code
     assert not any(k.startswith("audit.") for k in summary["outputs"])
     assert f"audit: {audit['samples_with_errors']} of 12 samples" in text
+    # the probability of reaching orbit (the example has a target orbit), its Wilson interval
+    orbit = summary["orbit"]
+    lost = (df[[f"audit.{c}" for c in ORBIT_LOST]] > 0).any(axis=1)
+    reached = int(((df["status"] == "completed") & ~lost).sum())
+    assert orbit["reached"] == reached and orbit["n"] == 12
+    low, high = wilson_interval(reached, 12)
+    assert orbit["interval_95"] == pytest.approx([low, high], abs=1e-12)
+    assert (f"orbit: P = {reached / 12:.4f} [{low:.4f}, {high:.4f}] (95 % Wilson score"
+            f" (Wilson 1927)): {reached} of 12 samples reached orbit") in text
     html = (out / "report.html").read_text()
     assert "Plotly" in html and not re.search(r"<script[^>]*\bsrc\s*=", html, re.IGNORECASE)
+    assert 'id="mc-orbit"' in html and f"{reached} of 12" in html
+    assert f"{100 * low:.2f} % \u2013 {100 * high:.2f} %" in html
     for title in ("Requirements", "Histograms", "Scatter matrix", "Injection dispersion",
                   "Envelope q_Pa", "Tornado max_q.value_Pa"):
         assert title in html
@@ -102,3 +116,37 @@ def test_figures_are_pure_json():
     names = [n for n, _ in figs]
     assert names[0] == "Histograms" and "Envelope q_Pa" in names  # requirements: HTML
     json.dumps([f for _, f in figs], allow_nan=False)
+
+
+def test_montecarlo_prints_and_reports_the_probability_of_reaching_orbit(tmp_path, capsys):
+    """One first-stage engine out with probability 1/2 (``mission.failures[].probability``,
+    as in ``tests/engine/montecarlo/test_mc_failures.py``): the samples that draw it impact,
+    so P(orbit) is the survivors' fraction; the CLI line and the report's section show it
+    with its 95 % Wilson interval (Wilson 1927), computed here from the samples' table."""
+    d = json.loads((EXAMPLES / "small_launcher_2stage.json").read_text())
+    d["simulation"] = {"compiled": False}
+    d["requirements"] = []
+    d["mission"]["failures"] = [{"name": "engine out", "element": "stage1", "engine": 4,
+                                 "at": {"time_s": 1.0}, "probability": 0.5}]
+    d["dispersions"] = {"samples": 6, "seed": 11, "parameters": [],
+                        "envelopes": {"channels": [], "t_max_s": 10.0}}
+    f, out = tmp_path / "fail.json", tmp_path / "campaign"
+    f.write_text(json.dumps(d))
+    assert main(["montecarlo", str(f), "--out", str(out), "--quiet"]) == 0
+    text = capsys.readouterr().out
+    df = pd.read_parquet(out / "samples.parquet")
+    failed = int((df["audit.engine_failure"] > 0).sum())
+    lost = (df[[f"audit.{c}" for c in ORBIT_LOST]] > 0).any(axis=1)
+    reached = int(((df["status"] == "completed") & ~lost).sum())
+    assert 0 < failed < 6 and reached == 6 - failed  # an engine out here always misses orbit
+    low, high = wilson_interval(reached, 6)
+    assert 0 < low < reached / 6 < high < 1
+    assert (f"orbit: P = {reached / 6:.4f} [{low:.4f}, {high:.4f}] (95 % Wilson score (Wilson "
+            f"1927)): {reached} of 6 samples reached orbit; {failed} with an engine failure"
+            ) in text
+    html = (out / "report.html").read_text()
+    section = html[html.index('id="mc-orbit"'):]
+    section = section[:section.index("</section>")]
+    for shown in (f"{reached} of 6", f"{100 * reached / 6:.2f} %",
+                  f"{100 * low:.2f} % \u2013 {100 * high:.2f} %", "Wilson score"):
+        assert shown in section, shown

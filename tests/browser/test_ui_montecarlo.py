@@ -47,6 +47,10 @@ def test_montecarlo_result_view(page, server, http, editor, shots, capsys):
     expect(rows).to_have_count(len(summary["requirements"]))
     for r in summary["requirements"]:
         expect(page.locator("#mc-requirements")).to_contain_text(r["expression"])
+    orbit = summary["orbit"]  # the example has a target orbit: P(orbit) and its interval
+    expect(page.locator("#mc-orbit")).to_contain_text(f"{orbit['reached']} of {orbit['n']}")
+    expect(page.locator("#mc-orbit")).to_contain_text(
+        f"{100 * orbit['interval_95'][0]:.2f} % – {100 * orbit['interval_95'][1]:.2f} %")
     titles = page.evaluate("""() => [...document.querySelectorAll('#mc-plots .plot')]
         .map((d) => d.getAttribute('aria-label'))""")
     assert "Histograms" in titles and "Injection dispersion" in titles, titles
@@ -65,6 +69,7 @@ def _report_fits(page, server, job_id, shots):
     2,216 px wide)."""
     page.goto(f"{server}/api/v1/results/{job_id}/artifacts/report.html")
     expect(page.locator("#mc-requirements")).to_be_visible()
+    expect(page.locator("#mc-orbit")).to_be_visible()
     for width in (1440, 1024):
         page.set_viewport_size({"width": width, "height": 900})
         try:  # plotly redraws its responsive figures a moment after the resize

@@ -33,6 +33,19 @@ function requirementsTable(reqs) {
     "Worst sample", "Worst margin"], rows, { id: "mc-requirements" });
 }
 
+// The probability of reaching orbit (a campaign with a target orbit): the samples that reached
+// it, the estimate, its 95 % interval and the samples with an engine failure.
+function orbitTable(orbit) {
+  if (!orbit || typeof orbit.probability !== "number") return null;
+  const [low, high] = orbit.interval_95 || [];
+  return table(["", ""], [
+    ["Samples that reached orbit", h("span", { class: "num" }, `${orbit.reached} of ${orbit.n}`)],
+    ["P(orbit)", h("span", { class: "num" }, pct(orbit.probability))],
+    [`95 % interval (${orbit.interval || ""})`, h("span", { class: "num nowrap" },
+      `${pct(low)} – ${pct(high)}`)],
+    ["Samples with an engine failure", num(orbit.failures ?? 0)]], { id: "mc-orbit" });
+}
+
 export function isCampaign(summary) {
   return Boolean(summary && summary.status_counts && summary.outputs);
 }
@@ -90,6 +103,7 @@ export function montecarloView(root, id, result, downloads, ctx) {
         ["Sampling", s.sampling || "–"], ["Stop reason", s.stop_reason || "–"],
         ["Compiled", String(s.compiled)]])),
       card("Downloads", downloads(result.artifacts))),
+    s.orbit ? card("Probability of reaching orbit", orbitTable(s.orbit)) : null,
     card("Requirement probabilities", requirementsTable(s.requirements)),
     card("Flight audit of the samples", campaignAuditTable(s.audit)),
     ctx && ctx.canEdit ? card("Re-run one sample", rerunForm(ctx, id)) : null,
