@@ -14,7 +14,10 @@ Rules (the scenario reference states them too):
   phase's recorded start time, its held axis (the axis recorded at its start) and the
   ignition times of the record (the start of the first recorded phase that burns each
   element). ``time_s`` must be a recorded sample's (within 1e-9 s): no interpolation, so
-  that a run continued at a phase boundary is the full run.
+  that a run continued at a phase boundary is the full run. A 6-DoF flight started from a
+  6-DoF record also carries its attitude, roll included, its body rates and its actuator
+  state, and, from the ``states6.npz`` saved beside the record, its whole state (slosh and
+  bending), its autopilot's and its guidance's (``engine.simulation.sixdof.start``).
 
 The engine reads a file only; a ``job`` is resolved by the service into its file first.
 """
@@ -44,6 +47,8 @@ class StartPoint:
     hold_axis_I: np.ndarray | None = None  # the vehicle axis at the phase's start, in I
     axis_I: np.ndarray | None = None  # the axis at t, in I
     roll_rad: float = 0.0
+    record: tuple[str, int] | None = None  # (trajectory.parquet, row) of a "result" start
+    guidance_g: np.ndarray | None = None  # 6-DoF: the record's guidance vector at the start
 
 
 def propellant_column(k: int) -> str:
@@ -163,5 +168,5 @@ def _from_file(scn: Scenario, path: str, t: float) -> StartPoint:
         ign[k] = float(times[first[min(burnt)]])
     b = np.column_stack([col[f"b_I_{c}"] for c in "xyz"])
     return StartPoint(i, float(times[j]), x.astype(float), float(times[first[i]]), ign,
-                      b[first[i]].copy(), b[j].copy())
+                      b[first[i]].copy(), b[j].copy(), record=(path, j))
 

@@ -27,7 +27,7 @@ from engine.vehicle.model import VehicleModel
 from .onboard import Onboard
 from .phase_loop import LANES_FROM, BatchState, PhaseRunner
 from .prepare import Prepared6, build
-from .start import initial_frames, set_phase_params, start_frames
+from .start import initial_frames, set_phase_params, start_frames, start_state6
 
 Progress = Callable[[float, str], None]
 Cancel = Callable[[], bool]
@@ -102,6 +102,10 @@ class Simulator6:
                     params[sim3.model.layout.e(k, "t_ignition_s"), s] = t_ign
             a[1:1 + lay.n3, s] = x3
             a[1 + lay.q.start:1 + lay.q.stop, s] = dcm_to_quat(c_ri)
+            if sp is not None:  # a 6-DoF record's attitude, rates, actuator (and the rest)
+                g0 = np.zeros(N_GUIDANCE)
+                rec = start_state6(scn, prep, params[:, s], sp, a[:, s], g0)
+                sp.guidance_g = None if rec is None or rec.g is None else g0
         peaks = {"tvc_deflection": np.zeros(n), "tvc_rate": np.zeros(n)}
         return BatchState(a=a, p=params.copy(), g=np.zeros((N_GUIDANCE, n)),
                           finished=np.zeros(n, dtype=bool), peaks=peaks,

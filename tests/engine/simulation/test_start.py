@@ -101,11 +101,9 @@ def test_start_errors_name_the_field(recorded):
 
 
 def test_sixdof_continued_at_burnout_is_the_full_run(tmp_path):
-    """The 6-DoF sounding rocket continued from its record at burnout flies the same coast.
-    The record holds the axis, not the roll, the body rates or the actuator and controller
-    states, which the continuation starts at 0: at this fin-stabilised rocket's burnout that
-    moves its apogee by under a millimetre (2e-7 m measured) and its final position by under
-    a centimetre (3e-4 m); a lost phase, start time or state would move them by metres."""
+    """The 6-DoF sounding rocket continued from its record at burnout flies the same coast
+    (its whole state from the states6.npz saved beside the record): the same apogee and
+    final position; a lost phase, start time or state would move them by metres."""
     scn = sounding.sounding_rocket()
     full = Simulator6(scn).run()
     full.save(tmp_path)
@@ -117,6 +115,75 @@ def test_sixdof_continued_at_burnout_is_the_full_run(tmp_path):
     assert cont.summary["final"]["alt_m"] == pytest.approx(full.summary["final"]["alt_m"],
                                                            abs=1e-3)
     assert np.linalg.norm(cont.states[-1, 0:3] - full.states[-1, 0:3]) < 1e-2
+
+
+def _continued6(data: dict, full, record: Path, t: float, with_states6: bool):
+    """``full`` continued in 6-DoF from its record at ``t``, with or without the
+    states6.npz beside the record."""
+    if not with_states6:
+        (record / "states6.npz").unlink(missing_ok=True)
+    j = int(np.argmin(np.abs(full.time_s - t)))
+    return Simulator6(_with_start(data, {"kind": "result", "time_s": float(full.time_s[j]),
+                                         "file": str(record / "trajectory.parquet")})).run()
+
+
+def _at(res, t: float) -> np.ndarray:
+    return res.full_states["x"][int(np.argmin(np.abs(res.time_s - t)))]
+
+
+def test_sixdof_start_carries_roll_and_body_rates(tmp_path):
+    """The sounding rocket started from a state rolled 40 deg, pitched 6 deg off the
+    vertical in a 8 m/s crosswind: it weathercocks (body rates of 20 deg/s) about axes the
+    roll sets. Continued mid-burn (1 s) from trajectory.parquet alone (attitude as 2-3-1
+    angles with its roll, body rates, actuator), it is the full run to the apogee within
+    the angles' float64 round trip (6e-13 m measured): no autopilot (RCS off, no gimbal) and
+    no slosh, so nothing unrecorded matters. Started with roll and rates 0 (the axis alone),
+    its apogee point moved by 6.3 m."""
+    scn = sounding.sounding_rocket()
+    x0 = Simulator(scn).initial_state(Simulator(scn).model.nominal_params())
+    data = scn.model_dump(mode="json", exclude_none=True)
+    data["environment"]["wind"] = {"altitude_m": [0.0, 1e5], "speed_m_s": [8.0, 8.0],
+                                   "direction_deg": [90.0, 90.0]}
+    data["mission"]["start"] = {
+        "kind": "state", "position_I_m": x0[0:3].tolist(), "velocity_I_m_s": x0[3:6].tolist(),
+        "attitude_deg": {"pitch": 84.0, "yaw": 10.0, "roll": 40.0},
+        "propellant_kg": {"motor": float(x0[7])}, "time_s": 0.0}
+    full = Simulator6(scenario_from_dict(data)).run()
+    full.save(tmp_path)
+    j = int(np.argmin(np.abs(full.time_s - 1.0)))
+    assert abs(full.channel("attitude_roll_deg")[j] - 40.0) < 1.0
+    assert np.hypot(full.channel("q_deg_s")[j], full.channel("r_deg_s")[j]) > 1.0
+    for with_states6 in (True, False):
+        cont = _continued6(data, full, tmp_path, 1.0, with_states6)
+        assert cont.events[0]["kind"] == "start"
+        assert np.abs(cont.full_states["x"][-1] - full.full_states["x"][-1]).max() < 1e-6
+        assert cont.summary["final"]["alt_m"] == pytest.approx(
+            full.summary["final"]["alt_m"], abs=1e-6)
+
+
+def test_sixdof_continued_mid_phase_carries_the_autopilot(tmp_path):
+    """The Monte Carlo example's launcher (gimballed, its autopilot's integrators and
+    filters running) continued in 6-DoF from its record at 12 s, mid pitch-over, compared
+    at 15.9 s, before that phase ends: with states6.npz (the whole state x, the autopilot's
+    z, the guidance vector g) the continuation steps the same fixed RK4 periods from the
+    same state, 1e-9 m (0 measured). From trajectory.parquet alone the autopilot's
+    integrator and filter states are not recorded and restart at 0 (and so would slosh and
+    bending states): the TVC transient that follows moves the vehicle by millimetres
+    (4 mm measured), hence 5 cm. Compared within the phase: the next phase's calm-air
+    gravity-turn program is computed from the start (``engine.simulation.program``), in
+    3-DoF too, so it is not the full run's."""
+    data = json.loads((EXAMPLE.parent / "small_launcher_montecarlo.json").read_text())
+    data.pop("dispersions", None)
+    data["mission"]["max_duration_s"] = 18.0
+    data["simulation"] = {**data.get("simulation", {}), "compiled": False}
+    full = Simulator6(scenario_from_dict(data)).run()
+    full.save(tmp_path)
+    j = int(np.argmin(np.abs(full.time_s - 12.0)))
+    assert full.phase_index[j] == 1 and np.abs(full.full_states["z"][j]).max() > 1e-3
+    for with_states6, tol in ((True, 1e-9), (False, 0.05)):
+        cont = _continued6(data, full, tmp_path, 12.0, with_states6)
+        off = np.linalg.norm(_at(cont, 15.9)[0:3] - _at(full, 15.9)[0:3])
+        assert off < tol, (with_states6, off)
 
 
 def test_monte_carlo_disperses_the_start_state(recorded):
