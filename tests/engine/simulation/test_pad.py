@@ -166,9 +166,13 @@ def test_hold_down_fields_are_checked():
         _with_site(scn, rail={"length_m": -1.0})
 
 
+RHO, AREA, CA = 1.2, 4.0, 1.0  # a uniform atmosphere, a constant axial force coefficient
+
+
 def _held_then_rail(elevation_deg: float):
-    """The drag-free stage of the vertical-rail test, held 1.5 s, then up a 10 m rail at
-    ``elevation_deg`` (azimuth that of the launch), on the still planet."""
+    """The stage of the vertical-rail test, with a constant C_A in a uniform atmosphere,
+    held 1.5 s, then up a 10 m rail at ``elevation_deg`` (azimuth that of the launch), on
+    the still planet."""
     scn = one_stage(thrust=1.5e5, isp=280.0, dry=2000.0, prop=6000.0, planet=_still_planet(),
                     lat=30.0, output_step=0.05)
     d = scn.model_dump(mode="json", exclude_none=True)
@@ -176,6 +180,15 @@ def _held_then_rail(elevation_deg: float):
         "dry_cg_m": 7.0, "dry_ixx_kg_m2": 400.0, "dry_iyy_kg_m2": 2.0e4,
         "propellant": {"kind": "liquid", "top_m": 2.0, "bottom_m": 10.0, "radius_m": 0.6}})
     d["mission"]["phases"][0]["end"] = {"condition": {"kind": "time", "value": 3.0}}
+    d["environment"]["atmosphere"] = {"model": "table", "table": {
+        "altitude_m": [-1e3, 1e5], "temperature_K": [288.15, 288.15],
+        "pressure_Pa": [101325.0, 101325.0], "density_kg_m3": [RHO, RHO]}}
+    d["vehicle"]["aerodynamics"] = [{"name": "body", "reference_area_m2": AREA,
+                                     "reference_length_m": 12.0,
+                                     "slope": {"mach": [0.0, 5.0], "ca": [CA, CA],
+                                               "cn_alpha_per_rad": [2.0, 2.0],
+                                               "x_cp_m": [5.0, 5.0]}}]
+    d["vehicle"]["configurations"][0]["aerodynamics"] = "body"
     return _with_site(scenario_from_dict(d), hold_down={"release": "time", "time_s": 1.5},
                       rail={"length_m": 10.0, "elevation_deg": elevation_deg})
 
@@ -187,7 +200,8 @@ def test_sensed_acceleration_counts_the_pad_and_rail_reaction(elevation_deg):
     Technology, 2nd ed., sec. 3.2). Held on a planet that does not turn, a = 0: f = -g, one
     g0 up (g = mu / R^2 = G0 at the surface of the still planet), along the rail's axis
     g0 sin(el) and normal to it g0 cos(el). On the frictionless rail the reaction is normal
-    to it: along it f = T / m with m = m1 - (T / c) (t - t_hold) (no drag), normal to it
+    to it: along it f = (T - D) / m with m = m1 - (T / c) (t - t_hold) and the drag
+    D = rho v^2 S C_A / 2 at the rail speed v (alpha = 0 on the rail), normal to it
     the weight's component |g x u| (g the point mass's at the vehicle's place, u the rail's
     axis; g cos(el) at the rail's foot). 3-DoF and 6-DoF alike."""
     F, c, m0, hold = 1.5e5, 280.0 * G0, 8000.0, 1.5
@@ -204,7 +218,10 @@ def test_sensed_acceleration_counts_the_pad_and_rail_reaction(elevation_deg):
         rail = (t > hold + 1e-9) & (t < pad["rail_exit_time_s"] - 1e-9)
         assert rail.sum() >= 3
         m = m0 - F / c * t[rail]
-        assert np.allclose(n_ax[rail] * G0, F / m, rtol=1e-9, atol=0)
+        v = np.linalg.norm(res.states[rail, 3:6], axis=1)  # along the rail: alpha = 0
+        drag = 0.5 * RHO * v**2 * AREA * CA
+        assert drag.max() > 1e-3 * F  # the drag counts
+        assert np.allclose(n_ax[rail] * G0, (F - drag) / m, rtol=1e-9, atol=0)
         r = res.states[rail, 0:3]
         g = -G0 * R_E**2 * r / np.linalg.norm(r, axis=1)[:, None] ** 3
         u = np.column_stack([res.channel(f"b_I_{a}")[rail] for a in "xyz"])
