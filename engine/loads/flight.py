@@ -4,7 +4,10 @@ Nothing of the dynamics is re-evaluated: the aerodynamic axial and normal forces
 sensed accelerations (in 3-DoF the thrust is along the vehicle axis, so the sensed normal
 acceleration is aerodynamic: F_N = m n_normal g0, and F_A = T - m n_axial g0), and the thrust of
 each element is the total thrust split in proportion to its vacuum thrust (propellant flow times
-vacuum Isp, from the propellant states) less its back-pressure loss.
+vacuum Isp, from the propellant states) less its back-pressure loss. While the vehicle is
+held or on its rail the sensed accelerations also count the pad's or the rail's reaction
+(``engine.dynamics.pad``), which these two forces then include: a loads time before the rail
+exit reads the reaction as an external force where the aerodynamic one acts.
 """
 
 from __future__ import annotations
