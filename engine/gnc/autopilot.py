@@ -8,7 +8,12 @@ vehicle keeps its lift-off roll attitude and pitches in the trajectory plane.
 Controller state z, per axis in the order pitch, yaw, roll:
     [ error integral (rad s) | rate-filter states | bending-filter states ]
 (filters in transposed direct form II), then the previous commanded axis b_ref (3, I), from
-which the reference rate is fed forward (rate error = reference rate - measured rate).
+which the reference rate is fed forward (rate error = reference rate - measured rate), then,
+with a latency of d whole periods (``gnc.autopilot.delay_s`` = d / rate_hz), the queue of
+the d last commands, newest first: the command computed from the measurements sampled at
+t_k reaches the actuator at t_k + d Ts (a FIFO; the commands out are u[k - d]). Only the
+burning phases' periods delay (their period is the autopilot's); in a coast, at the coast
+rate, the commands pass straight through and fill the queue.
 
 Guidance and navigation vector g (updated by Python at the guidance rate):
     [ lambda_I (3) | lambda_dot_I (3, 1/s) | t_ref (s) | active (0/1)
@@ -43,12 +48,13 @@ def _order(f: DiscreteFilter | None) -> int:
 @dataclass(frozen=True)
 class ControllerLayout:
     orders: tuple[tuple[int, int], ...]  # (rate filter, bending filter) per axis
+    delay: int = 0  #: periods of latency: the queue's length (module docstring)
 
     @staticmethod
-    def of(scn: Scenario) -> ControllerLayout:
+    def of(scn: Scenario, delay: int = 0) -> ControllerLayout:
         ap = scn.gnc.autopilot
         return ControllerLayout(tuple((_order(g.rate_filter), _order(g.bending_filter))
-                                      for g in (ap.pitch, ap.yaw, ap.roll)))
+                                      for g in (ap.pitch, ap.yaw, ap.roll)), delay)
 
     def axis(self, a: int) -> tuple[int, int, int]:
         """(start, rate-filter order, bending-filter order) of axis a's block."""
@@ -56,12 +62,21 @@ class ControllerLayout:
         return start, self.orders[a][0], self.orders[a][1]
 
     @property
-    def size(self) -> int:
+    def _base(self) -> int:
         return sum(1 + r + b for r, b in self.orders) + 3
 
     @property
+    def size(self) -> int:
+        return self._base + 3 * self.delay
+
+    @property
     def previous_axis(self) -> slice:
-        return slice(self.size - 3, self.size)
+        return slice(self._base - 3, self._base)
+
+    @property
+    def queue(self) -> slice:
+        """The queued commands, 3 per period, newest first."""
+        return slice(self._base, self.size)
 
 
 def filter_step(f: DiscreteFilter | None, s, u):
@@ -129,8 +144,9 @@ def reference_rate(c_bi, b_prev, b_ref, dt):
 
 
 def autopilot_step(scn: Scenario, lay: ControllerLayout, t, z, c_bi, c_ri, omega_meas,
-                   slope_correction, q, b_ref, dt: float):
-    """(z_next, commands (pitch, yaw, roll), attitude error phi (body)) of one period dt."""
+                   slope_correction, q, b_ref, dt: float, delayed: bool = True):
+    """(z_next, commands (pitch, yaw, roll), attitude error phi (body)) of one period dt; the
+    commands those of ``lay.delay`` periods ago when ``delayed`` (module docstring)."""
     ap = scn.gnc.autopilot
     phi = small_angle_error(c_bi, c_ri) - slope_correction
     omega_ref = reference_rate(c_bi, z[lay.previous_axis], b_ref, dt)
@@ -149,4 +165,11 @@ def autopilot_step(scn: Scenario, lay: ControllerLayout, t, z, c_bi, c_ri, omega
         cmd.append(out)
     cmds = ca.vertcat(cmd[0], cmd[1], cmd[2])
     z_next.append(b_ref)
+    if lay.delay:
+        queue = z[lay.queue]
+        if delayed:
+            z_next.append(ca.vertcat(cmds, queue[:-3]))
+            cmds = queue[-3:]
+        else:
+            z_next.append(ca.repmat(cmds, lay.delay, 1))
     return ca.vertcat(*[v for v in z_next if v.numel() > 0]), cmds, phi

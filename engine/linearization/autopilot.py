@@ -7,7 +7,8 @@ positive deflection makes a negative pitching moment, so positive gains stabiliz
 
 with theta_m and omega_m the attitude and rate measured at the sensor station (they include
 the bending slope when the model has the sensor effect), the integrator a backward-Euler sum
-and d whole samples of computation delay.
+and d the whole samples of the measurement-to-command latency ``delay_s`` = d Ts + eps; its
+fraction eps of a sample goes into the plant's discretization (``loop.discretize``).
 """
 
 from __future__ import annotations
@@ -16,6 +17,20 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+
+WHOLE_TOL = 1e-9  #: a delay within this fraction of a sample of a whole number of them is whole
+
+
+def split_delay(delay_s: float, dt: float) -> tuple[int, float]:
+    """(d, eps) with delay_s = d dt + eps and 0 <= eps < dt; a delay within ``WHOLE_TOL``
+    samples of d whole ones is exactly d (0.03 s / 0.01 s is 2.9999999999999996 in floating
+    point, not 2 samples and a fraction)."""
+    r = delay_s / dt
+    d = round(r)
+    if abs(r - d) <= WHOLE_TOL:
+        return int(d), 0.0
+    d = math.floor(r)
+    return int(d), max(delay_s - d * dt, 0.0)
 
 
 @dataclass(frozen=True)
@@ -108,7 +123,12 @@ class AutopilotPoint:
     sample_time_s: float
     pitch: AxisAutopilot
     yaw: AxisAutopilot | None = None
-    delay_samples: int = 0  #: whole samples of computation delay
+    delay_s: float = 0.0  #: measurement-to-command latency (s), ``gnc.autopilot.delay_s``
+
+    @property
+    def delay_split(self) -> tuple[int, float]:
+        """(d, eps): the delay as d whole samples plus eps in [0, Ts) (``split_delay``)."""
+        return split_delay(self.delay_s, self.sample_time_s)
 
     def axis(self, name: str) -> AxisAutopilot:
         return self.yaw if name == "yaw" and self.yaw is not None else self.pitch
@@ -116,8 +136,8 @@ class AutopilotPoint:
     def validate(self, path: str = "autopilot") -> None:
         if not (math.isfinite(self.sample_time_s) and self.sample_time_s > 0):
             raise ValueError(f"{path}.sample_time_s: must be > 0")
-        if self.delay_samples < 0:
-            raise ValueError(f"{path}.delay_samples: must be >= 0")
+        if not (math.isfinite(self.delay_s) and self.delay_s >= 0):
+            raise ValueError(f"{path}.delay_s: must be >= 0")
         self.pitch.validate(f"{path}.pitch")
         if self.yaw is not None:
             self.yaw.validate(f"{path}.yaw")

@@ -235,6 +235,10 @@ def autopilot_point(scenario: Scenario, time_s: float, dynamic_pressure_pa: floa
     analytic law ``delta = kp theta + kd theta'`` with the same positive gains. The 6-DoF
     integral uses the errors before the current sample (1/(z-1)); the analytic one includes
     it (z/(z-1)): an O(Ts) difference on ki only.
+
+    The latency ``gnc.autopilot.delay_s`` is that of the burning phases' autopilot rate; at
+    another ``sample_time_s`` (a coast's rate) the point has none, as the 6-DoF, which delays
+    only the commands of its burning phases (``engine.gnc.autopilot``).
     """
     ap = scenario.gnc.autopilot
 
@@ -245,7 +249,8 @@ def autopilot_point(scenario: Scenario, time_s: float, dynamic_pressure_pa: floa
         return AxisAutopilot(gains, _filter(g.rate_filter), _filter(g.bending_filter))
 
     dt = 1.0 / ap.rate_hz if sample_time_s is None else sample_time_s
-    return AutopilotPoint(dt, axis(ap.pitch), axis(ap.yaw), 0)
+    delay = ap.delay_s if sample_time_s is None else 0.0
+    return AutopilotPoint(dt, axis(ap.pitch), axis(ap.yaw), delay)
 
 
 def poi_indices(traj: Trajectory6, times: Sequence[float] | None = None, step_s: float = 5.0,

@@ -5,6 +5,18 @@ with a zero-order hold at the autopilot's sample time (exact at the sampling ins
 command held between samples), and the loop is analysed in the z domain. The measurements are
 ``theta_sensor``/``theta_dot_sensor`` when the model has them (sensor effect: bending slope at
 the sensor station) and ``theta``/``theta_dot`` otherwise; the same in yaw with ``psi``.
+
+Latency (``AutopilotPoint.delay_s`` = tau = d Ts + eps, 0 <= eps < Ts): the command computed
+from the measurements at t_k reaches the actuator at t_k + tau. The whole samples are z^-d in
+the controller; the fraction eps is exact in the plant's discretization with an input delay
+(Franklin, Powell & Workman, Digital Control of Dynamic Systems, 3rd ed., section 4.3.4;
+Astrom & Wittenmark, Computer-Controlled Systems, section 2.3)::
+
+    x[k+1] = Phi x[k] + Gamma1 w[k-1] + Gamma0 w[k],    w[k] = u[k-d]
+    Gamma0 = int_0^(Ts-eps) e^(A s) ds B,   Gamma1 = e^(A (Ts-eps)) int_0^eps e^(A s) ds B
+
+with w[k-1] one more plant state per input. The loop is continuous in tau (at eps -> Ts,
+Gamma0 -> 0 and Gamma1 -> the whole-sample Gamma, one sample later).
 """
 
 from __future__ import annotations
@@ -30,6 +42,7 @@ class LoopSystem:
     C: np.ndarray
     D: np.ndarray
     dt: float | None
+    delay_states: int = 0  #: states of the latency (their number changes at whole samples)
 
     def poles(self) -> np.ndarray:
         ev = np.linalg.eigvals(self.A) if self.A.size else np.zeros(0, complex)
@@ -110,15 +123,38 @@ def measured_plant(model: LinearModel, axes: tuple[str, ...]) -> tuple[StateSpac
     return (model.A, model.B[:, u_idx], model.C[y_idx, :], D), u_idx
 
 
-def discretize(sys: StateSpace, dt: float) -> StateSpace:
-    """Zero-order-hold discretization (a stack of systems, ``a`` of shape (..., n, n), in
-    one ``expm`` call)."""
-    a, b, c, d = sys
+def _zoh(a: np.ndarray, b: np.ndarray, h) -> tuple[np.ndarray, np.ndarray]:
+    """(e^(A h), int_0^h e^(A s) ds B) of a stack, from one ``expm`` of [[A, B], [0, 0]] h
+    (``h`` a scalar or one per system of the stack)."""
     n, m = b.shape[-2:]
+    h = np.asarray(h, float)[..., None, None]
     big = np.zeros(a.shape[:-2] + (n + m, n + m))
-    big[..., :n, :n], big[..., :n, n:] = a * dt, b * dt
+    big[..., :n, :n], big[..., :n, n:] = a * h, b * h
     e = expm(big)
-    return e[..., :n, :n], e[..., :n, n:], c, d
+    return e[..., :n, :n], e[..., :n, n:]
+
+
+def discretize(sys: StateSpace, dt: float, delay_s=0.0) -> StateSpace:
+    """Zero-order-hold discretization (a stack of systems, ``a`` of shape (..., n, n), one
+    ``expm`` call per interval), with an input delay ``delay_s`` in [0, dt) (module
+    docstring; a scalar or one per system): unless it is 0, the states are [x; w[k-1]] and
+    C gains zero columns."""
+    a, b, c, d = sys
+    eps = np.asarray(delay_s, float)
+    if not np.any(eps):
+        return (*_zoh(a, b, dt), c, d)
+    if np.any(eps < 0.0) or np.any(eps >= dt):
+        raise ValueError(f"delay_s: the fraction of a sample must lie in [0, {dt}), got {delay_s}")
+    n, m = b.shape[-2:]
+    phi0, gamma0 = _zoh(a, b, dt - eps)
+    phi1, g1 = _zoh(a, b, eps)
+    big_a = np.zeros(a.shape[:-2] + (n + m, n + m))
+    big_a[..., :n, :n], big_a[..., :n, n:] = phi0 @ phi1, phi0 @ g1
+    big_b = np.zeros(a.shape[:-2] + (n + m, m))
+    big_b[..., :n, :], big_b[..., n:, :] = gamma0, np.eye(m)
+    if c is not None:
+        c = np.concatenate([c, np.zeros(c.shape[:-1] + (m,))], axis=-1)
+    return big_a, big_b, c, d
 
 
 def control_axes(model: LinearModel) -> tuple[str, ...]:
@@ -132,23 +168,35 @@ def discrete_plant(model: LinearModel, autopilot: AutopilotPoint, cache: dict | 
     plant discretized at the autopilot's sample time and the stacked controller (``cache``:
     controllers already made, by axis data, sample time and delay)."""
     plant, _ = measured_plant(model, control_axes(model))
-    return discretize(plant, autopilot.sample_time_s), controller_stack(model, autopilot, cache)
+    eps = autopilot.delay_split[1]
+    return (discretize(plant, autopilot.sample_time_s, eps),
+            controller_stack(model, autopilot, cache))
 
 
 def discrete_plants(models: list[LinearModel], autopilots: list[AutopilotPoint],
                     cache: dict | None = None) -> list:
     """``discrete_plant`` of many models of one shape and sample time, discretized in one
-    ``expm`` call."""
+    ``expm`` call (two with a fraction of a sample of delay, ``discretize``)."""
     plants = [measured_plant(m, control_axes(m))[0] for m in models]
     dt = autopilots[0].sample_time_s
     if any(ap.sample_time_s != dt for ap in autopilots) or \
             len({p[0].shape + p[1].shape for p in plants}) > 1:
         return [discrete_plant(m, ap, cache) for m, ap in zip(models, autopilots, strict=True)]
-    ad, bd, _, _ = discretize((np.stack([p[0] for p in plants]),
-                               np.stack([p[1] for p in plants]), None, None), dt)
+    eps = np.array([ap.delay_split[1] for ap in autopilots])
+    out: list = [None] * len(models)
     cache = {} if cache is None else cache
-    return [((ad[k], bd[k], p[2], p[3]), controller_stack(m, ap, cache))
-            for k, (p, m, ap) in enumerate(zip(plants, models, autopilots, strict=True))]
+    for ks in (np.nonzero(eps == 0.0)[0], np.nonzero(eps > 0.0)[0]):  # two state sizes
+        if not ks.size:
+            continue
+        ad, bd, _, _ = discretize((np.stack([plants[k][0] for k in ks]),
+                                   np.stack([plants[k][1] for k in ks]), None, None), dt,
+                                  eps[ks])
+        for j, k in enumerate(ks):
+            c, d = plants[k][2], plants[k][3]
+            if eps[k]:
+                c = np.hstack([c, np.zeros((c.shape[0], bd.shape[-1]))])
+            out[k] = ((ad[j], bd[j], c, d), controller_stack(models[k], autopilots[k], cache))
+    return out
 
 
 def controller_stack(model: LinearModel, autopilot: AutopilotPoint, cache: dict | None = None):
@@ -158,7 +206,7 @@ def controller_stack(model: LinearModel, autopilot: AutopilotPoint, cache: dict 
     cache = {} if cache is None else cache
     ks = []
     for a in axes:
-        key = (autopilot.axis(a), dt, autopilot.delay_samples)
+        key = (autopilot.axis(a), dt, autopilot.delay_split[0])
         if key not in cache:
             cache[key] = controller(*key)
         ks.append(cache[key])
@@ -177,16 +225,18 @@ def _assemble(model: LinearModel, autopilot: AutopilotPoint, open_axis: int | No
     plant_d = plant_d if plant_d is not None else discrete_plant(model, autopilot)
     (ap, bp, cp, _), (ak, bk, ck, dk) = plant_d
     nk = ak.shape[0]
+    d, eps = autopilot.delay_split
+    extra = (d + (eps > 0.0)) * len(axes)
     z = np.eye(len(axes))
     if open_axis is not None:
         z[open_axis, open_axis] = 0.0
     A = np.block([[ap + bp @ z @ dk @ cp, bp @ z @ ck], [bk @ cp, ak]])
     n = A.shape[0]
     if open_axis is None:
-        return LoopSystem(A, np.zeros((n, 0)), np.zeros((0, n)), np.zeros((0, 0)), dt)
+        return LoopSystem(A, np.zeros((n, 0)), np.zeros((0, n)), np.zeros((0, 0)), dt, extra)
     B = np.vstack([bp[:, [open_axis]], np.zeros((nk, 1))])
     C = -np.hstack([dk[[open_axis]] @ cp, ck[[open_axis]]])
-    return LoopSystem(A, B, C, np.zeros((1, 1)), dt)
+    return LoopSystem(A, B, C, np.zeros((1, 1)), dt, extra)
 
 
 def closed_loop(model: LinearModel, autopilot: AutopilotPoint,

@@ -252,7 +252,8 @@ def ltv_closed_loop(traj: Trajectory6, k0: int, t_end: float, models: Sequence[L
     m0 = models[0]
     axes = tuple(a for a in ("pitch", "yaw") if any(s.axis == a and s.group == "control"
                                                    for s in m0.inputs))
-    ks = [controller(autopilot.axis(a), dt, 0) for a in axes]
+    # the latency in whole periods, as the 6-DoF flies it (``functions.delay_periods``)
+    ks = [controller(autopilot.axis(a), dt, autopilot.delay_split[0]) for a in axes]
     zk = [np.zeros(c[0].shape[0]) for c in ks]
     t, p, g = float(traj.time_s[k0]), traj.p_at(k0), traj.g[k0]
     x_r, z_r = traj.x[k0].copy(), traj.z[k0].copy()

@@ -93,10 +93,19 @@ def batch_margins(systems: Sequence[LoopSystem], modes: Sequence[Sequence[tuple[
     """``values(loop_margins(sys, modes))`` of each loop (module docstring)."""
     if not systems:
         return []
+    groups: dict[tuple, list[int]] = {}  # loops of one shape (the latency's states may differ)
+    for k, s in enumerate(systems):
+        groups.setdefault((s.dt, s.A.shape), []).append(k)
+    if len(groups) > 1:
+        out: list = [None] * len(systems)
+        for ks in groups.values():
+            for k, v in zip(ks, batch_margins([systems[k] for k in ks], [modes[k] for k in ks]),
+                            strict=True):
+                out[k] = v
+        return out
     dt = systems[0].dt
     nyq = math.pi / dt if dt else math.inf
-    if not math.isfinite(nyq) or any(s.dt != dt or s.A.shape != systems[0].A.shape
-                                     for s in systems):
+    if not math.isfinite(nyq):
         return [values(loop_margins(s, m)) for s, m in zip(systems, modes, strict=True)]
     d = np.array([s.D[0, 0] for s in systems])
     lam, res, ok, A, B, C = _modal(systems)

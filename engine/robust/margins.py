@@ -147,7 +147,8 @@ def _implicit(key, c, sys, moved, h, lm) -> np.ndarray:
     w, kind = c
     L, dLw = (v[0] for v in response(sys, [w]))
     p = h.size
-    if any(s.A.shape != sys.A.shape for s in moved):
+    # the latency's states come and go at whole samples, where L itself is continuous
+    if any(s.A.shape[0] - s.delay_states != sys.A.shape[0] - sys.delay_states for s in moved):
         return np.full(p, np.nan)
     lp = np.array([response(s, [w])[0][0] for s in moved])
     dLt = (lp[:p] - lp[p:]) / (2 * h)

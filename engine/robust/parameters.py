@@ -34,9 +34,11 @@ from engine.spec.dispersions import (
 )
 
 #: Fields outside the vehicle's parameter vector p that the linear model reads directly from
-#: the scenario (the actuator of ``PointBuilder.point``, the gains of ``autopilot_point``):
-#: like the fields of ``P_FIELDS`` they leave the plant function of the nominal scenario valid.
-SCENARIO_FIELDS = (r"gnc\.actuator\..+", r"gnc\.autopilot\.(pitch|yaw)\.(kp|kd|ki)\[\d+\]")
+#: the scenario (the actuator of ``PointBuilder.point``, the gains and the latency of
+#: ``autopilot_point``): like the fields of ``P_FIELDS`` they leave the plant function of the
+#: nominal scenario valid.
+SCENARIO_FIELDS = (r"gnc\.actuator\..+", r"gnc\.autopilot\.(pitch|yaw)\.(kp|kd|ki)\[\d+\]",
+                   r"gnc\.autopilot\.delay_s")
 
 
 @dataclass(frozen=True)

@@ -23,7 +23,8 @@ def frozen_check(fam: Family, n: int, margin: str, theta: np.ndarray,
     (``simulators``: 6-DoF simulators already made, by parameter vector)."""
     scn = fam.scenario_at(theta)
     ref = rebind(fam.reference, scn, fam.paths)
-    if any(p_entries(p) is None for p in fam.paths):  # the 6-DoF functions change too
+    # the 6-DoF functions change too; not with the autopilot's fields: the check flies open loop
+    if any(p_entries(p) is None and not p.startswith("gnc.autopilot.") for p in fam.paths):
         from engine.simulation.sixdof.run import Simulator6
 
         simulators = {} if simulators is None else simulators

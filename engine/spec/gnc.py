@@ -97,6 +97,11 @@ class Autopilot(SpecModel):
     """PID attitude autopilot per axis at its own discrete rate."""
 
     rate_hz: float = quantity(100.0, unit="Hz", description="Controller rate", gt=0, le=2000)
+    delay_s: float = quantity(
+        0.0, unit="s", description="Measurement-to-command latency (sensor and computation): "
+        "the command computed from the measurements sampled at t_k reaches the actuator at "
+        "t_k + delay_s. The linear analysis takes any value; the 6-DoF flies whole controller "
+        "samples of it (k / rate_hz) in burning phases", ge=0, le=0.2)
     pitch: AxisGains = Field(default_factory=_default_pitch, description="Pitch axis")
     yaw: AxisGains = Field(default_factory=_default_pitch, description="Yaw axis")
     roll: AxisGains = Field(default_factory=_default_roll, description="Roll axis")

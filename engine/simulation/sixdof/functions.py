@@ -103,11 +103,29 @@ class Sizes:
 
     @staticmethod
     def of(scn: Scenario, model: VehicleModel) -> Sizes:
-        return Sizes(sixdof_layout(scn), ControllerLayout.of(scn), model.layout.size)
+        return Sizes(sixdof_layout(scn), ControllerLayout.of(scn, delay_periods(scn)),
+                     model.layout.size)
 
     @property
     def n_acc(self) -> int:
         return 1 + self.lay.size + self.ctl.size
+
+
+def delay_periods(scn: Scenario) -> int:
+    """The latency ``gnc.autopilot.delay_s`` in autopilot periods: the 6-DoF flies whole ones
+    (a queue of commands, ``engine.gnc.autopilot``); a fraction of a period it refuses
+    rather than round (the linear analysis takes it exactly, ``engine.linearization.loop``)."""
+    from engine.linearization.autopilot import split_delay
+    from engine.simulation.limits import SimulationError
+
+    ap = scn.gnc.autopilot
+    d, eps = split_delay(ap.delay_s, 1.0 / ap.rate_hz)
+    if eps:
+        raise SimulationError(
+            f"gnc.autopilot.delay_s: the 6-DoF flies whole autopilot periods of latency "
+            f"(multiples of 1/rate_hz = {1.0 / ap.rate_hz:.6g} s); {ap.delay_s:.6g} s is "
+            f"{ap.delay_s * ap.rate_hz:.6g} periods")
+    return d
 
 
 def steering_phase(scn: Scenario, i: int) -> int:
@@ -163,9 +181,9 @@ def _controller(scn, model, sz: Sizes, i, t, x, z, g, p):
         # about +z per unit displacement along +y is -sigma (``engine.dynamics.bending``)
         slope = slope + ca.vertcat(0, sig * st[0], -sig * st[1])
         omega_meas = omega_meas + ca.vertcat(0, sig * st[2], -sig * st[3])
-    dt = Rates.of(scn).phase_step(scn, i)[0]
+    rates = Rates.of(scn)
     return autopilot_step(scn, sz.ctl, t, z, ev.c_bi, c_ri, omega_meas, slope, ev.fr.q, b_ref,
-                          dt)
+                          rates.phase_step(scn, i)[0], rates.burning[i])
 
 
 def rhs_function(scn: Scenario, model: VehicleModel, i: int) -> ca.Function:

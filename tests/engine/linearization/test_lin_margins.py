@@ -148,7 +148,7 @@ def test_one_sample_delay_costs_exactly_w_ts():
     margin lower by exactly w_c T (deg)."""
     model = build_linear_model(rigid_point(), Effects(actuator=True))
     base = loop_margins(open_loop(model, AP))
-    ap = AutopilotPoint(AP.sample_time_s, AP.pitch, delay_samples=1)
+    ap = AutopilotPoint(AP.sample_time_s, AP.pitch, delay_s=AP.sample_time_s)
     late = loop_margins(open_loop(model, ap))
     assert late.gain_crossover_rad_s == pytest.approx(base.gain_crossover_rad_s, rel=1e-9)
     drop = math.degrees(base.gain_crossover_rad_s * AP.sample_time_s)
