@@ -9,9 +9,11 @@ Controller state z, per axis in the order pitch, yaw, roll:
     [ error integral (rad s) | rate-filter states | bending-filter states ]
 (filters in transposed direct form II), then the previous commanded axis b_ref (3, I), from
 which the reference rate is fed forward (rate error = reference rate - measured rate), then,
-with a latency of d whole periods (``gnc.autopilot.delay_s`` = d / rate_hz), the queue of
-the d last commands, newest first: the command computed from the measurements sampled at
-t_k reaches the actuator at t_k + d Ts (a FIFO; the commands out are u[k - d]). Only the
+with a latency ``gnc.autopilot.delay_s`` = d Ts + eps (0 <= eps < Ts), the queue of the last
+d + (1 if eps else 0) commands, newest first: the command computed from the measurements
+sampled at t_k reaches the actuator at t_k + delay_s. The commands out are u[k - d], held
+from t_k + eps; before that, in the period, the queue's oldest, u[k - d - 1], still acts (the
+period's sub-steps split at eps, ``engine.simulation.sixdof.functions.substeps``). Only the
 burning phases' periods delay (their period is the autopilot's); in a coast, at the coast
 rate, the commands pass straight through and fill the queue.
 
@@ -48,13 +50,19 @@ def _order(f: DiscreteFilter | None) -> int:
 @dataclass(frozen=True)
 class ControllerLayout:
     orders: tuple[tuple[int, int], ...]  # (rate filter, bending filter) per axis
-    delay: int = 0  #: periods of latency: the queue's length (module docstring)
+    whole: int = 0  #: whole periods of latency, d (module docstring)
+    fraction: bool = False  #: whether the latency has a fraction of a period, eps > 0
 
     @staticmethod
-    def of(scn: Scenario, delay: int = 0) -> ControllerLayout:
+    def of(scn: Scenario, whole: int = 0, fraction: bool = False) -> ControllerLayout:
         ap = scn.gnc.autopilot
         return ControllerLayout(tuple((_order(g.rate_filter), _order(g.bending_filter))
-                                      for g in (ap.pitch, ap.yaw, ap.roll)), delay)
+                                      for g in (ap.pitch, ap.yaw, ap.roll)), whole, fraction)
+
+    @property
+    def delay(self) -> int:
+        """The queue's length in commands."""
+        return self.whole + int(self.fraction)
 
     def axis(self, a: int) -> tuple[int, int, int]:
         """(start, rate-filter order, bending-filter order) of axis a's block."""
@@ -77,6 +85,11 @@ class ControllerLayout:
     def queue(self) -> slice:
         """The queued commands, 3 per period, newest first."""
         return slice(self._base, self.size)
+
+    @property
+    def early(self) -> slice:
+        """The queue's oldest command: the one acting before eps in a period."""
+        return slice(self.size - 3, self.size)
 
 
 def filter_step(f: DiscreteFilter | None, s, u):
@@ -169,7 +182,8 @@ def autopilot_step(scn: Scenario, lay: ControllerLayout, t, z, c_bi, c_ri, omega
         queue = z[lay.queue]
         if delayed:
             z_next.append(ca.vertcat(cmds, queue[:-3]))
-            cmds = queue[-3:]
+            if lay.whole:
+                cmds = queue[3 * lay.whole - 3:3 * lay.whole]
         else:
             z_next.append(ca.repmat(cmds, lay.delay, 1))
     return ca.vertcat(*[v for v in z_next if v.numel() > 0]), cmds, phi

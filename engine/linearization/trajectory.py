@@ -141,6 +141,7 @@ def states_at(traj: Trajectory6, requests) -> Trajectory6:
     """The trajectory at exact ``(time_s, phase)`` requests (module docstring): a
     ``Trajectory6`` with one sample per request, in the given order."""
     from engine.simulation.fastcall import FastCall
+    from engine.simulation.sixdof.functions import phase_fraction
 
     prep = traj.simulator.prepare()
     fast: dict[int, tuple[FastCall, FastCall]] = {}
@@ -150,7 +151,8 @@ def states_at(traj: Trajectory6, requests) -> Trajectory6:
         if i not in fast:
             fast[i] = (FastCall(prep.phases[i].ctrl), FastCall(prep.phases[i].step))
         dt, n_sub = prep.rates.phase_step(prep.scenario, i)
-        rows.append(_fly_to(traj, float(t), i, fast[i], dt, n_sub))
+        latency = (phase_fraction(prep.scenario, i), prep.sizes.ctl.early)
+        rows.append(_fly_to(traj, float(t), i, fast[i], dt, n_sub, latency))
     return Trajectory6(
         scenario=traj.scenario, time_s=np.array([float(t) for t, _ in requests]),
         phase=np.array([int(i) for _, i in requests], dtype=int),
@@ -159,9 +161,16 @@ def states_at(traj: Trajectory6, requests) -> Trajectory6:
         result=None, simulator=traj.simulator, u=np.array([r[3] for r in rows]))
 
 
-def _fly_to(traj: Trajectory6, t_goal: float, i: int, fast, dt: float, n_sub: int):
-    """(x, z, g, u) at t_goal in phase i, flown from the last sample at or before it."""
+def _fly_to(traj: Trajectory6, t_goal: float, i: int, fast, dt: float, n_sub: int,
+            latency: tuple[float, slice] = (0.0, slice(0, 0))):
+    """(x, z, g, u) at t_goal in phase i, flown from the last sample at or before it, as the
+    6-DoF flies its periods (``latency``: the fraction eps of a period and where z holds the
+    command acting before it, ``engine.simulation.sixdof.functions.substeps``); u is the
+    command acting at t_goal."""
+    from engine.simulation.sixdof.functions import substeps
+
     ctrl, step = fast
+    eps, early = latency
     ks = np.nonzero(traj.phase == i)[0]
     cands = np.r_[traj.start_index(i), ks]
     before = cands[traj.time_s[cands] <= t_goal + 1e-9]
@@ -178,19 +187,34 @@ def _fly_to(traj: Trajectory6, t_goal: float, i: int, fast, dt: float, n_sub: in
         ctrl.args[3][:], ctrl.args[4][:] = g, p
         ctrl()
         z_next, u = ctrl.res[0].copy(), ctrl.res[1].copy()
+        u_early = z[early] if eps else u
         left = t_goal - t
         if left < dt - 1e-9:
             break
-        x = _steps(step, t, x, u, p, [h] * n_sub)
+        period = [(s, h_s, u_early if e else u) for s, h_s, _, e in substeps(dt, n_sub, eps)] \
+            if eps else [(None, h, u)] * n_sub
+        x = _steps(step, t, x, p, period)
         t, z = t + dt, z_next
-    n_full = int(np.floor(left / h + 1e-9))
-    part = left - n_full * h
-    x = _steps(step, t, x, u, p, [h] * n_full + ([part] if part > 1e-12 else []))
-    return x, z, g, u
+    if not eps:
+        n_full = int(np.floor(left / h + 1e-9))
+        part = left - n_full * h
+        x = _steps(step, t, x, p, [(None, h, u)] * n_full + ([(None, part, u)]
+                                                           if part > 1e-12 else []))
+        return x, z, g, u
+    steps = []
+    for s, _, end, e in substeps(dt, n_sub, eps):
+        if s >= left - 1e-12:
+            break
+        steps.append((s, min(end, left) - s, u_early if e else u))
+    x = _steps(step, t, x, p, steps)
+    return x, z, g, (u_early if left < eps - 1e-9 else u)
 
 
-def _steps(step, t: float, x: np.ndarray, u: np.ndarray, p: np.ndarray, hs) -> np.ndarray:
-    for h in hs:
+def _steps(step, t: float, x: np.ndarray, p: np.ndarray, hs) -> np.ndarray:
+    """RK4 steps (start from t or None: where the last ended, length, command)."""
+    t0 = t
+    for start, h, u in hs:
+        t = t if start is None else t0 + start
         step.args[0][0], step.args[1][:], step.args[2][:] = t, x, u
         step.args[3][:], step.args[4][0] = p, h
         step()

@@ -240,6 +240,8 @@ def ltv_closed_loop(traj: Trajectory6, k0: int, t_end: float, models: Sequence[L
                     cmaps: Sequence[CoordinateMap], autopilot, xi0: np.ndarray) -> LtvResult:
     """Fly the LTV grid ``models`` (times inside [t_k0, t_end]) and the 6-DoF in closed loop
     from the perturbation xi0 at sample k0; compare the rigid states."""
+    from engine.simulation.sixdof.functions import phase_fraction, substeps
+
     from .loop import controller, measured_plant
 
     i = int(traj.phase[k0])
@@ -247,12 +249,12 @@ def ltv_closed_loop(traj: Trajectory6, k0: int, t_end: float, models: Sequence[L
     scn = traj.scenario
     dt = 1.0 / scn.gnc.autopilot.rate_hz
     n_sub = max(1, round(scn.gnc.sixdof.dynamics_rate_hz / scn.gnc.autopilot.rate_hz))
-    h = dt / n_sub
     times = np.array([m.time_s for m in models])
     m0 = models[0]
     axes = tuple(a for a in ("pitch", "yaw") if any(s.axis == a and s.group == "control"
                                                    for s in m0.inputs))
-    # the latency in whole periods, as the 6-DoF flies it (``functions.delay_periods``)
+    # the latency: whole periods in the controller, the fraction eps a switch of the held
+    # command inside the period, as the 6-DoF flies it (``functions.substeps``)
     ks = [controller(autopilot.axis(a), dt, autopilot.delay_split[0]) for a in axes]
     zk = [np.zeros(c[0].shape[0]) for c in ks]
     t, p, g = float(traj.time_s[k0]), traj.p_at(k0), traj.g[k0]
@@ -266,6 +268,8 @@ def ltv_closed_loop(traj: Trajectory6, k0: int, t_end: float, models: Sequence[L
     mats = [(m.A, m.B) for m in models]
     cys = [measured_plant(m, axes)[0][2] for m in models]
     fctrl, fstep = FastCall(ctrl), FastCall(step)
+    eps, early = phase_fraction(scn, i), traj.simulator.prepare().sizes.ctl.early
+    u_lin_prev = np.zeros(len(m0.inputs))  # the linear command acting before eps
     while t < t_end - 1e-9:
         meas = _interp(cys, times, t) @ xi
         u_lin = np.zeros(len(m0.inputs))
@@ -275,12 +279,15 @@ def ltv_closed_loop(traj: Trajectory6, k0: int, t_end: float, models: Sequence[L
             zk[a] = ka @ zk[a] + kb @ y
         zr_next, ur = _fast(fctrl, t, x_r, z_r, g, p)[:2]
         zp_next, up = _fast(fctrl, t, x_p, z_p, g, p)[:2]
-        for s in range(n_sub):
-            ts = t + s * h
-            x_r = _fast(fstep, ts, x_r, ur, p, h)[0]
-            x_p = _fast(fstep, ts, x_p, up, p, h)[0]
-            xi = _rk4_ltv(mats, times, ts, xi, u_lin, h)
-        z_r, z_p, t = zr_next, zp_next, t + dt
+        cmds = ((z_r[early], z_p[early], u_lin_prev) if eps else (ur, up, u_lin),
+                (ur, up, u_lin))
+        for start, hs, _, before in substeps(dt, n_sub, eps):
+            ts = t + start
+            cr, cp, cl = cmds[0] if before else cmds[1]
+            x_r = _fast(fstep, ts, x_r, cr, p, hs)[0]
+            x_p = _fast(fstep, ts, x_p, cp, p, hs)[0]
+            xi = _rk4_ltv(mats, times, ts, xi, cl, hs)
+        z_r, z_p, t, u_lin_prev = zr_next, zp_next, t + dt, u_lin
         rec_t.append(t)
         rec_l.append(xi[cols])
         xs_p.append(x_p)

@@ -100,8 +100,8 @@ class Autopilot(SpecModel):
     delay_s: float = quantity(
         0.0, unit="s", description="Measurement-to-command latency (sensor and computation): "
         "the command computed from the measurements sampled at t_k reaches the actuator at "
-        "t_k + delay_s. The linear analysis takes any value; the 6-DoF flies whole controller "
-        "samples of it (k / rate_hz) in burning phases", ge=0, le=0.2)
+        "t_k + delay_s (6-DoF: in burning phases, whose commands pass through the "
+        "controller's rate; a coast's reaction control is not delayed)", ge=0, le=0.2)
     pitch: AxisGains = Field(default_factory=_default_pitch, description="Pitch axis")
     yaw: AxisGains = Field(default_factory=_default_pitch, description="Yaw axis")
     roll: AxisGains = Field(default_factory=_default_roll, description="Roll axis")

@@ -1,7 +1,8 @@
 """CasADi functions of one 6-DoF phase: controller, one control period, blocks of periods.
 
 A *period* is one autopilot step followed by ``n_sub`` RK4 steps of the dynamics with the
-commands held (zero-order hold). A *block* is ``K`` periods (one guidance period), built with
+commands held (zero-order hold; with a latency of a fraction of a period, the step across the
+command's switch split there, ``substeps``). A *block* is ``K`` periods (one guidance period), built with
 ``mapaccum`` so that one call of generated C advances a trajectory by K periods; ``map`` over
 the columns steps a batch of trajectories, each with its own p and guidance command.
 
@@ -103,7 +104,8 @@ class Sizes:
 
     @staticmethod
     def of(scn: Scenario, model: VehicleModel) -> Sizes:
-        return Sizes(sixdof_layout(scn), ControllerLayout.of(scn, delay_periods(scn)),
+        d, eps = latency(scn)
+        return Sizes(sixdof_layout(scn), ControllerLayout.of(scn, d, eps > 0.0),
                      model.layout.size)
 
     @property
@@ -111,21 +113,38 @@ class Sizes:
         return 1 + self.lay.size + self.ctl.size
 
 
-def delay_periods(scn: Scenario) -> int:
-    """The latency ``gnc.autopilot.delay_s`` in autopilot periods: the 6-DoF flies whole ones
-    (a queue of commands, ``engine.gnc.autopilot``); a fraction of a period it refuses
-    rather than round (the linear analysis takes it exactly, ``engine.linearization.loop``)."""
+def latency(scn: Scenario) -> tuple[int, float]:
+    """(d, eps): ``gnc.autopilot.delay_s`` in whole autopilot periods and the fraction of one
+    left (s), as the linear loop splits it (``engine.linearization.autopilot.split_delay``)."""
     from engine.linearization.autopilot import split_delay
-    from engine.simulation.limits import SimulationError
 
     ap = scn.gnc.autopilot
-    d, eps = split_delay(ap.delay_s, 1.0 / ap.rate_hz)
-    if eps:
-        raise SimulationError(
-            f"gnc.autopilot.delay_s: the 6-DoF flies whole autopilot periods of latency "
-            f"(multiples of 1/rate_hz = {1.0 / ap.rate_hz:.6g} s); {ap.delay_s:.6g} s is "
-            f"{ap.delay_s * ap.rate_hz:.6g} periods")
-    return d
+    return split_delay(ap.delay_s, 1.0 / ap.rate_hz)
+
+
+def phase_fraction(scn: Scenario, i: int) -> float:
+    """The latency's fraction of a period in phase i: eps in a burning phase, 0 in a coast
+    (whose commands are not delayed, ``engine.gnc.autopilot``)."""
+    return latency(scn)[1] if Rates.of(scn).burning[i] else 0.0
+
+
+SPLIT_TOL = 1e-9  #: a switch this close (s) to a sub-step's end splits nothing (``KINK_TOL_S``)
+
+
+def substeps(dt: float, n_sub: int, eps: float = 0.0) -> list[tuple[float, float, float, bool]]:
+    """(start, length, end, early) from the period's start of its RK4 sub-steps: ``n_sub`` of
+    dt / n_sub, the one across eps split there, so the command held changes on a step's end
+    (a step across it would be first-order only). ``early``: before eps, where the previous
+    command acts. Without a fraction the steps are k h and h exactly, as they always were."""
+    h = dt / n_sub
+    out = []
+    for k in range(n_sub):
+        a, b = k * h, (k + 1) * h
+        if a + SPLIT_TOL < eps < b - SPLIT_TOL:
+            out += [(a, eps - a, eps, True), (eps, b - eps, b, False)]
+        else:
+            out.append((a, h, b, b <= eps + SPLIT_TOL))
+    return out
 
 
 def steering_phase(scn: Scenario, i: int) -> int:
@@ -254,11 +273,12 @@ def period_function(scn: Scenario, model: VehicleModel, i: int, rhs: ca.Function
     t, x, z = a[0], a[1:1 + lay.size], a[1 + lay.size:]
     z_next, u, _ = ctrl(t, x, z, g, p)
     dt, n_sub = rates.phase_step(scn, i)
-    h = dt / n_sub
+    eps = phase_fraction(scn, i)
+    u_early = z[sz.ctl.early] if eps else u  # the latency's previous command (autopilot)
     tvc = phase_tvc(model, model.phase(i))
     release = release_index(scn, model)
-    for k in range(n_sub):
-        x = _rk4(rhs, lay, t + k * h, x, u, p, h, tvc, release)
+    for start, h, _, early in substeps(dt, n_sub, eps):
+        x = _rk4(rhs, lay, t + start, x, u_early if early else u, p, h, tvc, release)
     rate = math.radians(scn.gnc.actuator.rate_limit_deg_s)
     out = ca.vertcat(u, x[lay.delta], ca.fmin(ca.fmax(x[lay.delta_dot], -rate), rate))
     return ca.Function(f"period6_{i}", [a, g, p], [ca.vertcat(t + dt, x, z_next), out],

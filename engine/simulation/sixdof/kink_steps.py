@@ -25,6 +25,8 @@ from engine.simulation.kinks import thrust_kinks
 from engine.spec import Scenario
 from engine.vehicle.model import VehicleModel
 
+from .functions import substeps
+
 KINK_TOL_S = 1e-9  # a kink this close to a sub-step's end is on it
 
 Block = Callable[[int, np.ndarray, np.ndarray, np.ndarray],
@@ -55,11 +57,19 @@ class KinkSteps:
     """Per sample the kinks of one phase; periods and partial steps that end on them."""
 
     def __init__(self, step: FastCall, ctrl: FastCall, n_x: int, dt: float, n_sub: int,
-                 delta: slice, delta_dot: slice, rate_limit: float):
+                 delta: slice, delta_dot: slice, rate_limit: float, eps: float = 0.0,
+                 early: slice | None = None):
         self.step, self.ctrl = step, ctrl
         self.n_x, self.dt, self.n_sub, self.h = n_x, dt, n_sub, dt / n_sub
         self.delta, self.delta_dot, self.rate = delta, delta_dot, rate_limit
+        # the latency's fraction of a period and where z holds the command acting before it
+        # (``functions.substeps``, ``engine.gnc.autopilot``)
+        self.eps, self.early = eps, early
         self.times: dict[int, np.ndarray] = {}
+
+    def early_command(self, a: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """The command acting before eps in the period that starts at a = [t; x; z]."""
+        return a[1 + self.n_x:][self.early] if self.eps else u
 
     def set(self, s: int, times: np.ndarray, t_start: float) -> None:
         later = times[times > t_start + KINK_TOL_S]
@@ -68,17 +78,20 @@ class KinkSteps:
         else:
             self.times.pop(s, None)
 
-    def _rk4(self, t: float, x: np.ndarray, h: float) -> np.ndarray:
+    def _rk4(self, t: float, x: np.ndarray, h: float, u: np.ndarray | None = None) -> np.ndarray:
         a = self.step.args
         a[0][0], a[4][0] = t, h
         a[1][:] = x
+        if u is not None:
+            a[2][:] = u
         self.step()
         return self.step.res[0].copy()
 
     def advance(self, s: int, t0: float, x0: np.ndarray, u: np.ndarray, p: np.ndarray,
-                tau: float) -> np.ndarray:
-        """The state tau after t0, commands u held: RK4 sub-steps of at most the period's,
-        each ending on the kinks it would straddle."""
+                tau: float, u_early: np.ndarray | None = None) -> np.ndarray:
+        """The state tau after t0 (a period's start), commands u held (``u_early`` before
+        the latency's fraction eps, ``early_command``): RK4 sub-steps of at most the
+        period's, each ending on the kinks it would straddle and on eps."""
         if tau <= 0:
             return x0.copy()
         a = self.step.args
@@ -86,10 +99,14 @@ class KinkSteps:
         ks = self.times.get(s, np.empty(0))
         ends = [t0 + m * self.h for m in range(1, math.ceil(tau / self.h - 1e-12))]
         ends += [float(k) for k in ks if t0 + KINK_TOL_S < k < t0 + tau - KINK_TOL_S]
+        switch = t0 + self.eps if self.eps and u_early is not None else None
+        if switch is not None and switch < t0 + tau - KINK_TOL_S:
+            ends.append(switch)
         t, x = t0, x0
         for t_end in sorted(ends) + [t0 + tau]:
             if t_end - t > KINK_TOL_S:
-                x = self._rk4(t, x, t_end - t)
+                cmd = None if switch is None else (u_early if t < switch - KINK_TOL_S else u)
+                x = self._rk4(t, x, t_end - t, cmd)
                 t = t_end
         return x
 
@@ -101,15 +118,17 @@ class KinkSteps:
         c[0][0], c[1][:], c[2][:], c[3][:], c[4][:] = t, x, z, g, p
         self.ctrl()
         z_next, u = self.ctrl.res[0].copy(), self.ctrl.res[1].copy()
+        u_early = self.early_command(a, u)
         st = self.step.args
         st[2][:], st[3][:] = u, p
         ks = self.times.get(s, np.empty(0))
-        for m in range(self.n_sub):
-            t_m = t + m * self.h
-            for k in ks[(ks > t_m + KINK_TOL_S) & (ks < t_m + self.h - KINK_TOL_S)]:
-                x = self._rk4(t_m, x, float(k) - t_m)
+        for start, h, end, early in substeps(self.dt, self.n_sub, self.eps):
+            t_m = t + start
+            cmd = (u_early if early else u) if self.eps else None
+            for k in ks[(ks > t_m + KINK_TOL_S) & (ks < t_m + h - KINK_TOL_S)]:
+                x = self._rk4(t_m, x, float(k) - t_m, cmd)
                 t_m = float(k)
-            x = self._rk4(t_m, x, t + (m + 1) * self.h - t_m)
+            x = self._rk4(t_m, x, t + end - t_m, cmd)
         y = np.concatenate([u, x[self.delta], np.clip(x[self.delta_dot], -self.rate, self.rate)])
         return np.concatenate([[t + self.dt], x, z_next]), y
 

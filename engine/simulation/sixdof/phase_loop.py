@@ -25,7 +25,7 @@ from engine.simulation.limits import STOPS, phase_stop
 from engine.vehicle.model import VehicleModel
 
 from .batch import Mapped, columns, totals
-from .functions import N_PERIOD_OUT
+from .functions import N_PERIOD_OUT, phase_fraction
 from .kink_steps import KinkSteps, mode_kinks, rhs_kinks
 from .prepare import PhaseSet, Prepared6
 
@@ -82,7 +82,8 @@ class PhaseRunner:
         dt, n_sub = prep.rates.phase_step(scn, i)
         self.dt = dt
         self.kinks = KinkSteps(self.step, self.ctrl, self.lay.size, dt, n_sub, self.lay.delta,
-                               self.lay.delta_dot, math.radians(scn.gnc.actuator.rate_limit_deg_s))
+                               self.lay.delta_dot, math.radians(scn.gnc.actuator.rate_limit_deg_s),
+                               phase_fraction(scn, i), prep.sizes.ctl.early)
 
     def _x(self, a):
         return a[1:1 + self.lay.size]
@@ -207,11 +208,12 @@ class PhaseRunner:
         prev = a_start if k == 0 else a_cols[:, k - 1]
         t0, x0, z_after = prev[0], self._x(prev), a_cols[1 + self.lay.size:, k]
         u = y_cols[0:3, k]
+        u_early = self.kinks.early_command(prev, u)
         h_full = a_cols[0, k] - t0
         p = st.p[:, s]
 
         def state(tau: float) -> np.ndarray:
-            return self.kinks.advance(int(s), t0, x0, u, p, tau)
+            return self.kinks.advance(int(s), t0, x0, u, p, tau, u_early)
 
         if guided and not np.isfinite(cut):
             guided = False
