@@ -8,7 +8,9 @@ Brent search per crossing), phase crossovers at 0 and Nyquist included, the rigi
 crossings outside the bending bands, the bending peak refined by a golden-section search in
 the grid cell either side of the grid's maximum. A loop whose modal form is not accurate
 (eigenvectors ill-conditioned, or the 15-frequency check of ``_Loop`` off by more than
-1e-5) is handed to ``loop_margins`` itself. ``tests/engine/robust`` checks the two agree.
+1e-5) is evaluated by direct solves of (zI - A) x = B, as ``_Loop`` then does (a latency of
+whole samples is a chain of poles at z = 0: a defective A). ``tests/engine/robust`` checks the
+batch against ``loop_margins``.
 """
 
 from __future__ import annotations
@@ -43,6 +45,43 @@ def _modal(systems: Sequence[LoopSystem]):
 def _L(z: np.ndarray, lam: np.ndarray, res: np.ndarray, d: np.ndarray) -> np.ndarray:
     """L at z (S, W) from the modal form."""
     return (res[:, None, :] / (z[..., None] - lam[:, None, :])).sum(axis=-1) + d[:, None]
+
+
+_CHUNK = 65536  # (loop, frequency) pairs per batched direct solve
+
+
+def _direct(z: np.ndarray, A: np.ndarray, B: np.ndarray, C: np.ndarray,
+            d: np.ndarray) -> np.ndarray:
+    """L at z (R, W) of loops (A (R, n, n), B, C (R, n), d (R,)) by direct solves."""
+    r, w = z.shape
+    n = A.shape[-1]
+    flat = z.reshape(-1)
+    row = np.repeat(np.arange(r), w)
+    out = np.empty(flat.size, complex)
+    for k in range(0, flat.size, _CHUNK):
+        sel = slice(k, k + _CHUNK)
+        rs = row[sel]
+        mats = flat[sel, None, None] * np.eye(n) - A[rs]
+        x = np.linalg.solve(mats, B[rs][..., None].astype(complex))[..., 0]
+        out[sel] = np.einsum("rk,rk->r", C[rs], x) + d[rs]
+    return out.reshape(r, w)
+
+
+class _Loops:
+    """L of the loops at z: the modal form where it holds (``ok``), direct solves elsewhere."""
+
+    def __init__(self, lam, res, d, A, B, C, ok):
+        self.lam, self.res, self.d, self.A, self.B, self.C, self.ok = lam, res, d, A, B, C, ok
+
+    def __call__(self, z: np.ndarray, rows: np.ndarray | None = None) -> np.ndarray:
+        rows = np.arange(self.d.size) if rows is None else rows
+        out = _L(z, self.lam[rows], self.res[rows], self.d[rows])
+        bad = np.nonzero(~self.ok[rows])[0]
+        if bad.size:
+            rb = rows[bad]
+            out[bad] = _direct(np.broadcast_to(z, out.shape)[bad], self.A[rb], self.B[rb],
+                               self.C[rb], self.d[rb])
+        return out
 
 
 def _check(lam, res, A, B, C, d, dt, nyq) -> np.ndarray:
@@ -113,16 +152,14 @@ def batch_margins(systems: Sequence[LoopSystem], modes: Sequence[Sequence[tuple[
     aliased = [[alias(w, dt) for _, w in m] for m in modes]
     hi = nyq * (1.0 - 1e-9)
     w = _grids(aliased, _W_MIN, hi)
-    L = _L(np.exp(1j * w * dt), lam, res, d)
-    out = _rules(w, L, lam, res, d, A, B, C, dt, nyq, aliased)
-    for s in np.nonzero(~ok)[0]:
-        out[s] = values(loop_margins(systems[s], modes[s]))
-    return out
+    loops = _Loops(lam, res, d, A, B, C, ok)
+    L = loops(np.exp(1j * w * dt))
+    return _rules(w, L, loops, d, A, B, C, dt, nyq, aliased)
 
 
-def _at(rows: np.ndarray, lam, res, d, dt):
+def _at(rows: np.ndarray, loops: _Loops, dt):
     def f(wq: np.ndarray) -> np.ndarray:
-        return _L(np.exp(1j * wq * dt)[:, None], lam[rows], res[rows], d[rows])[:, 0]
+        return loops(np.exp(1j * wq * dt)[:, None], rows)[:, 0]
     return f
 
 
@@ -131,18 +168,18 @@ def _brackets(w, v):
     return s, w[s, i], w[s, i + 1], v[s, i], v[s, i + 1]
 
 
-def _rules(w, L, lam, res, d, A, B, C, dt, nyq, aliased) -> list[dict[str, float]]:
+def _rules(w, L, loops, d, A, B, C, dt, nyq, aliased) -> list[dict[str, float]]:
     n_s = w.shape[0]
     # phase crossovers on the grid, refined
     s_p, a, b, fa, fb = _brackets(w, L.imag)
-    wp = _refine(lambda x: _at(s_p, lam, res, d, dt)(x).imag, a, b, fa, fb) if s_p.size else a
-    lp = _at(s_p, lam, res, d, dt)(wp) if s_p.size else np.zeros(0, complex)
+    wp = _refine(lambda x: _at(s_p, loops, dt)(x).imag, a, b, fa, fb) if s_p.size else a
+    lp = _at(s_p, loops, dt)(wp) if s_p.size else np.zeros(0, complex)
     # gain crossovers
     s_g, a, b, fa, fb = _brackets(w, np.abs(L) - 1.0)
-    wg = _refine(lambda x: np.abs(_at(s_g, lam, res, d, dt)(x)) - 1.0, a, b, fa, fb) \
+    wg = _refine(lambda x: np.abs(_at(s_g, loops, dt)(x)) - 1.0, a, b, fa, fb) \
         if s_g.size else a
-    lg = _at(s_g, lam, res, d, dt)(wg) if s_g.size else np.zeros(0, complex)
-    l_nyq = _at(np.arange(n_s), lam, res, d, dt)(np.full(n_s, nyq))
+    lg = _at(s_g, loops, dt)(wg) if s_g.size else np.zeros(0, complex)
+    l_nyq = _at(np.arange(n_s), loops, dt)(np.full(n_s, nyq))
     static = _static(A, B, C, d)
     out = []
     for s in range(n_s):
@@ -172,7 +209,7 @@ def _rules(w, L, lam, res, d, A, B, C, dt, nyq, aliased) -> list[dict[str, float
                "pm_deg": pms[0] if pms else math.nan,
                "delay_margin_s": min(dms) if dms else math.nan}
         out.append(row)
-    _bending(out, w, L, lam, res, d, dt, nyq, aliased)
+    _bending(out, w, L, loops, dt, nyq, aliased)
     return out
 
 
@@ -188,7 +225,7 @@ def _static(A, B, C, d) -> list[complex | None]:
     return out
 
 
-def _bending(out, w, L, lam, res, d, dt, nyq, aliased) -> None:
+def _bending(out, w, L, loops, dt, nyq, aliased) -> None:
     """Peak gain in each band, refined by a golden-section search over every (loop, mode)
     at once (``margins._bending``: the grid cell either side of the grid's maximum)."""
     mag = np.abs(L)
@@ -208,7 +245,7 @@ def _bending(out, w, L, lam, res, d, dt, nyq, aliased) -> None:
     if not rows:
         return
     rows_a, a, b = np.array(rows), np.array(a), np.array(b)
-    f = _at(rows_a, lam, res, d, dt)
+    f = _at(rows_a, loops, dt)
     g = (math.sqrt(5.0) - 1.0) / 2.0
     for _ in range(200):
         if np.all(b - a <= 1e-9 * np.maximum(b, 1.0)):

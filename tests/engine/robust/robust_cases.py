@@ -81,3 +81,13 @@ def short_trajectory():
     from engine.spec import scenario_from_dict
 
     return fly(scenario_from_dict(short_example()))
+
+
+def delay_loops(thetas: np.ndarray) -> list:
+    """theta = [C_N_alpha, latency delay_s (s)]: the rigid model with its actuator, PD at
+    100 Hz, the latency as ``gnc.autopilot.delay_s`` gives it (``autopilot_point``)."""
+    out = []
+    for c, tau in thetas:
+        m = build_linear_model(replace(POINT, cn_alpha_per_rad=float(c)), Effects(actuator=True))
+        out.append((m, replace(autopilot(), delay_s=float(tau))))
+    return loops_of(out)
