@@ -9,7 +9,10 @@ baseline is what a user had before: per sample and point, the scenario with the 
 written in, its own plant functions and the analysis of ``linearize`` at the point
 (``engine.robust.reproduce``), timed on a subset and scaled to 60 x 200.
 
-    python benchmarks/robust.py [--points 60] [--samples 200] [--baseline 12]
+    python benchmarks/robust.py [--points 60] [--samples 200] [--baseline 12] [--delay-s 0.025]
+
+(``--delay-s``: the latency as a fifth fast field, uniform from 0; beyond two samples of it
+the loops have no modal form and their margins take direct solves.)
 
 Prints the load (``os.getloadavg``) with the figures. BLAS threads: set
 OPENBLAS_NUM_THREADS=1 on a shared machine (small matrices; idle threads cost more than they
@@ -53,9 +56,13 @@ def main() -> None:
     ap.add_argument("--points", type=int, default=60)
     ap.add_argument("--samples", type=int, default=200)
     ap.add_argument("--baseline", type=int, default=12, help="(point, sample) pairs timed")
+    ap.add_argument("--delay-s", type=float, default=None,
+                    help="also the latency gnc.autopilot.delay_s, uniform in [0, DELAY_S]")
     args = ap.parse_args()
     data = json.loads(EXAMPLE.read_text())
-    data["robust"] = {"parameters": UNCERTAIN}
+    data["robust"] = {"parameters": UNCERTAIN + ([] if args.delay_s is None else [
+        {"path": "gnc.autopilot.delay_s", "mode": "absolute",
+         "distribution": {"kind": "uniform", "low": 0.0, "high": args.delay_s}}])}
     scn = scenario_from_dict(data)
     traj = fly(scn)
     requests, _ = poi_requests(traj, None, 5.0, True)
