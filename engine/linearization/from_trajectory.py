@@ -16,8 +16,9 @@ Mapping choices (the 6-DoF data and the analytic model differ in what they descr
   ``aero_damping``, on where the 6-DoF block ``rate_alpha`` is.
 - Bending modes: the 6-DoF gives, per mode, the shape and slope at the hinge, the shape at
   the centre of pressure and the slope at the rate sensor. They become a three-station table
-  (centre of pressure, a virtual sensor station half-way to the hinge, hinge); the slope at
-  the centre of pressure and the shape at the sensor are interpolated. The 6-DoF modal force
+  (centre of pressure, a virtual sensor station half-way to the hinge, hinge; in station
+  order, the CP fore or aft of the hinge); the slope at the centre of pressure and the shape
+  at the sensor are interpolated. The 6-DoF modal force
   includes the normal force at the centre of pressure, which the analytic model has only
   with ``distributed_aero`` (left off: the 6-DoF aerodynamics are not distributed).
 - Slosh frequency: the vertical model's ``w_1g sqrt(a / g0)`` with the sensed axial
@@ -44,6 +45,8 @@ _RIGID = ("mass", "iyy", "ixx", "x_cg", "thrust", "q", "speed", "mach", "cn_alph
           "x_cp", "damp", "mdot", "iyy_rate", "a_axial", "roll_rate", "gamma", "gravity",
           "tvc_thrust")
 
+
+CP_AT_HINGE_M = 1e-6  #: a CP this close to the hinge is moved 1 m forward (``_mode``)
 
 def effects_for(scenario: Scenario) -> Effects:
     """The analytic effects that mirror the scenario's 6-DoF blocks."""
@@ -181,8 +184,9 @@ class PointBuilder:
         slosh = tuple(SloshMass(float(m), float(st), max(float(w), 1e-6),
                                 min(max(float(z), 0.0), 0.99), tank_index=j)
                       for j, (m, st, w, z) in enumerate(tanks) if m > 1e-9)
-        sensor = 0.5 * (pt.cp_station_m + hinge)
-        bending = tuple(_mode(row, pt.cp_station_m, sensor, hinge) for row in modes)
+        x_cp = pt.cp_station_m if abs(pt.cp_station_m - hinge) > CP_AT_HINGE_M else hinge - 1.0
+        sensor = 0.5 * (x_cp + hinge)
+        bending = tuple(_mode(row, x_cp, sensor, hinge) for row in modes)
         return replace(pt, slosh=slosh, bending=bending, sensor_station_m=sensor)
 
 
@@ -193,15 +197,24 @@ def _area(scn, model, traj, k) -> float:
 
 def _mode(row: np.ndarray, x_cp: float, x_sensor: float, x_hinge: float) -> BendingMode:
     """Three-station table (module docstring), held constant out to the nose and 5 m aft of
-    the hinge so every station the model asks for (slosh tanks) lies inside it."""
+    the aftmost station so every station the model asks for (slosh tanks) lies inside it.
+
+    The table holds the 6-DoF's values at their own stations whatever their order: shape
+    and slope at the hinge, shape at the CP, slope at the sensor (the shape at the sensor
+    interpolated and the slope at the CP extrapolated, linearly in station). An upper stage
+    can have its CP aft of the hinge; a table that then put the hinge's shape elsewhere gave
+    the engine the wrong modal force (a 25 Hz mode's loop gain of the wrong sign). The three
+    stations must differ (``PointBuilder`` moves a CP at the hinge 1 m forward)."""
     omega, zeta, mass, phi_e, sig_e, phi_cp, sig_s = (float(v) for v in row)
-    xs = [x_cp, x_sensor, x_hinge]
-    if not x_cp < x_sensor < x_hinge:  # CP aft of the hinge (unusual): a plain two-point table
-        lo, hi = min(x_cp, x_hinge) - 1.0, max(x_cp, x_hinge) + 1.0
-        xs = [lo, 0.5 * (lo + hi), hi]
+    if not (x_cp < x_sensor < x_hinge or x_hinge < x_sensor < x_cp):
+        raise ValueError(f"bending: the sensor station {x_sensor} m must lie between the CP "
+                         f"({x_cp} m) and the hinge ({x_hinge} m)")
+    xs = np.array([x_cp, x_sensor, x_hinge])
     frac = (xs[1] - xs[0]) / (xs[2] - xs[0])
-    phi = [phi_cp, phi_cp + frac * (phi_e - phi_cp), phi_e]
-    sigma = [sig_s - (sig_e - sig_s) * (xs[1] - xs[0]) / (xs[2] - xs[1]), sig_s, sig_e]
+    phi = np.array([phi_cp, phi_cp + frac * (phi_e - phi_cp), phi_e])
+    sigma = np.array([sig_s - (sig_e - sig_s) * (xs[1] - xs[0]) / (xs[2] - xs[1]), sig_s, sig_e])
+    order = np.argsort(xs)
+    xs, phi, sigma = xs[order].tolist(), phi[order].tolist(), sigma[order].tolist()
     lo, hi = min(0.0, xs[0] - 1.0), xs[2] + 5.0
     return BendingMode(omega, min(max(zeta, 0.0), 0.99), mass, (lo, *xs, hi),
                        (phi[0], *phi, phi[-1]), (sigma[0], *sigma, sigma[-1]))
