@@ -203,7 +203,7 @@ def _mode(row: np.ndarray, x_cp: float, x_sensor: float, x_hinge: float) -> Bend
     and slope at the hinge, shape at the CP, slope at the sensor (the shape at the sensor
     interpolated and the slope at the CP extrapolated, linearly in station). An upper stage
     can have its CP aft of the hinge; a table that then put the hinge's shape elsewhere gave
-    the engine the wrong modal force (a 25 Hz mode's loop gain of the wrong sign). The three
+    the engine the wrong modal force (the mode's loop gain of the wrong sign). The three
     stations must differ (``PointBuilder`` moves a CP at the hinge 1 m forward)."""
     omega, zeta, mass, phi_e, sig_e, phi_cp, sig_s = (float(v) for v in row)
     if not (x_cp < x_sensor < x_hinge or x_hinge < x_sensor < x_cp):

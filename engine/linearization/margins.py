@@ -18,7 +18,10 @@ Brent's method.
 - **Bending modes**: in a band around each mode (aliased into [0, pi/dt] for a discrete loop)
   the peak of |L| gives the gain-stabilization margin ``-20 log10 |L_peak|`` (dB, > 0 when the
   mode is gain stabilized); where |L| crosses 1 in the band the phase-stabilization margin is
-  the smallest distance of the phase from -180 deg at those crossings.
+  the smallest distance of the phase from -180 deg at those crossings, negative when the
+  peak's arc holds -1 (L real below -1 in the band, the Nyquist criterion: a phase-stabilized
+  mode whose phase at the peak lies on the wrong side; the margin's size is then the phase
+  shift that would take -1 out of the arc; unsigned, it read as stable).
 """
 
 from __future__ import annotations
@@ -55,7 +58,8 @@ class BendingMargin:
     peak_gain_db: float
     gain_margin_db: float  #: -peak_gain_db; > 0: gain stabilized
     peak_phase_deg: float  #: phase of L at the peak, in (-180, 180]
-    phase_margin_deg: float  #: smallest |phase + 180| at the |L| = 1 crossings; nan if none
+    phase_margin_deg: float  #: smallest |phase + 180| at the |L| = 1 crossings, negative
+    #: when the peak's arc holds -1 (module docstring); nan if none
 
 
 @dataclass(frozen=True, eq=False)
@@ -215,9 +219,11 @@ def _bending(loop, w, L, modes, dt) -> tuple[BendingMargin, ...]:
         crossings = _refine(lambda x: abs(loop(x)[0]) - 1.0, ws, ms - 1.0)
         psm = [abs(wrap_deg(math.degrees(np.angle(loop(c)[0])) + 180.0)) for c in crossings]
         gain_db = 20.0 * math.log10(abs(lp))
+        holds = any(loop(r)[0].real < -1.0 for r in _refine(lambda x: loop(x)[0].imag, ws,
+                                                              L[sel].imag))
         out.append(BendingMargin(name, wm, float(peak), gain_db, -gain_db,
                                  wrap_deg(math.degrees(np.angle(lp))),
-                                 min(psm) if psm else math.nan))
+                                 (-min(psm) if holds else min(psm)) if psm else math.nan))
     return tuple(out)
 
 

@@ -209,6 +209,27 @@ def test_bending_gain_and_phase_stabilization_against_direct_evaluation():
             assert bend.phase_margin_deg == pytest.approx(min(ph), abs=1e-2)
 
 
+@pytest.mark.parametrize("c", [20.0, -20.0])
+def test_phase_stabilization_margin_is_negative_when_the_mode_holds_minus_one(c):
+    """The loop of the test above with the mode seen with either sign: at the peak L is about
+    kd c / (2 zeta w) (+15 or -15). The sign of the phase-stabilization margin follows the
+    closed loop's stability, from the eigenvalues of A - B C (Nyquist criterion); its size
+    is the smallest |phase + 180| at the |L| = 1 crossings either way."""
+    kp, kd, b, w, zeta = 1.0, 0.3, 1.0, 20.0, 0.01
+    A = np.array([[0, 1, 0, 0], [0, 0, 0, 0], [0, 0, 0, 1], [0, 0, -w * w, -2 * zeta * w]])
+    B = np.array([[0.0], [b], [0.0], [c]])
+    C = np.array([[kp, kd, kp, kd]])
+    bend = loop_margins(LoopSystem(A, B, C, np.zeros((1, 1)), None), [("mode1", w)]).bending[0]
+    stable = bool(np.all(np.linalg.eigvals(A - B @ C).real < 0))
+    assert stable is (c > 0)
+    assert (bend.phase_margin_deg > 0) is stable
+    s = 1j * np.linspace(w / 1.3, w * 1.3, 400_001)
+    L = (kp + kd * s) * (b / s**2 + c / (s**2 + 2 * zeta * w * s + w**2))
+    cross = np.nonzero(np.diff(np.sign(np.abs(L) - 1)))[0]
+    ph = [abs((np.degrees(np.angle(L[i])) + 180 + 180) % 360 - 180) for i in cross]
+    assert abs(bend.phase_margin_deg) == pytest.approx(min(ph), abs=1e-2)
+
+
 def flexible_point(t: float, q: float) -> PlantPoint:
     x = (0.0, 15.0, 30.0)
     mode = BendingMode(35.0, 0.01, 3000.0, x, (1.0, -0.6, 1.0), (-0.12, 0.0, 0.12))
