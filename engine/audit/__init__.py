@@ -22,6 +22,7 @@ from .flight import (
     scenario_limits,
 )
 from .gnc import guidance_margin, tvc_beyond_stop, tvc_saturation
+from .integration import coarse_bending_step
 from .orbit import (
     impact,
     no_orbit,
@@ -34,13 +35,14 @@ from .orbit import (
 
 CHECKS = (no_liftoff, no_aero_q, negative_propellant, jettison_with_propellant, reentry_between_burns,
           scenario_limits, guidance_margin, tvc_saturation, tvc_beyond_stop, impact,
-          phase_limit, no_orbit, target_missed, truncated, undefined_elements, engine_failures)
+          phase_limit, no_orbit, target_missed, truncated, undefined_elements, engine_failures,
+          coarse_bending_step)
 
 CODES = ("no_liftoff", "no_aero_q", "negative_propellant", "jettison_with_propellant",
          "reentry_between_burns", "limit_exceeded", "guidance_margin_low",
          "guidance_no_cutoff", "guidance_margin_unguided", "tvc_deflection_saturation",
          "tvc_rate_saturation", "tvc_beyond_stop", "impact", "phase_limit", "no_orbit",
-         "target_missed", "truncated", "orbit_undefined", "engine_failure")
+         "target_missed", "truncated", "orbit_undefined", "engine_failure", "bending_step_coarse")
 """Every code a finding can carry (Monte Carlo counts each per sample)."""
 
 
