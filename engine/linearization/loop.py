@@ -17,6 +17,13 @@ Astrom & Wittenmark, Computer-Controlled Systems, section 2.3)::
 
 with w[k-1] one more plant state per input. The loop is continuous in tau (at eps -> Ts,
 Gamma0 -> 0 and Gamma1 -> the whole-sample Gamma, one sample later).
+
+An open loop can keep the whole samples of its own axis out of the states
+(``open_loop(..., factored_delay=True)``): they are in series with the break point, so
+L(z) = z^-d L0(z), and on the unit circle z^-d = e^(-j w d Ts) is a scalar factor
+(``LoopSystem.output_delay``). Loops of different latency then have the same states (the
+fraction's one per input aside) and a modal form; d samples in the states are a chain of d
+poles at z = 0, defective from d = 2 on. Poles and ``to_control`` use the augmented system.
 """
 
 from __future__ import annotations
@@ -43,15 +50,26 @@ class LoopSystem:
     D: np.ndarray
     dt: float | None
     delay_states: int = 0  #: states of the latency (their number changes at whole samples)
+    output_delay: int = 0  #: whole samples z^-d of a SISO loop outside the states
+
+    def augmented(self) -> LoopSystem:
+        """The same system with ``output_delay`` as states (a chain after the output)."""
+        if not self.output_delay:
+            return self
+        sys = (self.A, self.B, self.C, self.D)
+        A, B, C, D = _series(sys, _tf_ss([1.0], np.r_[1.0, np.zeros(self.output_delay)]))
+        return LoopSystem(A, B, C, D, self.dt, self.delay_states + self.output_delay)
 
     def poles(self) -> np.ndarray:
-        ev = np.linalg.eigvals(self.A) if self.A.size else np.zeros(0, complex)
+        A = self.augmented().A
+        ev = np.linalg.eigvals(A) if A.size else np.zeros(0, complex)
         return ev[np.lexsort((ev.imag, ev.real))]
 
     def to_control(self):
         import control as ct
 
-        return ct.ss(self.A, self.B, self.C, self.D, dt=0 if self.dt is None else self.dt)
+        s = self.augmented()
+        return ct.ss(s.A, s.B, s.C, s.D, dt=0 if s.dt is None else s.dt)
 
 
 def _tf_ss(num, den) -> StateSpace:
@@ -199,14 +217,16 @@ def discrete_plants(models: list[LinearModel], autopilots: list[AutopilotPoint],
     return out
 
 
-def controller_stack(model: LinearModel, autopilot: AutopilotPoint, cache: dict | None = None):
-    """The controllers of the model's axes stacked (``discrete_plant``)."""
+def controller_stack(model: LinearModel, autopilot: AutopilotPoint, cache: dict | None = None,
+                     undelayed: str | None = None):
+    """The controllers of the model's axes stacked (``discrete_plant``); ``undelayed``: an
+    axis whose whole samples of latency are left out (``open_loop``'s ``factored_delay``)."""
     autopilot.validate()
     axes, dt = control_axes(model), autopilot.sample_time_s
     cache = {} if cache is None else cache
     ks = []
     for a in axes:
-        key = (autopilot.axis(a), dt, autopilot.delay_split[0])
+        key = (autopilot.axis(a), dt, 0 if a == undelayed else autopilot.delay_split[0])
         if key not in cache:
             cache[key] = controller(*key)
         ks.append(cache[key])
@@ -220,13 +240,14 @@ def controller_stack(model: LinearModel, autopilot: AutopilotPoint, cache: dict 
 
 
 def _assemble(model: LinearModel, autopilot: AutopilotPoint, open_axis: int | None,
-              plant_d=None) -> LoopSystem:
+              plant_d=None, outside: int = 0) -> LoopSystem:
+    """The loop; ``outside``: the open axis's whole samples left out of its controller."""
     axes, dt = control_axes(model), autopilot.sample_time_s
     plant_d = plant_d if plant_d is not None else discrete_plant(model, autopilot)
     (ap, bp, cp, _), (ak, bk, ck, dk) = plant_d
     nk = ak.shape[0]
     d, eps = autopilot.delay_split
-    extra = (d + (eps > 0.0)) * len(axes)
+    extra = (d + (eps > 0.0)) * len(axes) - outside
     z = np.eye(len(axes))
     if open_axis is not None:
         z[open_axis, open_axis] = 0.0
@@ -236,7 +257,7 @@ def _assemble(model: LinearModel, autopilot: AutopilotPoint, open_axis: int | No
         return LoopSystem(A, np.zeros((n, 0)), np.zeros((0, n)), np.zeros((0, 0)), dt, extra)
     B = np.vstack([bp[:, [open_axis]], np.zeros((nk, 1))])
     C = -np.hstack([dk[[open_axis]] @ cp, ck[[open_axis]]])
-    return LoopSystem(A, B, C, np.zeros((1, 1)), dt, extra)
+    return LoopSystem(A, B, C, np.zeros((1, 1)), dt, extra, outside)
 
 
 def closed_loop(model: LinearModel, autopilot: AutopilotPoint,
@@ -247,13 +268,20 @@ def closed_loop(model: LinearModel, autopilot: AutopilotPoint,
 
 
 def open_loop(model: LinearModel, autopilot: AutopilotPoint, axis: str = "pitch",
-              plant_d=None) -> LoopSystem:
+              plant_d=None, factored_delay: bool = False, cache: dict | None = None
+              ) -> LoopSystem:
     """Loop transfer L(z) broken at the ``axis`` deflection command, other axes closed.
 
     Sign: negative-feedback convention, the closed loop is stable iff 1 + L has no
-    zeros outside the unit circle (``L = -K G``).
+    zeros outside the unit circle (``L = -K G``). ``factored_delay``: the axis's whole
+    samples of latency as ``output_delay`` instead of states (module docstring; ``cache``:
+    the controllers, as ``discrete_plant``'s).
     """
     axes = control_axes(model)
     if axis not in axes:
         raise ValueError(f"axis: {axis!r} not in the model's axes {axes}")
-    return _assemble(model, autopilot, axes.index(axis), plant_d)
+    d = autopilot.delay_split[0] if factored_delay else 0
+    if d:
+        plant_d = plant_d if plant_d is not None else discrete_plant(model, autopilot, cache)
+        plant_d = (plant_d[0], controller_stack(model, autopilot, cache, undelayed=axis))
+    return _assemble(model, autopilot, axes.index(axis), plant_d, d)

@@ -82,7 +82,8 @@ class _Loop:
     ``L(s) = sum_i (C V)_i (V^-1 B)_i / (s - lambda_i) + D`` costs O(n) per frequency; the
     form is checked against a direct solve of (sI - A) x = B at 15 frequencies across the
     band and dropped (direct solves at every frequency) when the two differ by more than
-    1e-5 of |L| at any of them: margins then agree to 1e-4 dB and 1e-3 deg. (In vacuum the
+    1e-5 of |L| at any of them: margins then agree to 1e-4 dB and 1e-3 deg. Whole samples
+    of latency outside the states (``LoopSystem.output_delay``) multiply L by z^-d. (In vacuum the
     rigid poles of a discrete loop cluster near z = 1 and V is ill-conditioned, up to 1e10;
     both methods then carry errors of that order times the rounding unit.)
     """
@@ -130,9 +131,10 @@ class _Loop:
 
     def __call__(self, w) -> np.ndarray:
         w = np.atleast_1d(np.asarray(w, dtype=float))
-        if self._modal is not None:
-            return self._from_modes(self._modal, w)
-        return self._direct(w)
+        out = self._from_modes(self._modal, w) if self._modal is not None else self._direct(w)
+        if self.sys.output_delay:  # z^-d outside the states (``LoopSystem.output_delay``)
+            out = out * self._s(w) ** -self.sys.output_delay
+        return out
 
 
 def _grid(loop: _Loop, modes_w: Sequence[float], n: int, lo: float, hi: float) -> np.ndarray:

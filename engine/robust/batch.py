@@ -9,8 +9,10 @@ crossings outside the bending bands, the bending peak refined by a golden-sectio
 the grid cell either side of the grid's maximum. A loop whose modal form is not accurate
 (eigenvectors ill-conditioned, or the 15-frequency check of ``_Loop`` off by more than
 1e-5) is evaluated by direct solves of (zI - A) x = B, as ``_Loop`` then does (a latency of
-whole samples is a chain of poles at z = 0: a defective A). ``tests/engine/robust`` checks the
-batch against ``loop_margins``.
+whole samples in the states is a chain of poles at z = 0: a defective A). Whole samples
+outside the states (``LoopSystem.output_delay``, as the robust analysis makes its loops)
+multiply L by z^-d, so loops of any latency share one shape and the modal form.
+``tests/engine/robust`` checks the batch against ``loop_margins``.
 """
 
 from __future__ import annotations
@@ -70,8 +72,9 @@ def _direct(z: np.ndarray, A: np.ndarray, B: np.ndarray, C: np.ndarray,
 class _Loops:
     """L of the loops at z: the modal form where it holds (``ok``), direct solves elsewhere."""
 
-    def __init__(self, lam, res, d, A, B, C, ok):
+    def __init__(self, lam, res, d, A, B, C, ok, delay):
         self.lam, self.res, self.d, self.A, self.B, self.C, self.ok = lam, res, d, A, B, C, ok
+        self.delay = delay
 
     def __call__(self, z: np.ndarray, rows: np.ndarray | None = None) -> np.ndarray:
         rows = np.arange(self.d.size) if rows is None else rows
@@ -81,6 +84,9 @@ class _Loops:
             rb = rows[bad]
             out[bad] = _direct(np.broadcast_to(z, out.shape)[bad], self.A[rb], self.B[rb],
                                self.C[rb], self.d[rb])
+        delay = self.delay[rows]
+        if np.any(delay):  # z^-d outside the states (``LoopSystem.output_delay``)
+            out = out * z ** -delay[:, None]
         return out
 
 
@@ -152,7 +158,7 @@ def batch_margins(systems: Sequence[LoopSystem], modes: Sequence[Sequence[tuple[
     aliased = [[alias(w, dt) for _, w in m] for m in modes]
     hi = nyq * (1.0 - 1e-9)
     w = _grids(aliased, _W_MIN, hi)
-    loops = _Loops(lam, res, d, A, B, C, ok)
+    loops = _Loops(lam, res, d, A, B, C, ok, np.array([s.output_delay for s in systems]))
     L = loops(np.exp(1j * w * dt))
     return _rules(w, L, loops, d, A, B, C, dt, nyq, aliased)
 

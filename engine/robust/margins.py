@@ -47,10 +47,11 @@ def sign(key: str) -> float:
 
 
 def loop_of(model, autopilot, axis: str = "pitch") -> Loop:
-    """The loop broken at ``axis`` and its named bending modes (as ``analyze_point``)."""
+    """The loop broken at ``axis`` and its named bending modes (as ``analyze_point``; the
+    axis's whole samples of latency as a factor z^-d, ``open_loop``'s ``factored_delay``)."""
     modes = model.info.get("bending_frequencies_rad_s", {}).get(axis, [])
     named = [(f"{axis}_mode{i + 1}", w) for i, w in enumerate(modes)]
-    return open_loop(model, autopilot, axis), named
+    return open_loop(model, autopilot, axis, factored_delay=True), named
 
 
 def loops_of(pairs: Sequence, axis: str = "pitch", cache: dict | None = None) -> list[Loop]:
@@ -58,11 +59,12 @@ def loops_of(pairs: Sequence, axis: str = "pitch", cache: dict | None = None) ->
     if not pairs:
         return []
     models, aps = [m for m, _ in pairs], [a for _, a in pairs]
+    cache = {} if cache is None else cache
     plants = discrete_plants(models, aps, cache)
     out = []
     for m, ap, pd_ in zip(models, aps, plants, strict=True):
         modes = m.info.get("bending_frequencies_rad_s", {}).get(axis, [])
-        out.append((open_loop(m, ap, axis, pd_),
+        out.append((open_loop(m, ap, axis, pd_, factored_delay=True, cache=cache),
                     [(f"{axis}_mode{i + 1}", w) for i, w in enumerate(modes)]))
     return out
 
@@ -91,7 +93,12 @@ def response(sys: LoopSystem, w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     x = np.linalg.solve(mats, np.broadcast_to(sys.B, (w.size, n, 1)).astype(complex))
     y = np.linalg.solve(mats, x)
     L = (sys.C @ x)[:, 0, 0] + sys.D[0, 0]
-    return L, -(sys.C @ y)[:, 0, 0] * dz
+    dL = -(sys.C @ y)[:, 0, 0] * dz
+    d = sys.output_delay  # L z^-d: d/domega of z^-d is -d z^-d j Ts
+    if d:
+        f = z ** -d
+        return L * f, (dL - 1j * d * sys.dt * L) * f
+    return L, dL
 
 
 def crossing(lm: LoopMargins, key: str) -> tuple[float, str] | None:
