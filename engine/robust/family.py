@@ -45,7 +45,7 @@ from engine.linearization.trajectory import Trajectory6, fly, states_at
 from engine.montecarlo.parameters import p_entries
 from engine.spec import Scenario
 
-from .parameters import Uncertain, with_values
+from .parameters import Uncertain, with_box_values, with_values
 
 Model = tuple[LinearModel, AutopilotPoint]
 CACHE = 4096  #: parameter vectors whose scenario and reference a Family keeps
@@ -109,6 +109,7 @@ class Family:
     notes: list[str]
     _cache: dict = field(default_factory=dict, repr=False)
     _nominal: PointBuilder | None = field(default=None, repr=False)  #: its plant functions
+    _box: bool | None = field(default=None, repr=False)  #: the box's corners validate
 
     @classmethod
     def of(cls, scenario: Scenario, params: list[Uncertain], times: Sequence[float] | None = None,
@@ -164,14 +165,35 @@ class Family:
 
     def _bound(self, theta: np.ndarray) -> tuple[Scenario, Trajectory6]:
         """The scenario of theta and the reference rebound to it, kept for the next points
-        (``CACHE`` of them)."""
+        (``CACHE`` of them). Fast fields inside the box, once its two corners validate, are
+        written without a validation per vector (``with_box_values``)."""
         key = theta.tobytes()
         if key not in self._cache:
             if len(self._cache) >= CACHE:
                 self._cache.pop(next(iter(self._cache)))
-            scn = self.scenario_at(theta)
+            scn = self._unvalidated(theta) if self._in_box(theta) else None
+            scn = scn if scn is not None else self.scenario_at(theta)
             self._cache[key] = (scn, rebind(self.reference, scn, self.paths))
         return self._cache[key]
+
+    def _in_box(self, theta: np.ndarray) -> bool:
+        lo = np.array([p.low for p in self.params])
+        hi = np.array([p.high for p in self.params])
+        if not (self.fast and np.all(theta >= lo) and np.all(theta <= hi)):
+            return False
+        if self._box is None:  # the corners, validated once (ScenarioError: no direct path)
+            from engine.spec import ScenarioError
+
+            try:
+                self.scenario_at(lo), self.scenario_at(hi)
+                self._box = True
+            except (ScenarioError, ValueError):
+                self._box = False
+        return self._box
+
+    def _unvalidated(self, theta: np.ndarray) -> Scenario | None:
+        return with_box_values(self.scenario, dict(zip(self.paths, map(float, theta),
+                                                       strict=True)))
 
     def _values(self, refs: list[Trajectory6], points: list[int]) -> list[np.ndarray]:
         """The nominal plant functions at every (point, sample): one mapped call per phase."""

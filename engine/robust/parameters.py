@@ -130,3 +130,40 @@ def with_values(scenario: Scenario, values: dict[str, float]) -> Scenario:
     data = scenario.model_dump(mode="json")
     tgts = [Target(None, tuple(parse_path(p)), 0.0, False, False) for p in values]
     return apply(data, tgts, [float(v) for v in values.values()])
+
+
+def with_box_values(scenario: Scenario, values: dict[str, float]) -> Scenario | None:
+    """``with_values`` without the validation, for fast fields inside a validated box: each
+    field copied along its path (``model_copy``, the rest shared), None where a field is not
+    a float of a model or list (the caller then validates). Exact where every constraint on
+    the fields is an interval of each field alone (the spec's bounds on p entries, the
+    actuator, the gains and the latency): a box whose corners validate then holds only
+    valid vectors, and the validation per vector of a worst-case search (a whole scenario,
+    several ms) checks nothing new."""
+    from engine.spec.dispersions import parse_path
+
+    out = scenario
+    for path, v in values.items():
+        out = _replaced(out, tuple(parse_path(path)), float(v))
+        if out is None:
+            return None
+    return out
+
+
+def _replaced(obj, parts: tuple, value: float):
+    if not parts:
+        return value if isinstance(obj, float) else None
+    head, rest = parts[0], parts[1:]
+    if isinstance(head, int):
+        if not isinstance(obj, (list, tuple)) or not -len(obj) <= head < len(obj):
+            return None
+        new = _replaced(obj[head], rest, value)
+        if new is None:
+            return None
+        items = list(obj)
+        items[head] = new
+        return type(obj)(items)
+    if not hasattr(obj, "model_copy") or head not in type(obj).model_fields:
+        return None
+    new = _replaced(getattr(obj, head), rest, value)
+    return None if new is None else obj.model_copy(update={head: new})

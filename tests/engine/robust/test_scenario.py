@@ -74,3 +74,41 @@ def test_whole_flight_of_the_example(tmp_path):
     assert res.rerun is not None and res.rerun.summary
     worst = json.loads((tmp_path / "worst_cases.json").read_text())
     assert worst and set(worst[0]) >= {"time_s", "margin", "value", "nominal", "parameters"}
+
+
+def test_fast_fields_inside_the_box_are_the_validated_scenario():
+    """The worst-case search's vectors skip the validation per vector (``with_box_values``):
+    the scenario is field for field the validated one (``with_values``), its bound reference
+    has the same p, and a vector outside the box or a non-fast field takes ``with_values``."""
+    from engine.robust.family import Family
+    from engine.robust.parameters import uncertain_parameters, with_box_values, with_values
+
+    data = short_example()
+    data["robust"] = {"parameters": [
+        {"path": "vehicle.cn_scale", "mode": "absolute",
+         "distribution": {"kind": "uniform", "low": 0.8, "high": 1.2}}, THRUST,
+        {"path": "gnc.actuator.natural_frequency_rad_s",
+         "distribution": {"kind": "uniform", "low": 0.8, "high": 1.2}},
+        {"path": "gnc.autopilot.pitch.kp[0]",
+         "distribution": {"kind": "uniform", "low": 0.8, "high": 1.2}},
+        {"path": "gnc.autopilot.delay_s", "mode": "absolute",
+         "distribution": {"kind": "uniform", "low": 0.0, "high": 0.025}}]}
+    scn = scenario_from_dict(data)
+    params = uncertain_parameters(scn)
+    fam = Family.of(scn, params, [30.0], short_trajectory())
+    lo, hi = np.array([p.low for p in params]), np.array([p.high for p in params])
+    theta = lo + np.array([0.3, 0.9, 0.5, 0.1, 0.7]) * (hi - lo)
+    vals = dict(zip(fam.paths, map(float, theta), strict=True))
+    direct = with_box_values(scn, vals)
+    assert direct.model_dump() == with_values(scn, vals).model_dump()
+    assert direct.model_dump() != scn.model_dump()
+    got, ref = fam._bound(theta)
+    assert fam._box and got.model_dump() == direct.model_dump()
+    validated = Family.of(scn, params, [30.0], short_trajectory())
+    validated._box = False  # every vector validated, as before
+    again = validated._bound(theta)[1].params
+    assert again.keys() == ref.params.keys()
+    for i, p in ref.params.items():
+        np.testing.assert_array_equal(again[i], p)
+    assert with_box_values(scn, {"vehicle.flexibility.bending[0].mode_shape": 1.0}) is None
+    assert not fam._in_box(hi + 1e-9 * (hi - lo))
