@@ -181,25 +181,28 @@ def control_axes(model: LinearModel) -> tuple[str, ...]:
     return tuple(a for a in ("pitch", "yaw") if a in present)
 
 
-def discrete_plant(model: LinearModel, autopilot: AutopilotPoint, cache: dict | None = None):
+def discrete_plant(model: LinearModel, autopilot: AutopilotPoint, cache: dict | None = None,
+                   undelayed: str | None = None):
     """The parts shared by the closed loop and every open loop of one point: the measured
     plant discretized at the autopilot's sample time and the stacked controller (``cache``:
-    controllers already made, by axis data, sample time and delay)."""
+    controllers already made, by axis data, sample time and delay; ``undelayed``: as
+    ``controller_stack``'s, for ``open_loop``'s ``factored_delay`` at that axis)."""
     plant, _ = measured_plant(model, control_axes(model))
     eps = autopilot.delay_split[1]
     return (discretize(plant, autopilot.sample_time_s, eps),
-            controller_stack(model, autopilot, cache))
+            controller_stack(model, autopilot, cache, undelayed))
 
 
 def discrete_plants(models: list[LinearModel], autopilots: list[AutopilotPoint],
-                    cache: dict | None = None) -> list:
+                    cache: dict | None = None, undelayed: str | None = None) -> list:
     """``discrete_plant`` of many models of one shape and sample time, discretized in one
     ``expm`` call (two with a fraction of a sample of delay, ``discretize``)."""
     plants = [measured_plant(m, control_axes(m))[0] for m in models]
     dt = autopilots[0].sample_time_s
     if any(ap.sample_time_s != dt for ap in autopilots) or \
             len({p[0].shape + p[1].shape for p in plants}) > 1:
-        return [discrete_plant(m, ap, cache) for m, ap in zip(models, autopilots, strict=True)]
+        return [discrete_plant(m, ap, cache, undelayed)
+                for m, ap in zip(models, autopilots, strict=True)]
     eps = np.array([ap.delay_split[1] for ap in autopilots])
     out: list = [None] * len(models)
     cache = {} if cache is None else cache
@@ -213,7 +216,8 @@ def discrete_plants(models: list[LinearModel], autopilots: list[AutopilotPoint],
             c, d = plants[k][2], plants[k][3]
             if eps[k]:
                 c = np.hstack([c, np.zeros((c.shape[0], bd.shape[-1]))])
-            out[k] = ((ad[j], bd[j], c, d), controller_stack(models[k], autopilots[k], cache))
+            out[k] = ((ad[j], bd[j], c, d),
+                      controller_stack(models[k], autopilots[k], cache, undelayed))
     return out
 
 
@@ -230,6 +234,8 @@ def controller_stack(model: LinearModel, autopilot: AutopilotPoint, cache: dict 
         if key not in cache:
             cache[key] = controller(*key)
         ks.append(cache[key])
+    if len(ks) == 1:
+        return ks[0]
     ak = block_diag(*[k[0] for k in ks]) if any(k[0].size for k in ks) else np.zeros((0, 0))
     nk = sum(k[0].shape[0] for k in ks)
     ak = ak.reshape(nk, nk)
@@ -268,20 +274,18 @@ def closed_loop(model: LinearModel, autopilot: AutopilotPoint,
 
 
 def open_loop(model: LinearModel, autopilot: AutopilotPoint, axis: str = "pitch",
-              plant_d=None, factored_delay: bool = False, cache: dict | None = None
-              ) -> LoopSystem:
+              plant_d=None, factored_delay: bool = False) -> LoopSystem:
     """Loop transfer L(z) broken at the ``axis`` deflection command, other axes closed.
 
     Sign: negative-feedback convention, the closed loop is stable iff 1 + L has no
     zeros outside the unit circle (``L = -K G``). ``factored_delay``: the axis's whole
-    samples of latency as ``output_delay`` instead of states (module docstring; ``cache``:
-    the controllers, as ``discrete_plant``'s).
+    samples of latency as ``output_delay`` instead of states (module docstring; ``plant_d``
+    then ``discrete_plant(model, autopilot, undelayed=axis)``, if already made).
     """
     axes = control_axes(model)
     if axis not in axes:
         raise ValueError(f"axis: {axis!r} not in the model's axes {axes}")
     d = autopilot.delay_split[0] if factored_delay else 0
-    if d:
-        plant_d = plant_d if plant_d is not None else discrete_plant(model, autopilot, cache)
-        plant_d = (plant_d[0], controller_stack(model, autopilot, cache, undelayed=axis))
+    if factored_delay and plant_d is None:
+        plant_d = discrete_plant(model, autopilot, undelayed=axis)
     return _assemble(model, autopilot, axes.index(axis), plant_d, d)

@@ -6,7 +6,9 @@ at the exact time (``states_at``); an uncertain field changes the plant's coeffi
 not the reference the guidance flies (a linear model describes perturbations about the
 reference trajectory, reference 000 section 4.1). A parameter vector theta therefore gives:
 
-1. the scenario with the fields written in (``with_values``: validated as any scenario);
+1. the scenario with the fields written in (``with_values``: validated as any scenario; fast
+   fields inside a box whose corners validate by ``with_box_values``, without a validation
+   per vector, since their constraints are each field's own bounds);
 2. the reference rebound to it (``rebind``): the same states, the parameter vector p with
    the entries those fields set (``engine.montecarlo.parameters.P_FIELDS``) taken from the new
    scenario (``VehicleModel.nominal_params``);
@@ -51,15 +53,16 @@ Model = tuple[LinearModel, AutopilotPoint]
 CACHE = 4096  #: parameter vectors whose scenario and reference a Family keeps
 
 
-def rebind(pts: Trajectory6, scenario: Scenario, paths: Sequence[str]) -> Trajectory6:
+def rebind(pts: Trajectory6, scenario: Scenario, paths: Sequence[str],
+           idx: list[int] | None = None) -> Trajectory6:
     """``pts`` (the nominal reference) for ``scenario``: the same states; the entries of p
-    that ``paths`` set taken from ``scenario`` (module docstring, step 2)."""
+    that ``paths`` set taken from ``scenario`` (module docstring, step 2; ``idx``: their
+    indices in p, ``p_index``, if already found)."""
     from engine.vehicle.model import VehicleModel
 
     vm = VehicleModel(scenario)
-    names = vm.layout.names()
     new = np.asarray(vm.nominal_params(), float).ravel()
-    idx = [names.index(e) for p in paths for e in (p_entries(p) or ())]
+    idx = p_index(vm, paths) if idx is None else idx
     params = {}
     for i, p in pts.params.items():
         q = np.asarray(p, float).copy()
@@ -68,6 +71,12 @@ def rebind(pts: Trajectory6, scenario: Scenario, paths: Sequence[str]) -> Trajec
         q[idx] = new[idx]
         params[i] = q.reshape(shape)
     return replace(pts, scenario=scenario, params=params)
+
+
+def p_index(vm, paths: Sequence[str]) -> list[int]:
+    """The indices in p of the entries ``paths`` set (``p_entries``)."""
+    names = vm.layout.names()
+    return [names.index(e) for p in paths for e in (p_entries(p) or ())]
 
 
 def point_model(scenario: Scenario, builder: PointBuilder, n: int, axes: Sequence[str],
@@ -110,6 +119,8 @@ class Family:
     _cache: dict = field(default_factory=dict, repr=False)
     _nominal: PointBuilder | None = field(default=None, repr=False)  #: its plant functions
     _box: bool | None = field(default=None, repr=False)  #: the box's corners validate
+    _fast: bool | None = field(default=None, repr=False)
+    _p_index: list[int] | None = field(default=None, repr=False)  #: p entries of the fields
 
     @classmethod
     def of(cls, scenario: Scenario, params: list[Uncertain], times: Sequence[float] | None = None,
@@ -137,7 +148,9 @@ class Family:
 
     @property
     def fast(self) -> bool:
-        return all(p.fast for p in self.params)
+        if self._fast is None:
+            self._fast = all(p.fast for p in self.params)
+        return self._fast
 
     def scenario_at(self, theta: np.ndarray) -> Scenario:
         return with_values(self.scenario, dict(zip(self.paths, map(float, theta), strict=True)))
@@ -173,7 +186,11 @@ class Family:
                 self._cache.pop(next(iter(self._cache)))
             scn = self._unvalidated(theta) if self._in_box(theta) else None
             scn = scn if scn is not None else self.scenario_at(theta)
-            self._cache[key] = (scn, rebind(self.reference, scn, self.paths))
+            if self._p_index is None:
+                from engine.vehicle.model import VehicleModel
+
+                self._p_index = p_index(VehicleModel(self.scenario), self.paths)
+            self._cache[key] = (scn, rebind(self.reference, scn, self.paths, self._p_index))
         return self._cache[key]
 
     def _in_box(self, theta: np.ndarray) -> bool:

@@ -60,11 +60,11 @@ def loops_of(pairs: Sequence, axis: str = "pitch", cache: dict | None = None) ->
         return []
     models, aps = [m for m, _ in pairs], [a for _, a in pairs]
     cache = {} if cache is None else cache
-    plants = discrete_plants(models, aps, cache)
+    plants = discrete_plants(models, aps, cache, undelayed=axis)
     out = []
     for m, ap, pd_ in zip(models, aps, plants, strict=True):
         modes = m.info.get("bending_frequencies_rad_s", {}).get(axis, [])
-        out.append((open_loop(m, ap, axis, pd_, factored_delay=True, cache=cache),
+        out.append((open_loop(m, ap, axis, pd_, factored_delay=True),
                     [(f"{axis}_mode{i + 1}", w) for i, w in enumerate(modes)]))
     return out
 
