@@ -11,8 +11,10 @@ written in, its own plant functions and the analysis of ``linearize`` at the poi
 
     python benchmarks/robust.py [--points 60] [--samples 200] [--baseline 12] [--delay-s 0.025]
 
-(``--delay-s``: the latency as a fifth fast field, uniform from 0; beyond two samples of it
-the loops have no modal form and their margins take direct solves.)
+(``--delay-s``: the latency as a fifth fast field, uniform from 0; its whole samples are a
+factor z^-d of the loop's frequency response, not states, so every loop keeps a modal form;
+its margins are not monotone over the box, so about 100 worst cases take the gradient
+search.)
 
 Prints the load (``os.getloadavg``) with the figures. BLAS threads: set
 OPENBLAS_NUM_THREADS=1 on a shared machine (small matrices; idle threads cost more than they

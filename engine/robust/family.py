@@ -121,6 +121,7 @@ class Family:
     _box: bool | None = field(default=None, repr=False)  #: the box's corners validate
     _fast: bool | None = field(default=None, repr=False)
     _p_index: list[int] | None = field(default=None, repr=False)  #: p entries of the fields
+    _plants: dict = field(default_factory=dict, repr=False)  #: analytic models by plant key
 
     @classmethod
     def of(cls, scenario: Scenario, params: list[Uncertain], times: Sequence[float] | None = None,
@@ -168,13 +169,34 @@ class Family:
                     out[j][s] = point_model(scn, b, n, self.axes)
             return out
         values = self._values(refs, points)
+        plant = self._plant_keys(thetas)
         out = []
         for j, n in enumerate(points):
             row = []
             for s, (scn, ref) in enumerate(zip(scns, refs, strict=True)):
-                row.append(point_model(scn, ValuesBuilder(ref), n, self.axes, values[j][:, s]))
+                row.append(self._fast_model(scn, ref, n, values[j][:, s], plant[s]))
             out.append(row)
         return out
+
+    def _plant_keys(self, thetas: np.ndarray) -> list[bytes]:
+        """theta without the autopilot's fields (gains, latency): the plant's own key."""
+        mask = np.array([not p.path.startswith("gnc.autopilot.") for p in self.params])
+        return [np.where(mask, th, 0.0).tobytes() for th in thetas]
+
+    def _fast_model(self, scn: Scenario, ref: Trajectory6, n: int, values: np.ndarray,
+                    plant: bytes) -> Model:
+        """``point_model`` on the fast path; the analytic model is the same for vectors that
+        differ only in the autopilot's fields (gains, latency: the autopilot reads them, the
+        plant does not), so it is made once per plant key (a copy of ``info`` each)."""
+        key = (n, plant)
+        if key not in self._plants:
+            if len(self._plants) >= CACHE:
+                self._plants.pop(next(iter(self._plants)))
+            m, _ = point_model(scn, ValuesBuilder(ref), n, self.axes, values)
+            self._plants[key] = m
+        m = self._plants[key]
+        m = replace(m, info=dict(m.info))
+        return m, autopilot_point(scn, m.time_s, m.info["dynamic_pressure_pa"])
 
     def _bound(self, theta: np.ndarray) -> tuple[Scenario, Trajectory6]:
         """The scenario of theta and the reference rebound to it, kept for the next points

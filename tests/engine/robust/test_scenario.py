@@ -110,5 +110,13 @@ def test_fast_fields_inside_the_box_are_the_validated_scenario():
     assert again.keys() == ref.params.keys()
     for i, p in ref.params.items():
         np.testing.assert_array_equal(again[i], p)
+    # vectors that differ in the autopilot's fields share one analytic model, not its autopilot
+    kp = theta.copy()
+    kp[3] = hi[3]
+    (m1, a1), (m2, a2) = fam.models(np.stack([theta, kp]), [0])[0]
+    (m3, a3), = validated.models(kp[None], [0])[0]
+    assert m1.A is m2.A and m1.info is not m2.info
+    np.testing.assert_array_equal(m3.A, m2.A)
+    assert a2 == a3 and a1 != a2
     assert with_box_values(scn, {"vehicle.flexibility.bending[0].mode_shape": 1.0}) is None
     assert not fam._in_box(hi + 1e-9 * (hi - lo))
