@@ -6,7 +6,9 @@ at the exact time (``states_at``); an uncertain field changes the plant's coeffi
 not the reference the guidance flies (a linear model describes perturbations about the
 reference trajectory, reference 000 section 4.1). A parameter vector theta therefore gives:
 
-1. the scenario with the fields written in (``with_values``: validated as any scenario);
+1. the scenario with the fields written in (``with_values``: validated as any scenario; fast
+   fields inside a box whose corners validate by ``with_box_values``, without a validation
+   per vector, since their constraints are each field's own bounds);
 2. the reference rebound to it (``rebind``): the same states, the parameter vector p with
    the entries those fields set (``engine.montecarlo.parameters.P_FIELDS``) taken from the new
    scenario (``VehicleModel.nominal_params``);
@@ -45,21 +47,22 @@ from engine.linearization.trajectory import Trajectory6, fly, states_at
 from engine.montecarlo.parameters import p_entries
 from engine.spec import Scenario
 
-from .parameters import Uncertain, with_values
+from .parameters import Uncertain, with_box_values, with_values
 
 Model = tuple[LinearModel, AutopilotPoint]
 CACHE = 4096  #: parameter vectors whose scenario and reference a Family keeps
 
 
-def rebind(pts: Trajectory6, scenario: Scenario, paths: Sequence[str]) -> Trajectory6:
+def rebind(pts: Trajectory6, scenario: Scenario, paths: Sequence[str],
+           idx: list[int] | None = None) -> Trajectory6:
     """``pts`` (the nominal reference) for ``scenario``: the same states; the entries of p
-    that ``paths`` set taken from ``scenario`` (module docstring, step 2)."""
+    that ``paths`` set taken from ``scenario`` (module docstring, step 2; ``idx``: their
+    indices in p, ``p_index``, if already found)."""
     from engine.vehicle.model import VehicleModel
 
     vm = VehicleModel(scenario)
-    names = vm.layout.names()
     new = np.asarray(vm.nominal_params(), float).ravel()
-    idx = [names.index(e) for p in paths for e in (p_entries(p) or ())]
+    idx = p_index(vm, paths) if idx is None else idx
     params = {}
     for i, p in pts.params.items():
         q = np.asarray(p, float).copy()
@@ -68,6 +71,12 @@ def rebind(pts: Trajectory6, scenario: Scenario, paths: Sequence[str]) -> Trajec
         q[idx] = new[idx]
         params[i] = q.reshape(shape)
     return replace(pts, scenario=scenario, params=params)
+
+
+def p_index(vm, paths: Sequence[str]) -> list[int]:
+    """The indices in p of the entries ``paths`` set (``p_entries``)."""
+    names = vm.layout.names()
+    return [names.index(e) for p in paths for e in (p_entries(p) or ())]
 
 
 def point_model(scenario: Scenario, builder: PointBuilder, n: int, axes: Sequence[str],
@@ -109,6 +118,10 @@ class Family:
     notes: list[str]
     _cache: dict = field(default_factory=dict, repr=False)
     _nominal: PointBuilder | None = field(default=None, repr=False)  #: its plant functions
+    _box: bool | None = field(default=None, repr=False)  #: the box's corners validate
+    _fast: bool | None = field(default=None, repr=False)
+    _p_index: list[int] | None = field(default=None, repr=False)  #: p entries of the fields
+    _plants: dict = field(default_factory=dict, repr=False)  #: analytic models by plant key
 
     @classmethod
     def of(cls, scenario: Scenario, params: list[Uncertain], times: Sequence[float] | None = None,
@@ -136,7 +149,9 @@ class Family:
 
     @property
     def fast(self) -> bool:
-        return all(p.fast for p in self.params)
+        if self._fast is None:
+            self._fast = all(p.fast for p in self.params)
+        return self._fast
 
     def scenario_at(self, theta: np.ndarray) -> Scenario:
         return with_values(self.scenario, dict(zip(self.paths, map(float, theta), strict=True)))
@@ -154,24 +169,70 @@ class Family:
                     out[j][s] = point_model(scn, b, n, self.axes)
             return out
         values = self._values(refs, points)
+        plant = self._plant_keys(thetas)
         out = []
         for j, n in enumerate(points):
             row = []
             for s, (scn, ref) in enumerate(zip(scns, refs, strict=True)):
-                row.append(point_model(scn, ValuesBuilder(ref), n, self.axes, values[j][:, s]))
+                row.append(self._fast_model(scn, ref, n, values[j][:, s], plant[s]))
             out.append(row)
         return out
 
+    def _plant_keys(self, thetas: np.ndarray) -> list[bytes]:
+        """theta without the autopilot's fields (gains, latency): the plant's own key."""
+        mask = np.array([not p.path.startswith("gnc.autopilot.") for p in self.params])
+        return [np.where(mask, th, 0.0).tobytes() for th in thetas]
+
+    def _fast_model(self, scn: Scenario, ref: Trajectory6, n: int, values: np.ndarray,
+                    plant: bytes) -> Model:
+        """``point_model`` on the fast path; the analytic model is the same for vectors that
+        differ only in the autopilot's fields (gains, latency: the autopilot reads them, the
+        plant does not), so it is made once per plant key (a copy of ``info`` each)."""
+        key = (n, plant)
+        if key not in self._plants:
+            if len(self._plants) >= CACHE:
+                self._plants.pop(next(iter(self._plants)))
+            m, _ = point_model(scn, ValuesBuilder(ref), n, self.axes, values)
+            self._plants[key] = m
+        m = self._plants[key]
+        m = replace(m, info=dict(m.info))
+        return m, autopilot_point(scn, m.time_s, m.info["dynamic_pressure_pa"])
+
     def _bound(self, theta: np.ndarray) -> tuple[Scenario, Trajectory6]:
         """The scenario of theta and the reference rebound to it, kept for the next points
-        (``CACHE`` of them)."""
+        (``CACHE`` of them). Fast fields inside the box, once its two corners validate, are
+        written without a validation per vector (``with_box_values``)."""
         key = theta.tobytes()
         if key not in self._cache:
             if len(self._cache) >= CACHE:
                 self._cache.pop(next(iter(self._cache)))
-            scn = self.scenario_at(theta)
-            self._cache[key] = (scn, rebind(self.reference, scn, self.paths))
+            scn = self._unvalidated(theta) if self._in_box(theta) else None
+            scn = scn if scn is not None else self.scenario_at(theta)
+            if self._p_index is None:
+                from engine.vehicle.model import VehicleModel
+
+                self._p_index = p_index(VehicleModel(self.scenario), self.paths)
+            self._cache[key] = (scn, rebind(self.reference, scn, self.paths, self._p_index))
         return self._cache[key]
+
+    def _in_box(self, theta: np.ndarray) -> bool:
+        lo = np.array([p.low for p in self.params])
+        hi = np.array([p.high for p in self.params])
+        if not (self.fast and np.all(theta >= lo) and np.all(theta <= hi)):
+            return False
+        if self._box is None:  # the corners, validated once (ScenarioError: no direct path)
+            from engine.spec import ScenarioError
+
+            try:
+                self.scenario_at(lo), self.scenario_at(hi)
+                self._box = True
+            except (ScenarioError, ValueError):
+                self._box = False
+        return self._box
+
+    def _unvalidated(self, theta: np.ndarray) -> Scenario | None:
+        return with_box_values(self.scenario, dict(zip(self.paths, map(float, theta),
+                                                       strict=True)))
 
     def _values(self, refs: list[Trajectory6], points: list[int]) -> list[np.ndarray]:
         """The nominal plant functions at every (point, sample): one mapped call per phase."""
