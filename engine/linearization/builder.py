@@ -29,6 +29,16 @@ from .point import PlantPoint
 def build_linear_model(point: PlantPoint, effects: Effects | None = None,
                        axes: Sequence[str] = ("pitch",), path: str = "point") -> LinearModel:
     """The analytic linear model at one point; bad data raises naming ``path``'s field."""
+    system, planes, effects, _, _ = plant_parts(point, effects, axes, path)
+    return _first_order(system, planes, point, effects)
+
+
+def plant_parts(point: PlantPoint, effects: Effects | None = None,
+                axes: Sequence[str] = ("pitch",), path: str = "point") -> tuple:
+    """The second-order planes of ``build_linear_model`` (mass, damping, stiffness and force
+    matrices, combined over the axes): everything but the actuator, which enters only the
+    first-order form (``model_from_parts``). Points that differ only in the actuator share
+    them: the planes do not read it."""
     effects = effects or Effects()
     axes = check_axes(tuple(axes), effects)
     validate_effects(point, effects, axes, path)
@@ -36,6 +46,14 @@ def build_linear_model(point: PlantPoint, effects: Effects | None = None,
     system = _combine(planes)
     if effects.pitch_yaw_coupling:
         _add_roll_coupling(system, point)
+    return system, planes, effects, axes, path
+
+
+def model_from_parts(parts: tuple, point: PlantPoint) -> LinearModel:
+    """The analytic model of ``point`` from ``plant_parts`` of a point equal to it but for
+    the actuator (the parts are read, not changed)."""
+    system, planes, effects, axes, path = parts
+    validate_effects(point, effects, axes, path)
     return _first_order(system, planes, point, effects)
 
 

@@ -33,7 +33,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from engine.linearization.autopilot import AutopilotPoint
-from engine.linearization.builder import build_linear_model
+from engine.linearization.builder import build_linear_model, model_from_parts, plant_parts
 from engine.linearization.from_trajectory import (
     PointBuilder,
     autopilot_point,
@@ -43,6 +43,7 @@ from engine.linearization.from_trajectory import (
     poi_requests,
 )
 from engine.linearization.linear_model import LinearModel
+from engine.linearization.point import Actuator
 from engine.linearization.trajectory import Trajectory6, fly, states_at
 from engine.montecarlo.parameters import p_entries
 from engine.spec import Scenario
@@ -51,6 +52,8 @@ from .parameters import Uncertain, with_box_values, with_values
 
 Model = tuple[LinearModel, AutopilotPoint]
 CACHE = 4096  #: parameter vectors whose scenario and reference a Family keeps
+#: the actuator's fields the point reads (``PlantPoint.actuator``), and nothing else does
+ACTUATOR = ("gnc.actuator.natural_frequency_rad_s", "gnc.actuator.damping")
 
 
 def rebind(pts: Trajectory6, scenario: Scenario, paths: Sequence[str],
@@ -122,6 +125,8 @@ class Family:
     _fast: bool | None = field(default=None, repr=False)
     _p_index: list[int] | None = field(default=None, repr=False)  #: p entries of the fields
     _plants: dict = field(default_factory=dict, repr=False)  #: analytic models by plant key
+    _frames: dict = field(default_factory=dict, repr=False)  #: planes by frame key
+    _last: tuple | None = field(default=None, repr=False)  #: the vector written last, its scenario
 
     @classmethod
     def of(cls, scenario: Scenario, params: list[Uncertain], times: Sequence[float] | None = None,
@@ -192,11 +197,36 @@ class Family:
         if key not in self._plants:
             if len(self._plants) >= CACHE:
                 self._plants.pop(next(iter(self._plants)))
-            m, _ = point_model(scn, ValuesBuilder(ref), n, self.axes, values)
-            self._plants[key] = m
+            self._plants[key] = self._plant_model(scn, ref, n, values, plant)
         m = self._plants[key]
         m = replace(m, info=dict(m.info))
         return m, autopilot_point(scn, m.time_s, m.info["dynamic_pressure_pa"])
+
+    def _plant_model(self, scn: Scenario, ref: Trajectory6, n: int, values: np.ndarray,
+                     plant: bytes) -> LinearModel:
+        """``point_model``'s analytic model; the point's planes (``plant_parts``) made once
+        per frame key (the plant key without the actuator's fields: the actuator enters the
+        point and the first-order form alone, not the plant functions' values or the
+        planes), so a step in the actuator's bandwidth assembles only the first-order form."""
+        frame = (n, self._frame_key(plant))
+        if frame not in self._frames:
+            if len(self._frames) >= CACHE:
+                self._frames.pop(next(iter(self._frames)))
+            pt = ValuesBuilder(ref).point_from(n, values)
+            eff, why = effects_at(effects_for(scn), pt)
+            parts = plant_parts(pt, eff, self.axes, path=f"points[{n}]")
+            self._frames[frame] = (pt, parts, why)
+        pt, parts, why = self._frames[frame]
+        act = scn.gnc.actuator
+        m = model_from_parts(parts, replace(pt, actuator=Actuator(act.natural_frequency_rad_s,
+                                                                  act.damping)))
+        m.info["notes"] = why
+        m.info["phase"] = scn.mission.phases[int(ref.phase[n])].name
+        return m
+
+    def _frame_key(self, plant: bytes) -> bytes:
+        mask = np.array([p.path not in ACTUATOR for p in self.params])
+        return np.where(mask, np.frombuffer(plant), 0.0).tobytes()
 
     def _bound(self, theta: np.ndarray) -> tuple[Scenario, Trajectory6]:
         """The scenario of theta and the reference rebound to it, kept for the next points
@@ -231,8 +261,17 @@ class Family:
         return self._box
 
     def _unvalidated(self, theta: np.ndarray) -> Scenario | None:
-        return with_box_values(self.scenario, dict(zip(self.paths, map(float, theta),
-                                                       strict=True)))
+        """``with_box_values`` of theta; only the fields that differ from the vector written
+        last are written into its scenario (the steps of a gradient differ in one or two),
+        the same values either way."""
+        base, last = self.scenario, self._last
+        changed = range(len(self.paths))
+        if last is not None:
+            base, changed = last[1], np.nonzero(theta != last[0])[0]
+        scn = with_box_values(base, {self.paths[i]: float(theta[i]) for i in changed})
+        if scn is not None:
+            self._last = (theta.copy(), scn)
+        return scn
 
     def _values(self, refs: list[Trajectory6], points: list[int]) -> list[np.ndarray]:
         """The nominal plant functions at every (point, sample): one mapped call per phase."""

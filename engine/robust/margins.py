@@ -101,6 +101,25 @@ def response(sys: LoopSystem, w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return L, dL
 
 
+def responses(systems: Sequence[LoopSystem], w: float) -> np.ndarray:
+    """L of each system at one frequency w: ``response``'s L, one solve per shape of A."""
+    out = np.empty(len(systems), complex)
+    by_shape: dict[tuple, list[int]] = {}
+    for i, s in enumerate(systems):
+        by_shape.setdefault(s.A.shape + (s.dt, s.output_delay), []).append(i)
+    for ks in by_shape.values():
+        s0 = systems[ks[0]]
+        n = s0.A.shape[0]
+        w1 = np.array([w], float)  # as ``response`` computes it, to the last bit
+        z = np.exp(1j * w1 * s0.dt) if s0.dt else 1j * w1
+        mats = z[:, None, None] * np.eye(n) - np.stack([systems[k].A for k in ks])
+        x = np.linalg.solve(mats, np.stack([systems[k].B for k in ks]).astype(complex))
+        L = (np.stack([systems[k].C for k in ks]) @ x)[:, 0, 0] + \
+            np.array([systems[k].D[0, 0] for k in ks])
+        out[ks] = L * z ** -s0.output_delay if s0.output_delay else L
+    return out
+
+
 def crossing(lm: LoopMargins, key: str) -> tuple[float, str] | None:
     """(omega*, kind) of the crossing that defines ``key``; None if the margin is not finite."""
     v = values(lm).get(key, math.nan)
@@ -121,25 +140,34 @@ def crossing(lm: LoopMargins, key: str) -> tuple[float, str] | None:
     return lm.bending[k].peak_frequency_rad_s, "peak"
 
 
-def gradient(loops: Loops, theta: np.ndarray, lower: np.ndarray, upper: np.ndarray,
-             keys: Sequence[str], base: tuple[Loop, LoopMargins] | None = None
-             ) -> dict[str, np.ndarray]:
-    """d margin / d theta for each key at theta (module docstring); NaN where undefined."""
+def perturbations(theta: np.ndarray, lower, upper) -> tuple[np.ndarray, np.ndarray]:
+    """The vectors of ``gradient``'s differences, (2P, P): theta stepped ahead in each field,
+    then behind, and the half-widths of the steps. Central differences, one-sided at a bound
+    of the box: a step past it can leave the field's own domain (a wind scale below 0, a
+    negative mass)."""
     theta = np.asarray(theta, float)
-    p = theta.size
     lower, upper = np.asarray(lower, float), np.asarray(upper, float)
     h = 1e-5 * (upper - lower)
+    ahead, behind = np.minimum(theta + h, upper), np.maximum(theta - h, lower)
+    eye = np.eye(theta.size, dtype=bool)
+    pert = np.vstack([np.where(eye, ahead, theta), np.where(eye, behind, theta)])
+    return pert, 0.5 * (ahead - behind)
+
+
+def gradient(loops: Loops, theta: np.ndarray, lower: np.ndarray, upper: np.ndarray,
+             keys: Sequence[str], base: tuple[Loop, LoopMargins] | None = None,
+             moved: Sequence[LoopSystem] | None = None) -> dict[str, np.ndarray]:
+    """d margin / d theta for each key at theta (module docstring); NaN where undefined.
+    ``base``: the loop at theta and its margins, ``moved``: the loops at ``perturbations``,
+    if already made (a caller can make all of them in one call)."""
+    theta = np.asarray(theta, float)
+    p = theta.size
+    pert, h = perturbations(theta, lower, upper)
     if base is None:
         loop = loops(theta[None, :])[0]
         base = (loop, margins(loop)[0])
     (sys, _), lm = base
-    # central differences, one-sided at a bound of the box: a step past it can leave the
-    # field's own domain (a wind scale below 0, a negative mass)
-    ahead, behind = np.minimum(theta + h, upper), np.maximum(theta - h, lower)
-    pert = np.vstack([np.where(np.eye(p, dtype=bool), ahead, theta),
-                      np.where(np.eye(p, dtype=bool), behind, theta)])
-    moved = [s for s, _ in loops(pert)]
-    h = 0.5 * (ahead - behind)
+    moved = [s for s, _ in loops(pert)] if moved is None else moved
     out = {}
     for key in keys:
         c = crossing(lm, key)
@@ -157,7 +185,7 @@ def _implicit(key, c, sys, moved, h, lm) -> np.ndarray:
     # the latency's states come and go at whole samples, where L itself is continuous
     if any(s.A.shape[0] - s.delay_states != sys.A.shape[0] - sys.delay_states for s in moved):
         return np.full(p, np.nan)
-    lp = np.array([response(s, [w])[0][0] for s in moved])
+    lp = responses(moved, w)
     dLt = (lp[:p] - lp[p:]) / (2 * h)
     edge = kind == "phase" and (w == 0.0 or (sys.dt and abs(w - math.pi / sys.dt) < 1e-9 * w))
     if kind == "phase":

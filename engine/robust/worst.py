@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import minimize
 
-from .margins import Loops, gradient, margins, sign
+from .margins import Loops, gradient, margins, perturbations, sign
 
 ALL_VERTICES = 6  #: up to this many parameters every vertex is checked
 VERTEX_SAMPLE = 64  #: vertices checked beyond that
@@ -62,12 +62,14 @@ class _Evaluations:
 
     def __call__(self, theta: np.ndarray) -> tuple[dict, dict]:
         key = np.asarray(theta, float).tobytes()
-        if key not in self._cache:
-            loop = self.loops(np.asarray(theta, float)[None, :])[0]
+        if key not in self._cache:  # theta and its steps in one call (one batch of models)
+            theta = np.asarray(theta, float)
+            pert, _ = perturbations(theta, self.lower, self.upper)
+            loop, *moved = self.loops(np.vstack([theta[None, :], pert]))
             lm, vals = margins(loop)
             grads = gradient(self.loops, theta, self.lower, self.upper,
                              [k for k in self.keys if math.isfinite(vals.get(k, math.nan))],
-                             base=(loop, lm))
+                             base=(loop, lm), moved=[s for s, _ in moved])
             self._cache[key] = (vals, grads)
         return self._cache[key]
 

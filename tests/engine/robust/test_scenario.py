@@ -118,5 +118,23 @@ def test_fast_fields_inside_the_box_are_the_validated_scenario():
     assert m1.A is m2.A and m1.info is not m2.info
     np.testing.assert_array_equal(m3.A, m2.A)
     assert a2 == a3 and a1 != a2
+    # a vector that differs in the actuator's bandwidth: its scenario written from the last
+    # vector's (one field) is the validated one; it shares the point's planes, and its model
+    # equals the one the plant functions of its own scenario give (``point_model``)
+    from engine.robust.family import ValuesBuilder, point_model
+
+    act = kp.copy()
+    act[2] = lo[2]
+    (m4, _), = fam.models(act[None], [0])[0]
+    own = dict(zip(fam.paths, map(float, act), strict=True))
+    assert fam._bound(act)[0].model_dump() == with_values(scn, own).model_dump()
+    assert len(fam._frames) == 1 and len(fam._plants) == 2
+    s5, r5 = validated._bound(act)
+    m5, _ = point_model(s5, ValuesBuilder(r5), 0, fam.axes)
+    for k in "ABCD":
+        np.testing.assert_allclose(getattr(m4, k), getattr(m5, k), rtol=1e-12, atol=1e-12)
+    assert m4.info.keys() == m5.info.keys() and not np.allclose(m4.A, m1.A)
+    for k, v in m5.info.items():
+        assert m4.info[k] == (pytest.approx(v, rel=1e-12) if isinstance(v, float) else v), k
     assert with_box_values(scn, {"vehicle.flexibility.bending[0].mode_shape": 1.0}) is None
     assert not fam._in_box(hi + 1e-9 * (hi - lo))
