@@ -20,7 +20,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from .effects import Effects, check_axes, validate_effects
+from .effects import Effects, check_axes, validate_actuator, validate_effects
 from .linear_model import LinearModel, Signal
 from .plane import NAMES, PlaneSystem, build_plane
 from .point import PlantPoint
@@ -52,8 +52,8 @@ def plant_parts(point: PlantPoint, effects: Effects | None = None,
 def model_from_parts(parts: tuple, point: PlantPoint) -> LinearModel:
     """The analytic model of ``point`` from ``plant_parts`` of a point equal to it but for
     the actuator (the parts are read, not changed)."""
-    system, planes, effects, axes, path = parts
-    validate_effects(point, effects, axes, path)
+    system, planes, effects, _, path = parts
+    validate_actuator(point, effects, path)
     return _first_order(system, planes, point, effects)
 
 

@@ -48,6 +48,14 @@ def check_axes(axes: tuple[str, ...], effects: Effects) -> tuple[str, ...]:
     return axes
 
 
+def validate_actuator(point: PlantPoint, effects: Effects, path: str) -> None:
+    """The actuator's part of ``validate_effects``."""
+    if effects.actuator:
+        if point.actuator is None:
+            raise ValueError(f"{path}.actuator: effect 'actuator' needs actuator data")
+        point.actuator.validate(f"{path}.actuator")
+
+
 def validate_effects(point: PlantPoint, effects: Effects, axes: tuple[str, ...], path: str) -> None:
     """Check the point's data for the effects switched on; errors name the field path."""
     point.validate(path)
@@ -68,10 +76,7 @@ def validate_effects(point: PlantPoint, effects: Effects, axes: tuple[str, ...],
         if point.engine is None:
             raise ValueError(f"{path}.engine: effect 'tail_wags_dog' needs engine data")
         point.engine.validate(f"{path}.engine")
-    if effects.actuator:
-        if point.actuator is None:
-            raise ValueError(f"{path}.actuator: effect 'actuator' needs actuator data")
-        point.actuator.validate(f"{path}.actuator")
+    validate_actuator(point, effects, path)
     if effects.jet_damping:
         if point.nozzle_exit_station_m is None:
             raise ValueError(f"{path}.nozzle_exit_station_m: effect 'jet_damping' needs it")

@@ -126,6 +126,9 @@ class Family:
     _p_index: list[int] | None = field(default=None, repr=False)  #: p entries of the fields
     _plants: dict = field(default_factory=dict, repr=False)  #: analytic models by plant key
     _frames: dict = field(default_factory=dict, repr=False)  #: planes by frame key
+    _last_ref: tuple | None = field(default=None, repr=False)  #: the vector rebound last, its p
+    _has_p: np.ndarray | None = field(default=None, repr=False)  #: the fields with entries of p
+    _maps: dict = field(default_factory=dict, repr=False)  #: mapped plant functions by size
     _last: tuple | None = field(default=None, repr=False)  #: the vector written last, its scenario
 
     @classmethod
@@ -242,8 +245,22 @@ class Family:
                 from engine.vehicle.model import VehicleModel
 
                 self._p_index = p_index(VehicleModel(self.scenario), self.paths)
-            self._cache[key] = (scn, rebind(self.reference, scn, self.paths, self._p_index))
+            self._cache[key] = (scn, self._rebound(theta, scn))
         return self._cache[key]
+
+    def _rebound(self, theta: np.ndarray, scn: Scenario) -> Trajectory6:
+        """``rebind``; with fast fields alone, a vector that differs from the last one rebound
+        only in fields without an entry of p (the actuator, the autopilot's gains and
+        latency: the vehicle's nominal p does not read them) takes the last one's p."""
+        last = self._last_ref
+        if self.fast and last is not None:
+            if self._has_p is None:
+                self._has_p = np.array([bool(p_entries(p.path)) for p in self.params])
+            if not np.any((theta != last[0]) & self._has_p):
+                return replace(last[1], scenario=scn)
+        ref = rebind(self.reference, scn, self.paths, self._p_index)
+        self._last_ref = (theta.copy(), ref)
+        return ref
 
     def _in_box(self, theta: np.ndarray) -> bool:
         lo = np.array([p.low for p in self.params])
@@ -261,15 +278,16 @@ class Family:
         return self._box
 
     def _unvalidated(self, theta: np.ndarray) -> Scenario | None:
-        """``with_box_values`` of theta; only the fields that differ from the vector written
-        last are written into its scenario (the steps of a gradient differ in one or two),
-        the same values either way."""
+        """``with_box_values`` of theta; only the fields that differ from a vector written
+        before are written into its scenario, the same values either way. That vector is the
+        last one that differed in more than one field from its own: a gradient's steps then
+        differ from their base vector in one field each."""
         base, last = self.scenario, self._last
         changed = range(len(self.paths))
         if last is not None:
             base, changed = last[1], np.nonzero(theta != last[0])[0]
         scn = with_box_values(base, {self.paths[i]: float(theta[i]) for i in changed})
-        if scn is not None:
+        if scn is not None and len(changed) > 1:
             self._last = (theta.copy(), scn)
         return scn
 
@@ -291,7 +309,9 @@ class Family:
             x = np.repeat(np.stack([ref.x[points[j]] for j in js]), ns, axis=0)
             p = np.tile(np.stack([np.asarray(r.params[i], float).ravel() for r in refs]),
                         (len(js), 1))
-            res = np.asarray(f.map(t.size)(t[None, :], x.T, p.T))
+            if (i, t.size) not in self._maps:
+                self._maps[(i, t.size)] = f.map(t.size)
+            res = np.asarray(self._maps[(i, t.size)](t[None, :], x.T, p.T))
             for a, j in enumerate(js):
                 out[j] = res[:, a * ns:(a + 1) * ns]
         return out
