@@ -119,8 +119,9 @@ def test_fast_fields_inside_the_box_are_the_validated_scenario():
     np.testing.assert_array_equal(m3.A, m2.A)
     assert a2 == a3 and a1 != a2
     # a vector that differs in the actuator's bandwidth: its scenario written from the last
-    # vector's (one field) is the validated one; it shares the point's planes, and its model
-    # equals the one the plant functions of its own scenario give (``point_model``)
+    # vector's (one field) is the validated one, and so is its p (the last one's); it shares
+    # the point's planes, and its model equals the one the plant functions of its own
+    # scenario give (``point_model``)
     from engine.robust.family import ValuesBuilder, point_model
 
     act = kp.copy()
@@ -128,6 +129,8 @@ def test_fast_fields_inside_the_box_are_the_validated_scenario():
     (m4, _), = fam.models(act[None], [0])[0]
     own = dict(zip(fam.paths, map(float, act), strict=True))
     assert fam._bound(act)[0].model_dump() == with_values(scn, own).model_dump()
+    for i, p in validated._bound(act)[1].params.items():  # p taken from the last vector's
+        np.testing.assert_array_equal(fam._bound(act)[1].params[i], p)
     assert len(fam._frames) == 1 and len(fam._plants) == 2
     s5, r5 = validated._bound(act)
     m5, _ = point_model(s5, ValuesBuilder(r5), 0, fam.axes)
