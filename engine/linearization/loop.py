@@ -197,7 +197,13 @@ def discrete_plants(models: list[LinearModel], autopilots: list[AutopilotPoint],
                     cache: dict | None = None, undelayed: str | None = None) -> list:
     """``discrete_plant`` of many models of one shape and sample time, discretized in one
     ``expm`` call (two with a fraction of a sample of delay, ``discretize``)."""
-    plants = [measured_plant(m, control_axes(m))[0] for m in models]
+    made: dict = {}  # models that share their matrices (a family's) share their plant
+    plants = []
+    for m in models:
+        key = (id(m.A), id(m.B), id(m.C), id(m.D), id(m.inputs), id(m.outputs))
+        if key not in made:
+            made[key] = measured_plant(m, control_axes(m))[0]
+        plants.append(made[key])
     dt = autopilots[0].sample_time_s
     if any(ap.sample_time_s != dt for ap in autopilots) or \
             len({p[0].shape + p[1].shape for p in plants}) > 1:
@@ -209,10 +215,16 @@ def discrete_plants(models: list[LinearModel], autopilots: list[AutopilotPoint],
     for ks in (np.nonzero(eps == 0.0)[0], np.nonzero(eps > 0.0)[0]):  # two state sizes
         if not ks.size:
             continue
-        ad, bd, _, _ = discretize((np.stack([plants[k][0] for k in ks]),
-                                   np.stack([plants[k][1] for k in ks]), None, None), dt,
-                                  eps[ks])
-        for j, k in enumerate(ks):
+        first: dict = {}  # one discretization per plant and delay
+        for k in ks:
+            first.setdefault((id(plants[k]), eps[k]), k)
+        at = list(first.values())
+        index = {key: j for j, key in enumerate(first)}
+        ad, bd, _, _ = discretize((np.stack([plants[k][0] for k in at]),
+                                   np.stack([plants[k][1] for k in at]), None, None), dt,
+                                  eps[at])
+        for k in ks:
+            j = index[(id(plants[k]), eps[k])]
             c, d = plants[k][2], plants[k][3]
             if eps[k]:
                 c = np.hstack([c, np.zeros((c.shape[0], bd.shape[-1]))])
