@@ -129,6 +129,8 @@ class Family:
     _last_ref: tuple | None = field(default=None, repr=False)  #: the vector rebound last, its p
     _has_p: np.ndarray | None = field(default=None, repr=False)  #: the fields with entries of p
     _maps: dict = field(default_factory=dict, repr=False)  #: mapped plant functions by size
+    _autopilots: dict = field(default_factory=dict, repr=False)  #: by point, fields and q
+    _ap_mask: np.ndarray | None = field(default=None, repr=False)  #: the autopilot's fields
     _last: tuple | None = field(default=None, repr=False)  #: the vector written last, its scenario
 
     @classmethod
@@ -182,20 +184,29 @@ class Family:
         for j, n in enumerate(points):
             row = []
             for s, (scn, ref) in enumerate(zip(scns, refs, strict=True)):
-                row.append(self._fast_model(scn, ref, n, values[j][:, s], plant[s]))
+                row.append(self._fast_model(scn, ref, n, values[j][:, s], plant[s],
+                                            thetas[s]))
             out.append(row)
         return out
 
     def _plant_keys(self, thetas: np.ndarray) -> list[bytes]:
         """theta without the autopilot's fields (gains, latency): the plant's own key."""
-        mask = np.array([not p.path.startswith("gnc.autopilot.") for p in self.params])
-        return [np.where(mask, th, 0.0).tobytes() for th in thetas]
+        return [np.where(self.autopilot_mask, 0.0, th).tobytes() for th in thetas]
+
+    @property
+    def autopilot_mask(self) -> np.ndarray:
+        """The fields of the autopilot (``gnc.autopilot``: gains, latency)."""
+        if self._ap_mask is None:
+            self._ap_mask = np.array([p.path.startswith("gnc.autopilot.") for p in self.params])
+        return self._ap_mask
 
     def _fast_model(self, scn: Scenario, ref: Trajectory6, n: int, values: np.ndarray,
-                    plant: bytes) -> Model:
+                    plant: bytes, theta: np.ndarray) -> Model:
         """``point_model`` on the fast path; the analytic model is the same for vectors that
         differ only in the autopilot's fields (gains, latency: the autopilot reads them, the
-        plant does not), so it is made once per plant key (a copy of ``info`` each)."""
+        plant does not), so it is made once per plant key (a copy of ``info`` each); the
+        autopilot (frozen) once per point, autopilot fields and dynamic pressure, which are
+        all it reads besides the nominal scenario."""
         key = (n, plant)
         if key not in self._plants:
             if len(self._plants) >= CACHE:
@@ -203,7 +214,13 @@ class Family:
             self._plants[key] = self._plant_model(scn, ref, n, values, plant)
         m = self._plants[key]
         m = replace(m, info=dict(m.info))
-        return m, autopilot_point(scn, m.time_s, m.info["dynamic_pressure_pa"])
+        q = m.info["dynamic_pressure_pa"]
+        ak = (n, np.where(self.autopilot_mask, theta, 0.0).tobytes(), m.time_s, q)
+        if ak not in self._autopilots:
+            if len(self._autopilots) >= CACHE:
+                self._autopilots.pop(next(iter(self._autopilots)))
+            self._autopilots[ak] = autopilot_point(scn, m.time_s, q)
+        return m, self._autopilots[ak]
 
     def _plant_model(self, scn: Scenario, ref: Trajectory6, n: int, values: np.ndarray,
                      plant: bytes) -> LinearModel:
