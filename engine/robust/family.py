@@ -33,7 +33,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from engine.linearization.autopilot import AutopilotPoint
-from engine.linearization.builder import build_linear_model
+from engine.linearization.builder import build_linear_model, model_from_parts, plant_parts
 from engine.linearization.from_trajectory import (
     PointBuilder,
     autopilot_point,
@@ -43,6 +43,7 @@ from engine.linearization.from_trajectory import (
     poi_requests,
 )
 from engine.linearization.linear_model import LinearModel
+from engine.linearization.point import Actuator
 from engine.linearization.trajectory import Trajectory6, fly, states_at
 from engine.montecarlo.parameters import p_entries
 from engine.spec import Scenario
@@ -51,6 +52,8 @@ from .parameters import Uncertain, with_box_values, with_values
 
 Model = tuple[LinearModel, AutopilotPoint]
 CACHE = 4096  #: parameter vectors whose scenario and reference a Family keeps
+#: the actuator's fields the point reads (``PlantPoint.actuator``), and nothing else does
+ACTUATOR = ("gnc.actuator.natural_frequency_rad_s", "gnc.actuator.damping")
 
 
 def rebind(pts: Trajectory6, scenario: Scenario, paths: Sequence[str],
@@ -122,6 +125,13 @@ class Family:
     _fast: bool | None = field(default=None, repr=False)
     _p_index: list[int] | None = field(default=None, repr=False)  #: p entries of the fields
     _plants: dict = field(default_factory=dict, repr=False)  #: analytic models by plant key
+    _frames: dict = field(default_factory=dict, repr=False)  #: planes by frame key
+    _last_ref: tuple | None = field(default=None, repr=False)  #: the vector rebound last, its p
+    _has_p: np.ndarray | None = field(default=None, repr=False)  #: the fields with entries of p
+    _maps: dict = field(default_factory=dict, repr=False)  #: mapped plant functions by size
+    _autopilots: dict = field(default_factory=dict, repr=False)  #: by point, fields and q
+    _ap_mask: np.ndarray | None = field(default=None, repr=False)  #: the autopilot's fields
+    _last: tuple | None = field(default=None, repr=False)  #: the vector written last, its scenario
 
     @classmethod
     def of(cls, scenario: Scenario, params: list[Uncertain], times: Sequence[float] | None = None,
@@ -174,29 +184,69 @@ class Family:
         for j, n in enumerate(points):
             row = []
             for s, (scn, ref) in enumerate(zip(scns, refs, strict=True)):
-                row.append(self._fast_model(scn, ref, n, values[j][:, s], plant[s]))
+                row.append(self._fast_model(scn, ref, n, values[j][:, s], plant[s],
+                                            thetas[s]))
             out.append(row)
         return out
 
     def _plant_keys(self, thetas: np.ndarray) -> list[bytes]:
         """theta without the autopilot's fields (gains, latency): the plant's own key."""
-        mask = np.array([not p.path.startswith("gnc.autopilot.") for p in self.params])
-        return [np.where(mask, th, 0.0).tobytes() for th in thetas]
+        return [np.where(self.autopilot_mask, 0.0, th).tobytes() for th in thetas]
+
+    @property
+    def autopilot_mask(self) -> np.ndarray:
+        """The fields of the autopilot (``gnc.autopilot``: gains, latency)."""
+        if self._ap_mask is None:
+            self._ap_mask = np.array([p.path.startswith("gnc.autopilot.") for p in self.params])
+        return self._ap_mask
 
     def _fast_model(self, scn: Scenario, ref: Trajectory6, n: int, values: np.ndarray,
-                    plant: bytes) -> Model:
+                    plant: bytes, theta: np.ndarray) -> Model:
         """``point_model`` on the fast path; the analytic model is the same for vectors that
         differ only in the autopilot's fields (gains, latency: the autopilot reads them, the
-        plant does not), so it is made once per plant key (a copy of ``info`` each)."""
+        plant does not), so it is made once per plant key (a copy of ``info`` each); the
+        autopilot (frozen) once per point, autopilot fields and dynamic pressure, which are
+        all it reads besides the nominal scenario."""
         key = (n, plant)
         if key not in self._plants:
             if len(self._plants) >= CACHE:
                 self._plants.pop(next(iter(self._plants)))
-            m, _ = point_model(scn, ValuesBuilder(ref), n, self.axes, values)
-            self._plants[key] = m
+            self._plants[key] = self._plant_model(scn, ref, n, values, plant)
         m = self._plants[key]
         m = replace(m, info=dict(m.info))
-        return m, autopilot_point(scn, m.time_s, m.info["dynamic_pressure_pa"])
+        q = m.info["dynamic_pressure_pa"]
+        ak = (n, np.where(self.autopilot_mask, theta, 0.0).tobytes(), m.time_s, q)
+        if ak not in self._autopilots:
+            if len(self._autopilots) >= CACHE:
+                self._autopilots.pop(next(iter(self._autopilots)))
+            self._autopilots[ak] = autopilot_point(scn, m.time_s, q)
+        return m, self._autopilots[ak]
+
+    def _plant_model(self, scn: Scenario, ref: Trajectory6, n: int, values: np.ndarray,
+                     plant: bytes) -> LinearModel:
+        """``point_model``'s analytic model; the point's planes (``plant_parts``) made once
+        per frame key (the plant key without the actuator's fields: the actuator enters the
+        point and the first-order form alone, not the plant functions' values or the
+        planes), so a step in the actuator's bandwidth assembles only the first-order form."""
+        frame = (n, self._frame_key(plant))
+        if frame not in self._frames:
+            if len(self._frames) >= CACHE:
+                self._frames.pop(next(iter(self._frames)))
+            pt = ValuesBuilder(ref).point_from(n, values)
+            eff, why = effects_at(effects_for(scn), pt)
+            parts = plant_parts(pt, eff, self.axes, path=f"points[{n}]")
+            self._frames[frame] = (pt, parts, why)
+        pt, parts, why = self._frames[frame]
+        act = scn.gnc.actuator
+        m = model_from_parts(parts, replace(pt, actuator=Actuator(act.natural_frequency_rad_s,
+                                                                  act.damping)))
+        m.info["notes"] = why
+        m.info["phase"] = scn.mission.phases[int(ref.phase[n])].name
+        return m
+
+    def _frame_key(self, plant: bytes) -> bytes:
+        mask = np.array([p.path not in ACTUATOR for p in self.params])
+        return np.where(mask, np.frombuffer(plant), 0.0).tobytes()
 
     def _bound(self, theta: np.ndarray) -> tuple[Scenario, Trajectory6]:
         """The scenario of theta and the reference rebound to it, kept for the next points
@@ -212,8 +262,22 @@ class Family:
                 from engine.vehicle.model import VehicleModel
 
                 self._p_index = p_index(VehicleModel(self.scenario), self.paths)
-            self._cache[key] = (scn, rebind(self.reference, scn, self.paths, self._p_index))
+            self._cache[key] = (scn, self._rebound(theta, scn))
         return self._cache[key]
+
+    def _rebound(self, theta: np.ndarray, scn: Scenario) -> Trajectory6:
+        """``rebind``; with fast fields alone, a vector that differs from the last one rebound
+        only in fields without an entry of p (the actuator, the autopilot's gains and
+        latency: the vehicle's nominal p does not read them) takes the last one's p."""
+        last = self._last_ref
+        if self.fast and last is not None:
+            if self._has_p is None:
+                self._has_p = np.array([bool(p_entries(p.path)) for p in self.params])
+            if not np.any((theta != last[0]) & self._has_p):
+                return replace(last[1], scenario=scn)
+        ref = rebind(self.reference, scn, self.paths, self._p_index)
+        self._last_ref = (theta.copy(), ref)
+        return ref
 
     def _in_box(self, theta: np.ndarray) -> bool:
         lo = np.array([p.low for p in self.params])
@@ -231,8 +295,18 @@ class Family:
         return self._box
 
     def _unvalidated(self, theta: np.ndarray) -> Scenario | None:
-        return with_box_values(self.scenario, dict(zip(self.paths, map(float, theta),
-                                                       strict=True)))
+        """``with_box_values`` of theta; only the fields that differ from a vector written
+        before are written into its scenario, the same values either way. That vector is the
+        last one that differed in more than one field from its own: a gradient's steps then
+        differ from their base vector in one field each."""
+        base, last = self.scenario, self._last
+        changed = range(len(self.paths))
+        if last is not None:
+            base, changed = last[1], np.nonzero(theta != last[0])[0]
+        scn = with_box_values(base, {self.paths[i]: float(theta[i]) for i in changed})
+        if scn is not None and len(changed) > 1:
+            self._last = (theta.copy(), scn)
+        return scn
 
     def _values(self, refs: list[Trajectory6], points: list[int]) -> list[np.ndarray]:
         """The nominal plant functions at every (point, sample): one mapped call per phase."""
@@ -252,7 +326,9 @@ class Family:
             x = np.repeat(np.stack([ref.x[points[j]] for j in js]), ns, axis=0)
             p = np.tile(np.stack([np.asarray(r.params[i], float).ravel() for r in refs]),
                         (len(js), 1))
-            res = np.asarray(f.map(t.size)(t[None, :], x.T, p.T))
+            if (i, t.size) not in self._maps:
+                self._maps[(i, t.size)] = f.map(t.size)
+            res = np.asarray(self._maps[(i, t.size)](t[None, :], x.T, p.T))
             for a, j in enumerate(js):
                 out[j] = res[:, a * ns:(a + 1) * ns]
         return out
