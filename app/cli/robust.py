@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import sys
 from pathlib import Path
 
@@ -63,6 +64,11 @@ def write_report(path: Path, res) -> Path | None:
 
 
 def cmd_robust(args: argparse.Namespace) -> int:
+    # one BLAS thread unless the user chose: the analysis's matrices are small (tens of
+    # states), OpenBLAS's threads cost more than they give there, and the worst-case searches
+    # already use the second core as a process (``engine.robust.split``); read when numpy
+    # loads, which is below
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     from engine import robust_analysis
 
     scn = load(args.file)

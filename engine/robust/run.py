@@ -32,6 +32,7 @@ from .family import Family
 from .margins import RIGID, Loop, loops_of, margins, sign
 from .parameters import draw, uncertain_parameters
 from .result import RobustResult
+from .split import on_two_cores
 from .summary import nichols_rows, summary_of
 from .verdicts import requirements_of, verdicts
 from .worst import Worst, vertices, worst_cases
@@ -71,10 +72,12 @@ def robust(spec: Scenario, *, samples: int = 200, times: Sequence[float] | None 
     tick(0.6, "vertices done")
     worst = []
     if worst_case:
-        for n in range(len(fam.times_s)):
-            worst.append(_point_worst(fam, n, keys, lower, upper, nominal, thetas, table, verts,
-                                      vtable))
-            tick(0.6 + 0.3 * (n + 1) / len(fam.times_s), f"worst cases t={fam.times_s[n]:.1f} s")
+        npts = len(fam.times_s)
+        found = on_two_cores(
+            lambda n: _point_search(fam, n, keys, lower, upper, nominal, thetas, table, verts,
+                                    vtable), range(npts),
+            lambda k: tick(0.6 + 0.3 * k / npts, f"worst cases: {k} of {npts} points"))
+        worst = [_point_worst(fam, n, row) for n, row in enumerate(found)]
     return _assemble(spec, fam, thetas, table, keys, worst, verify, rerun, tick)
 
 
@@ -102,7 +105,9 @@ def _column(rows, key: str) -> np.ndarray:
     return np.array([v.get(key, math.nan) for _, v in rows])
 
 
-def _point_worst(fam, n, keys, lower, upper, nominal, thetas, table, verts, vtable) -> list:
+def _point_search(fam, n, keys, lower, upper, nominal, thetas, table, verts,
+                  vtable) -> list[Worst]:
+    """The worst cases of point n (``worst_cases``), its own caches."""
     cache: dict = {}
 
     def loops(th):
@@ -110,11 +115,17 @@ def _point_worst(fam, n, keys, lower, upper, nominal, thetas, table, verts, vtab
 
     cand = {k: _column(table[n][1:], k) for k in keys}
     vert = {k: _column(vtable[n], k) for k in keys}
-    found = worst_cases(loops, keys, lower, upper, nominal, thetas, cand, vert, verts)
+    return worst_cases(loops, keys, lower, upper, nominal, thetas, cand, vert, verts)
+
+
+def _point_worst(fam, n, found: list[Worst]) -> list:
+    """(worst, loop, margins) of each worst case found at point n; the value reported is
+    the one ``loop_margins`` gives at its theta."""
     if not found:
         return []
-    out = []  # the value reported is the one loop_margins gives at theta
-    for w, loop in zip(found, loops(np.stack([w.theta for w in found])), strict=True):
+    out = []
+    for w, loop in zip(found, loops_of(fam.models(np.stack([w.theta for w in found]), [n])[0]),
+                       strict=True):
         vals = margins(loop)[1]
         out.append((Worst(w.margin, vals[w.margin], w.theta, w.source, w.iterations), loop, vals))
     return out
